@@ -6,6 +6,8 @@
 //! and writing do not leave a core idle. Every row is solved from a cold start by whichever
 //! thread gets it, so the output does not depend on the thread count.
 
+use std::sync::Mutex;
+
 use rayon::prelude::*;
 
 use crate::error::CliError;
@@ -93,7 +95,8 @@ where
 }
 
 /// Like [`run`], but `solve` appends each row's output text to a buffer shared by a block of
-/// consecutive rows, and `sink` gets each block's text and its row count, in order.
+/// consecutive rows, and `sink` gets each block's text and its row count, in order. The block
+/// buffers are recycled once written (no fresh pages to fault in per block).
 pub fn run_blocks<S, I, F, W>(
     rows: impl Iterator<Item = Row> + Send,
     init: I,
@@ -105,6 +108,13 @@ where
     F: Fn(&mut S, &Row, usize, &mut Vec<u8>) -> Result<(), CliError> + Sync + Send,
     W: FnMut(&[u8], usize) -> Result<(), CliError> + Send,
 {
+    let pool = Mutex::new(Vec::<Vec<u8>>::new());
+    let take = || {
+        pool.lock()
+            .ok()
+            .and_then(|mut p| p.pop())
+            .unwrap_or_default()
+    };
     drive(
         rows,
         |chunk, offset| {
@@ -112,7 +122,7 @@ where
                 .par_chunks(BLOCK)
                 .enumerate()
                 .map_init(&init, |s, (b, block)| {
-                    let mut buf = Vec::with_capacity(block.len() * 2048);
+                    let mut buf = take();
                     for (k, r) in block.iter().enumerate() {
                         solve(s, r, offset + b * BLOCK + k, &mut buf)?;
                     }
@@ -122,8 +132,12 @@ where
         },
         |blocks| {
             for b in blocks {
-                let (text, count) = b?;
+                let (mut text, count) = b?;
                 sink(&text, count)?;
+                text.clear();
+                if let Ok(mut p) = pool.lock() {
+                    p.push(text);
+                }
             }
             Ok(())
         },

@@ -6,12 +6,31 @@
 /// Appends `v` as serde_json writes an `f64`.
 #[inline]
 pub fn f64(buf: &mut Vec<u8>, v: f64) {
-    if v.is_finite() {
-        buf.extend_from_slice(zmij::Buffer::new().format_finite(v).as_bytes());
-    } else {
+    if !v.is_finite() {
         buf.extend_from_slice(b"null");
+        return;
     }
+    let mut text = zmij::Buffer::new();
+    let s = text.format_finite(v).as_bytes();
+    // Fixed-size 8-byte copies (inlined moves) instead of a `memcpy` call of `s.len()` bytes:
+    // at 70-odd numbers a row that call was a tenth of the batch time.
+    let (n, at) = (s.len(), buf.len());
+    buf.resize(at + MAX_F64_LEN, 0);
+    let dst = &mut buf[at..at + MAX_F64_LEN];
+    if n >= 8 {
+        dst[..8].copy_from_slice(&s[..8]);
+        if n > 16 {
+            dst[8..16].copy_from_slice(&s[8..16]);
+        }
+        dst[n - 8..n].copy_from_slice(&s[n - 8..]);
+    } else {
+        dst[..n].copy_from_slice(s);
+    }
+    buf.truncate(at + n);
 }
+
+/// The longest text `zmij` writes for an `f64` (`-2.2250738585072014e-308`: 24 bytes).
+const MAX_F64_LEN: usize = 24;
 
 /// Appends an integer.
 #[inline]

@@ -28,7 +28,7 @@ pub fn parabolic_sag_correction_m(
 /// unstrained length divides by the stretch under the mean tension `τ − w z/2`.
 /// Returns `(H, V, L0)`.
 pub(crate) fn parabolic_guess(w: f64, c: f64, x: f64, z: f64, tau: f64) -> (f64, f64, f64) {
-    let chord = x.hypot(z);
+    let chord = super::trda::chord(x, z);
     let arc = chord + parabolic_sag_correction_m(w, chord, x, tau);
     // Chord direction (cos θ, sin θ) turned up by δ, tan δ = k.
     let (ct, st) = (x / chord, z / chord);

@@ -51,15 +51,48 @@ pub(crate) fn asinh(y: f64) -> f64 {
     asinh_pos(y.abs()).copysign(y)
 }
 
-/// `asinh(y)/y`, continuous at 0.
+/// `asinh(y)/y`, continuous at 0. For `|y| ≤ 1/4` (every cable with `w L0 / T ≤ 1/4`, the
+/// common case) the Maclaurin series `Σ (−1)^k C(2k,k)/(4^k (2k+1)) y^{2k}`, whose first
+/// dropped term is below 1e-17: a short chain of multiply-adds instead of the square root,
+/// logarithm and two divisions of the closed form, on the cable solver's critical path.
 #[inline]
 pub(crate) fn asinhc(y: f64) -> f64 {
-    if y == 0.0 {
-        1.0
+    let a = y.abs();
+    if a <= 0.25 {
+        // Even and odd powers of u = y² as two Horner chains in u² (plain multiply-adds:
+        // `mul_add` is a library call without the `fma` target feature).
+        let u = a * a;
+        let u2 = u * u;
+        let horner = |k: usize| {
+            let mut p = ASINHC[k + 12];
+            for j in (0..6).rev() {
+                p = p * u2 + ASINHC[k + 2 * j];
+            }
+            p
+        };
+        horner(1) * u + horner(0)
     } else {
-        asinh_pos(y.abs()) / y.abs()
+        asinh_pos(a) / a
     }
 }
+
+/// Maclaurin coefficients of `asinh(y)/y` in `y²`: `(−1)^k C(2k,k) / (4^k (2k+1))`.
+const ASINHC: [f64; 14] = [
+    1.0,
+    -1.0 / 2.0 / 3.0,
+    3.0 / 8.0 / 5.0,
+    -5.0 / 16.0 / 7.0,
+    35.0 / 128.0 / 9.0,
+    -63.0 / 256.0 / 11.0,
+    231.0 / 1024.0 / 13.0,
+    -429.0 / 2048.0 / 15.0,
+    6435.0 / 32768.0 / 17.0,
+    -12155.0 / 65536.0 / 19.0,
+    46189.0 / 262144.0 / 21.0,
+    -88179.0 / 524288.0 / 23.0,
+    676039.0 / 4194304.0 / 25.0,
+    -1300075.0 / 8388608.0 / 27.0,
+];
 
 /// Integrals along a heavy cable (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -168,8 +201,18 @@ pub fn end_point_jacobian(
     w: f64,
     c: f64,
 ) -> (Vector2<f64>, Matrix2x3<f64>) {
-    let it = integrals(h, v, l0, w);
-    let e = end_point_from(&it, h, v, l0, c);
+    end_point_jacobian_from(&integrals(h, v, l0, w), h, v, l0, c)
+}
+
+/// [`end_point_jacobian`] from the integrals at `(H, V, L0)`.
+pub(crate) fn end_point_jacobian_from(
+    it: &Integrals,
+    h: f64,
+    v: f64,
+    l0: f64,
+    c: f64,
+) -> (Vector2<f64>, Matrix2x3<f64>) {
+    let e = end_point_from(it, h, v, l0, c);
     let h_over_ta = if h == 0.0 { 0.0 } else { h / it.ta };
     let va_over_ta = if it.ta == 0.0 { 0.0 } else { it.va / it.ta };
     let j = Matrix2x3::new(
@@ -221,5 +264,30 @@ pub fn sample_curve(h: f64, v: f64, l0: f64, w: f64, c: f64, out: &mut [Vector2<
             l0
         };
         *p = point_at(h, v, l0, w, c, s);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn asinhc_series_matches_the_closed_form() {
+        // The series branch against the logarithm form (each within an ulp or two of the
+        // true value), including both sides of the switch at 1/4.
+        let mut worst = 0.0_f64;
+        for k in 0..=20_000 {
+            let y = 0.2501 * k as f64 / 20_000.0;
+            let closed = if y == 0.0 { 1.0 } else { asinh_pos(y) / y };
+            let series = asinhc(y);
+            assert_eq!(series, asinhc(-y));
+            worst = worst.max((series - closed).abs() / closed);
+        }
+        assert!(worst < 4e-16, "worst relative difference {worst:e}");
+        // Independent check: the series reproduces the library asinh.
+        for y in [1e-8, 1e-3, 0.01, 0.1, 0.2, 0.25] {
+            let d = (asinhc(y) - f64::asinh(y) / y).abs();
+            assert!(d < 4e-16, "y = {y}: {d:e}");
+        }
     }
 }

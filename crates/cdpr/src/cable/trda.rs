@@ -17,16 +17,18 @@
 //! piecewise linear in `s`: `z = −L0 + c L0 s/2` (hanging, `V ≤ 0`), `z = s (1/w + c L0/2)`
 //! (folded, `V > 0 > V_a`), `z = L0 + c L0 s/2` (standing, `V_a ≥ 0`), solved in closed form.
 
+use std::cell::Cell;
+
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 
 use super::catenary;
 use super::dogleg::{self, DoglegStatus, DoglegSystem};
-use super::elastic_catenary::{self as ec, end_point_jacobian};
+use super::elastic_catenary::{self as ec, end_point_jacobian, Integrals};
 use super::straight;
 use super::{CableSolution, CableSolver, CableState, CableStatus};
 
 /// The given-tension system in scaled variables `y = (H/τ, V/τ, L0/L_s)`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct TensionSystem {
     /// Weight per unstrained metre `w`, N/m.
     pub w: f64,
@@ -40,6 +42,9 @@ pub struct TensionSystem {
     pub tension_n: f64,
     /// Chord `L_s`, m.
     pub chord_m: f64,
+    /// The state of the last evaluation and its integrals: the converged state's report
+    /// reuses them instead of evaluating the cable once more.
+    last: Cell<Option<(CableState, Integrals)>>,
 }
 
 impl TensionSystem {
@@ -51,7 +56,16 @@ impl TensionSystem {
             x_m,
             z_m,
             tension_n,
-            chord_m: x_m.hypot(z_m),
+            chord_m: chord(x_m, z_m),
+            last: Cell::new(None),
+        }
+    }
+
+    /// The integrals at `st`: those of the last evaluation if it was at `st`.
+    fn integrals_at(&self, st: &CableState) -> Integrals {
+        match self.last.get() {
+            Some((s, it)) if s == *st => it,
+            _ => ec::integrals(st.h_n, st.v_n, st.length_m, self.w),
         }
     }
 
@@ -77,7 +91,9 @@ impl TensionSystem {
 impl DoglegSystem<3> for TensionSystem {
     fn eval(&self, y: &Vector3<f64>) -> Option<(Vector3<f64>, Matrix3<f64>)> {
         let s = self.unscale(y);
-        let (e, j) = end_point_jacobian(s.h_n, s.v_n, s.length_m, self.w, self.c);
+        let it = ec::integrals(s.h_n, s.v_n, s.length_m, self.w);
+        self.last.set(Some((s, it)));
+        let (e, j) = ec::end_point_jacobian_from(&it, s.h_n, s.v_n, s.length_m, self.c);
         let r = (y[0] * y[0] + y[1] * y[1]).sqrt();
         let (l, t) = (self.chord_m, self.tension_n);
         let f = Vector3::new((e.x - self.x_m) / l, (e.y - self.z_m) / l, r - 1.0);
@@ -131,7 +147,7 @@ impl LengthSystem {
             x_m,
             z_m,
             length_m,
-            chord_m: x_m.hypot(z_m),
+            chord_m: chord(x_m, z_m),
             force_scale_n,
         }
     }
@@ -161,11 +177,27 @@ fn heavy_solution(
     residual: f64,
     iterations: usize,
 ) -> CableSolution {
+    let w = solver.model.effective(&solver.params).0;
+    let it = ec::integrals(st.h_n, st.v_n, st.length_m, w);
+    heavy_solution_from(solver, status, st, &it, x, z, residual, iterations)
+}
+
+/// [`heavy_solution`] from the integrals at `st`.
+#[allow(clippy::too_many_arguments)]
+fn heavy_solution_from(
+    solver: &CableSolver,
+    status: CableStatus,
+    st: CableState,
+    it: &Integrals,
+    x: f64,
+    z: f64,
+    residual: f64,
+    iterations: usize,
+) -> CableSolution {
     let (w, c) = solver.model.effective(&solver.params);
     let (h, v, l0) = (st.h_n, st.v_n, st.length_m);
-    let it = ec::integrals(h, v, l0, w);
     let arc = l0 + c * it.t_int;
-    let chord = x.hypot(z);
+    let chord = chord(x, z);
     CableSolution {
         status,
         model: solver.model,
@@ -191,8 +223,15 @@ fn finite_nonneg(x: f64) -> bool {
 }
 
 fn valid_end(x: f64, z: f64) -> bool {
-    let chord = x.hypot(z);
+    let chord = chord(x, z);
     finite_nonneg(x) && z.is_finite() && chord > 0.0 && chord.is_finite()
+}
+
+/// `√(x² + z²)`: cable geometry is far from overflow, and `hypot` costs several times more
+/// on the per-cable hot path.
+#[inline]
+pub(crate) fn chord(x: f64, z: f64) -> f64 {
+    (x * x + z * z).sqrt()
 }
 
 /// A converged answer must be finite and within tolerance; inputs so extreme that the
@@ -373,10 +412,11 @@ pub(crate) fn solve_tension(
         let st = sys.unscale(&sol.x);
         let status = map_status(sol.status);
         if status == CableStatus::Converged && physical(&st) {
-            return Some(heavy_solution(
+            return Some(heavy_solution_from(
                 solver,
                 status,
                 st,
+                &sys.integrals_at(&st),
                 x,
                 z,
                 sol.residual,

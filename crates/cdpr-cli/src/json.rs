@@ -10,6 +10,14 @@ pub fn f64(buf: &mut Vec<u8>, v: f64) {
         buf.extend_from_slice(b"null");
         return;
     }
+    if v == 0.0 {
+        buf.extend_from_slice(if v.is_sign_negative() {
+            b"-0.0"
+        } else {
+            b"0.0"
+        });
+        return;
+    }
     let mut text = zmij::Buffer::new();
     let s = text.format_finite(v).as_bytes();
     // Fixed-size 8-byte copies (inlined moves) instead of a `memcpy` call of `s.len()` bytes:
@@ -48,14 +56,6 @@ pub fn str(buf: &mut Vec<u8>, s: &str) {
         // Writing into a Vec cannot fail.
         let _ = serde_json::to_writer(&mut *buf, s);
     }
-}
-
-/// Appends `"key":` (keys are plain identifiers).
-#[inline]
-pub fn key(buf: &mut Vec<u8>, k: &str) {
-    buf.push(b'"');
-    buf.extend_from_slice(k.as_bytes());
-    buf.extend_from_slice(b"\":");
 }
 
 #[cfg(test)]

@@ -9,7 +9,7 @@ use std::sync::Arc;
 use nalgebra::Vector3;
 use serde::Serialize;
 
-use crate::cable::{CableModel, CablePlane, CableSolution, CableSolver, CableStatus};
+use crate::cable::{CableModel, CablePlane, CableSolution, CableSolver, CableStatus, TensionBatch};
 use crate::sag::{
     cable_solvers, equilibrium_residual, CoupledSettings, CoupledSolver, CoupledStatus, Coupling,
 };
@@ -190,6 +190,9 @@ pub struct IkSolver {
     tmax: Vec<f64>,
     solvers: Vec<CableSolver>,
     planes: Vec<CablePlane>,
+    /// Per cable `(x_m, z_m, τ)` of the given-tension solves.
+    ends: Vec<(f64, f64, f64)>,
+    batch: TensionBatch,
     cables: Vec<CableSolution>,
     forces: Vec<Vector3<f64>>,
     coupled: CoupledSolver,
@@ -215,6 +218,8 @@ impl IkSolver {
             tmax: robot.tension_max_n(),
             solvers,
             planes: Vec::with_capacity(m),
+            ends: Vec::with_capacity(m),
+            batch: TensionBatch::default(),
             cables: vec![probe; m],
             forces: vec![Vector3::zeros(); m],
             scratch: settings_scratch(&settings_surrogate),
@@ -353,15 +358,23 @@ impl IkSolver {
             }
             report.in_domain = Some(self.predict_sag(robot, &pose, &surrogate));
         } else {
-            for i in 0..robot.cable_count() {
-                let tau = self.solution.tensions_n[i];
-                let plane = &self.planes[i];
-                let prev = &self.cables[i];
-                self.cables[i] = if self.settings.warm_start && prev.status.is_converged() {
-                    self.solvers[i].solve_tension_warm(plane.x_m, plane.z_m, tau, &prev.state())
-                } else {
-                    self.solvers[i].solve_tension(plane.x_m, plane.z_m, tau)
-                };
+            self.ends.clear();
+            self.ends.extend(
+                (self.planes.iter().zip(&self.solution.tensions_n))
+                    .map(|(p, &t)| (p.x_m, p.z_m, t)),
+            );
+            if self.settings.warm_start {
+                for (i, &(x, z, tau)) in self.ends.iter().enumerate() {
+                    let prev = &self.cables[i];
+                    self.cables[i] = if prev.status.is_converged() {
+                        self.solvers[i].solve_tension_warm(x, z, tau, &prev.state())
+                    } else {
+                        self.solvers[i].solve_tension(x, z, tau)
+                    };
+                }
+            } else {
+                self.batch
+                    .solve_cold(&self.solvers, &self.ends, &mut self.cables);
             }
         }
         for i in 0..robot.cable_count() {

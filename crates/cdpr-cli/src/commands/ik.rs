@@ -177,7 +177,7 @@ pub fn run(a: &IkArgs) -> Result<(), CliError> {
 /// Appends the compact JSON of `r` to `buf`: the bytes `serde_json::to_string(r)` gives
 /// (same keys, order and number formatting), without a `String` per row.
 pub fn write_json(r: &IkReport, buf: &mut Vec<u8>) {
-    use crate::json::{f64 as num_json, key, str as str_json, usize as int_json};
+    use crate::json::{f64 as num_json, str as str_json, usize as int_json};
     buf.extend_from_slice(b"{\"pose\":[");
     for (k, v) in r.pose.iter().enumerate() {
         if k > 0 {
@@ -210,23 +210,36 @@ pub fn write_json(r: &IkReport, buf: &mut Vec<u8>) {
     }
     buf.extend_from_slice(b",\"cables\":[");
     for (k, c) in r.cables.iter().enumerate() {
-        buf.extend_from_slice(if k > 0 { b",{" } else { b"{" });
-        key(buf, "index");
+        buf.extend_from_slice(if k > 0 {
+            b",{\"index\":"
+        } else {
+            b"{\"index\":"
+        });
         int_json(buf, c.index);
-        for (name, v) in [
-            ("chord_m", c.chord_m),
-            ("length_m", c.length_m),
-            ("arc_length_m", c.arc_length_m),
-            ("sag_correction_m", c.sag_correction_m),
-            ("elongation_m", c.elongation_m),
-            ("max_deflection_m", c.max_deflection_m),
-            ("tension_n", c.tension_n),
-            ("tension_anchor_n", c.tension_anchor_n),
-        ] {
-            buf.push(b',');
-            key(buf, name);
-            num_json(buf, v);
+        // Each key a literal (inlined copies), each number as `json::f64` writes it.
+        buf.extend_from_slice(b",\"chord_m\":");
+        num_json(buf, c.chord_m);
+        buf.extend_from_slice(b",\"length_m\":");
+        let length_at = buf.len();
+        num_json(buf, c.length_m);
+        buf.extend_from_slice(b",\"arc_length_m\":");
+        if c.arc_length_m.to_bits() == c.length_m.to_bits() {
+            // Inextensible cables: the same number, text copied rather than formatted again.
+            let length_end = buf.len() - b",\"arc_length_m\":".len();
+            buf.extend_from_within(length_at..length_end);
+        } else {
+            num_json(buf, c.arc_length_m);
         }
+        buf.extend_from_slice(b",\"sag_correction_m\":");
+        num_json(buf, c.sag_correction_m);
+        buf.extend_from_slice(b",\"elongation_m\":");
+        num_json(buf, c.elongation_m);
+        buf.extend_from_slice(b",\"max_deflection_m\":");
+        num_json(buf, c.max_deflection_m);
+        buf.extend_from_slice(b",\"tension_n\":");
+        num_json(buf, c.tension_n);
+        buf.extend_from_slice(b",\"tension_anchor_n\":");
+        num_json(buf, c.tension_anchor_n);
         buf.push(b'}');
     }
     buf.extend_from_slice(b"]}");

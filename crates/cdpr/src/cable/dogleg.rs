@@ -223,44 +223,89 @@ pub(crate) fn newton<S: DoglegSystem<N>, const N: usize>(
     settings: &DoglegSettings,
     max_steps: usize,
 ) -> Option<DoglegSolution<N>> {
-    let evaluate = |x: &SVector<f64, N>| {
-        system
-            .eval(x)
-            .filter(|(f, j)| all_finite(f) && all_finite(j))
-    };
-    if !all_finite(&x0) {
-        return None;
-    }
-    let (mut f, mut jac) = evaluate(&x0)?;
-    let mut x = x0;
-    let mut res = norm_inf(&f);
-    let mut evaluations = 1;
-    let mut iterations = 0;
-    loop {
-        if res <= settings.ftol {
-            return Some(DoglegSolution {
-                status: DoglegStatus::Converged,
-                x,
-                f,
-                residual: res,
-                iterations,
-                evaluations,
-            });
-        }
-        if iterations >= max_steps || evaluations >= settings.max_evaluations {
+    let mut it = Newton::start(system, x0)?;
+    while !it.advance(system, settings, max_steps)? {}
+    Some(it.solution())
+}
+
+/// [`newton`] one step at a time, so that several independent systems can advance in
+/// lockstep (one step of each in turn: their long dependency chains then overlap in the
+/// CPU). The same arithmetic in the same order as [`newton`], so the same bits.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Newton<const N: usize> {
+    x: SVector<f64, N>,
+    f: SVector<f64, N>,
+    jac: SMatrix<f64, N, N>,
+    res: f64,
+    iterations: usize,
+    evaluations: usize,
+}
+
+impl<const N: usize> Newton<N> {
+    /// Evaluates the system at `x0`; `None` if it cannot be evaluated there.
+    pub(crate) fn start<S: DoglegSystem<N>>(system: &S, x0: SVector<f64, N>) -> Option<Self> {
+        if !all_finite(&x0) {
             return None;
         }
-        let step = jac.try_inverse()? * f;
-        let xt = x - step;
-        evaluations += 1;
-        let (ft, jt) = evaluate(&xt)?;
+        let (f, jac) = evaluate(system, &x0)?;
+        Some(Newton {
+            x: x0,
+            f,
+            jac,
+            res: norm_inf(&f),
+            iterations: 0,
+            evaluations: 1,
+        })
+    }
+
+    /// `Some(true)`: converged (`‖F‖∞ ≤ ftol`, nothing done); `Some(false)`: one step taken;
+    /// `None`: the fast path failed (see [`newton`]).
+    pub(crate) fn advance<S: DoglegSystem<N>>(
+        &mut self,
+        system: &S,
+        settings: &DoglegSettings,
+        max_steps: usize,
+    ) -> Option<bool> {
+        if self.res <= settings.ftol {
+            return Some(true);
+        }
+        if self.iterations >= max_steps || self.evaluations >= settings.max_evaluations {
+            return None;
+        }
+        let step = self.jac.try_inverse()? * self.f;
+        let xt = self.x - step;
+        self.evaluations += 1;
+        let (ft, jt) = evaluate(system, &xt)?;
         let rt = norm_inf(&ft);
-        if rt >= res {
+        if rt >= self.res {
             return None;
         }
-        (x, f, jac, res) = (xt, ft, jt, rt);
-        iterations += 1;
+        (self.x, self.f, self.jac, self.res) = (xt, ft, jt, rt);
+        self.iterations += 1;
+        Some(false)
     }
+
+    /// The current iterate as a converged solution.
+    pub(crate) fn solution(&self) -> DoglegSolution<N> {
+        DoglegSolution {
+            status: DoglegStatus::Converged,
+            x: self.x,
+            f: self.f,
+            residual: self.res,
+            iterations: self.iterations,
+            evaluations: self.evaluations,
+        }
+    }
+}
+
+/// `F` and `J` at `x`, `None` unless the system evaluates to finite numbers there.
+fn evaluate<S: DoglegSystem<N>, const N: usize>(
+    system: &S,
+    x: &SVector<f64, N>,
+) -> Option<(SVector<f64, N>, SMatrix<f64, N, N>)> {
+    system
+        .eval(x)
+        .filter(|(f, j)| all_finite(f) && all_finite(j))
 }
 
 /// Solves `F(x) = 0` from `x0` by Powell's hybrid trust-region dogleg (see the module docs).
@@ -278,11 +323,7 @@ pub fn solve<S: DoglegSystem<N>, const N: usize>(
         iterations: 0,
         evaluations: 1,
     };
-    let evaluate = |x: &SVector<f64, N>| {
-        system
-            .eval(x)
-            .filter(|(f, j)| all_finite(f) && all_finite(j))
-    };
+    let evaluate = |x: &SVector<f64, N>| evaluate(system, x);
     if !all_finite(&x0) {
         return sol;
     }

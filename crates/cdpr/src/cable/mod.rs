@@ -53,7 +53,7 @@ mod trda;
 pub use dogleg::{DoglegSettings, DoglegSolution, DoglegStatus, DoglegSystem};
 pub use plane::CablePlane;
 pub use sensitivity::CableSensitivity;
-pub use trda::{LengthSystem, TensionSystem};
+pub use trda::{LengthSystem, TensionBatch, TensionSystem};
 
 use nalgebra::{Vector2, Vector3};
 use serde::Serialize;

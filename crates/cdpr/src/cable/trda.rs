@@ -22,7 +22,7 @@ use std::cell::Cell;
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 
 use super::catenary;
-use super::dogleg::{self, DoglegStatus, DoglegSystem};
+use super::dogleg::{self, DoglegStatus, DoglegSystem, Newton};
 use super::elastic_catenary::{self as ec, end_point_jacobian, Integrals};
 use super::straight;
 use super::{CableSolution, CableSolver, CableState, CableStatus};
@@ -500,6 +500,102 @@ pub(crate) fn solve_tension(
         }
         Some((_, st, r, it)) => heavy_solution(solver, CableStatus::Infeasible, st, x, z, r, it),
         None => infeasible(solver, x, z),
+    }
+}
+
+/// Scratch of [`solve_tensions_cold`], reused from call to call.
+#[derive(Debug, Default)]
+pub struct TensionBatch {
+    lanes: Vec<Lane>,
+}
+
+/// One cable of a [`solve_tensions_cold`] call.
+#[derive(Debug)]
+enum Lane {
+    /// Not on the fast path (or it failed): the whole [`solve_tension`].
+    Scalar,
+    /// Newton from the parabolic guess, still stepping.
+    Running(TensionSystem, Newton<3>),
+    /// Newton converged.
+    Done(TensionSystem, Newton<3>),
+}
+
+impl TensionBatch {
+    /// Cold given-tension solves of several cables, `ends[i] = (x_m, z_m, τ)` for `solvers[i]`,
+    /// into `out[i]`: bit for bit what [`super::CableSolver::solve_tension`] gives cable by cable,
+    /// faster. A cold solve of a moderately sagging cable is Newton steps from the parabolic
+    /// guess; here those steps run in lockstep over the cables (one step of each cable in turn),
+    /// so the long latency chains of independent cables overlap in the CPU instead of following
+    /// one another. A cable off that path, or whose Newton phase fails, takes the whole
+    /// cold solve (trust-region dogleg and the other starts). Solves
+    /// `min(solvers.len(), ends.len(), out.len())` cables.
+    pub fn solve_cold(
+        &mut self,
+        solvers: &[CableSolver],
+        ends: &[(f64, f64, f64)],
+        out: &mut [CableSolution],
+    ) {
+        let lanes = &mut self.lanes;
+        lanes.clear();
+        lanes.extend(solvers.iter().zip(ends).map(|(solver, &(x, z, tau))| {
+            let (w, c) = solver.model.effective(&solver.params);
+            let fast = solver.params.is_valid()
+                && valid_end(x, z)
+                && tau.is_finite()
+                && tau > 0.0
+                && w != 0.0
+                && x != 0.0;
+            if !fast {
+                return Lane::Scalar;
+            }
+            let sys = TensionSystem::new(w, c, x, z, tau);
+            // `solve_tension` starts moderate sag from the parabolic guess, the rest elsewhere.
+            if w * sys.chord_m / tau > 0.5 {
+                return Lane::Scalar;
+            }
+            let (h, v, l0) = catenary::parabolic_guess(w, c, x, z, tau);
+            let y0 = sys.scale(&CableState {
+                h_n: h,
+                v_n: v,
+                length_m: l0,
+            });
+            match Newton::start(&sys, y0) {
+                Some(it) => Lane::Running(sys, it),
+                None => Lane::Scalar,
+            }
+        }));
+        let mut running = true;
+        while running {
+            running = false;
+            for (lane, solver) in lanes.iter_mut().zip(solvers) {
+                if let Lane::Running(sys, it) = lane {
+                    match it.advance(sys, &solver.settings.dogleg, NEWTON_STEPS) {
+                        Some(false) => running = true,
+                        Some(true) => *lane = Lane::Done(sys.clone(), *it),
+                        None => *lane = Lane::Scalar,
+                    }
+                }
+            }
+        }
+        for (((lane, solver), &(x, z, tau)), out) in lanes.iter().zip(solvers).zip(ends).zip(out) {
+            let fast = match lane {
+                Lane::Done(sys, it) => {
+                    let sol = it.solution();
+                    let st = sys.unscale(&sol.x);
+                    physical(&st).then(|| {
+                        let it = sys.integrals_at(&st);
+                        let status = CableStatus::Converged;
+                        let (r, n) = (sol.residual, sol.iterations);
+                        heavy_solution_from(solver, status, st, &it, x, z, r, n)
+                    })
+                }
+                _ => None,
+            };
+            *out = match fast {
+                Some(sol) => finalize(solver, sol),
+                None => solver.solve_tension(x, z, tau),
+            };
+        }
     }
 }
 

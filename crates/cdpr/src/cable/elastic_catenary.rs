@@ -116,6 +116,9 @@ pub(crate) struct Integrals {
 }
 
 /// Evaluates the integrals for `(H, V, L0)` and weight `w ≥ 0`.
+// Inlined so each caller computes only the fields it reads (the solver's residual and
+// Jacobian never read `t_int`; the curve points read neither `p`, `q` nor `t_int`).
+#[inline(always)]
 pub(crate) fn integrals(h: f64, v: f64, l0: f64, w: f64) -> Integrals {
     let wl = w * l0;
     let va = v - wl;

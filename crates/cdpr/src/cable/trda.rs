@@ -503,21 +503,19 @@ pub(crate) fn solve_tension(
     }
 }
 
-/// Scratch of [`solve_tensions_cold`], reused from call to call.
+/// Scratch of [`TensionBatch::solve_cold`], reused from call to call.
 #[derive(Debug, Default)]
 pub struct TensionBatch {
     lanes: Vec<Lane>,
 }
 
-/// One cable of a [`solve_tensions_cold`] call.
+/// One cable of a [`TensionBatch::solve_cold`] call.
 #[derive(Debug)]
 enum Lane {
     /// Not on the fast path (or it failed): the whole [`solve_tension`].
     Scalar,
-    /// Newton from the parabolic guess, still stepping.
-    Running(TensionSystem, Newton<3>),
-    /// Newton converged.
-    Done(TensionSystem, Newton<3>),
+    /// Newton from the parabolic guess; `true` once converged.
+    Newton(TensionSystem, Newton<3>, bool),
 }
 
 impl TensionBatch {
@@ -560,7 +558,7 @@ impl TensionBatch {
                 length_m: l0,
             });
             match Newton::start(&sys, y0) {
-                Some(it) => Lane::Running(sys, it),
+                Some(it) => Lane::Newton(sys, it, false),
                 None => Lane::Scalar,
             }
         }));
@@ -568,10 +566,10 @@ impl TensionBatch {
         while running {
             running = false;
             for (lane, solver) in lanes.iter_mut().zip(solvers) {
-                if let Lane::Running(sys, it) = lane {
+                if let Lane::Newton(sys, it, done @ false) = lane {
                     match it.advance(sys, &solver.settings.dogleg, NEWTON_STEPS) {
                         Some(false) => running = true,
-                        Some(true) => *lane = Lane::Done(sys.clone(), *it),
+                        Some(true) => *done = true,
                         None => *lane = Lane::Scalar,
                     }
                 }
@@ -579,7 +577,7 @@ impl TensionBatch {
         }
         for (((lane, solver), &(x, z, tau)), out) in lanes.iter().zip(solvers).zip(ends).zip(out) {
             let fast = match lane {
-                Lane::Done(sys, it) => {
+                Lane::Newton(sys, it, true) => {
                     let sol = it.solution();
                     let st = sys.unscale(&sol.x);
                     physical(&st).then(|| {

@@ -23,7 +23,9 @@
 #   5. compare_results.py                 – per-pose agreement (lengths ≤ 1e-9 relative
 #                                           where both are ok) and the speed-ups
 #   6. `pipeline.py kernels` and the Rust `kernels` example (crates/cdpr/examples/kernels.rs)
-#      on the same poses: per-kernel medians
+#      on the same poses: per-kernel medians (ICSPA per cable with MODEL); with MODEL, also
+#      `cdpr ik --cable icspa:MODEL` on the kernel poses against `pipeline.py icspa-check`
+#      (the two ICSPA predictions must agree per cable to ≤ 1e-12 m)
 #   7. one table (stdout and OUT/compare-ROBOT.md): SciPy, Rust and the ratio per kernel and
 #      for the batch, with the load average.
 # Exit status: 0 when both ran and agree; 1 when the Rust side is missing or disagrees.
@@ -123,18 +125,36 @@ if [ "$status" = 0 ] || [ -x "$ROOT/target/release/examples/kernels" ]; then
         >"$RUST_KERNELS" || { echo "compare.sh: Rust kernels failed" >&2; status=1; }
 fi
 
+# ICSPA agreement: the CLI's per-cable predictions against the Python IcspaModel.
+ICSPA_CHECK="$OUT/icspa-check-$ROBOT.json"
+rm -f "$ICSPA_CHECK"
+if [ -n "$MODEL" ] && [ -x "$ROOT/target/release/cdpr" ]; then
+    RUST_ICSPA="$OUT/rust-icspa-$ROBOT.jsonl"
+    if "$ROOT/target/release/cdpr" ik "$ROBOT" --poses "$KPOSES" --tension dsa \
+        --cable "icspa:$MODEL" --format jsonl >"$RUST_ICSPA"; then
+        "$PY" "$REF/pipeline.py" icspa-check --robot "$ROBOT" --model "$MODEL" \
+            --rust "$RUST_ICSPA" >"$ICSPA_CHECK" ||
+            { echo "compare.sh: ICSPA check failed: $(cat "$ICSPA_CHECK")" >&2; status=1; }
+        echo "ICSPA agreement (Python vs cdpr ik --cable icspa): $(cat "$ICSPA_CHECK")"
+    else
+        echo "compare.sh: cdpr ik --cable icspa:$MODEL failed" >&2
+        status=1
+    fi
+fi
+
 "$PY" - "$OUT/kernels-$ROBOT.json" "$RUST_KERNELS" "$PY_SUMMARY" "$COUNT" "$PY_S" "$PY_CPU" \
     "$RUST_S" "$RUST_CPU" "$THREADS" "$LOAD_PY_BEFORE → $LOAD_PY_AFTER" \
-    "$LOAD_RS_BEFORE → $LOAD_RS_AFTER" "$(load)" "$OUT/compare-$ROBOT.md" <<'PY'
+    "$LOAD_RS_BEFORE → $LOAD_RS_AFTER" "$(load)" "$OUT/compare-$ROBOT.md" "$ICSPA_CHECK" <<'PY'
 import json, math, os, sys
 (pyk, rsk, pys, count, py_s, py_cpu, rs_s, rs_cpu, threads, load_py, load_rs, load_now,
- md) = sys.argv[1:]
+ md, icspa_check) = sys.argv[1:]
 count = int(count)
 py = json.load(open(pyk))
 try:
-    rs = json.load(open(rsk))["kernels"]
+    rs_all = json.load(open(rsk))
+    rs = rs_all["kernels"]
 except (OSError, ValueError, KeyError):
-    rs = {}
+    rs_all, rs = {}, {}
 summary = json.load(open(pys))
 
 def pyv(k):
@@ -170,17 +190,31 @@ rows += [
 ]
 lines = ["| kernel | SciPy | Rust | SciPy / Rust |", "|---|---:|---:|---:|"]
 for name, a, b in rows:
-    ratio = f"{a / b:,.0f}×" if a and b and not math.isnan(b) else "n/a"
+    ratio = (f"{a / b:,.0f}×" if a / b >= 10 else f"{a / b:.2g}×") \
+        if a and b and not math.isnan(b) else "n/a"
     lines.append(f"| {name} | {f(a)} | {f(b)} | {ratio} |")
 env = py.get("environment", {})
 lines += ["",
           f"Kernels: medians over {py['counts']['poses']} poses (SciPy: per pose, "
-          "`time.perf_counter`; Rust: median over passes of the per-pose mean, one thread, "
-          "`crates/cdpr/examples/kernels.rs`). Cold starts on both sides.",
+          "`time.perf_counter`; Rust: median over 64-unit blocks of the mean per unit, "
+          "one thread, `crates/cdpr/examples/kernels.rs`). Cold starts on both sides.",
           f"Load average (1/5/15 min): SciPy batch {load_py}; cdpr batch {load_rs}; "
           f"after the kernels {load_now}. SciPy kernels: {env.get('load_average_1_5_15min')}"
           f" → {env.get('load_average_after')}.",
           f"Python {env.get('python')}, numpy {env.get('numpy')}, scipy {env.get('scipy')}."]
+if isinstance(py["kernels"].get("icspa_cable"), dict) or isinstance(rs.get("icspa_cable"), dict):
+    lines.append(f"ICSPA per cable ({rs_all.get('icspa_model', 'n/a')} model): SciPy side "
+                 f"{py.get('method', {}).get('icspa_cable', 'n/a')}; Rust "
+                 "`IcspaModel::predict_weight` per cable, the call `cdpr ik --cable "
+                 "icspa:FILE` makes (domain flag included).")
+try:
+    chk = json.load(open(icspa_check))
+    lines.append(f"ICSPA agreement (Python vs `cdpr ik --cable icspa`): largest |Δ| "
+                 f"{chk['max_abs_diff_m']:.3g} m over {chk['cables']} cables, "
+                 f"{chk['in_domain_mismatch']} in-domain flag mismatches "
+                 f"({'ok' if chk['ok'] else 'DISAGREE'}, tolerance {chk['tol_m']:g} m).")
+except (OSError, ValueError, KeyError):
+    pass
 text = "\n".join(lines)
 print(text)
 open(md, "w").write(text + "\n")

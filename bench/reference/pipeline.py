@@ -17,13 +17,17 @@ toolkit that the benchmark compares (SPEC §1, §3.1–3.4, §3.6):
   (MINPACK ``hybrj``, Powell's dogleg) with the analytic Jacobian;
 * :func:`sag_ik` – decoupled sag inverse kinematics for one pose (straight IK → tension
   distribution → one catenary solve per cable → ``length_m`` = arc length);
-* :class:`AnfisModel` – evaluates an ANFIS JSON model (ICSPA-style per-cable sag prediction),
-  used only when a model file is given.
+* :class:`AnfisModel` – evaluates a first-order Takagi–Sugeno ANFIS JSON (the Rust ``anfis``
+  crate's layout, or a hand-written one);
+* :class:`IcspaModel` – the per-cable ICSPA sag prediction of a ``cdpr`` model file
+  (``models/icspa.json``): ``λ = w·L/τ``, ``s = z/L`` → ANFIS → ``ΔL``, as
+  ``cdpr ik --cable icspa:FILE`` computes it; timed only when a model file is given.
 
 Command line (see ``README.md``)::
 
     python pipeline.py kernels --poses P.csv --robot tho8 --out results.json [--model M.json]
     python pipeline.py batch   --poses P.csv --robot tho8 --out results.jsonl [--tension dsa]
+    python pipeline.py icspa-check --robot tho8 --model models/icspa.json --rust R.jsonl
 
 Units are SI throughout (m, N, kg, s, rad).
 """
@@ -609,33 +613,121 @@ def sag_ik(robot: Robot, pose: Sequence[float], tension: str = "dsa") -> dict:
 
 
 # ----------------------------------------------------------------------------------------
-# ANFIS JSON evaluation (ICSPA/CSPA-style hook, SPEC §3.6)
+# ANFIS evaluation and the ICSPA sag surrogate (SPEC §3.6)
 # ----------------------------------------------------------------------------------------
+
+#: ``format`` of a model JSON of the Rust ``anfis`` crate (``crates/anfis/src/io.rs``).
+ANFIS_FORMAT = "anfis-takagi-sugeno"
+#: ``format`` of a ``cdpr`` sag-surrogate file (``models/*.json``).
+SURROGATE_FORMAT = "cdpr-sag-surrogate"
+#: Relative tolerance of the ICSPA domain bounds (as in the Rust model).
+ICSPA_DOMAIN_TOL = 1e-9
+#: Density factor of the steel law ``ρ_L = 4000 d²`` that the ICSPA domain is stated in.
+STEEL_DENSITY_FACTOR = MATERIALS["steel"]["density_factor"]
 
 
 class AnfisModel:
-    """First-order Takagi–Sugeno ANFIS read from JSON (Jang's 5 layers).
+    """First-order Takagi–Sugeno ANFIS (Jang's five layers), evaluated with numpy.
 
-    Accepted layout (keys in brackets are optional; aliases in parentheses)::
+    Two JSON layouts are read:
+
+    * the file of the Rust ``anfis`` crate (``"format": "anfis-takagi-sugeno"``,
+      ``"version": 1``), e.g. ``models[0]`` of ``models/icspa.json``::
+
+        {"inputs": [{"name": .., "unit": .., "min": .., "max": ..}, ...], "output": {...},
+         "normalization": "min_max" | "z_score" | "none",
+         "input_scalers": [{"offset": o, "scale": s}, ...], "output_scaler": {...},
+         "layout": {"grid": {"mfs_per_input": [5, 5]}} | {"clustered": {"clusters": k}},
+         "membership": [[{"type": "generalized_bell", "a": .., "b": .., "c": ..} |
+                         {"type": "gaussian", "c": .., "sigma": ..}, ...], ...],
+         "consequents": [[p_1, ..., p_n, q], ...],     # one row per rule
+         "training": {...}}                            # not needed to evaluate
+
+    * a hand-written layout (for quick experiments)::
 
         {"inputs": [{"name": "chord_m", ["min": 0.5, "max": 20.0]}, ...],
          ["normalize": true],              # inputs mapped to [0, 1] by min/max first
-         "membership": [[{"type": "gbell", "a": .., "b": .., "c": ..} |
-                         {"type": "gaussian", "c": .., "sigma": ..}, ...], ...]
-                                           # one list of membership functions per input
+         "membership": [[{"type": "gbell", ...} | {"type": "gaussian", ...}, ...], ...]
            (or "mfs"; or inside each input as "mfs"),
-         ["rules": [[i0, i1, ...], ...]],  # MF index per input; default: full grid, last
-                                           # input fastest
-         "consequents": [[p_0, ..., p_{n-1}, r], ...]}   # one row per rule
+         ["rules": [[i0, i1, ...], ...]],  # MF index per input; default: full grid
+         "consequents": [[p_0, ..., p_{n-1}, r], ...]
            (or each rule as {"mf": [...], "consequent": [...]}),
          ["output_scale": s, "output_offset": o]}
 
-    Evaluation: firing strength = product of memberships, normalised; output
-    ``Σ w̄_k (p_k·x + r_k) · s + o``, where ``x`` is the normalised input when
-    ``normalize`` is set (memberships and consequents both see it). A model whose JSON does not fit raises ``ValueError``.
+    Evaluation, both layouts: ``z = (x − offset) / scale`` per input (the input scalers, or
+    min/max with ``normalize``); memberships of ``z`` (bell ``1 / (1 + |(z − c)/a|^{2b})``,
+    with ``|u|^{2b}`` as ``exp(b ln u²)``; Gaussian ``exp(−(z − c)² / 2σ²)``); firing
+    strength ``w_r`` = product of rule ``r``'s memberships; ``ŷ = Σ w_r (p_r·z + q_r) / Σ
+    w_r`` (equal weights if ``Σ w_r`` is 0 or not finite); output ``ŷ · scale + offset`` of
+    the output scaler. Grid rules are every combination of one function per input, the last
+    input varying fastest; clustered rule ``r`` uses function ``r`` of every input. A row
+    with a non-finite input gives NaN. A JSON that does not fit raises ``ValueError``.
     """
 
     def __init__(self, spec: dict):
+        if not isinstance(spec, dict):
+            raise ValueError("ANFIS JSON: not an object")
+        self.output_name: Optional[str] = None
+        if "format" in spec:
+            if spec["format"] != ANFIS_FORMAT:
+                raise ValueError(f"ANFIS JSON: format {spec['format']!r} is not "
+                                 f"{ANFIS_FORMAT!r}")
+            self._read_crate_layout(spec)
+        else:
+            self._read_hand_layout(spec)
+        self._prepare()
+
+    # -- reading
+
+    @staticmethod
+    def _membership(mf: dict) -> tuple:
+        """``(kind, width, b, c)``: kind 0 = bell (width ``a``), 1 = Gaussian (``σ``)."""
+        kind = str(mf.get("type", mf.get("kind", "gbell"))).lower()
+        if kind in ("generalized_bell", "gbell", "bell"):
+            p = (0, float(mf["a"]), float(mf["b"]), float(mf["c"]))
+            ok = p[1] > 0 and p[2] > 0
+        elif kind in ("gaussian", "gauss"):
+            p = (1, float(mf.get("sigma", mf.get("s"))), 0.0, float(mf["c"]))
+            ok = p[1] > 0
+        else:
+            raise ValueError(f"ANFIS JSON: unknown membership type {kind!r}")
+        if not (ok and all(math.isfinite(v) for v in p[1:])):
+            raise ValueError(f"ANFIS JSON: invalid membership function {mf}")
+        return p
+
+    def _read_crate_layout(self, spec: dict) -> None:
+        if spec.get("version") != 1:
+            raise ValueError(f"ANFIS JSON: unsupported version {spec.get('version')!r}")
+        inputs = spec["inputs"]
+        n = len(inputs)
+        self.names = [str(v["name"]) for v in inputs]
+        self.output_name = str(spec["output"]["name"])
+        scalers, membership = spec["input_scalers"], spec["membership"]
+        if n == 0 or len(scalers) != n or len(membership) != n:
+            raise ValueError("ANFIS JSON: inputs, input_scalers and membership differ in "
+                             "length")
+        self.offset = np.array([float(s["offset"]) for s in scalers])
+        self.scale = np.array([float(s["scale"]) for s in scalers])
+        out = spec["output_scaler"]
+        self.out_offset, self.out_scale = float(out["offset"]), float(out["scale"])
+        self.mfs = [[self._membership(mf) for mf in per] for per in membership]
+        counts = [len(m) for m in self.mfs]
+        layout = spec["layout"]
+        if "grid" in layout:
+            if list(layout["grid"]["mfs_per_input"]) != counts:
+                raise ValueError("ANFIS JSON: grid counts differ from the membership lists")
+            self.rule_mf = np.indices(counts).reshape(n, -1).T
+        elif "clustered" in layout:
+            k = int(layout["clustered"]["clusters"])
+            if k == 0 or any(c != k for c in counts):
+                raise ValueError("ANFIS JSON: a clustered model needs one function per "
+                                 "cluster on every input")
+            self.rule_mf = np.repeat(np.arange(k)[:, None], n, axis=1)
+        else:
+            raise ValueError(f"ANFIS JSON: unknown layout {sorted(layout)}")
+        self.consequents = np.asarray(spec["consequents"], dtype=float)
+
+    def _read_hand_layout(self, spec: dict) -> None:
         inputs = spec.get("inputs")
         if not inputs:
             raise ValueError("ANFIS JSON: no `inputs`")
@@ -644,80 +736,243 @@ class AnfisModel:
         mfs = spec.get("membership") or spec.get("mfs") or [i.get("mfs") for i in inputs]
         if mfs is None or len(mfs) != n or any(m is None for m in mfs):
             raise ValueError("ANFIS JSON: need one membership list per input")
-        self.mfs = mfs
-        self.normalize = bool(spec.get("normalize", False))
-        if self.normalize:
-            self.lo = np.array([float(i["min"]) for i in inputs])
-            self.hi = np.array([float(i["max"]) for i in inputs])
+        self.mfs = [[self._membership(mf) for mf in per] for per in mfs]
+        if spec.get("normalize", False):
+            lo = np.array([float(i["min"]) for i in inputs])
+            self.offset, self.scale = lo, np.array([float(i["max"]) for i in inputs]) - lo
+        else:
+            self.offset, self.scale = np.zeros(n), np.ones(n)
+        self.out_offset = float(spec.get("output_offset", 0.0))
+        self.out_scale = float(spec.get("output_scale", 1.0))
         rules = spec.get("rules")
         if rules and isinstance(rules[0], dict):
             idx = [r["mf"] for r in rules]
             cons = [r["consequent"] for r in rules]
         else:
             cons = spec.get("consequents")
-            if rules:
-                idx = rules
-            else:
-                grid = np.indices([len(m) for m in mfs]).reshape(n, -1).T
-                idx = grid.tolist()
+            idx = rules if rules else np.indices([len(m) for m in mfs]).reshape(n, -1).T
         self.rule_mf = np.asarray(idx, dtype=int)
         self.consequents = np.asarray(cons, dtype=float)
-        if self.consequents.shape != (len(self.rule_mf), n + 1):
-            raise ValueError(f"ANFIS JSON: consequents must be {len(self.rule_mf)} × {n + 1}")
-        self.scale = float(spec.get("output_scale", 1.0))
-        self.offset = float(spec.get("output_offset", 0.0))
-        # Membership parameters as arrays, (inputs, mfs).
-        self._params = []
-        for per_input in mfs:
-            kinds, p1, p2, p3 = [], [], [], []
-            for mf in per_input:
-                kind = mf.get("type", mf.get("kind", "gbell")).lower()
-                if kind in ("gbell", "bell", "generalized_bell"):
-                    kinds.append(0)
-                    p1.append(mf["a"]), p2.append(mf["b"]), p3.append(mf["c"])
-                elif kind in ("gaussian", "gauss"):
-                    kinds.append(1)
-                    p1.append(mf.get("sigma", mf.get("s"))), p2.append(0.0), p3.append(mf["c"])
-                else:
-                    raise ValueError(f"ANFIS JSON: unknown membership type {kind!r}")
-            self._params.append(tuple(np.asarray(v, dtype=float) for v in (kinds, p1, p2, p3)))
+
+    def _prepare(self) -> None:
+        """Checks the pieces and lays the parameters out as arrays for :meth:`evaluate`."""
+        n, counts = len(self.names), [len(m) for m in self.mfs]
+        rules = len(self.rule_mf)
+        if self.consequents.shape != (rules, n + 1):
+            raise ValueError(f"ANFIS JSON: consequents must be {rules} × {n + 1}")
+        if self.rule_mf.shape != (rules, n) or np.any(self.rule_mf < 0) \
+                or np.any(self.rule_mf >= np.asarray(counts)):
+            raise ValueError("ANFIS JSON: a rule names a membership function that is not "
+                             "there")
+        scalers = np.concatenate((self.offset, self.scale, [self.out_offset, self.out_scale]))
+        if not (np.all(np.isfinite(scalers)) and np.all(self.scale != 0)
+                and self.out_scale != 0 and np.all(np.isfinite(self.consequents))):
+            raise ValueError("ANFIS JSON: non-finite or zero scaler, or non-finite "
+                             "consequent")
+        # Memberships as (input, function) arrays, padded to the longest list with unused
+        # unit bells (no rule refers to them).
+        k = max(counts)
+        kind, width, b, c = (np.zeros((n, k)), np.ones((n, k)), np.ones((n, k)),
+                             np.zeros((n, k)))
+        for i, per in enumerate(self.mfs):
+            for j, mf in enumerate(per):
+                kind[i, j], width[i, j], b[i, j], c[i, j] = mf
+        self._width, self._b, self._c = width, b, c
+        self._gauss = kind == 1
+        self._any_gauss = bool(self._gauss.any())
+        # Column of each rule's function in the flattened (input × function) memberships.
+        self._gather = [i * k + self.rule_mf[:, i] for i in range(n)]
+        self._p = np.ascontiguousarray(self.consequents[:, :n].T)
+        self._q = self.consequents[:, n].copy()
 
     @classmethod
     def load(cls, path) -> "AnfisModel":
         with open(path) as f:
             return cls(json.load(f))
 
+    # -- evaluation
+
     def evaluate(self, X: np.ndarray) -> np.ndarray:
         """Outputs for the rows of ``X`` (n_samples × n_inputs, columns in ``self.names``)."""
         X = np.atleast_2d(np.asarray(X, dtype=float))
-        if self.normalize:
-            X = (X - self.lo) / (self.hi - self.lo)
-        strength = np.ones((X.shape[0], len(self.rule_mf)))
-        for j, (kind, p1, p2, p3) in enumerate(self._params):
-            x = X[:, j:j + 1]
-            z = (x - p3) / p1
-            mu = np.where(kind == 1, np.exp(-0.5 * z * z), 1.0 / (1.0 + np.abs(z) ** (2.0 * p2)))
-            strength *= mu[:, self.rule_mf[:, j]]
-        wbar = strength / np.sum(strength, axis=1, keepdims=True)
-        linear = X @ self.consequents[:, :-1].T + self.consequents[:, -1]
-        return np.sum(wbar * linear, axis=1) * self.scale + self.offset
+        if X.shape[1] != len(self.names):
+            raise ValueError(f"ANFIS input has {X.shape[1]} columns, model has "
+                             f"{len(self.names)} inputs")
+        Z = (X - self.offset) / self.scale
+        u = (Z[:, :, None] - self._c) / self._width
+        u2 = u * u
+        with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+            mu = 1.0 / (1.0 + np.exp(self._b * np.log(u2)))
+            if self._any_gauss:
+                mu = np.where(self._gauss, np.exp(-0.5 * u2), mu)
+            mu = mu.reshape(len(Z), -1)
+            w = mu[:, self._gather[0]]
+            for g in self._gather[1:]:
+                w *= mu[:, g]
+            total = w.sum(axis=1)
+            f = Z @ self._p + self._q
+            y = (w * f).sum(axis=1) / total
+            flat = ~((total > 0.0) & np.isfinite(total))
+            if flat.any():  # every strength underflowed: equal weights
+                y[flat] = f[flat].mean(axis=1)
+            y = y * self.out_scale + self.out_offset
+        y[~np.all(np.isfinite(X), axis=1)] = np.nan
+        return y
+
+
+def _within(v, lo: float, hi: float):
+    tol = ICSPA_DOMAIN_TOL * max(abs(lo), abs(hi), 1e-300)
+    return (v >= lo - tol) & (v <= hi + tol)
+
+
+class IcspaModel:
+    """ICSPA sag surrogate from a ``cdpr`` model file (``models/icspa.json``,
+    ``models/icspa-scaled.json``: ``"format": "cdpr-sag-surrogate"``, ``"version": 1``,
+    ``"kind": "icspa" | "icspa-scaled"``), predicting what ``cdpr ik --cable icspa:FILE``
+    predicts per cable (``IcspaModel::predict_weight`` in
+    ``crates/cdpr/src/surrogate/icspa.rs``):
+
+    * the model file's ANFIS (``models[0]``, inputs ``lambda``, ``slope``) sees
+      ``λ = w·L_s/τ`` and ``s = z_m/L_s``;
+    * its output ``ŷ`` is ``ΔL/L_s`` (``icspa``, output ``sag_over_chord``) or
+      ``ΔL/ΔL_par`` (``icspa-scaled``, ``sag_over_parabolic_sag``) with
+      ``ΔL_par = L_s λ² cos²θ / 24``, ``cos θ = x_m/L_s``;
+    * the sag correction is ``ΔL = ŷ · L_s`` (or ``ŷ · ΔL_par``), m, floored at 0 (NaN stays
+      NaN);
+    * ``in_domain`` tests the file's ``icspa.domain`` (chord, ``z_m/L_s``, τ, diameter
+      ranges, ``λ ≤ λ_max``; relative tolerance 1e-9) with the steel-equivalent diameter
+      ``d = √(w / (4000 g))``, g = 9.81 (only ``w`` matters to the catenary).
+
+    Per-cable inputs, as the IK pipeline feeds them (``crates/cdpr/src/ik.rs``): the
+    straight chord ``L_s``, the cable-plane coordinates ``x_m`` (horizontal, ≥ 0) and
+    ``z_m`` (height of the platform point above the anchor), the platform-end tension ``τ``
+    of the tension distribution and the weight per metre ``w``. CSPA files (kind ``cspa``)
+    are pose models, not per-cable ones, and are refused with ``ValueError``.
+    """
+
+    #: Columns of :meth:`evaluate`'s input, as :func:`icspa_inputs` builds them.
+    names = ("chord_m", "horizontal_m", "vertical_m", "tension_n", "weight_n_per_m")
+    #: ANFIS output name per kind.
+    TARGETS = {"icspa": "sag_over_chord", "icspa-scaled": "sag_over_parabolic_sag"}
+
+    def __init__(self, spec: dict):
+        if spec.get("format") != SURROGATE_FORMAT:
+            raise ValueError(f"surrogate JSON: format {spec.get('format')!r} is not "
+                             f"{SURROGATE_FORMAT!r}")
+        if spec.get("version") != 1:
+            raise ValueError(f"surrogate JSON: unsupported version {spec.get('version')!r}")
+        if spec.get("ground_truth") != "catenary":
+            raise ValueError(f"surrogate JSON: unsupported ground truth "
+                             f"{spec.get('ground_truth')!r}")
+        self.kind = spec.get("kind")
+        if self.kind not in self.TARGETS:
+            raise ValueError(f"surrogate JSON: kind {self.kind!r} is not a per-cable ICSPA "
+                             f"({', '.join(self.TARGETS)})")
+        models = spec.get("models") or []
+        if len(models) != 1:
+            raise ValueError(f"surrogate JSON: ICSPA needs exactly 1 model, found "
+                             f"{len(models)}")
+        self.anfis = AnfisModel(models[0])
+        if self.anfis.names != ["lambda", "slope"]:
+            raise ValueError(f"surrogate JSON: ICSPA needs ANFIS inputs ['lambda', 'slope'], "
+                             f"found {self.anfis.names}")
+        if self.anfis.output_name != self.TARGETS[self.kind]:
+            raise ValueError(f"surrogate JSON: {self.kind} needs ANFIS output "
+                             f"{self.TARGETS[self.kind]!r}, found {self.anfis.output_name!r}")
+        d = spec["icspa"]["domain"]
+        self.domain = {k: (float(d[k][0]), float(d[k][1]))
+                       for k in ("chord_m", "slope", "tension_n", "diameter_m")}
+        self.lambda_max = float(d["lambda_max"])
+
+    @classmethod
+    def load(cls, path) -> "IcspaModel":
+        with open(path) as f:
+            return cls(json.load(f))
+
+    def predict(self, chord_m, horizontal_m, vertical_m, tension_n, weight_n_per_m):
+        """``(sag_correction_m, in_domain)`` per cable (arrays, broadcast together)."""
+        chord, horizontal, vertical, tau, w = (
+            np.asarray(v, dtype=float) for v in (chord_m, horizontal_m, vertical_m, tension_n,
+                                                 weight_n_per_m))
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            lam = w * chord / tau
+            slope = vertical / chord
+            if lam.shape != slope.shape:
+                lam, slope = np.broadcast_arrays(lam, slope)
+            y = self.anfis.evaluate(np.column_stack((lam.ravel(), slope.ravel())))
+            y = y.reshape(lam.shape)
+            if self.kind == "icspa":
+                scale = chord
+            else:
+                cos = horizontal / chord
+                scale = chord * lam * lam * cos * cos / 24.0
+            sag = y * scale
+            sag = np.where(sag < 0.0, 0.0, sag)
+            # Domain, stated for steel: the steel diameter of the same w.
+            d = np.sqrt(w / (STEEL_DENSITY_FACTOR * STANDARD_GRAVITY))
+            lam_steel = STEEL_DENSITY_FACTOR * d * d * STANDARD_GRAVITY * chord / tau
+            dom = self.domain
+            inside = (np.isfinite(chord) & np.isfinite(vertical) & np.isfinite(tau)
+                      & np.isfinite(d) & (chord > 0.0) & (tau > 0.0)
+                      & _within(chord, *dom["chord_m"]) & _within(slope, *dom["slope"])
+                      & _within(tau, *dom["tension_n"]) & _within(d, *dom["diameter_m"])
+                      & (lam_steel <= self.lambda_max * (1.0 + ICSPA_DOMAIN_TOL)))
+        return sag, inside
+
+    def evaluate(self, X: np.ndarray) -> np.ndarray:
+        """Sag corrections (m) for the rows of ``X`` (columns in ``self.names``, as built by
+        :func:`icspa_inputs`); the domain flag is computed too (as the Rust call does)."""
+        X = np.atleast_2d(np.asarray(X, dtype=float))
+        return self.predict(*X.T)[0]
+
+
+def load_model(path):
+    """An :class:`IcspaModel` for a ``cdpr`` surrogate file, else an :class:`AnfisModel`."""
+    with open(path) as f:
+        spec = json.load(f)
+    if isinstance(spec, dict) and spec.get("format") == SURROGATE_FORMAT:
+        return IcspaModel(spec)
+    return AnfisModel(spec)
 
 
 def icspa_inputs(robot: Robot, ik: StraightIk, tensions: np.ndarray, names) -> np.ndarray:
-    """Per-cable ANFIS inputs for one pose, by name: ``chord_m``, ``vertical_m`` (= z_m),
-    ``horizontal_m`` (= x_m), ``tension_n``, ``diameter_m``."""
+    """Per-cable model inputs for one pose, by name: ``chord_m`` (straight chord),
+    ``vertical_m`` (= z_m), ``horizontal_m`` (= x_m), ``tension_n`` (the distribution's
+    tensions), ``diameter_m``, ``weight_n_per_m`` (w)."""
     d = ik.platform_points - robot.anchors
     cols = {
         "chord_m": ik.chord_m,
         "vertical_m": d[:, 2],
         "horizontal_m": np.hypot(d[:, 0], d[:, 1]),
-        "tension_n": tensions,
+        "tension_n": np.asarray(tensions, dtype=float),
         "diameter_m": robot.diameter_m,
+        "weight_n_per_m": robot.weight_n_per_m,
     }
     missing = [n for n in names if n not in cols]
     if missing:
         raise ValueError(f"ANFIS inputs not available per cable: {missing}")
     return np.column_stack([cols[n] for n in names])
+
+
+def icspa_agreement(robot: Robot, model: IcspaModel, rust_rows: Sequence[dict]) -> dict:
+    """Compares :class:`IcspaModel` with ``cdpr ik ROBOT --cable icspa:FILE`` JSON lines
+    (``rust_rows``, one per pose): for every ``ok`` row, the Python prediction from this
+    module's straight IK and cable plane with the row's own ``tension_n`` (so that a tied LP
+    optimum cannot make the tension distributions differ) against its ``sag_correction_m``.
+    Returns the largest ``|Δ|`` (m), the number of cables compared, and how many poses'
+    ``in_domain`` flags differ."""
+    worst, cables, flags = 0.0, 0, 0
+    for row in rust_rows:
+        if row.get("status") != "ok":
+            continue
+        ik = straight_ik(robot, row["pose"])
+        tau = np.array([c["tension_n"] for c in row["cables"]])
+        rust = np.array([c["sag_correction_m"] for c in row["cables"]])
+        sag, inside = model.predict(*icspa_inputs(robot, ik, tau, model.names).T)
+        worst = max(worst, float(np.max(np.abs(sag - rust))))
+        cables += len(rust)
+        flags += bool(inside.all()) != row.get("in_domain")
+    return {"max_abs_diff_m": worst, "cables": cables, "in_domain_mismatch": flags}
 
 
 # ----------------------------------------------------------------------------------------
@@ -780,10 +1035,11 @@ def _per(sample, m):
     return (sample[0] / m, sample[1] / m)
 
 
-def run_kernels(robot: Robot, poses: np.ndarray, model: Optional[AnfisModel] = None,
-                warmup: int = 20) -> dict:
+def run_kernels(robot: Robot, poses: np.ndarray, model=None, warmup: int = 20) -> dict:
     """Times each kernel once per pose (``time.perf_counter``) after a warm-up pass; returns
-    per-kernel medians (µs) over the poses."""
+    per-kernel medians (µs) over the poses. ``model`` (an :class:`IcspaModel` or an
+    :class:`AnfisModel`, optional) is timed on the cables of each DSA-feasible pose with
+    its DSA tensions, inputs built outside the timer."""
     m = robot.cable_count
     tmin, tmax = robot.tension_min_n, robot.tension_max_n
     times = {k: [] for k in ("straight_ik", "gravity_wrench", "dsa", "qpa", "trda_pose",
@@ -825,9 +1081,12 @@ def run_kernels(robot: Robot, poses: np.ndarray, model: Optional[AnfisModel] = N
                                                  + [c.sag_correction_m for c in cats])
         if model is not None:
             X = icspa_inputs(robot, ik, d.tensions_n, model.names)
-            _, te = _time(model.evaluate, X)
+            sag, te = _time(model.evaluate, X)
             if record:
                 times["icspa_cable"].append(_per(te, m))
+                if isinstance(model, IcspaModel):
+                    counts["max_icspa_sag_correction_m"] = max(
+                        counts.get("max_icspa_sag_correction_m", 0.0), float(np.max(sag)))
 
     for pose in poses[:warmup]:
         one(pose, record=False)
@@ -850,8 +1109,20 @@ def run_kernels(robot: Robot, poses: np.ndarray, model: Optional[AnfisModel] = N
                                "xtol=1e-13",
                        "trda_pose": "8 fsolve calls (all cables of a pose), DSA tensions",
                        "sag_ik_dsa_catenary": "straight IK + wrench + DSA + per-cable TRDA "
-                                              "+ report, the `batch` work per pose"},
+                                              "+ report, the `batch` work per pose",
+                       "icspa_cable": _model_method(model)},
             "counts": counts, "kernels": kernels}
+
+
+def _model_method(model) -> str:
+    if model is None:
+        return "n/a (no --model)"
+    if isinstance(model, IcspaModel):
+        return (f"IcspaModel.evaluate ({model.kind}): lambda = w L/tau, slope = z/L, numpy "
+                f"ANFIS ({len(model.anfis.rule_mf)} rules), sag + in_domain, the m cables of "
+                "a pose in one call, per cable = pose time / m")
+    return ("AnfisModel.evaluate on the m cables of a pose in one call, per cable = pose "
+            "time / m")
 
 
 def _cmd_kernels(args) -> int:
@@ -873,11 +1144,13 @@ def _cmd_kernels(args) -> int:
     return 0
 
 
-def _load_model(path) -> Optional[AnfisModel]:
+def _load_model(path):
+    """:func:`load_model`, or ``None`` (reported on stderr) when ``path`` is empty or the
+    file cannot be evaluated."""
     if not path:
         return None
     try:
-        return AnfisModel.load(path)
+        return load_model(path)
     except (OSError, ValueError, KeyError, TypeError, json.JSONDecodeError) as e:
         print(f"--model {path}: cannot evaluate ({e}); ICSPA timing reported as n/a",
               file=sys.stderr)
@@ -910,6 +1183,20 @@ def _cmd_batch(args) -> int:
     return 0
 
 
+def _cmd_icspa_check(args) -> int:
+    robot = load_robot(args.robot)
+    model = IcspaModel.load(args.model)
+    with open(args.rust) as f:
+        rows = [json.loads(line) for line in f if line.strip()]
+    result = icspa_agreement(robot, model, rows)
+    result["poses"] = len(rows)
+    result["tol_m"] = args.tol
+    result["ok"] = (result["cables"] > 0 and result["max_abs_diff_m"] <= args.tol
+                    and result["in_domain_mismatch"] == 0)
+    print(json.dumps(result))
+    return 0 if result["ok"] else 1
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -917,7 +1204,8 @@ def main(argv=None) -> int:
     k.add_argument("--poses", required=True, help="CSV with header x,y,z,rx,ry,rz")
     k.add_argument("--robot", default="tho8", help="built-in name or robot .toml")
     k.add_argument("--out", help="results JSON (default: stdout)")
-    k.add_argument("--model", help="ANFIS JSON to time ICSPA-style evaluation (else n/a)")
+    k.add_argument("--model", help="ICSPA model file (models/icspa.json) or ANFIS JSON to "
+                                   "time the per-cable sag prediction (else n/a)")
     k.add_argument("--warmup", type=int, default=20, help="poses run before timing")
     k.set_defaults(func=_cmd_kernels)
     b = sub.add_parser("batch", help="decoupled sag IK (tension + catenary) per pose, JSONL")
@@ -926,6 +1214,13 @@ def main(argv=None) -> int:
     b.add_argument("--out", help="JSONL output (default: stdout)")
     b.add_argument("--tension", default="dsa", choices=sorted(TENSION_METHODS))
     b.set_defaults(func=_cmd_batch)
+    c = sub.add_parser("icspa-check", help="ICSPA predictions against `cdpr ik --cable "
+                                           "icspa:FILE --format jsonl` output")
+    c.add_argument("--robot", default="tho8", help="built-in name or robot .toml")
+    c.add_argument("--model", required=True, help="ICSPA model file (models/icspa.json)")
+    c.add_argument("--rust", required=True, help="JSONL written by `cdpr ik`")
+    c.add_argument("--tol", type=float, default=1e-12, help="largest |Δ| accepted, m")
+    c.set_defaults(func=_cmd_icspa_check)
     args = parser.parse_args(argv)
     try:
         return args.func(args)

@@ -9,14 +9,18 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import subprocess
 import sys
 import tempfile
+import unittest
 from pathlib import Path
 
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent.parent
+MODELS = ROOT / "models"
 sys.path.insert(0, str(HERE))
 
 import make_poses  # noqa: E402
@@ -24,6 +28,37 @@ import pipeline as P  # noqa: E402
 
 TOL_EQUILIBRIUM_N = 1e-6
 TOL_FSOLVE = 1e-10
+#: Python vs Rust ICSPA prediction, m.
+TOL_ICSPA_RUST_M = 1e-12
+
+
+def skip(reason: str):
+    """Skips the calling test (pytest reports ``unittest.SkipTest`` as a skip; so does the
+    plain runner at the bottom)."""
+    raise unittest.SkipTest(reason)
+
+
+def cdpr_binary():
+    """The built ``cdpr`` CLI: ``$CDPR_BIN``, else ``target/release/cdpr`` or
+    ``target/debug/cdpr`` under ``$CARGO_TARGET_DIR`` or the repository's ``target/``
+    (``None`` if none is built)."""
+    if os.environ.get("CDPR_BIN"):
+        return os.environ["CDPR_BIN"]
+    targets = [Path(os.environ["CARGO_TARGET_DIR"])] if os.environ.get("CARGO_TARGET_DIR") \
+        else []
+    for target in targets + [ROOT / "target"]:
+        for profile in ("release", "debug"):
+            exe = target / profile / "cdpr"
+            if exe.is_file() and os.access(exe, os.X_OK):
+                return str(exe)
+    return None
+
+
+def _model_file(name: str) -> Path:
+    path = MODELS / name
+    if not path.exists():
+        skip(f"{path} not found")
+    return path
 
 
 def _problems(robot_name: str, count: int = 40, seed: int = 7):
@@ -401,6 +436,188 @@ def test_bad_model_is_skipped_gracefully():
     assert err.getvalue().count("reported as n/a") == 2
 
 
+def _crate_model(layout: str) -> dict:
+    """A small model in the Rust ``anfis`` crate's JSON layout."""
+    if layout == "grid":
+        membership = [[{"type": "generalized_bell", "a": 0.4, "b": 1.5, "c": 0.0},
+                       {"type": "generalized_bell", "a": 0.6, "b": 2.5, "c": 1.0}],
+                      [{"type": "generalized_bell", "a": 0.5, "b": 2.0, "c": 0.2},
+                       {"type": "generalized_bell", "a": 0.3, "b": 1.0, "c": 0.5},
+                       {"type": "generalized_bell", "a": 0.5, "b": 3.0, "c": 0.9}]]
+        lay = {"grid": {"mfs_per_input": [2, 3]}}
+    else:
+        membership = [[{"type": "gaussian", "c": 0.1, "sigma": 0.3},
+                       {"type": "gaussian", "c": 0.8, "sigma": 0.5}],
+                      [{"type": "generalized_bell", "a": 0.5, "b": 2.0, "c": 0.3},
+                       {"type": "gaussian", "c": 0.7, "sigma": 0.2}]]
+        lay = {"clustered": {"clusters": 2}}
+    rules = 6 if layout == "grid" else 2
+    return {"format": "anfis-takagi-sugeno", "version": 1,
+            "inputs": [{"name": "p", "unit": "", "min": -1.0, "max": 3.0},
+                       {"name": "q", "unit": "m", "min": 10.0, "max": 20.0}],
+            "output": {"name": "y", "unit": "", "min": 0.0, "max": 1.0},
+            "normalization": "min_max",
+            "input_scalers": [{"offset": -1.0, "scale": 4.0}, {"offset": 10.0, "scale": 10.0}],
+            "output_scaler": {"offset": 0.25, "scale": 2.0},
+            "layout": lay, "membership": membership,
+            "consequents": [[0.3 * r - 0.5, 1.0 - 0.2 * r, 0.1 * r] for r in range(rules)],
+            "training": None}
+
+
+def test_anfis_reads_the_crates_layout_by_hand():
+    for layout in ("grid", "clustered"):
+        spec = _crate_model(layout)
+        model = P.AnfisModel(spec)
+        assert model.names == ["p", "q"] and model.output_name == "y"
+        X = np.array([[0.2, 13.0], [2.9, 19.5], [-1.0, 10.0]])
+        y = model.evaluate(X)
+        mfs = spec["membership"]
+
+        def mu(mf, z):
+            if mf["type"] == "gaussian":
+                return math.exp(-0.5 * ((z - mf["c"]) / mf["sigma"]) ** 2)
+            return 1.0 / (1.0 + abs((z - mf["c"]) / mf["a"]) ** (2.0 * mf["b"]))
+
+        for row, got in zip(X, y):
+            z = [(row[0] + 1.0) / 4.0, (row[1] - 10.0) / 10.0]
+            if layout == "grid":  # rule index in mixed radix, last input fastest
+                pairs = [(i, j) for i in range(2) for j in range(3)]
+            else:
+                pairs = [(0, 0), (1, 1)]
+            ws = [mu(mfs[0][i], z[0]) * mu(mfs[1][j], z[1]) for i, j in pairs]
+            fs = [c[0] * z[0] + c[1] * z[1] + c[2] for c in spec["consequents"]]
+            expected = sum(w * f for w, f in zip(ws, fs)) / sum(ws) * 2.0 + 0.25
+            assert math.isclose(got, expected, rel_tol=1e-13), (layout, row, got, expected)
+    # a non-finite input gives NaN, like the crate's error
+    assert np.isnan(P.AnfisModel(_crate_model("grid")).evaluate([[np.nan, 12.0]])[0])
+    bad = _crate_model("grid")
+    bad["layout"] = {"grid": {"mfs_per_input": [2, 2]}}
+    try:
+        P.AnfisModel(bad)
+        raise AssertionError("grid counts not checked")
+    except ValueError:
+        pass
+
+
+def test_icspa_model_files_predict_the_catenary_sag():
+    """models/icspa.json and models/icspa-scaled.json through :class:`IcspaModel`, against
+    this module's TRDA on the same cables: ≤ 0.01 mm where in the domain (the models reach
+    ~0.001 mm); large16's long, slack cables leave the domain (λ = w·L/τ > 0.2)."""
+    for name in ("icspa.json", "icspa-scaled.json"):
+        model = P.load_model(_model_file(name))
+        assert isinstance(model, P.IcspaModel) and model.kind == name[:-5]
+        for robot_name in ("tho8", "large16"):
+            inside_count, outside = 0, 0
+            for robot, _pose, ik, w in _problems(robot_name, count=15):
+                sol = P.dsa(ik.structure, w, robot.tension_min_n, robot.tension_max_n)
+                X = P.icspa_inputs(robot, ik, sol.tensions_n, model.names)
+                sag, inside = model.predict(*X.T)
+                assert np.array_equal(model.evaluate(X), sag)
+                for i in range(robot.cable_count):
+                    x_m, z_m, _ = P.cable_plane(robot.anchors[i], ik.platform_points[i])
+                    wi = float(robot.weight_n_per_m[i])
+                    tau = float(sol.tensions_n[i])
+                    truth = P.solve_catenary(tau, x_m, z_m, wi).sag_correction_m
+                    lam = wi * ik.chord_m[i] / tau
+                    assert bool(inside[i]) == (lam <= 0.2), (name, robot_name, i, lam)
+                    if inside[i]:
+                        assert abs(sag[i] - truth) <= 1e-5, (name, robot_name, sag[i], truth)
+                        inside_count += 1
+                    else:
+                        outside += 1
+            assert inside_count > 0
+            assert robot_name == "large16" or outside == 0
+    # a scalar call, and the floor at 0 for a negative raw output
+    model = P.load_model(_model_file("icspa.json"))
+    sag, inside = model.predict(5.0, 4.0, -3.0, 150.0, 0.981)
+    assert sag.shape == () and 0.0 < float(sag) < 1e-3 and bool(inside)
+    assert np.isnan(model.predict(5.0, 4.0, -3.0, np.nan, 0.981)[0])
+    assert not model.predict(5.0, 4.0, -3.0, 30.0, 0.981)[1]  # τ below the domain
+
+
+def test_cspa_and_foreign_files_are_not_icspa_models():
+    import contextlib
+    import io
+
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err):
+        for name in ("cspa-tho8-dsa.json", "cspa-tho8-qpa.json"):
+            if (MODELS / name).exists():
+                assert P._load_model(str(MODELS / name)) is None
+    assert all("not a per-cable ICSPA" in line for line in err.getvalue().splitlines())
+    spec = json.loads(_model_file("icspa.json").read_text())
+    for key, value in (("version", 2), ("kind", "cspa"), ("ground_truth", "elastic")):
+        try:
+            P.IcspaModel({**spec, key: value})
+            raise AssertionError(f"{key}={value!r} accepted")
+        except ValueError:
+            pass
+    wrong = json.loads(json.dumps(spec))
+    wrong["models"][0]["output"]["name"] = "sag_over_parabolic_sag"
+    try:
+        P.IcspaModel(wrong)
+        raise AssertionError("plain ICSPA with a scaled target accepted")
+    except ValueError:
+        pass
+
+
+def _rust_icspa_rows(binary: str, robot_name: str, model: Path, poses: np.ndarray) -> list:
+    with tempfile.TemporaryDirectory() as d:
+        csv_path = Path(d) / "poses.csv"
+        with open(csv_path, "w") as f:
+            make_poses.write_csv(poses, f)
+        out = subprocess.run([binary, "ik", robot_name, "--poses", str(csv_path), "--tension",
+                              "dsa", "--cable", f"icspa:{model}", "--format", "jsonl"],
+                             check=True, capture_output=True, text=True).stdout
+    return [json.loads(line) for line in out.splitlines() if line.strip()]
+
+
+def test_icspa_prediction_equals_the_rust_binary():
+    """The Python ICSPA equals ``cdpr ik --cable icspa:FILE`` per cable to ≤ 1e-12 m, both
+    model files, tho8 and large16 (in and out of the domain, same ``in_domain`` flags).
+    Python's own geometry with the Rust row's tensions (so that a tied LP optimum cannot
+    split the two); then once more with Python's own DSA tensions where they agree."""
+    binary = cdpr_binary()
+    if binary is None:
+        skip("the cdpr binary is not built (cargo build --release -p cdpr-cli)")
+    for name in ("icspa.json", "icspa-scaled.json"):
+        path = _model_file(name)
+        model = P.IcspaModel.load(path)
+        for robot_name, count, seed in (("tho8", 60, 11), ("large16", 30, 12)):
+            robot = P.load_robot(robot_name)
+            poses = make_poses.make_poses(robot_name, count, seed)
+            rows = _rust_icspa_rows(binary, robot_name, path, poses)
+            assert len(rows) == count
+            assert all(r["cable_model"] == model.kind for r in rows)
+            ok = [r for r in rows if r["status"] == "ok"]
+            assert len(ok) >= count // 2
+            result = P.icspa_agreement(robot, model, rows)
+            assert result["cables"] == len(ok) * robot.cable_count
+            assert result["max_abs_diff_m"] <= TOL_ICSPA_RUST_M, (name, robot_name, result)
+            assert result["in_domain_mismatch"] == 0, (name, robot_name, result)
+            if robot_name == "large16":
+                assert any(not r["in_domain"] for r in ok)
+            # the whole Python chain (own DSA) where both distributions agree
+            same = 0
+            for row, pose in zip(rows, poses):
+                assert np.array_equal(row["pose"], pose)
+                if row["status"] != "ok":
+                    continue
+                ik = P.straight_ik(robot, pose)
+                sol = P.dsa(ik.structure, P.gravity_wrench(robot, ik.rotation),
+                            robot.tension_min_n, robot.tension_max_n)
+                rust_tau = np.array([c["tension_n"] for c in row["cables"]])
+                if np.max(np.abs(sol.tensions_n - rust_tau)) > 1e-9:
+                    continue
+                same += 1
+                sag = model.evaluate(P.icspa_inputs(robot, ik, sol.tensions_n, model.names))
+                rust = np.array([c["sag_correction_m"] for c in row["cables"]])
+                assert np.max(np.abs(sag - rust)) <= TOL_ICSPA_RUST_M
+                assert np.allclose([c["chord_m"] for c in row["cables"]], ik.chord_m,
+                                   rtol=1e-14, atol=0)
+            assert same >= len(ok) // 2
+
+
 # ---------------------------------------------------------------------- scripts
 
 
@@ -457,18 +674,30 @@ def test_command_line_batch_and_kernels():
         subprocess.run(run + ["kernels", "--poses", str(poses), "--warmup", "0",
                               "--out", str(d / "k2.json")], check=True, capture_output=True)
         assert json.loads((d / "k2.json").read_text())["kernels"]["icspa_cable"] == "n/a"
+        icspa = MODELS / "icspa.json"
+        if icspa.exists():
+            subprocess.run(run + ["kernels", "--poses", str(poses), "--warmup", "1", "--out",
+                                  str(d / "k3.json"), "--model", str(icspa)],
+                           check=True, capture_output=True)
+            k = json.loads((d / "k3.json").read_text())
+            assert k["kernels"]["icspa_cable"]["samples"] == 6
+            assert 0.0 < k["counts"]["max_icspa_sag_correction_m"] < 2e-3
+            assert k["method"]["icspa_cable"].startswith("IcspaModel")
 
 
 if __name__ == "__main__":
     tests = [(n, f) for n, f in sorted(globals().items()) if n.startswith("test_")
              and callable(f)]
-    failed = 0
+    failed = skipped = 0
     for name, fn in tests:
         try:
             fn()
             print(f"PASS {name}")
+        except unittest.SkipTest as e:
+            skipped += 1
+            print(f"SKIP {name}: {e}")
         except Exception as e:  # noqa: BLE001 – report every failure, keep going
             failed += 1
             print(f"FAIL {name}: {type(e).__name__}: {e}")
-    print(f"{len(tests) - failed} passed, {failed} failed")
+    print(f"{len(tests) - failed - skipped} passed, {failed} failed, {skipped} skipped")
     sys.exit(1 if failed else 0)

@@ -7,11 +7,19 @@
 //!
 //! The CSV has the header `x,y,z,rx,ry,rz` (as written by `bench/reference/make_poses.py`).
 //! Each kernel runs over all poses `PASSES` times (default 15), timed in blocks of 64 poses
-//! (cables for `trda_cable`); the JSON printed on stdout holds, per kernel, the median (and
-//! minimum) over the blocks of the time per pose (per cable for `trda_cable`), in µs, on one
-//! thread. Short blocks keep a preempted block an outlier on a shared machine.
-//! Every solve is a cold start (no warm start from the previous pose), like SciPy's.
-//! `icspa_cable` is `"n/a"`: no ICSPA model evaluator on this branch.
+//! (cables for `trda_cable`, `icspa_cable`); the JSON printed on stdout holds, per kernel,
+//! the median (and minimum) over the blocks of the time per pose (per cable for
+//! `trda_cable` and `icspa_cable`), in µs, on one thread. Short blocks keep a preempted
+//! block an outlier on a shared machine. Every solve is a cold start (no warm start from
+//! the previous pose), like SciPy's.
+//!
+//! `icspa_cable` times the ICSPA sag prediction of the model file given as the fourth
+//! argument (`models/icspa.json` or `models/icspa-scaled.json`, loaded with
+//! [`SagPredictor::load`]): per cable of every DSA-feasible pose, the call the IK pipeline
+//! makes for `--cable icspa:FILE` ([`IcspaModel::predict_weight`] with the straight chord,
+//! the cable-plane `x_m`, `z_m`, the DSA tension and the cable's weight per metre; the
+//! domain flag included). Without a model file it is `"n/a"`; a file that is not an ICSPA
+//! model is an error.
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -20,6 +28,7 @@ use cdpr::cable::{CableModel, CablePlane};
 use cdpr::ik::{IkSettings, IkSolver};
 use cdpr::sag::{cable_solvers, CoupledSettings, Coupling};
 use cdpr::statics::{external_wrench, reduce_wrench, Load};
+use cdpr::surrogate::{IcspaModel, SagPredictor};
 use cdpr::tension::{
     TensionMethod, TensionProblem, TensionReference, TensionSettings, TensionSolution,
     TensionSolver, TensionStatus,
@@ -86,6 +95,16 @@ fn main() {
     let robot_name = args.get(2).map_or("tho8", String::as_str);
     let passes: usize = args.get(3).map_or(15, |s| s.parse().expect("PASSES"));
     let robot = cdpr::model::load_robot(robot_name).expect("robot");
+    // Loaded first, so that a bad file fails before the timings.
+    let icspa: Option<Box<IcspaModel>> = args.get(4).map(|file| match SagPredictor::load(file) {
+        Ok(SagPredictor::Icspa(m)) => m,
+        Ok(other) => fail(&format!(
+            "{file}: a {} model predicts per pose; icspa_cable needs an ICSPA model \
+             (icspa or icspa-scaled)",
+            other.name()
+        )),
+        Err(e) => fail(&e.to_string()),
+    });
     let poses: Vec<Pose> = read_poses(path)
         .iter()
         .map(|p| Pose::from_slice(p).expect("finite pose"))
@@ -105,7 +124,12 @@ fn main() {
             &external_wrench(&robot, &ik.rotation, &load),
             &mut w,
         );
-        cases.push((ik.structure.clone(), w, ik.platform_point_m.clone()));
+        cases.push((
+            ik.structure.clone(),
+            w,
+            ik.platform_point_m.clone(),
+            ik.chord_m.clone(),
+        ));
     }
     let tension = |method| {
         TensionSolver::new(
@@ -120,7 +144,7 @@ fn main() {
     let mut out = TensionSolution::new(m);
     let run_tension =
         |solver: &mut TensionSolver, out: &mut TensionSolution, a: usize, b: usize| {
-            for (a, w, _) in &cases[a..b] {
+            for (a, w, _, _) in &cases[a..b] {
                 solver.reset_warm_start();
                 let p = TensionProblem {
                     structure: a,
@@ -133,10 +157,10 @@ fn main() {
             }
         };
 
-    // DSA tensions and cable planes of the feasible poses, for TRDA.
+    // DSA tensions, chords and cable planes of the feasible poses, for TRDA and ICSPA.
     let mut dsa = tension(TensionMethod::Dsa);
     let mut cables = Vec::new();
-    for (a, w, points) in &cases {
+    for (a, w, points, chords) in &cases {
         dsa.reset_warm_start();
         let p = TensionProblem {
             structure: a,
@@ -149,7 +173,7 @@ fn main() {
             for (i, c) in robot.cables.iter().enumerate() {
                 let plane = CablePlane::new(&c.anchor_m, &points[i], &robot.gravity_m_s2)
                     .expect("cable plane");
-                cables.push((i, plane.x_m, plane.z_m, out.tensions_n[i]));
+                cables.push((i, chords[i], plane.x_m, plane.z_m, out.tensions_n[i]));
             }
         }
     }
@@ -196,7 +220,7 @@ fn main() {
     results.push((
         "trda_cable",
         time(passes, cables.len(), |a, b| {
-            for &(i, x, z, tau) in &cables[a..b] {
+            for &(i, _, x, z, tau) in &cables[a..b] {
                 black_box(solvers[i].solve_tension(black_box(x), black_box(z), black_box(tau)));
             }
         }),
@@ -226,13 +250,30 @@ fn main() {
         }),
     ));
 
-    let icspa = args.get(4).map_or("no model file given".to_string(), |f| {
-        format!("{f}: no ICSPA evaluator on this branch")
+    // ICSPA per cable: the IK pipeline's prediction call, on the same cables as TRDA.
+    let icspa = icspa.map(|model| {
+        let weights: Vec<f64> = solvers.iter().map(|s| s.params.weight_per_m_n).collect();
+        let mut scratch = model.anfis.scratch();
+        let timing = time(passes, cables.len(), |a, b| {
+            for &(i, chord, x, z, tau) in &cables[a..b] {
+                black_box(model.predict_weight(
+                    black_box(chord),
+                    black_box(x),
+                    black_box(z),
+                    black_box(tau),
+                    black_box(weights[i]),
+                    &mut scratch,
+                ));
+            }
+        });
+        (model.kind.name(), timing)
     });
+
     let mut json = format!(
         "{{\"robot\": \"{robot_name}\", \"cables\": {m}, \"poses\": {}, \"dsa_feasible\": {}, \
          \"passes\": {passes}, \"unit\": \"us per pose (trda_cable, icspa_cable: per cable)\", \
-         \"statistic\": \"median over 64-pose blocks of the mean per pose, one thread\", \
+         \"statistic\": \"median over 64-unit blocks (poses; cables for trda_cable, \
+         icspa_cable) of the mean per unit, one thread\", \
          \"kernels\": {{",
         poses.len(),
         cables.len() / m.max(1)
@@ -245,6 +286,17 @@ fn main() {
             "\"{name}\": {{\"median_us\": {median:.4}, \"min_us\": {min:.4}}}"
         ));
     }
-    json.push_str(&format!(", \"icspa_cable\": \"n/a ({icspa})\"}}}}"));
+    match icspa {
+        Some((kind, (median, min))) => json.push_str(&format!(
+            ", \"icspa_cable\": {{\"median_us\": {median:.4}, \"min_us\": {min:.4}}}}}, \
+             \"icspa_model\": \"{kind}\"}}"
+        )),
+        None => json.push_str(", \"icspa_cable\": \"n/a (no model file given)\"}}"),
+    }
     println!("{json}");
+}
+
+fn fail(msg: &str) -> ! {
+    eprintln!("kernels: {msg}");
+    std::process::exit(2)
 }

@@ -10,7 +10,9 @@
 # (poses for the per-kernel timings, default min(COUNT, 2000): SciPy's QPA alone takes
 # milliseconds a pose), SEED, THREADS (Rust batch worker threads, default: all cores; the
 # output order is preserved and does not depend on it), PASSES (Rust kernel passes, 15),
-# MODEL (ICSPA model JSON, default models/icspa.json if it exists, else ICSPA is n/a),
+# RUNS (runs of the Rust batch, default 5: one lasts ~0.1 s, so a single run is at the
+# mercy of a neighbour's burst; the median wall and CPU times are reported, every run
+# printed), MODEL (ICSPA model JSON, default models/icspa.json if it exists, else n/a),
 # OUT (results folder, default bench/out). Steps:
 #   1. bench/reference/setup.sh          – the pinned numpy/scipy venv (network only here)
 #   2. make_poses.py                      – the deterministic pose set (and its first
@@ -19,7 +21,7 @@
 #      imports included; its in-process time per pose is printed too)
 #   4. cargo build --release (not timed), then `target/release/cdpr ik ROBOT --poses P.csv
 #      --tension dsa --cable catenary --format jsonl`, timed end to end the same way
-#      (process start, CSV parsed, solved, JSONL written)
+#      (process start, CSV parsed, solved, JSONL written to a new file), RUNS times
 #   5. compare_results.py                 – per-pose agreement (lengths ≤ 1e-9 relative
 #                                           where both are ok) and the speed-ups
 #   6. `pipeline.py kernels` and the Rust `kernels` example (crates/cdpr/examples/kernels.rs)
@@ -97,12 +99,26 @@ IK_ARGS=(ik "$ROBOT" --poses "$POSES" --tension dsa --cable catenary --format js
 binary_ik() {
     RAYON_NUM_THREADS="$THREADS" "$ROOT/target/release/cdpr" "${IK_ARGS[@]}" >"$RUST_OUT"
 }
+RUNS="${RUNS:-5}"
+# rust_batch: RUNS timed runs of binary_ik, each into a fresh file (truncating the previous
+# run's 50 MB would be timed too); RUST_S / RUST_CPU = the medians.
+rust_batch() {
+    local walls=() cpus=() k
+    for ((k = 0; k < RUNS; k++)); do
+        rm -f "$RUST_OUT"
+        timed RUST binary_ik || return 1
+        walls+=("$RUST_S") cpus+=("$RUST_CPU")
+    done
+    echo "rust batch runs, wall s: ${walls[*]}; cpu s: ${cpus[*]}"
+    median() { printf '%s\n' "$@" | sort -g | awk '{v[NR] = $1} END {print v[int((NR + 1) / 2)]}'; }
+    RUST_S=$(median "${walls[@]}") RUST_CPU=$(median "${cpus[@]}")
+}
 RUST_S=nan RUST_CPU=nan LOAD_RS_BEFORE=$(load) LOAD_RS_AFTER=
 if [ "$status" = 0 ]; then
-    if timed RUST binary_ik; then
+    if rust_batch; then
         LOAD_RS_AFTER=$(load)
-        echo "rust batch end to end ($THREADS threads): wall $RUST_S s, cpu $RUST_CPU s" \
-             "(load $LOAD_RS_BEFORE → $LOAD_RS_AFTER)"
+        echo "rust batch end to end ($THREADS threads), median of $RUNS: wall $RUST_S s," \
+             "cpu $RUST_CPU s (load $LOAD_RS_BEFORE → $LOAD_RS_AFTER)"
         echo "-- agreement, and speed-up by CPU time:"
         { "$PY" "$REF/compare_results.py" "$RUST_OUT" "$PY_OUT" --rust-s "$RUST_CPU" \
             --python-s "$PY_CPU" | grep '^end to end'; } || true
@@ -181,8 +197,8 @@ rows = [
 ]
 rs_s, rs_cpu = float(rs_s), float(rs_cpu)
 rows += [
-    (f"batch, {count} poses, in-process (SciPy) vs end to end (cdpr, {threads} threads), "
-     "wall per pose", summary["per_pose_us"], rs_s / count * 1e6),
+    (f"batch, {count} poses, in-process (SciPy) vs end to end (cdpr, {threads} threads, "
+     f"median of {os.environ.get('RUNS', '5')} runs), wall per pose", summary["per_pose_us"], rs_s / count * 1e6),
     ("batch, end to end (both processes), wall per pose", float(py_s) / count * 1e6,
      rs_s / count * 1e6),
     ("batch, end to end, CPU (user + sys) per pose", float(py_cpu) / count * 1e6,

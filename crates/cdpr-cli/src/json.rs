@@ -6,22 +6,47 @@
 /// Appends `v` as serde_json writes an `f64`.
 #[inline]
 pub fn f64(buf: &mut Vec<u8>, v: f64) {
-    if !v.is_finite() {
-        buf.extend_from_slice(b"null");
-        return;
+    push_text(buf, text(&mut zmij::Buffer::new(), v));
+}
+
+/// Appends `keys[k]` and then `values[k]` (as [`f64`] writes it) for each `k`. All `N`
+/// numbers are formatted before the first is copied: the `N` formatting calls overlap, and
+/// no copy waits on the formatter's stores still in flight (the copy that follows each call
+/// in [`f64`] does, for a large share of its time).
+#[inline]
+pub fn keyed_f64s<const N: usize>(buf: &mut Vec<u8>, keys: [&[u8]; N], values: [f64; N]) {
+    let mut scratch: [zmij::Buffer; N] = std::array::from_fn(|_| zmij::Buffer::new());
+    let mut texts: [&[u8]; N] = [&[]; N];
+    for ((t, b), &v) in texts.iter_mut().zip(&mut scratch).zip(&values) {
+        *t = text(b, v);
     }
-    if v == 0.0 {
-        buf.extend_from_slice(if v.is_sign_negative() {
+    for (k, t) in keys.iter().zip(texts) {
+        buf.extend_from_slice(k);
+        push_text(buf, t);
+    }
+}
+
+/// The JSON text of `v`: `null` if not finite, else the shortest round-trip form.
+#[inline]
+fn text(scratch: &mut zmij::Buffer, v: f64) -> &[u8] {
+    if !v.is_finite() {
+        b"null"
+    } else if v == 0.0 {
+        if v.is_sign_negative() {
             b"-0.0"
         } else {
             b"0.0"
-        });
-        return;
+        }
+    } else {
+        scratch.format_finite(v).as_bytes()
     }
-    let mut text = zmij::Buffer::new();
-    let s = text.format_finite(v).as_bytes();
-    // Fixed-size 8-byte copies (inlined moves) instead of a `memcpy` call of `s.len()` bytes:
-    // at 70-odd numbers a row that call was a tenth of the batch time.
+}
+
+/// Appends a number's text (at most [`MAX_F64_LEN`] bytes) in fixed-size 8-byte moves
+/// instead of a `memcpy` call of `s.len()` bytes (at 70-odd numbers a row, that call was a
+/// tenth of the batch time).
+#[inline]
+fn push_text(buf: &mut Vec<u8>, s: &[u8]) {
     let (n, at) = (s.len(), buf.len());
     buf.resize(at + MAX_F64_LEN, 0);
     let dst = &mut buf[at..at + MAX_F64_LEN];

@@ -177,14 +177,8 @@ pub fn run(a: &IkArgs) -> Result<(), CliError> {
 /// Appends the compact JSON of `r` to `buf`: the bytes `serde_json::to_string(r)` gives
 /// (same keys, order and number formatting), without a `String` per row.
 pub fn write_json(r: &IkReport, buf: &mut Vec<u8>) {
-    use crate::json::{f64 as num_json, str as str_json, usize as int_json};
-    buf.extend_from_slice(b"{\"pose\":[");
-    for (k, v) in r.pose.iter().enumerate() {
-        if k > 0 {
-            buf.push(b',');
-        }
-        num_json(buf, *v);
-    }
+    use crate::json::{f64 as num_json, keyed_f64s, str as str_json, usize as int_json};
+    keyed_f64s(buf, [b"{\"pose\":[", b",", b",", b",", b",", b","], r.pose);
     buf.extend_from_slice(b"],\"status\":");
     str_json(buf, r.status.name());
     if let Some(m) = &r.message {
@@ -216,30 +210,29 @@ pub fn write_json(r: &IkReport, buf: &mut Vec<u8>) {
             b"{\"index\":"
         });
         int_json(buf, c.index);
-        // Each key a literal (inlined copies), each number as `json::f64` writes it.
-        buf.extend_from_slice(b",\"chord_m\":");
-        num_json(buf, c.chord_m);
-        buf.extend_from_slice(b",\"length_m\":");
-        let length_at = buf.len();
-        num_json(buf, c.length_m);
-        buf.extend_from_slice(b",\"arc_length_m\":");
-        if c.arc_length_m.to_bits() == c.length_m.to_bits() {
-            // Inextensible cables: the same number, text copied rather than formatted again.
-            let length_end = buf.len() - b",\"arc_length_m\":".len();
-            buf.extend_from_within(length_at..length_end);
-        } else {
-            num_json(buf, c.arc_length_m);
-        }
-        buf.extend_from_slice(b",\"sag_correction_m\":");
-        num_json(buf, c.sag_correction_m);
-        buf.extend_from_slice(b",\"elongation_m\":");
-        num_json(buf, c.elongation_m);
-        buf.extend_from_slice(b",\"max_deflection_m\":");
-        num_json(buf, c.max_deflection_m);
-        buf.extend_from_slice(b",\"tension_n\":");
-        num_json(buf, c.tension_n);
-        buf.extend_from_slice(b",\"tension_anchor_n\":");
-        num_json(buf, c.tension_anchor_n);
+        keyed_f64s(
+            buf,
+            [
+                b",\"chord_m\":",
+                b",\"length_m\":",
+                b",\"arc_length_m\":",
+                b",\"sag_correction_m\":",
+                b",\"elongation_m\":",
+                b",\"max_deflection_m\":",
+                b",\"tension_n\":",
+                b",\"tension_anchor_n\":",
+            ],
+            [
+                c.chord_m,
+                c.length_m,
+                c.arc_length_m,
+                c.sag_correction_m,
+                c.elongation_m,
+                c.max_deflection_m,
+                c.tension_n,
+                c.tension_anchor_n,
+            ],
+        );
         buf.push(b'}');
     }
     buf.extend_from_slice(b"]}");

@@ -506,16 +506,10 @@ pub(crate) fn solve_tension(
 /// Scratch of [`TensionBatch::solve_cold`], reused from call to call.
 #[derive(Debug, Default)]
 pub struct TensionBatch {
-    lanes: Vec<Lane>,
-}
-
-/// One cable of a [`TensionBatch::solve_cold`] call.
-#[derive(Debug)]
-enum Lane {
-    /// Not on the fast path (or it failed): the whole [`solve_tension`].
-    Scalar,
-    /// Newton from the parabolic guess; `true` once converged.
-    Newton(TensionSystem, Newton<3>, bool),
+    /// Per cable: `None` off the fast path (or once it failed: the whole
+    /// [`solve_tension`]), else the system, its Newton iteration from the parabolic guess,
+    /// and whether that has converged.
+    lanes: Vec<Option<(TensionSystem, Newton<3>, bool)>>,
 }
 
 impl TensionBatch {
@@ -544,12 +538,12 @@ impl TensionBatch {
                 && w != 0.0
                 && x != 0.0;
             if !fast {
-                return Lane::Scalar;
+                return None;
             }
             let sys = TensionSystem::new(w, c, x, z, tau);
             // `solve_tension` starts moderate sag from the parabolic guess, the rest elsewhere.
             if w * sys.chord_m / tau > 0.5 {
-                return Lane::Scalar;
+                return None;
             }
             let (h, v, l0) = catenary::parabolic_guess(w, c, x, z, tau);
             let y0 = sys.scale(&CableState {
@@ -557,27 +551,24 @@ impl TensionBatch {
                 v_n: v,
                 length_m: l0,
             });
-            match Newton::start(&sys, y0) {
-                Some(it) => Lane::Newton(sys, it, false),
-                None => Lane::Scalar,
-            }
+            Newton::start(&sys, y0).map(|it| (sys, it, false))
         }));
         let mut running = true;
         while running {
             running = false;
             for (lane, solver) in lanes.iter_mut().zip(solvers) {
-                if let Lane::Newton(sys, it, done @ false) = lane {
+                if let Some((sys, it, done @ false)) = lane {
                     match it.advance(sys, &solver.settings.dogleg, NEWTON_STEPS) {
                         Some(false) => running = true,
                         Some(true) => *done = true,
-                        None => *lane = Lane::Scalar,
+                        None => *lane = None,
                     }
                 }
             }
         }
         for (((lane, solver), &(x, z, tau)), out) in lanes.iter().zip(solvers).zip(ends).zip(out) {
             let fast = match lane {
-                Lane::Newton(sys, it, true) => {
+                Some((sys, it, true)) => {
                     let sol = it.solution();
                     let st = sys.unscale(&sol.x);
                     physical(&st).then(|| {

@@ -241,21 +241,39 @@ pub(crate) struct Newton<const N: usize> {
     evaluations: usize,
 }
 
+impl<const N: usize> Default for Newton<N> {
+    fn default() -> Self {
+        Newton {
+            x: SVector::zeros(),
+            f: SVector::zeros(),
+            jac: SMatrix::zeros(),
+            res: f64::NAN,
+            iterations: 0,
+            evaluations: 0,
+        }
+    }
+}
+
 impl<const N: usize> Newton<N> {
     /// Evaluates the system at `x0`; `None` if it cannot be evaluated there.
     pub(crate) fn start<S: DoglegSystem<N>>(system: &S, x0: SVector<f64, N>) -> Option<Self> {
+        let mut it = Newton::default();
+        it.restart(system, x0).then_some(it)
+    }
+
+    /// [`Newton::start`] in place (a batch of these is reused from solve to solve);
+    /// `false` if the system cannot be evaluated at `x0`.
+    pub(crate) fn restart<S: DoglegSystem<N>>(&mut self, system: &S, x0: SVector<f64, N>) -> bool {
         if !all_finite(&x0) {
-            return None;
+            return false;
         }
-        let (f, jac) = evaluate(system, &x0)?;
-        Some(Newton {
-            x: x0,
-            f,
-            jac,
-            res: norm_inf(&f),
-            iterations: 0,
-            evaluations: 1,
-        })
+        let Some((f, jac)) = evaluate(system, &x0) else {
+            return false;
+        };
+        (self.x, self.f, self.jac) = (x0, f, jac);
+        self.res = norm_inf(&f);
+        (self.iterations, self.evaluations) = (0, 1);
+        true
     }
 
     /// `Some(true)`: converged (`‖F‖∞ ≤ ftol`, nothing done); `Some(false)`: one step taken;

@@ -506,10 +506,36 @@ pub(crate) fn solve_tension(
 /// Scratch of [`TensionBatch::solve_cold`], reused from call to call.
 #[derive(Debug, Default)]
 pub struct TensionBatch {
-    /// Per cable: `None` off the fast path (or once it failed: the whole
-    /// [`solve_tension`]), else the system, its Newton iteration from the parabolic guess,
-    /// and whether that has converged.
-    lanes: Vec<Option<(TensionSystem, Newton<3>, bool)>>,
+    lanes: Vec<Lane>,
+}
+
+/// One cable of a [`TensionBatch::solve_cold`]: its system and Newton iteration from the
+/// parabolic guess, updated in place.
+#[derive(Debug)]
+struct Lane {
+    sys: TensionSystem,
+    newton: Newton<3>,
+    state: LaneState,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum LaneState {
+    /// Off the fast path, or it failed: the whole [`solve_tension`].
+    Scalar,
+    /// Newton still stepping.
+    Running,
+    /// Newton converged.
+    Converged,
+}
+
+impl Default for Lane {
+    fn default() -> Lane {
+        Lane {
+            sys: TensionSystem::new(0.0, 0.0, 0.0, 0.0, 0.0),
+            newton: Newton::default(),
+            state: LaneState::Scalar,
+        }
+    }
 }
 
 impl TensionBatch {
@@ -527,9 +553,13 @@ impl TensionBatch {
         ends: &[(f64, f64, f64)],
         out: &mut [CableSolution],
     ) {
-        let lanes = &mut self.lanes;
-        lanes.clear();
-        lanes.extend(solvers.iter().zip(ends).map(|(solver, &(x, z, tau))| {
+        let count = solvers.len().min(ends.len()).min(out.len());
+        if self.lanes.len() < count {
+            self.lanes.resize_with(count, Lane::default);
+        }
+        let lanes = &mut self.lanes[..count];
+        for ((lane, solver), &(x, z, tau)) in lanes.iter_mut().zip(solvers).zip(ends) {
+            lane.state = LaneState::Scalar;
             let (w, c) = solver.model.effective(&solver.params);
             let fast = solver.params.is_valid()
                 && valid_end(x, z)
@@ -538,38 +568,48 @@ impl TensionBatch {
                 && w != 0.0
                 && x != 0.0;
             if !fast {
-                return None;
+                continue;
             }
-            let sys = TensionSystem::new(w, c, x, z, tau);
+            lane.sys = TensionSystem::new(w, c, x, z, tau);
             // `solve_tension` starts moderate sag from the parabolic guess, the rest elsewhere.
-            if w * sys.chord_m / tau > 0.5 {
-                return None;
+            if w * lane.sys.chord_m / tau > 0.5 {
+                continue;
             }
             let (h, v, l0) = catenary::parabolic_guess(w, c, x, z, tau);
-            let y0 = sys.scale(&CableState {
+            let y0 = lane.sys.scale(&CableState {
                 h_n: h,
                 v_n: v,
                 length_m: l0,
             });
-            Newton::start(&sys, y0).map(|it| (sys, it, false))
-        }));
+            if lane.newton.restart(&lane.sys, y0) {
+                lane.state = LaneState::Running;
+            }
+        }
         let mut running = true;
         while running {
             running = false;
             for (lane, solver) in lanes.iter_mut().zip(solvers) {
-                if let Some((sys, it, done @ false)) = lane {
-                    match it.advance(sys, &solver.settings.dogleg, NEWTON_STEPS) {
-                        Some(false) => running = true,
-                        Some(true) => *done = true,
-                        None => *lane = None,
-                    }
+                if lane.state == LaneState::Running {
+                    let settings = &solver.settings.dogleg;
+                    lane.state = match lane.newton.advance(&lane.sys, settings, NEWTON_STEPS) {
+                        Some(false) => {
+                            running = true;
+                            LaneState::Running
+                        }
+                        Some(true) => LaneState::Converged,
+                        None => LaneState::Scalar,
+                    };
                 }
             }
         }
         for (((lane, solver), &(x, z, tau)), out) in lanes.iter().zip(solvers).zip(ends).zip(out) {
             let fast = match lane {
-                Some((sys, it, true)) => {
-                    let sol = it.solution();
+                Lane {
+                    sys,
+                    newton,
+                    state: LaneState::Converged,
+                } => {
+                    let sol = newton.solution();
                     let st = sys.unscale(&sol.x);
                     physical(&st).then(|| {
                         let it = sys.integrals_at(&st);

@@ -35,13 +35,16 @@ impl CsvRows {
         let mut reader = csv::ReaderBuilder::new()
             .has_headers(true)
             .flexible(true)
-            .trim(csv::Trim::All)
             .comment(Some(b'#'))
             .from_reader(BufReader::with_capacity(1 << 16, f));
-        let header = reader
+        // Fields are trimmed here and per used field in `parse` (csv's own trimming would
+        // trim every field of every row).
+        let header: Vec<String> = reader
             .headers()
             .map_err(|e| usage(format!("{file}: cannot read the header: {e}")))?
-            .clone();
+            .iter()
+            .map(|h| h.trim().to_string())
+            .collect();
         if header.is_empty() || header.iter().all(|h| h.is_empty()) {
             return Err(usage(format!(
                 "{file}: empty file or header (expected columns {})",
@@ -55,7 +58,7 @@ impl CsvRows {
                 usage(format!(
                     "{file}: header has no column `{c}` (expected {}; found {})",
                     columns.join(","),
-                    header.iter().collect::<Vec<_>>().join(",")
+                    header.join(",")
                 ))
             })?;
             index.push(Some(i));
@@ -90,7 +93,7 @@ impl CsvRows {
                 continue;
             };
             let name = &self.names[k];
-            let bytes = self.record.get(i).ok_or_else(|| {
+            let bytes = self.record.get(i).map(<[u8]>::trim_ascii).ok_or_else(|| {
                 format!(
                     "column `{name}` is missing ({} fields in this row)",
                     self.record.len()

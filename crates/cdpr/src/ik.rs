@@ -283,12 +283,9 @@ impl IkSolver {
             return fail(report, format!("pose: {e}"));
         }
         self.planes.clear();
+        let up = CablePlane::up(&robot.gravity_m_s2);
         for (i, c) in robot.cables.iter().enumerate() {
-            match CablePlane::new(
-                &c.anchor_m,
-                &self.ik.platform_point_m[i],
-                &robot.gravity_m_s2,
-            ) {
+            match CablePlane::with_up(&c.anchor_m, &self.ik.platform_point_m[i], &up) {
                 Some(p) => self.planes.push(p),
                 None => return fail(report, format!("pose: cable {i} has no cable plane")),
             }

@@ -43,25 +43,38 @@ impl CablePlane {
         point_m: &Vector3<f64>,
         gravity_m_s2: &Vector3<f64>,
     ) -> Option<CablePlane> {
-        if !(anchor_m
-            .iter()
-            .chain(point_m.iter())
-            .chain(gravity_m_s2.iter()))
-        .all(|x| x.is_finite())
-        {
+        if !gravity_m_s2.iter().all(|x| x.is_finite()) {
             return None;
         }
+        Self::with_up(anchor_m, point_m, &Self::up(gravity_m_s2))
+    }
+
+    /// The unit vertical `ẑ = −g/|g|` ([`Vector3::z`] without gravity): [`CablePlane::new`]
+    /// is [`CablePlane::with_up`] of this, which a loop over many cables computes once.
+    pub fn up(gravity_m_s2: &Vector3<f64>) -> Vector3<f64> {
+        let gn = gravity_m_s2.norm();
+        if gn > 0.0 {
+            -gravity_m_s2 / gn
+        } else {
+            Vector3::z()
+        }
+    }
+
+    /// [`CablePlane::new`] given the unit vertical `z_hat` ([`CablePlane::up`]).
+    pub fn with_up(
+        anchor_m: &Vector3<f64>,
+        point_m: &Vector3<f64>,
+        z_hat: &Vector3<f64>,
+    ) -> Option<CablePlane> {
+        if !(anchor_m.iter().chain(point_m.iter())).all(|x| x.is_finite()) {
+            return None;
+        }
+        let z_hat = *z_hat;
         let d = point_m - anchor_m;
         let chord = d.norm();
         if chord == 0.0 {
             return None;
         }
-        let gn = gravity_m_s2.norm();
-        let z_hat = if gn > 0.0 {
-            -gravity_m_s2 / gn
-        } else {
-            Vector3::z()
-        };
         let z_m = d.dot(&z_hat);
         let dh = d - z_hat * z_m;
         let hn = dh.norm();

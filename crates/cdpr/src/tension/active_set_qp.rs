@@ -32,7 +32,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::dual_simplex::{DualSimplex, VarState};
-use super::linalg::{cholesky, cholesky_solve, dot6, load_columns, Mat, Vect, NMAX};
+use super::linalg::{cholesky, cholesky_solve, dot6, load_columns, max_abs, Mat, Vect, NMAX};
 use super::TensionStatus;
 
 /// Relative Cholesky pivot below which `A_F A_Fᵀ` counts as singular (`cond(A_F) ≳ 3·10⁶`).
@@ -290,12 +290,7 @@ impl ActiveSetQp {
         ones: &[f64],
     ) -> QpOutcome {
         let m = self.m;
-        let scale = 1.0
-            + lo.iter()
-                .chain(hi)
-                .chain(b)
-                .chain(r)
-                .fold(0.0_f64, |s, v| s.max(v.abs()));
+        let scale = 1.0 + max_abs(&[lo, hi, b, r]);
         let tol_p = PRIMAL_TOL * scale;
         let tol_mu = DUAL_TOL * scale;
         let mut iterations = 0;

@@ -41,7 +41,7 @@
 // Dense kernels over several parallel arrays read more clearly with index loops.
 #![allow(clippy::needless_range_loop)]
 
-use super::linalg::{crash_basis, dot6, invert, load_columns, Mat, Vect, NMAX};
+use super::linalg::{crash_basis, dot6, invert, load_columns, max_abs, Mat, Vect, NMAX};
 use super::TensionStatus;
 
 /// Where a variable of the simplex (or of the active-set QP) sits.
@@ -176,13 +176,9 @@ impl DualSimplex {
         load_columns(a, n, &mut self.cols);
         self.bv = [0.0; NMAX];
         self.bv[..n].copy_from_slice(b);
-        let scale = 1.0
-            + lo.iter()
-                .chain(hi)
-                .chain(b)
-                .fold(0.0_f64, |s, v| s.max(v.abs()));
+        let scale = 1.0 + max_abs(&[lo, hi, b]);
         let tol_p = PRIMAL_TOL * scale;
-        let tol_d = DUAL_TOL * c.iter().fold(1.0_f64, |s, v| s.max(v.abs()));
+        let tol_d = DUAL_TOL * max_abs(&[c]).max(1.0);
 
         // Starting basis: the stored one if still nonsingular for this A, else a crash basis.
         let mut started = self.warm && self.refactor();

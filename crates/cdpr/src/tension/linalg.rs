@@ -27,6 +27,34 @@ pub(crate) fn dot6(x: &Vect, y: &Vect) -> f64 {
     s
 }
 
+/// `max |v|` over the slices (0 if all are empty; NaN entries ignored, as `f64::max` ignores
+/// them): the same value as folding `f64::max`, from four independent running maxima and
+/// plain comparisons. A single chain of `f64::max` (a NaN-aware sequence each) was a quarter
+/// of a cold dual simplex solve.
+pub(crate) fn max_abs(slices: &[&[f64]]) -> f64 {
+    let mut m = [0.0_f64; 4];
+    for values in slices {
+        let chunks = values.chunks_exact(4);
+        let rest = chunks.remainder();
+        for c in chunks {
+            for k in 0..4 {
+                let a = c[k].abs();
+                if a > m[k] {
+                    m[k] = a;
+                }
+            }
+        }
+        for (k, v) in rest.iter().enumerate() {
+            let a = v.abs();
+            if a > m[k] {
+                m[k] = a;
+            }
+        }
+    }
+    let larger = |a: f64, b: f64| if b > a { b } else { a };
+    larger(larger(m[0], m[1]), larger(m[2], m[3]))
+}
+
 /// Copies the column-major `n × m` matrix `a` into padded columns (`cols.len() = m`).
 pub(crate) fn load_columns(a: &[f64], n: usize, cols: &mut [Vect]) {
     for (j, c) in cols.iter_mut().enumerate() {
@@ -179,12 +207,7 @@ pub(crate) fn crash_basis(
         return false;
     }
     work[..m].copy_from_slice(cols);
-    let mut scale = 0.0_f64;
-    for c in cols {
-        for v in c {
-            scale = scale.max(v.abs());
-        }
-    }
+    let scale = max_abs(&[cols.as_flattened()]);
     if !(scale > 0.0) || !scale.is_finite() {
         return false;
     }

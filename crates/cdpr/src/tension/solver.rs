@@ -5,7 +5,7 @@
 use super::active_set_qp::ActiveSetQp;
 use super::closed_form::ClosedForm;
 use super::dual_simplex::DualSimplex;
-use super::linalg::NMAX;
+use super::linalg::{max_abs, NMAX};
 use super::{
     TensionMethod, TensionProblem, TensionReference, TensionSettings, TensionSolution,
     TensionStatus,
@@ -146,11 +146,7 @@ impl TensionSolver {
             out.tensions_n.copy_from_slice(lo);
             (TensionStatus::Infeasible, 0)
         } else {
-            let scale = 1.0
-                + lo.iter()
-                    .chain(hi)
-                    .chain(&self.b)
-                    .fold(0.0_f64, |s, v| s.max(v.abs()));
+            let scale = 1.0 + max_abs(&[lo, hi, &self.b]);
             let tol_p = PRIMAL_TOL * scale;
             let (status, iterations, tau) = match method {
                 TensionMethod::Dsa => {

@@ -21,7 +21,8 @@
 #      imports included; its in-process time per pose is printed too)
 #   4. cargo build --release (not timed), then `target/release/cdpr ik ROBOT --poses P.csv
 #      --tension dsa --cable catenary --format jsonl`, timed end to end the same way
-#      (process start, CSV parsed, solved, JSONL written to a new file), RUNS times
+#      (process start, CSV parsed, solved, JSONL written to a new file, after a `sync`
+#      so that no writeback of earlier output runs meanwhile), RUNS times
 #   5. compare_results.py                 – per-pose agreement (lengths ≤ 1e-9 relative
 #                                           where both are ok) and the speed-ups
 #   6. `pipeline.py kernels` and the Rust `kernels` example (crates/cdpr/examples/kernels.rs)
@@ -89,6 +90,8 @@ python_batch() {
         --out "$PY_OUT" 2>"$PY_SUMMARY"
 }
 LOAD_PY_BEFORE=$(load)
+rm -f "$PY_OUT"
+sync
 timed PY python_batch
 LOAD_PY_AFTER=$(load)
 echo "python batch end to end: wall $PY_S s, cpu $PY_CPU s (load $LOAD_PY_BEFORE → $LOAD_PY_AFTER)"
@@ -105,7 +108,10 @@ RUNS="${RUNS:-5}"
 rust_batch() {
     local walls=() cpus=() k
     for ((k = 0; k < RUNS; k++)); do
+        # A fresh file, and no writeback of earlier output (the previous run's 50 MB, the
+        # SciPy results) competing for the two cores during the timed run.
         rm -f "$RUST_OUT"
+        sync
         timed RUST binary_ik || return 1
         walls+=("$RUST_S") cpus+=("$RUST_CPU")
     done

@@ -17,8 +17,15 @@ pub fn f64(buf: &mut Vec<u8>, v: f64) {
 pub fn keyed_f64s<const N: usize>(buf: &mut Vec<u8>, keys: [&[u8]; N], values: [f64; N]) {
     let mut scratch: [zmij::Buffer; N] = std::array::from_fn(|_| zmij::Buffer::new());
     let mut texts: [&[u8]; N] = [&[]; N];
+    let mut previous: Option<(u64, &[u8])> = None;
     for ((t, b), &v) in texts.iter_mut().zip(&mut scratch).zip(&values) {
-        *t = text(b, v);
+        // A number equal to the one before (an inextensible cable's arc length and length)
+        // reuses its text.
+        *t = match previous {
+            Some((bits, same)) if bits == v.to_bits() => same,
+            _ => text(b, v),
+        };
+        previous = Some((v.to_bits(), *t));
     }
     for (k, t) in keys.iter().zip(texts) {
         buf.extend_from_slice(k);

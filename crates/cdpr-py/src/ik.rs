@@ -4,13 +4,13 @@ use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use rayon::prelude::*;
 
-use cdpr::ik::{IkReport, IkSettings, IkSolver, IkStatus};
+use cdpr::ik::{CableReport, IkReport, IkSettings, IkSolver, IkStatus};
 use cdpr::Robot;
 
 use crate::arrays::{matrix, status, statuses, Status};
 
-/// Per-cable output fields, in the order of the SPEC §1 table.
-const FIELDS: usize = 8;
+/// Per-cable output fields, in the order of the SPEC §1 table ([`CableReport::FIELDS`]).
+const FIELDS: usize = CableReport::FIELDS.len();
 
 /// The inverse kinematics of `N` poses (one row per pose, one column per cable).
 ///
@@ -103,17 +103,7 @@ impl IkSolution {
 fn fill_row(report: &IkReport, m: usize, row: &mut [f64]) {
     let ok = report.status == IkStatus::Ok;
     for (i, c) in report.cables.iter().enumerate().take(m) {
-        let vals = [
-            c.chord_m,
-            c.length_m,
-            c.arc_length_m,
-            c.sag_correction_m,
-            c.elongation_m,
-            c.max_deflection_m,
-            c.tension_n,
-            c.tension_anchor_n,
-        ];
-        for (k, v) in vals.into_iter().enumerate() {
+        for (k, v) in c.values().into_iter().enumerate() {
             row[k * m + i] = if ok { v } else { f64::NAN };
         }
     }

@@ -125,6 +125,34 @@ pub struct CableReport {
     pub tension_anchor_n: f64,
 }
 
+impl CableReport {
+    /// The names of the numbers of [`CableReport::values`] (the JSON keys after `index`).
+    pub const FIELDS: [&'static str; 8] = [
+        "chord_m",
+        "length_m",
+        "arc_length_m",
+        "sag_correction_m",
+        "elongation_m",
+        "max_deflection_m",
+        "tension_n",
+        "tension_anchor_n",
+    ];
+
+    /// The numbers, in the order of [`CableReport::FIELDS`].
+    pub fn values(&self) -> [f64; 8] {
+        [
+            self.chord_m,
+            self.length_m,
+            self.arc_length_m,
+            self.sag_correction_m,
+            self.elongation_m,
+            self.max_deflection_m,
+            self.tension_n,
+            self.tension_anchor_n,
+        ]
+    }
+}
+
 /// One pose's result, serialised as the `ik` JSON object of SPEC §4.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct IkReport {

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use clap::Args;
 
 use cdpr::cable::CableModel;
-use cdpr::ik::{IkReport, IkSettings, IkSolver};
+use cdpr::ik::{CableReport, IkReport, IkSettings, IkSolver};
 use cdpr::sag::{CoupledSettings, Coupling};
 use cdpr::surrogate::SagPredictor;
 use cdpr::tension::TensionSettings;
@@ -222,16 +222,7 @@ pub fn write_json(r: &IkReport, buf: &mut Vec<u8>) {
                 b",\"tension_n\":",
                 b",\"tension_anchor_n\":",
             ],
-            [
-                c.chord_m,
-                c.length_m,
-                c.arc_length_m,
-                c.sag_correction_m,
-                c.elongation_m,
-                c.max_deflection_m,
-                c.tension_n,
-                c.tension_anchor_n,
-            ],
+            c.values(),
         );
         buf.push(b'}');
     }
@@ -240,29 +231,12 @@ pub fn write_json(r: &IkReport, buf: &mut Vec<u8>) {
 
 impl Report for IkReport {
     fn csv_header(&self) -> Vec<String> {
-        [
-            "row",
-            "x",
-            "y",
-            "z",
-            "rx",
-            "ry",
-            "rz",
-            "status",
-            "cable",
-            "chord_m",
-            "length_m",
-            "arc_length_m",
-            "sag_correction_m",
-            "elongation_m",
-            "max_deflection_m",
-            "tension_n",
-            "tension_anchor_n",
-            "equilibrium_residual",
-            "message",
-        ]
-        .map(String::from)
-        .to_vec()
+        ["row", "x", "y", "z", "rx", "ry", "rz", "status", "cable"]
+            .into_iter()
+            .chain(CableReport::FIELDS)
+            .chain(["equilibrium_residual", "message"])
+            .map(String::from)
+            .collect()
     }
 
     fn csv_rows(&self, row: usize) -> Vec<Vec<String>> {
@@ -285,20 +259,8 @@ impl Report for IkReport {
             .iter()
             .map(|c| {
                 let mut v = head(c.index.to_string());
-                v.extend(
-                    [
-                        c.chord_m,
-                        c.length_m,
-                        c.arc_length_m,
-                        c.sag_correction_m,
-                        c.elongation_m,
-                        c.max_deflection_m,
-                        c.tension_n,
-                        c.tension_anchor_n,
-                        self.equilibrium_residual,
-                    ]
-                    .map(num),
-                );
+                v.extend(c.values().map(num));
+                v.push(num(self.equilibrium_residual));
                 v.push(msg.clone());
                 v
             })

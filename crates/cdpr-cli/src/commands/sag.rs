@@ -6,6 +6,7 @@ use clap::Args;
 use serde::Serialize;
 
 use cdpr::cable::{CableModel, CableParams, CableSolution, CableSolver};
+use cdpr::ik::CableReport;
 use cdpr::Material;
 
 use crate::args::Format;
@@ -270,7 +271,7 @@ pub fn run(a: &SagArgs) -> Result<(), CliError> {
 
 impl Report for SagReport {
     fn csv_header(&self) -> Vec<String> {
-        [
+        let head = [
             "row",
             "status",
             "model",
@@ -278,19 +279,12 @@ impl Report for SagReport {
             "vertical_m",
             "H_n",
             "V_n",
-            "chord_m",
-            "length_m",
-            "arc_length_m",
-            "sag_correction_m",
-            "elongation_m",
-            "max_deflection_m",
-            "tension_n",
-            "tension_anchor_n",
-            "iterations",
-            "message",
-        ]
-        .map(String::from)
-        .to_vec()
+        ];
+        head.into_iter()
+            .chain(CableReport::FIELDS)
+            .chain(["iterations", "message"])
+            .map(String::from)
+            .collect()
     }
 
     fn csv_rows(&self, row: usize) -> Vec<Vec<String>> {

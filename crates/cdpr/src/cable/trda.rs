@@ -373,6 +373,42 @@ pub(crate) enum Start<'a> {
     Previous(&'a CableSolution),
 }
 
+/// Inputs a given-tension solve accepts (else [`CableStatus::InvalidInput`]).
+fn valid_tension_input(solver: &CableSolver, x: f64, z: f64, tau: f64) -> bool {
+    solver.params.is_valid() && valid_end(x, z) && tau.is_finite() && tau > 0.0
+}
+
+/// The parabolic initial guess as a state.
+fn parabolic_state(w: f64, c: f64, x: f64, z: f64, tau: f64) -> CableState {
+    let (h, v, l0) = catenary::parabolic_guess(w, c, x, z, tau);
+    CableState {
+        h_n: h,
+        v_n: v,
+        length_m: l0,
+    }
+}
+
+/// Moderate sag (`w L_s/τ ≤ 0.5`): a cold solve starts from the parabolic guess, else from
+/// the exact inextensible shape.
+fn moderate_sag(sys: &TensionSystem) -> bool {
+    sys.w * sys.chord_m / sys.tension_n <= 0.5
+}
+
+/// The solution at a converged, physical state `st` of `sys` (the last evaluation's
+/// integrals reused).
+fn converged(
+    solver: &CableSolver,
+    sys: &TensionSystem,
+    st: CableState,
+    residual: f64,
+    iterations: usize,
+) -> CableSolution {
+    let it = sys.integrals_at(&st);
+    let (x, z) = (sys.x_m, sys.z_m);
+    let status = CableStatus::Converged;
+    heavy_solution_from(solver, status, st, &it, x, z, residual, iterations)
+}
+
 /// Given tension: see [`CableSolver::solve_tension`].
 pub(crate) fn solve_tension(
     solver: &CableSolver,
@@ -382,7 +418,7 @@ pub(crate) fn solve_tension(
     start: Start,
 ) -> CableSolution {
     let model = solver.model;
-    if !(solver.params.is_valid() && valid_end(x, z) && tau.is_finite() && tau > 0.0) {
+    if !valid_tension_input(solver, x, z, tau) {
         return CableSolution::invalid(model, CableStatus::InvalidInput);
     }
     let (w, c) = model.effective(&solver.params);
@@ -412,16 +448,7 @@ pub(crate) fn solve_tension(
         let st = sys.unscale(&sol.x);
         let status = map_status(sol.status);
         if status == CableStatus::Converged && physical(&st) {
-            return Some(heavy_solution_from(
-                solver,
-                status,
-                st,
-                &sys.integrals_at(&st),
-                x,
-                z,
-                sol.residual,
-                iterations,
-            ));
+            return Some(converged(solver, &sys, st, sol.residual, iterations));
         }
         let better = best.as_ref().is_none_or(|b| sol.residual < b.2);
         if better && sol.residual.is_finite() {
@@ -434,12 +461,7 @@ pub(crate) fn solve_tension(
         }
         None
     };
-    let (h, v, l0) = catenary::parabolic_guess(w, c, x, z, tau);
-    let parabolic = CableState {
-        h_n: h,
-        v_n: v,
-        length_m: l0,
-    };
+    let parabolic = parabolic_state(w, c, x, z, tau);
     let warm = match start {
         Start::Cold => None,
         Start::State(g) => {
@@ -452,11 +474,11 @@ pub(crate) fn solve_tension(
             })
         }
         Start::Previous(p) if p.status.is_converged() && p.x_m > 0.0 && p.tension_n > 0.0 => {
-            let (ph, pv, pl) = catenary::parabolic_guess(w, c, p.x_m, p.z_m, p.tension_n);
+            let q = parabolic_state(w, c, p.x_m, p.z_m, p.tension_n);
             Some(CableState {
-                h_n: (h + p.h_n - ph).max(0.0),
-                v_n: v + p.v_n - pv,
-                length_m: l0 + p.length_m - pl,
+                h_n: (parabolic.h_n + p.h_n - q.h_n).max(0.0),
+                v_n: parabolic.v_n + p.v_n - q.v_n,
+                length_m: parabolic.length_m + p.length_m - q.length_m,
             })
         }
         Start::Previous(p) => Some(p.state()),
@@ -474,7 +496,7 @@ pub(crate) fn solve_tension(
         })
     };
     // Parabolic guess for moderate sag (w L_s/τ ≤ 0.5), else the exact inextensible shape.
-    let moderate = w * sys.chord_m / tau <= 0.5;
+    let moderate = moderate_sag(&sys);
     if moderate {
         if let Some(sol) = attempt(parabolic) {
             return sol;
@@ -561,26 +583,15 @@ impl TensionBatch {
         for ((lane, solver), &(x, z, tau)) in lanes.iter_mut().zip(solvers).zip(ends) {
             lane.state = LaneState::Scalar;
             let (w, c) = solver.model.effective(&solver.params);
-            let fast = solver.params.is_valid()
-                && valid_end(x, z)
-                && tau.is_finite()
-                && tau > 0.0
-                && w != 0.0
-                && x != 0.0;
-            if !fast {
+            // The cases `solve_tension` starts with Newton from the parabolic guess.
+            if !(valid_tension_input(solver, x, z, tau) && w != 0.0 && x != 0.0) {
                 continue;
             }
             lane.sys = TensionSystem::new(w, c, x, z, tau);
-            // `solve_tension` starts moderate sag from the parabolic guess, the rest elsewhere.
-            if w * lane.sys.chord_m / tau > 0.5 {
+            if !moderate_sag(&lane.sys) {
                 continue;
             }
-            let (h, v, l0) = catenary::parabolic_guess(w, c, x, z, tau);
-            let y0 = lane.sys.scale(&CableState {
-                h_n: h,
-                v_n: v,
-                length_m: l0,
-            });
+            let y0 = lane.sys.scale(&parabolic_state(w, c, x, z, tau));
             if lane.newton.restart(&lane.sys, y0) {
                 lane.state = LaneState::Running;
             }
@@ -611,12 +622,7 @@ impl TensionBatch {
                 } => {
                     let sol = newton.solution();
                     let st = sys.unscale(&sol.x);
-                    physical(&st).then(|| {
-                        let it = sys.integrals_at(&st);
-                        let status = CableStatus::Converged;
-                        let (r, n) = (sol.residual, sol.iterations);
-                        heavy_solution_from(solver, status, st, &it, x, z, r, n)
-                    })
+                    physical(&st).then(|| converged(solver, sys, st, sol.residual, sol.iterations))
                 }
                 _ => None,
             };

@@ -313,7 +313,9 @@ impl IkSolver {
         self.planes.clear();
         let up = CablePlane::up(&robot.gravity_m_s2);
         for (i, c) in robot.cables.iter().enumerate() {
-            match CablePlane::with_up(&c.anchor_m, &self.ik.platform_point_m[i], &up) {
+            match up
+                .and_then(|up| CablePlane::with_up(&c.anchor_m, &self.ik.platform_point_m[i], &up))
+            {
                 Some(p) => self.planes.push(p),
                 None => return fail(report, format!("pose: cable {i} has no cable plane")),
             }

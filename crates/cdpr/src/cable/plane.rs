@@ -43,21 +43,22 @@ impl CablePlane {
         point_m: &Vector3<f64>,
         gravity_m_s2: &Vector3<f64>,
     ) -> Option<CablePlane> {
+        Self::with_up(anchor_m, point_m, &Self::up(gravity_m_s2)?)
+    }
+
+    /// The unit vertical `ẑ = −g/|g|` ([`Vector3::z`] without gravity; `None` if `g` is not
+    /// finite): [`CablePlane::new`] is [`CablePlane::with_up`] of this, which a loop over
+    /// many cables computes once.
+    pub fn up(gravity_m_s2: &Vector3<f64>) -> Option<Vector3<f64>> {
         if !gravity_m_s2.iter().all(|x| x.is_finite()) {
             return None;
         }
-        Self::with_up(anchor_m, point_m, &Self::up(gravity_m_s2))
-    }
-
-    /// The unit vertical `ẑ = −g/|g|` ([`Vector3::z`] without gravity): [`CablePlane::new`]
-    /// is [`CablePlane::with_up`] of this, which a loop over many cables computes once.
-    pub fn up(gravity_m_s2: &Vector3<f64>) -> Vector3<f64> {
         let gn = gravity_m_s2.norm();
-        if gn > 0.0 {
+        Some(if gn > 0.0 {
             -gravity_m_s2 / gn
         } else {
             Vector3::z()
-        }
+        })
     }
 
     /// [`CablePlane::new`] given the unit vertical `z_hat` ([`CablePlane::up`]).

@@ -31,7 +31,7 @@
 // Dense kernels over several parallel arrays read more clearly with index loops.
 #![allow(clippy::needless_range_loop)]
 
-use super::dual_simplex::{DualSimplex, VarState};
+use super::dual_simplex::{worst_free_violation, DualSimplex, VarState};
 use super::linalg::{cholesky, cholesky_solve, dot6, load_columns, max_abs, Mat, Vect, NMAX};
 use super::TensionStatus;
 
@@ -247,23 +247,7 @@ impl ActiveSetQp {
             if free < self.n || !self.eqp.solve(r, lo, hi, &self.state, &mut self.target) {
                 return Start::Failed;
             }
-            let mut worst = None;
-            let mut worst_viol = tol_p;
-            for j in 0..self.m {
-                if self.state[j] != VarState::Basic {
-                    continue;
-                }
-                let t = self.target[j];
-                let (viol, side) = if t < lo[j] {
-                    (lo[j] - t, VarState::Lower)
-                } else {
-                    (t - hi[j], VarState::Upper)
-                };
-                if viol > worst_viol {
-                    worst_viol = viol;
-                    worst = Some((j, side));
-                }
-            }
+            let worst = worst_free_violation(&self.target, &self.state, lo, hi, tol_p);
             let Some((j, side)) = worst else {
                 return Start::Feasible;
             };

@@ -28,7 +28,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::active_set_qp::Eqp;
-use super::dual_simplex::VarState;
+use super::dual_simplex::{worst_free_violation, VarState};
 use super::TensionStatus;
 
 /// Scratch of the closed-form methods.
@@ -114,23 +114,7 @@ impl ClosedForm {
                 return (TensionStatus::Infeasible, rounds);
             }
             self.tau.copy_from_slice(&self.trial);
-            let mut worst = None;
-            let mut worst_viol = tol_p;
-            for j in 0..m {
-                if self.state[j] != VarState::Basic {
-                    continue;
-                }
-                let t = self.tau[j];
-                let (viol, side) = if t < lo[j] {
-                    (lo[j] - t, VarState::Lower)
-                } else {
-                    (t - hi[j], VarState::Upper)
-                };
-                if viol > worst_viol {
-                    worst_viol = viol;
-                    worst = Some((j, side));
-                }
-            }
+            let worst = worst_free_violation(&self.tau, &self.state, lo, hi, tol_p);
             let Some((j, side)) = worst else {
                 return (TensionStatus::Feasible, rounds);
             };

@@ -55,6 +55,34 @@ pub enum VarState {
     Upper,
 }
 
+/// The free (`Basic`) variable of `x` farthest outside its bounds by more than `tol`, and
+/// the bound it violates (the first such variable on ties); `None` if all are within.
+pub(crate) fn worst_free_violation(
+    x: &[f64],
+    state: &[VarState],
+    lo: &[f64],
+    hi: &[f64],
+    tol: f64,
+) -> Option<(usize, VarState)> {
+    let mut worst = None;
+    let mut worst_viol = tol;
+    for (j, (&t, &s)) in x.iter().zip(state).enumerate() {
+        if s != VarState::Basic {
+            continue;
+        }
+        let (viol, side) = if t < lo[j] {
+            (lo[j] - t, VarState::Lower)
+        } else {
+            (t - hi[j], VarState::Upper)
+        };
+        if viol > worst_viol {
+            worst_viol = viol;
+            worst = Some((j, side));
+        }
+    }
+    worst
+}
+
 /// Outcome of one [`DualSimplex::solve`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct LpOutcome {

@@ -6,6 +6,7 @@ use serde::Serialize;
 use cdpr::sag::{sagging_fk, SagFkSettings};
 use cdpr::Pose;
 
+use super::POSE_COLUMNS;
 use crate::args::{parse_array, parse_list, Format};
 use crate::error::{usage, CliError};
 use crate::output::{num, pose_text, Emitter, Report};
@@ -121,19 +122,11 @@ pub fn run(a: &FkArgs) -> Result<(), CliError> {
 
 impl Report for FkReport {
     fn csv_header(&self) -> Vec<String> {
-        [
-            "x",
-            "y",
-            "z",
-            "rx",
-            "ry",
-            "rz",
-            "status",
-            "residual",
-            "iterations",
-        ]
-        .map(String::from)
-        .to_vec()
+        POSE_COLUMNS
+            .into_iter()
+            .chain(["status", "residual", "iterations"])
+            .map(String::from)
+            .collect()
     }
 
     fn csv_rows(&self, _row: usize) -> Vec<Vec<String>> {

@@ -13,7 +13,7 @@ use cdpr::tension::TensionSettings;
 use cdpr::Robot;
 
 use super::surrogate_io::load_model;
-use super::{pose_rows, row_pose};
+use super::{pose_rows, row_pose, POSE_COLUMNS};
 use crate::args::{Format, PoseArgs, TensionFlags};
 use crate::error::{usage, CliError};
 use crate::output::{num, pose_text, render, Emitter, Report};
@@ -231,8 +231,10 @@ pub fn write_json(r: &IkReport, buf: &mut Vec<u8>) {
 
 impl Report for IkReport {
     fn csv_header(&self) -> Vec<String> {
-        ["row", "x", "y", "z", "rx", "ry", "rz", "status", "cable"]
+        ["row"]
             .into_iter()
+            .chain(POSE_COLUMNS)
+            .chain(["status", "cable"])
             .chain(CableReport::FIELDS)
             .chain(["equilibrium_residual", "message"])
             .map(String::from)

@@ -19,6 +19,7 @@ use cdpr::Robot;
 
 use super::path::PathArgs;
 use super::trajectory::{per_cable_header, status_text, RowFormat};
+use super::POSE_COLUMNS;
 use crate::args::TensionFlags;
 use crate::error::{usage, CliError};
 use crate::output::{num, Emitter, Report};
@@ -103,10 +104,8 @@ impl serde::Serialize for Row<'_> {
 impl Report for Row<'_> {
     fn csv_header(&self) -> Vec<String> {
         let mut h: Vec<String> = ["node", "t", "status"].map(String::from).to_vec();
-        for p in ["x", "y", "z", "rx", "ry", "rz"] {
-            h.push(format!("{p}_desired"));
-        }
-        h.extend(["x", "y", "z", "rx", "ry", "rz"].map(String::from));
+        h.extend(POSE_COLUMNS.map(|p| format!("{p}_desired")));
+        h.extend(POSE_COLUMNS.map(String::from));
         h.push("position_error_m".into());
         h.push("orientation_error_rad".into());
         h.extend(per_cable_header(&PER_CABLE, self.0.tension_n.len()));

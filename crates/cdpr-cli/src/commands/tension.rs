@@ -7,7 +7,7 @@ use cdpr::cable::CableModel;
 use cdpr::ik::{IkReport, IkSettings, IkSolver, IkStatus};
 use cdpr::sag::{CoupledSettings, Coupling};
 
-use super::{pose_rows, row_pose};
+use super::{pose_rows, row_pose, POSE_COLUMNS};
 use crate::args::{PoseArgs, TensionFlags};
 use crate::error::CliError;
 use crate::output::{num, pose_text, render, Emitter, Report};
@@ -115,19 +115,12 @@ pub fn run(a: &TensionArgs) -> Result<(), CliError> {
 
 impl Report for TensionReport {
     fn csv_header(&self) -> Vec<String> {
-        let mut h: Vec<String> = [
-            "row",
-            "x",
-            "y",
-            "z",
-            "rx",
-            "ry",
-            "rz",
-            "status",
-            "tension_method",
-        ]
-        .map(String::from)
-        .to_vec();
+        let mut h: Vec<String> = ["row"]
+            .into_iter()
+            .chain(POSE_COLUMNS)
+            .chain(["status", "tension_method"])
+            .map(String::from)
+            .collect();
         h.extend((0..self.tension_n.len()).map(|i| format!("tension_{i}_n")));
         h.extend(["objective", "residual", "iterations", "message"].map(String::from));
         h

@@ -20,6 +20,7 @@ use cdpr::Robot;
 
 use super::ik::{parse_cable, parse_coupling};
 use super::path::PathArgs;
+use super::POSE_COLUMNS;
 use crate::args::{Format, TensionFlags};
 use crate::error::{usage, CliError};
 use crate::output::{num, Emitter, Report};
@@ -130,9 +131,12 @@ pub fn status_text<S: Serialize>(s: &S) -> String {
 
 impl Report for Row<'_> {
     fn csv_header(&self) -> Vec<String> {
-        let mut h: Vec<String> = ["node", "t", "x", "y", "z", "rx", "ry", "rz", "status"]
+        let mut h: Vec<String> = ["node", "t"]
+            .into_iter()
+            .chain(POSE_COLUMNS)
+            .chain(["status"])
             .map(String::from)
-            .to_vec();
+            .collect();
         h.push("residual_n".into());
         h.extend(per_cable_header(&PER_CABLE, self.tension_n.len()));
         h.push("message".into());

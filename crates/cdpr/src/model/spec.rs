@@ -1,7 +1,24 @@
 //! The robot file as users write it (SPEC §2). Every struct rejects unknown keys; the
 //! checks that need more than types live in `validate.rs`.
 
-use serde::{Deserialize, Serialize};
+use serde::de::Error as _;
+use serde::{Deserialize, Deserializer, Serialize};
+
+/// An array of exactly `N` numbers. serde's own `[f64; N]` reads the first `N` elements of a
+/// TOML array and ignores the rest, so `anchor_m = [1, 2, 3, 4]` would load as `[1, 2, 3]`.
+fn exact<'de, D: Deserializer<'de>, const N: usize>(d: D) -> Result<[f64; N], D::Error> {
+    let v = Vec::<f64>::deserialize(d)?;
+    let got = v.len();
+    v.try_into()
+        .map_err(|_| D::Error::invalid_length(got, &format!("{N} numbers").as_str()))
+}
+
+/// [`exact`] for an optional key.
+fn exact_opt<'de, D: Deserializer<'de>, const N: usize>(
+    d: D,
+) -> Result<Option<[f64; N]>, D::Error> {
+    exact(d).map(Some)
+}
 
 /// A robot file: what users edit. Turn it into a [`crate::Robot`] with [`crate::Robot::from_spec`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -12,7 +29,11 @@ pub struct RobotSpec {
     /// Motion pattern: `3R3T`, `2R3T`, `3T`, `1R2T` or `2T`.
     pub motion: String,
     /// Gravity in m/s², base frame; default `(0, 0, -9.81)`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "exact_opt"
+    )]
     pub gravity_m_s2: Option<[f64; 3]>,
     /// The moving platform.
     pub platform: PlatformSpec,
@@ -81,9 +102,10 @@ pub struct PlatformSpec {
     /// Mass in kg (> 0).
     pub mass_kg: f64,
     /// Centre of mass in the platform frame E, m; default the origin.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "exact")]
     pub com_m: [f64; 3],
     /// `Ixx Iyy Izz Ixy Ixz Iyz` about the COM in E, kg·m² (tensor entries).
+    #[serde(deserialize_with = "exact")]
     pub inertia_kg_m2: [f64; 6],
 }
 
@@ -116,8 +138,10 @@ pub struct CableDefaultsSpec {
 #[serde(deny_unknown_fields)]
 pub struct CableSpec {
     /// Anchor `a_i` in the base frame B, m.
+    #[serde(deserialize_with = "exact")]
     pub anchor_m: [f64; 3],
     /// Attachment `b_i` in the platform frame E, m.
+    #[serde(deserialize_with = "exact")]
     pub attachment_m: [f64; 3],
     /// Override of `[cable].diameter_m`.
     #[serde(default, skip_serializing_if = "Option::is_none")]

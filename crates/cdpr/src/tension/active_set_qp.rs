@@ -32,7 +32,10 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::dual_simplex::{worst_free_violation, DualSimplex, VarState};
-use super::linalg::{cholesky, cholesky_solve, dot6, load_columns, max_abs, Mat, Vect, NMAX};
+use super::linalg::{
+    cholesky, cholesky_solve, dot6, feasibility_tol, load_columns, max_abs, Mat, Vect, NMAX,
+    PRIMAL_TOL,
+};
 use super::TensionStatus;
 
 /// Relative Cholesky pivot below which `A_F A_Fᵀ` counts as singular (`cond(A_F) ≳ 3·10⁶`).
@@ -169,10 +172,27 @@ pub struct ActiveSetQp {
     max_iterations: usize,
 }
 
-/// Feasibility tolerance (relative to `1 + max(|l|, |u|, |b|, |r|)`).
-const PRIMAL_TOL: f64 = 1e-10;
-/// Multiplier sign tolerance (same scale; `μ` is in N).
+/// Multiplier sign tolerance (relative, with the scale of [`feasibility_tol`]; `μ` is in N).
 const DUAL_TOL: f64 = 1e-10;
+
+/// The scales of one QP solve's tolerances: `1 + max(|l|, |b|)` and `max |r|`.
+#[derive(Debug, Clone, Copy)]
+struct Scales {
+    base: f64,
+    reference: f64,
+}
+
+impl Scales {
+    /// Primal tolerance for the iterate `x`.
+    fn primal(self, x: &[f64]) -> f64 {
+        feasibility_tol(PRIMAL_TOL, self.base, x, self.reference)
+    }
+
+    /// Multiplier tolerance for the iterate `x`.
+    fn dual(self, x: &[f64]) -> f64 {
+        feasibility_tol(DUAL_TOL, self.base, x, self.reference)
+    }
+}
 
 impl ActiveSetQp {
     /// A solver for `n × m` problems (`n ≤ 6`, larger is clamped); all scratch is allocated
@@ -230,7 +250,7 @@ impl ActiveSetQp {
     }
 
     /// From the working set in `self.state`: solve the EQP; while a free cable is out of
-    /// bounds by more than `tol_p`, fix the worst one at the bound it violates and solve
+    /// bounds by more than the primal tolerance, fix the worst one at the bound it violates and solve
     /// again: [`Start::Feasible`] with the feasible EQP solution in `self.target`,
     /// [`Start::Failed`] if the working set runs out of free cables or `A_F` loses rank,
     /// [`Start::Cap`] if the iteration cap is reached first.
@@ -239,7 +259,7 @@ impl ActiveSetQp {
         r: &[f64],
         lo: &[f64],
         hi: &[f64],
-        tol_p: f64,
+        scales: Scales,
         iterations: &mut usize,
     ) -> Start {
         let mut free = self.state.iter().filter(|s| **s == VarState::Basic).count();
@@ -247,6 +267,7 @@ impl ActiveSetQp {
             if free < self.n || !self.eqp.solve(r, lo, hi, &self.state, &mut self.target) {
                 return Start::Failed;
             }
+            let tol_p = scales.primal(&self.target);
             let worst = worst_free_violation(&self.target, &self.state, lo, hi, tol_p);
             let Some((j, side)) = worst else {
                 return Start::Feasible;
@@ -274,9 +295,12 @@ impl ActiveSetQp {
         ones: &[f64],
     ) -> QpOutcome {
         let m = self.m;
-        let scale = 1.0 + max_abs(&[lo, hi, b, r]);
-        let tol_p = PRIMAL_TOL * scale;
-        let tol_mu = DUAL_TOL * scale;
+        // Tolerances scale with the numbers in play (bounds that are active, the wrench, the
+        // iterate, the round-off of subtracting `r`), not with an unused `τ_max`.
+        let scales = Scales {
+            base: 1.0 + max_abs(&[lo, b]),
+            reference: max_abs(&[r]),
+        };
         let mut iterations = 0;
         self.eqp.load(a, b);
 
@@ -285,11 +309,11 @@ impl ActiveSetQp {
         // only if both fail (it also proves infeasibility or rank deficiency).
         let mut start = Start::Failed;
         if self.warm {
-            start = self.clamped_eqp_start(r, lo, hi, tol_p, &mut iterations);
+            start = self.clamped_eqp_start(r, lo, hi, scales, &mut iterations);
         }
         if start == Start::Failed && self.clamp_start {
             self.state.fill(VarState::Basic);
-            start = self.clamped_eqp_start(r, lo, hi, tol_p, &mut iterations);
+            start = self.clamped_eqp_start(r, lo, hi, scales, &mut iterations);
         }
         if start == Start::Cap {
             return self.hit_cap(iterations);
@@ -323,6 +347,7 @@ impl ActiveSetQp {
             // Longest step towards the EQP solution that keeps the free cables in bounds
             // (within tol_p: a target that grazes a bound by round-off does not block, or a
             // degenerate vertex would lose the rank of A_F).
+            let tol_p = scales.primal(&self.target);
             let mut step = 1.0;
             let mut blocking = None;
             for j in 0..m {
@@ -360,7 +385,7 @@ impl ActiveSetQp {
             self.tau.copy_from_slice(&self.target);
             // At the EQP minimiser: the bound multiplier with the wrong sign, if any.
             let mut worst = None;
-            let mut worst_viol = tol_mu;
+            let mut worst_viol = scales.dual(&self.tau);
             for j in 0..m {
                 let mu = match self.state[j] {
                     VarState::Basic => continue,

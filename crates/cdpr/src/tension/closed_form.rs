@@ -29,6 +29,7 @@
 
 use super::active_set_qp::Eqp;
 use super::dual_simplex::{worst_free_violation, VarState};
+use super::linalg::{feasibility_tol, max_abs, PRIMAL_TOL};
 use super::TensionStatus;
 
 /// Scratch of the closed-form methods.
@@ -66,7 +67,6 @@ impl ClosedForm {
         mid: &[f64],
         lo: &[f64],
         hi: &[f64],
-        tol_p: f64,
     ) -> CfOutcome {
         self.state.fill(VarState::Basic);
         self.eqp.load(a, b);
@@ -74,6 +74,7 @@ impl ClosedForm {
             self.tau.copy_from_slice(mid);
             return (TensionStatus::Singular, 1);
         }
+        let tol_p = tolerance(lo, b, mid, &self.tau);
         let ok = self
             .tau
             .iter()
@@ -95,7 +96,6 @@ impl ClosedForm {
         mid: &[f64],
         lo: &[f64],
         hi: &[f64],
-        tol_p: f64,
     ) -> CfOutcome {
         let n = b.len();
         let m = mid.len();
@@ -114,6 +114,7 @@ impl ClosedForm {
                 return (TensionStatus::Infeasible, rounds);
             }
             self.tau.copy_from_slice(&self.trial);
+            let tol_p = tolerance(lo, b, mid, &self.tau);
             let worst = worst_free_violation(&self.tau, &self.state, lo, hi, tol_p);
             let Some((j, side)) = worst else {
                 return (TensionStatus::Feasible, rounds);
@@ -125,4 +126,10 @@ impl ClosedForm {
             free -= 1;
         }
     }
+}
+
+/// The feasibility tolerance of a closed form `tau` computed from `mid` (see
+/// [`feasibility_tol`]).
+fn tolerance(lo: &[f64], b: &[f64], mid: &[f64], tau: &[f64]) -> f64 {
+    feasibility_tol(PRIMAL_TOL, 1.0 + max_abs(&[lo, b]), tau, max_abs(&[mid]))
 }

@@ -41,7 +41,9 @@
 // Dense kernels over several parallel arrays read more clearly with index loops.
 #![allow(clippy::needless_range_loop)]
 
-use super::linalg::{crash_basis, dot6, invert, load_columns, max_abs, Mat, Vect, NMAX};
+use super::linalg::{
+    crash_basis, dot6, feasibility_tol, invert, load_columns, max_abs, Mat, Vect, NMAX, PRIMAL_TOL,
+};
 use super::TensionStatus;
 
 /// Where a variable of the simplex (or of the active-set QP) sits.
@@ -122,8 +124,6 @@ const SINGULAR_TOL: f64 = 1e-11;
 const PIVOT_TOL: f64 = 1e-9;
 /// Dual feasibility tolerance on reduced costs (relative to `max |c_j|`).
 const DUAL_TOL: f64 = 1e-11;
-/// Primal feasibility tolerance (relative to `1 + max(|l|, |u|, |b|)`).
-const PRIMAL_TOL: f64 = 1e-10;
 
 impl DualSimplex {
     /// Pivots between two refactorisations of `B⁻¹`.
@@ -204,8 +204,9 @@ impl DualSimplex {
         load_columns(a, n, &mut self.cols);
         self.bv = [0.0; NMAX];
         self.bv[..n].copy_from_slice(b);
-        let scale = 1.0 + max_abs(&[lo, hi, b]);
-        let tol_p = PRIMAL_TOL * scale;
+        // Primal tolerance: relative to the numbers of the iterate (nonbasic values included),
+        // never to an upper bound that no variable sits at.
+        let base = 1.0 + max_abs(&[lo, b]);
         let tol_d = DUAL_TOL * max_abs(&[c]).max(1.0);
 
         // Starting basis: the stored one if still nonsingular for this A, else a crash basis.
@@ -256,6 +257,7 @@ impl DualSimplex {
         let mut bland = self.always_bland;
         loop {
             self.primal_values(lo, hi);
+            let tol_p = feasibility_tol(PRIMAL_TOL, base, &self.x, 0.0);
             let Some((r, below)) = self.leaving_row(lo, hi, tol_p, bland) else {
                 // Optimal for this B⁻¹: refine x_B against the exact residual (twice if B⁻¹
                 // carries rank-1 updates), then confirm.
@@ -263,6 +265,7 @@ impl DualSimplex {
                 if since_refactor > 0 {
                     self.refine_basic();
                 }
+                let tol_p = feasibility_tol(PRIMAL_TOL, base, &self.x, 0.0);
                 if self.leaving_row(lo, hi, tol_p, bland).is_none() {
                     self.warm = true;
                     return LpOutcome {

@@ -55,6 +55,24 @@ pub(crate) fn max_abs(slices: &[&[f64]]) -> f64 {
     larger(larger(m[0], m[1]), larger(m[2], m[3]))
 }
 
+/// Relative feasibility tolerance of every tension method (see [`feasibility_tol`]).
+pub(crate) const PRIMAL_TOL: f64 = 1e-10;
+
+/// Round-off allowance for values computed from a large reference `τ_ref` (`τ = τ_ref + Aᵀλ`
+/// cancels digits of `τ_ref`): 64 machine epsilons of `max |τ_ref|`.
+pub(crate) const REFERENCE_ROUNDOFF: f64 = 64.0 * f64::EPSILON;
+
+/// The tolerance, N, within which a tension counts as inside its bounds:
+/// `rel · (1 + max(|τ_min|, |b|, |x|)) + 64 ε · max|τ_ref|` for the iterate `x`, where
+/// `base = 1 + max(|τ_min|, |b|)` and `reference = max|τ_ref|` are computed once per solve.
+/// It scales with the numbers that enter the computation, not with `τ_max`: a bound of
+/// 10⁶ N that no cable reaches must not loosen the lower bounds (issue 21, F4).
+#[inline]
+pub(crate) fn feasibility_tol(rel: f64, base: f64, x: &[f64], reference: f64) -> f64 {
+    let scale = 1.0 + max_abs(&[x]);
+    rel * if scale > base { scale } else { base } + REFERENCE_ROUNDOFF * reference
+}
+
 /// Copies the column-major `n × m` matrix `a` into padded columns (`cols.len() = m`).
 pub(crate) fn load_columns(a: &[f64], n: usize, cols: &mut [Vect]) {
     for (j, c) in cols.iter_mut().enumerate() {

@@ -13,8 +13,13 @@
 //! | [`TensionMethod::ImprovedClosedForm`] | `closed_form.rs` | clamp the worst violator, repeat |
 //!
 //! **Conventions shared by every method.** `b = −w`; a cable is within its bounds if
-//! `τ_min − ε ≤ τ ≤ τ_max + ε` with `ε = 1e-10 · (1 + max(|τ_min|, |τ_max|, |w|))` N, which
-//! is also the tolerance at which `Feasible`/`Infeasible` is decided; the equilibrium
+//! `τ_min − ε ≤ τ ≤ τ_max + ε` with
+//! `ε = 1e-10 · (1 + max(|τ_min|, |w|, |τ|)) + 64 ε_mach · max|τ_ref|` N — relative to the
+//! numbers the answer is made of (the lower bounds, the wrench, the tensions themselves and,
+//! for the methods that subtract it, `τ_ref`; dsa and qpa `min` have none), not to a large
+//! `τ_max` that no cable reaches — which is also the tolerance at which
+//! `Feasible`/`Infeasible` is decided. Bounds are accepted up to [`MAX_TENSION_N`]; the
+//! equilibrium
 //! residual of a feasible answer is at round-off level (`‖Aτ + w‖ ≈ 1e-15 ‖w‖`, after
 //! iterative refinement). `rank A < n` (numerically: a pivot below `1e-11` of the largest
 //! entry, or a Cholesky pivot of `A_F A_Fᵀ` below `1e-13` of its diagonal) is `Singular`.
@@ -39,6 +44,13 @@ pub use dual_simplex::{DualSimplex, LpOutcome, VarState};
 pub use solver::{solve_tensions, TensionSolver};
 
 use nalgebra::DMatrix;
+
+/// The largest accepted tension bound, N (10⁹ N, the weight of 100 000 t: beyond the
+/// breaking load of any cable). The model validator rejects larger `tension_max_n`, and
+/// [`TensionSolver::solve`] reports larger bounds as [`TensionStatus::InvalidInput`]: with
+/// `τ_ref = mid` the closed forms subtract numbers of that size, and far beyond it
+/// (10¹⁵⁴ N) their squares overflow.
+pub const MAX_TENSION_N: f64 = 1e9;
 
 /// Which tension distribution to compute.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

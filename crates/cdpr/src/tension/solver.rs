@@ -5,14 +5,11 @@
 use super::active_set_qp::ActiveSetQp;
 use super::closed_form::ClosedForm;
 use super::dual_simplex::DualSimplex;
-use super::linalg::{max_abs, NMAX};
+use super::linalg::NMAX;
 use super::{
-    TensionMethod, TensionProblem, TensionReference, TensionSettings, TensionSolution,
+    TensionMethod, MAX_TENSION_N, TensionProblem, TensionReference, TensionSettings, TensionSolution,
     TensionStatus,
 };
-
-/// Feasibility tolerance of the closed forms, relative to `1 + max(|l|, |u|, |w|)`.
-const PRIMAL_TOL: f64 = 1e-10;
 
 /// Owns the scratch and warm-start state (last simplex basis, last QP working set) of the
 /// tension methods. One solver per thread; reuse it along a trajectory.
@@ -101,8 +98,8 @@ impl TensionSolver {
     /// only if it has the wrong length). Never panics:
     /// - dimension mismatch between `A` (`n × m`), `w` (`n`), the bounds (`m`) or a given
     ///   `τ_ref` (`m`, qpa only), an empty `A`, more than 6 rows (a rigid body has at most
-    ///   6 DOF), or a NaN/infinite number anywhere in the input
-    ///   ⇒ [`TensionStatus::InvalidInput`], `τ = 0`, objective and residual NaN;
+    ///   6 DOF), a NaN/infinite number anywhere in the input, or a bound larger than
+    ///   [`MAX_TENSION_N`] in magnitude ⇒ [`TensionStatus::InvalidInput`], `τ = 0`, objective and residual NaN;
     /// - `τ_min,i > τ_max,i` ⇒ [`TensionStatus::Infeasible`] with `τ = τ_min`;
     /// - `rank A < n` (including `m < n`) ⇒ [`TensionStatus::Singular`].
     ///
@@ -146,8 +143,6 @@ impl TensionSolver {
             out.tensions_n.copy_from_slice(lo);
             (TensionStatus::Infeasible, 0)
         } else {
-            let scale = 1.0 + max_abs(&[lo, hi, &self.b]);
-            let tol_p = PRIMAL_TOL * scale;
             let (status, iterations, tau) = match method {
                 TensionMethod::Dsa => {
                     let o = self.dsa.solve(a, &self.b, &self.ones, lo, hi);
@@ -166,13 +161,13 @@ impl TensionSolver {
                     (o.status, o.iterations, self.qp.solution())
                 }
                 TensionMethod::ClosedForm => {
-                    let (s, it) = self.cf.solve_cf(a, &self.b, &self.reference, lo, hi, tol_p);
+                    let (s, it) = self.cf.solve_cf(a, &self.b, &self.reference, lo, hi);
                     (s, it, self.cf.solution())
                 }
                 TensionMethod::ImprovedClosedForm => {
                     let (s, it) = self
                         .cf
-                        .solve_icf(a, &self.b, &self.reference, lo, hi, tol_p);
+                        .solve_icf(a, &self.b, &self.reference, lo, hi);
                     (s, it, self.cf.solution())
                 }
             };
@@ -203,10 +198,12 @@ impl TensionSolver {
         out.residual_n = res2.sqrt();
     }
 
-    /// Dimensions agree and every number is finite.
+    /// Dimensions agree, every number is finite and the bounds are at most
+    /// [`MAX_TENSION_N`] in magnitude.
     fn valid(&self, p: &TensionProblem) -> bool {
         let (n, m) = (p.structure.nrows(), p.structure.ncols());
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        let bounded = |v: &[f64]| v.iter().all(|x| x.abs() <= MAX_TENSION_N);
         let reference_ok = match (&self.settings.method, &self.settings.reference) {
             (TensionMethod::Qpa, TensionReference::Given(v)) => v.len() == m && finite(v),
             _ => true,
@@ -220,8 +217,8 @@ impl TensionSolver {
             && reference_ok
             && finite(p.structure.as_slice())
             && finite(p.wrench)
-            && finite(p.tension_min_n)
-            && finite(p.tension_max_n)
+            && bounded(p.tension_min_n)
+            && bounded(p.tension_max_n)
     }
 }
 

@@ -134,6 +134,23 @@ fn residuals(
     }
 }
 
+/// Whether the length Jacobian has lost rank (smallest singular value below `1e-10` of the
+/// largest). A Jacobian with a non-finite entry (a start so far away that the lengths
+/// overflow) counts as singular: nalgebra's SVD does not terminate on one (issue 21, F1), and
+/// its iterations are capped for the same reason.
+fn rank_deficient(jac: &DMatrix<f64>) -> bool {
+    if !jac.iter().all(|x| x.is_finite()) {
+        return true;
+    }
+    match jac.clone().try_svd(false, false, f64::EPSILON, 1000) {
+        Some(svd) => {
+            let sv = svd.singular_values;
+            sv.min() <= 1e-10 * sv.max().max(1e-300)
+        }
+        None => true,
+    }
+}
+
 /// Solves forward kinematics for `lengths_m` (one per cable) from `guess` (default:
 /// [`default_guess`]).
 pub fn forward_kinematics(
@@ -200,7 +217,9 @@ pub fn forward_kinematics(
             let mut jac_new = DMatrix::zeros(m, n);
             residuals(robot, &q_new, lengths_m, &mut r_new, &mut jac_new);
             let cost_new = r_new.norm_squared();
-            if cost_new.is_finite() && cost_new <= cost {
+            // A start so far away that the step overflows must not become the pose.
+            let finite = q_new.iter().all(|v| v.is_finite());
+            if finite && cost_new.is_finite() && cost_new <= cost {
                 q = q_new;
                 r = r_new;
                 jac = jac_new;
@@ -215,13 +234,8 @@ pub fn forward_kinematics(
             break;
         }
     }
-    if status != FkStatus::Converged {
-        let sv = jac.clone().svd(false, false).singular_values;
-        let smax = sv.max();
-        let smin = sv.min();
-        if smin <= 1e-10 * smax.max(1e-300) {
-            status = FkStatus::Singular;
-        }
+    if status != FkStatus::Converged && rank_deficient(&jac) {
+        status = FkStatus::Singular;
     }
     Ok(FkSolution {
         pose: Pose::from_slice(&q).map_err(|_| PoseError::NotFinite {

@@ -64,8 +64,11 @@ use crate::error::TrajectoryError;
 use crate::Pose;
 use path::Segment;
 
-/// Largest number of samples a trajectory may have (guards against absurd allocations).
-pub const MAX_SAMPLES: usize = 100_000_000;
+/// Largest number of samples a trajectory may have, and of steps of the dynamic simulation:
+/// 10⁶ (1000 s at a 1 kHz control rate). Every sample is kept in memory with its inverse
+/// dynamics (about 1 kB for 8 cables), so 10⁸ nodes asked for 16 GB before the first row
+/// (issue 21, F2); longer runs are split into several trajectories.
+pub const MAX_SAMPLES: usize = 1_000_000;
 
 /// How a trajectory is sampled.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -190,6 +193,20 @@ impl TimedPath {
             t += p.duration_s;
             l += p.length_m;
             profiles.push(p);
+        }
+        if !t.is_finite() {
+            let (v, a) = settings.time_scaling.limits();
+            let name = if (l / v).is_finite() {
+                "max_acceleration_m_s2"
+            } else {
+                "max_velocity_m_s"
+            };
+            return Err(TrajectoryError::InvalidParameter {
+                name: name.into(),
+                reason: format!(
+                    "a path of {l} m at {v} m/s and {a} m/s² takes longer than any finite time"
+                ),
+            });
         }
         Ok(TimedPath {
             segments,

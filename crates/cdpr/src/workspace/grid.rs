@@ -99,6 +99,11 @@ pub struct WorkspaceGrid {
 }
 
 impl WorkspaceGrid {
+    /// The largest grid [`WorkspaceGrid::check_for`] accepts: 10⁸ points (1.6 GB of results,
+    /// and minutes of work per criterion). A larger grid is refused up front instead of
+    /// failing to allocate (issue 21, F2).
+    pub const MAX_POINTS: usize = 100_000_000;
+
     /// Positions over `x, y, z` at a fixed orientation `[rx, ry, rz]`.
     pub fn positions(x: GridAxis, y: GridAxis, z: GridAxis, angles_rad: [f64; 3]) -> Self {
         let [rx, ry, rz] = angles_rad.map(GridAxis::fixed);
@@ -173,8 +178,17 @@ impl WorkspaceGrid {
                 });
             }
         }
-        if self.len() == usize::MAX {
-            return Err(WorkspaceError::InvalidSettings("grid too large".into()));
+        let points = self
+            .axes
+            .iter()
+            .fold(1u128, |acc, a| acc.saturating_mul(a.count as u128));
+        if points > Self::MAX_POINTS as u128 {
+            return Err(WorkspaceError::InvalidSettings(format!(
+                "the grid has {points} points, more than the limit of {} (every point's \
+                 result is kept in memory, {} bytes each); use a coarser grid or split it",
+                Self::MAX_POINTS,
+                std::mem::size_of::<PointResult>()
+            )));
         }
         Ok(())
     }

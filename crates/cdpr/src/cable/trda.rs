@@ -211,10 +211,22 @@ fn heavy_solution_from(
         sag_correction_m: (arc - chord).max(0.0),
         elongation_m: arc - l0,
         max_deflection_m: ec::max_deflection(h, v, l0, w, c, &Vector2::new(x, z)),
-        tension_n: it.t,
-        tension_anchor_n: it.ta,
+        tension_n: end_tension(it.t, h, v),
+        tension_anchor_n: end_tension(it.ta, h, v - w * l0),
         residual,
         iterations,
+    }
+}
+
+/// The end tension `√(H² + V²)` of the integrals (`t`), or `hypot(H, V)` where the squares
+/// underflow (below ~1e-150 N): a platform-end tension of 1e-300 N must not be reported as
+/// 0 (issue 21, F8). Only that case pays for `hypot`.
+#[inline]
+fn end_tension(t: f64, h: f64, v: f64) -> f64 {
+    if t < 1e-150 {
+        h.hypot(v)
+    } else {
+        t
     }
 }
 

@@ -59,6 +59,22 @@ impl WinchReference {
     }
 }
 
+/// The longest control period (and integration step) that still resolves the position loop,
+/// s: `min(J/k_d, √(J/k_p))` over the gains that are set (`+∞` without a position loop).
+/// The module docs ask for `Δt ≪` both; a longer step does not simulate the controller at
+/// all (`simulate --step-s=1e300` reported ok rows with 1 m errors, issue 21).
+pub fn max_control_period_s(winch: &Winch) -> f64 {
+    let j = winch.inertia_kg_m2;
+    let mut limit = f64::INFINITY;
+    if winch.kd_n_m_s_per_rad > 0.0 {
+        limit = limit.min(j / winch.kd_n_m_s_per_rad);
+    }
+    if winch.kp_n_m_per_rad > 0.0 {
+        limit = limit.min((j / winch.kp_n_m_per_rad).sqrt());
+    }
+    limit
+}
+
 /// Friction torque `b θ̇ + f_c sgn(θ̇)` opposing the motion (`sgn 0 = 0`), N·m.
 pub fn friction_torque(winch: &Winch, velocity_rad_s: f64) -> f64 {
     let s = if velocity_rad_s > 0.0 {

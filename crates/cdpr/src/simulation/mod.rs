@@ -158,7 +158,8 @@ pub struct SimulationSettings {
     pub load: Load,
     /// Plant. Default: [`SimulationMode::Dynamic`].
     pub mode: SimulationMode,
-    /// Integration step and control period of the dynamic plant, s (> 0). Default 1e-3: the
+    /// Integration step and control period of the dynamic plant, s (> 0, at most
+    /// [`crate::control::max_control_period_s`] of the robot's winch). Default 1e-3: the
     /// winch loop (`J/k_d` = 4 ms, `√(J/k_p)` = 8 ms for the default winch) and the
     /// cable–platform modes (~30 Hz for the built-ins) are resolved, and a 13 s circle takes
     /// 13 000 steps.
@@ -295,8 +296,8 @@ pub struct SimulationReport {
 
 /// Runs the simulation of `settings.mode` along `path`, reporting at the samples of `nodes`
 /// (a sampling of the same `path`, e.g. `path.sample(Sampling::Nodes(126))`; nodes after
-/// the end time `T` see the end pose held at rest). Errors: a non-positive step, or nodes
-/// before 0 or out of time order.
+/// the end time `T` see the end pose held at rest). Errors: a non-positive step, a step
+/// too long for the winch loop (dynamic plant), or nodes before 0 or out of time order.
 pub fn simulate(
     robot: &Robot,
     path: &TimedPath,
@@ -311,6 +312,17 @@ pub fn simulate(
         return Err(invalid(
             "step_s",
             format!("must be positive, got {}", settings.step_s),
+        ));
+    }
+    let max_step = crate::control::max_control_period_s(&robot.winch);
+    if settings.mode == SimulationMode::Dynamic && settings.step_s > max_step {
+        return Err(invalid(
+            "step_s",
+            format!(
+                "{} s does not resolve the winch position loop of robot `{}` \
+                 (min(J/k_d, √(J/k_p)) = {max_step:.3e} s); use a step of at most {max_step:.3e} s",
+                settings.step_s, robot.name
+            ),
         ));
     }
     let mut last = 0.0;

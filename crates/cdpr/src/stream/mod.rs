@@ -139,20 +139,22 @@ impl PoseLimits {
 /// Settings of a [`StreamController`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StreamSettings {
-    /// Largest cable length change per second, m/s (> 0; `+∞` disables the limit). Default
+    /// Largest cable length change per second, m/s (finite, > 0: a safety limit cannot be
+    /// switched off with `+∞`). Default
     /// 1.0 m/s: a typical winch speed of a cable robot of the `tho8` class.
     pub max_cable_speed_m_s: f64,
     /// Watchdog time, s (> 0): the caller sends a hold after this much silence, and the
     /// speed limit never uses a `Δt` longer than this. Default 0.2 s: five missed messages
     /// of a slow 25 Hz client, far above the 1–10 ms period of a motion simulator.
     pub watchdog_s: f64,
-    /// Largest accepted forward jump of `t` between two accepted messages, s (> 0). Default
+    /// Largest accepted forward jump of `t` between two accepted messages, s (finite, > 0).
+    /// Default
     /// 60 s: longer than any pause of a running simulator, short enough that one bogus
     /// stamp (e.g. `1e8`) is rejected instead of becoming the stream's clock.
     pub max_time_jump_s: f64,
     /// Accepted poses; `None` (the default) uses [`PoseLimits::for_robot`].
     pub pose_limits: Option<PoseLimits>,
-    /// Tolerance of the controller's own check of the tension bounds, N (≥ 0). Default
+    /// Tolerance of the controller's own check of the tension bounds, N (finite, ≥ 0). Default
     /// 1e-6 N: far above the solvers' round-off (≈ 1e-12 N), far below any physical effect.
     pub tension_tolerance_n: f64,
 }
@@ -160,14 +162,15 @@ pub struct StreamSettings {
 impl StreamSettings {
     /// The name of the first field with an unusable value (see each field's range), if any.
     pub fn invalid_field(&self) -> Option<&'static str> {
-        let positive = |v: f64| v > 0.0 && !v.is_nan();
+        // Safety limits must be finite: `inf` would switch them off (issue 21, F5).
+        let positive = |v: f64| v > 0.0 && v.is_finite();
         if !positive(self.max_cable_speed_m_s) {
             Some("max_cable_speed_m_s")
-        } else if !positive(self.watchdog_s) || !self.watchdog_s.is_finite() {
+        } else if !positive(self.watchdog_s) {
             Some("watchdog_s")
         } else if !positive(self.max_time_jump_s) {
             Some("max_time_jump_s")
-        } else if self.tension_tolerance_n.is_nan() || self.tension_tolerance_n < 0.0 {
+        } else if !(self.tension_tolerance_n.is_finite() && self.tension_tolerance_n >= 0.0) {
             Some("tension_tolerance_n")
         } else {
             None

@@ -262,7 +262,9 @@ pub fn run(a: &StreamArgs) -> Result<(), CliError> {
             "watchdog_s" => "--watchdog-ms",
             other => other,
         };
-        return Err(usage(format!("{flag}: must be a positive number")));
+        return Err(usage(format!(
+            "{flag}: must be a finite positive number (a safety limit cannot be switched off)"
+        )));
     }
     let solver = command_solver(a, &robot)?;
     let m = robot.cable_count();

@@ -7,8 +7,8 @@ use super::closed_form::ClosedForm;
 use super::dual_simplex::DualSimplex;
 use super::linalg::NMAX;
 use super::{
-    TensionMethod, MAX_TENSION_N, TensionProblem, TensionReference, TensionSettings, TensionSolution,
-    TensionStatus,
+    TensionMethod, TensionProblem, TensionReference, TensionSettings, TensionSolution,
+    TensionStatus, MAX_TENSION_N,
 };
 
 /// Owns the scratch and warm-start state (last simplex basis, last QP working set) of the
@@ -165,9 +165,7 @@ impl TensionSolver {
                     (s, it, self.cf.solution())
                 }
                 TensionMethod::ImprovedClosedForm => {
-                    let (s, it) = self
-                        .cf
-                        .solve_icf(a, &self.b, &self.reference, lo, hi);
+                    let (s, it) = self.cf.solve_icf(a, &self.b, &self.reference, lo, hi);
                     (s, it, self.cf.solution())
                 }
             };

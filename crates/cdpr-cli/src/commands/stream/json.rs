@@ -412,3 +412,7 @@ pub fn write_answer(out: &mut String, a: &StreamAnswer) {
 #[cfg(test)]
 #[path = "json_tests.rs"]
 mod tests;
+
+#[cfg(test)]
+#[path = "json_fuzz_tests.rs"]
+mod fuzz_tests;

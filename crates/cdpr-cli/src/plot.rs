@@ -168,7 +168,7 @@ impl SlicePlot<'_> {
         let (w, h) = root.dim_in_pixel();
         let (title_area, body) = root.split_vertically(TITLE_H);
         let fixed: Vec<String> = (0..6)
-            .filter(|&k| self.grid.axes[k].count == 1 && self.robot.motion.rows().contains(&k))
+            .filter(|&k| self.grid.axes[k].count == 1 && self.robot.motion().rows().contains(&k))
             .map(|k| format!("{} = {}", POSE_COLUMNS[k], fmt(self.grid.axes[k].start)))
             .collect();
         let mut load = String::new();
@@ -194,7 +194,7 @@ impl SlicePlot<'_> {
         };
         let title = format!(
             "{} — {} workspace ({}, {}{})   {}",
-            self.robot.name,
+            self.robot.name(),
             self.settings.criterion.name().to_uppercase(),
             self.settings.margin_name(),
             method,
@@ -268,7 +268,7 @@ impl SlicePlot<'_> {
             }
             chart.draw_series(rects).map_err(err)?;
             if position_plane {
-                let anchors = self.robot.cables.iter().map(|c| {
+                let anchors = self.robot.cables().iter().map(|c| {
                     let a = [c.anchor_m.x, c.anchor_m.y, c.anchor_m.z];
                     TriangleMarker::new((a[hk], a[vk]), 7, ANCHOR.filled())
                 });
@@ -289,7 +289,7 @@ impl SlicePlot<'_> {
             let half = 0.5 * a.step();
             let (mut lo, mut hi) = (a.start - half, a.end + half);
             if anchors {
-                for c in &self.robot.cables {
+                for c in self.robot.cables() {
                     let v = [c.anchor_m.x, c.anchor_m.y, c.anchor_m.z][k];
                     lo = lo.min(v);
                     hi = hi.max(v);

@@ -92,14 +92,15 @@ pub fn surrogate(
                 return Err(format!(
                     "--cable cspa:{file}: the model has {} cables, robot `{}` has {}",
                     m.cable_count(),
-                    robot.name,
+                    robot.name(),
                     robot.cable_count()
                 ));
             }
-            if m.robot != robot.name {
+            if m.robot != robot.name() {
                 return Err(format!(
                     "--cable cspa:{file}: the model was trained for robot `{}`, not `{}`",
-                    m.robot, robot.name
+                    m.robot,
+                    robot.name()
                 ));
             }
             if m.tension != *tension {

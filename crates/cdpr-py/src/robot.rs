@@ -75,13 +75,13 @@ impl Robot {
     /// Robot name.
     #[getter]
     fn name(&self) -> &str {
-        &self.inner.name
+        &self.inner.name()
     }
 
     /// Motion pattern: `3R3T`, `2R3T`, `3T`, `1R2T` or `2T`.
     #[getter]
     fn motion(&self) -> &'static str {
-        self.inner.motion.name()
+        self.inner.motion().name()
     }
 
     /// Number of cables `m`.
@@ -99,7 +99,7 @@ impl Robot {
     /// Platform mass, kg.
     #[getter]
     fn mass_kg(&self) -> f64 {
-        self.inner.platform.mass_kg
+        self.inner.platform().mass_kg
     }
 
     /// `(m, 3)` anchors `a_i` in the base frame, m.
@@ -107,7 +107,7 @@ impl Robot {
     fn anchors_m<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         let v = self
             .inner
-            .cables
+            .cables()
             .iter()
             .flat_map(|c| c.anchor_m.iter().copied());
         matrix(py, v.collect(), self.inner.cable_count(), 3)
@@ -118,7 +118,7 @@ impl Robot {
     fn attachments_m<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         let v = self
             .inner
-            .cables
+            .cables()
             .iter()
             .flat_map(|c| c.attachment_m.iter().copied());
         matrix(py, v.collect(), self.inner.cable_count(), 3)
@@ -127,7 +127,7 @@ impl Robot {
     /// `(m,)` cable diameters, m.
     #[getter]
     fn diameters_m<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_iter(py, self.inner.cables.iter().map(|c| c.props.diameter_m))
+        PyArray1::from_iter(py, self.inner.cables().iter().map(|c| c.props.diameter_m))
     }
 
     /// `(m,)` lower tension bounds, N.
@@ -145,8 +145,8 @@ impl Robot {
     fn __repr__(&self) -> String {
         format!(
             "Robot(name={:?}, motion={}, cables={})",
-            self.inner.name,
-            self.inner.motion.name(),
+            self.inner.name(),
+            self.inner.motion().name(),
             self.inner.cable_count()
         )
     }
@@ -222,7 +222,7 @@ impl Robot {
         if lengths.len() != robot.cable_count() {
             return Err(error(format!(
                 "--lengths: robot {} has {} cables, got {} lengths",
-                robot.name,
+                robot.name(),
                 robot.cable_count(),
                 lengths.len()
             )));
@@ -279,15 +279,15 @@ impl Robot {
     ) -> PyResult<SagResult> {
         let model = parse::sag_model(model).map_err(error)?;
         let robot = &self.inner;
-        let c = robot.cables.get(cable_index).ok_or_else(|| {
+        let c = robot.cables().get(cable_index).ok_or_else(|| {
             error(format!(
                 "--cable-index: robot {} has {} cables, got index {}",
-                robot.name,
+                robot.name(),
                 robot.cable_count(),
                 cable_index
             ))
         })?;
-        let params = CableParams::from_properties(&c.props, &robot.gravity_m_s2);
+        let params = CableParams::from_properties(&c.props, robot.gravity_m_s2());
         let solver = CableSolver::new(model, params);
         sag_table(
             py,

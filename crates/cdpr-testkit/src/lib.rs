@@ -219,7 +219,7 @@ pub fn feasible_poses(robot: &Robot, rng: &mut Rng, n: usize, tries: usize) -> V
 pub fn anchor_box(robot: &Robot) -> ([f64; 3], [f64; 3]) {
     let mut lo = [f64::INFINITY; 3];
     let mut hi = [f64::NEG_INFINITY; 3];
-    for c in &robot.cables {
+    for c in robot.cables() {
         for k in 0..3 {
             lo[k] = lo[k].min(c.anchor_m[k]);
             hi[k] = hi[k].max(c.anchor_m[k]);

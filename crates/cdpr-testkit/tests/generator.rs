@@ -21,7 +21,7 @@ fn robots_are_valid_and_varied() {
         if robot.tension_min_n().iter().all(|&t| t == 0.0) {
             zero_min += 1;
         }
-        let z: Vec<f64> = robot.cables.iter().map(|c| c.anchor_m.z).collect();
+        let z: Vec<f64> = robot.cables().iter().map(|c| c.anchor_m.z).collect();
         let top = z.iter().cloned().fold(f64::MIN, f64::max);
         if z.iter()
             .filter(|&&h| (top - h).abs() < 0.3 * top)

@@ -73,7 +73,7 @@ fn main() {
     let mut id =
         InverseDynamics::new(&robot, InverseDynamicsSettings::default()).expect("valid settings");
     let report = id.solve(&robot, &fine, &mut StraightLength);
-    let winch = robot.winch;
+    let winch = robot.winch();
     let mut states = vec![WinchState::at_rest(0.0); robot.cable_count()];
     let (mut worst, mut peak_torque) = (0.0f64, 0.0f64);
     for node in &report.nodes {

@@ -170,8 +170,8 @@ fn main() {
         };
         dsa.solve(&p, &mut out);
         if out.status == TensionStatus::Feasible {
-            for (i, c) in robot.cables.iter().enumerate() {
-                let plane = CablePlane::new(&c.anchor_m, &points[i], &robot.gravity_m_s2)
+            for (i, c) in robot.cables().iter().enumerate() {
+                let plane = CablePlane::new(&c.anchor_m, &points[i], robot.gravity_m_s2())
                     .expect("cable plane");
                 cables.push((i, chords[i], plane.x_m, plane.z_m, out.tensions_n[i]));
             }

@@ -67,7 +67,8 @@ impl RigidBody {
     /// The platform plus the payload of `load` (a point mass at `O_p`, like its weight in
     /// [`crate::statics::external_wrench`]).
     pub fn for_robot(robot: &Robot, load: &Load) -> RigidBody {
-        RigidBody::from_platform(&robot.platform).with_point_mass(load.payload_kg, Vector3::zeros())
+        RigidBody::from_platform(robot.platform())
+            .with_point_mass(load.payload_kg, Vector3::zeros())
     }
 
     /// This body rigidly joined with a point mass `m_p` at `p` (in E): mass `m + m_p`, COM

@@ -311,8 +311,8 @@ impl IkSolver {
             return fail(report, format!("pose: {e}"));
         }
         self.planes.clear();
-        let up = CablePlane::up(&robot.gravity_m_s2);
-        for (i, c) in robot.cables.iter().enumerate() {
+        let up = CablePlane::up(robot.gravity_m_s2());
+        for (i, c) in robot.cables().iter().enumerate() {
             match up
                 .and_then(|up| CablePlane::with_up(&c.anchor_m, &self.ik.platform_point_m[i], &up))
             {
@@ -377,7 +377,7 @@ impl IkSolver {
                         format!(
                             "CSPA model has {} cables, robot `{}` has {}",
                             m.cable_count(),
-                            robot.name,
+                            robot.name(),
                             robot.cable_count()
                         ),
                     );

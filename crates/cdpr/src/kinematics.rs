@@ -58,13 +58,13 @@ impl Pose {
 
     /// Checks that the components the robot's motion pattern does not have are zero.
     pub fn check_for(&self, robot: &Robot) -> Result<(), PoseError> {
-        let rows = robot.motion.rows();
+        let rows = robot.motion().rows();
         for (k, &x) in self.to_array().iter().enumerate() {
             if !rows.contains(&k) && x != 0.0 {
                 return Err(PoseError::NotInMotionPattern {
                     component: POSE_COMPONENTS[k].to_string(),
                     value: x,
-                    motion: robot.motion.name().to_string(),
+                    motion: robot.motion().name().to_string(),
                 });
             }
         }
@@ -112,8 +112,8 @@ impl StraightIk {
     pub fn compute(&mut self, robot: &Robot, pose: &Pose) -> Result<(), PoseError> {
         let rot = pose.rotation();
         self.rotation = rot;
-        let rows = robot.motion.rows();
-        for (i, cable) in robot.cables.iter().enumerate() {
+        let rows = robot.motion().rows();
+        for (i, cable) in robot.cables().iter().enumerate() {
             let rb = rot * cable.attachment_m;
             let point = pose.position_m + rb;
             let l = cable.anchor_m - point;

@@ -17,9 +17,9 @@ pub struct Load {
 /// The full six-component external wrench: gravity on the platform
 /// (`f_g = m_p g`, `m_g = (R c) × f_g`), gravity on the payload, and the extra wrench.
 pub fn external_wrench(robot: &Robot, rotation: &Rotation3<f64>, load: &Load) -> Vector6<f64> {
-    let g = robot.gravity_m_s2;
-    let f_platform = robot.platform.mass_kg * g;
-    let m_platform = (rotation * robot.platform.com_m).cross(&f_platform);
+    let g = robot.gravity_m_s2();
+    let f_platform = robot.platform().mass_kg * g;
+    let m_platform = (rotation * robot.platform().com_m).cross(&f_platform);
     let f = f_platform + load.payload_kg * g;
     let w = load.wrench;
     Vector6::new(
@@ -35,7 +35,7 @@ pub fn external_wrench(robot: &Robot, rotation: &Rotation3<f64>, load: &Load) ->
 /// Writes the rows of a six-component wrench that the robot's motion pattern keeps into `out`
 /// (length `n`).
 pub fn reduce_wrench(robot: &Robot, w6: &Vector6<f64>, out: &mut [f64]) {
-    for (r, &k) in robot.motion.rows().iter().enumerate() {
+    for (r, &k) in robot.motion().rows().iter().enumerate() {
         out[r] = w6[k];
     }
 }

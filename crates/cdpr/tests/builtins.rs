@@ -27,9 +27,9 @@ fn geometry_matches_spec() {
     assert_eq!(rows.len(), 8 + 8 + 4 + 4);
     for (name, i, a, b) in rows {
         let r = builtin(&name).unwrap();
-        assert_eq!(r.cables[i].anchor_m.as_slice(), &a, "{name} anchor {i}");
+        assert_eq!(r.cables()[i].anchor_m.as_slice(), &a, "{name} anchor {i}");
         assert_eq!(
-            r.cables[i].attachment_m.as_slice(),
+            r.cables()[i].attachment_m.as_slice(),
             &b,
             "{name} attachment {i}"
         );
@@ -83,16 +83,16 @@ fn platforms_and_cables_match_spec() {
     ];
     for (name, motion, m, mass, diag, d, tmin, tmax) in table {
         let r = builtin(name).unwrap();
-        assert_eq!(r.motion, motion);
+        assert_eq!(r.motion(), motion);
         assert_eq!(r.cable_count(), m);
-        assert_eq!(r.platform.mass_kg, mass);
-        assert_eq!(r.platform.com_m.norm(), 0.0);
+        assert_eq!(r.platform().mass_kg, mass);
+        assert_eq!(r.platform().com_m.norm(), 0.0);
         if name != "camera4" {
             for (k, d) in diag.iter().enumerate() {
-                assert_eq!(r.platform.inertia_kg_m2[(k, k)], *d);
+                assert_eq!(r.platform().inertia_kg_m2[(k, k)], *d);
             }
         }
-        for c in &r.cables {
+        for c in r.cables() {
             assert_eq!(c.props.diameter_m, d);
             assert_eq!(c.props.tension_min_n, tmin);
             assert_eq!(c.props.tension_max_n, tmax);

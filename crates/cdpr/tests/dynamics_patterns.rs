@@ -233,7 +233,7 @@ fn library_rk4_step_tracks_trajectories_and_keeps_the_pattern() {
         for k in 0..steps {
             let t = k as f64 * dt;
             state = body
-                .rk4_step(robot.motion, &state, t, dt, &mut wrench)
+                .rk4_step(robot.motion(), &state, t, dt, &mut wrench)
                 .unwrap();
             let p = state.pose();
             p.check_for(&robot).unwrap();

@@ -10,7 +10,7 @@ use proptest::prelude::*;
 fn pose_for(robot: &Robot, v: [f64; 6]) -> Pose {
     let mut a = v;
     for (k, x) in a.iter_mut().enumerate() {
-        if !robot.motion.rows().contains(&k) {
+        if !robot.motion().rows().contains(&k) {
             *x = 0.0;
         }
     }
@@ -19,7 +19,7 @@ fn pose_for(robot: &Robot, v: [f64; 6]) -> Pose {
 
 /// A pose inside each built-in robot's frame, from unit-interval samples.
 fn sample_pose(robot: &Robot, s: [f64; 6]) -> Pose {
-    let (half, zc, zr, ang) = match robot.name.as_str() {
+    let (half, zc, zr, ang) = match robot.name() {
         "tho8" => (1.2, 1.1, 0.5, 0.1),
         "large16" => (4.0, 3.0, 1.5, 0.1),
         "planar4" => (0.5, 1.0, 0.5, 0.3),
@@ -51,7 +51,7 @@ proptest! {
         // Start from a nearby pose (a controller knows where it was).
         let mut g = pose.to_array();
         for (k, v) in g.iter_mut().enumerate() {
-            if robot.motion.rows().contains(&k) {
+            if robot.motion().rows().contains(&k) {
                 *v += if k < 3 { 0.05 } else { 0.02 };
             }
         }
@@ -71,7 +71,7 @@ proptest! {
         let jac = ik.jacobian();
         // l̇ = J v with v = [ṙ; ω] (ω in B). Perturb by a small rigid motion.
         let h = 1e-6;
-        let rows = robot.motion.rows();
+        let rows = robot.motion().rows();
         for (col, &k) in rows.iter().enumerate() {
             let mut plus = StraightIk::new(&robot);
             let mut minus = StraightIk::new(&robot);

@@ -53,7 +53,7 @@ fn base_model_is_valid() {
     let r = load(BASE).unwrap();
     assert_eq!(r.cable_count(), 3);
     assert_eq!(r.dof(), 3);
-    let p = r.cables[0].props;
+    let p = r.cables()[0].props;
     assert!((p.linear_density_kg_per_m - 4000.0 * 0.002 * 0.002).abs() < 1e-15);
     assert_eq!(p.youngs_modulus_pa, Some(100e9));
 }
@@ -210,8 +210,8 @@ fn per_cable_overrides() {
         1,
     );
     let r = load(&text).unwrap();
-    let p0 = r.cables[0].props;
-    let p1 = r.cables[1].props;
+    let p0 = r.cables()[0].props;
+    let p1 = r.cables()[1].props;
     assert!((p0.linear_density_kg_per_m - 640.0 * 0.004f64.powi(2)).abs() < 1e-15);
     assert_eq!(p0.youngs_modulus_pa, Some(30e9));
     assert_eq!(p0.tension_max_n, 50.0);
@@ -223,8 +223,8 @@ fn per_cable_overrides() {
 #[test]
 fn density_without_modulus_is_inextensible() {
     let r = load(&BASE.replace("material = \"steel\"", "linear_density_kg_per_m = 0.05")).unwrap();
-    assert_eq!(r.cables[0].props.youngs_modulus_pa, None);
-    assert_eq!(r.cables[0].props.axial_stiffness_n(), None);
+    assert_eq!(r.cables()[0].props.youngs_modulus_pa, None);
+    assert_eq!(r.cables()[0].props.axial_stiffness_n(), None);
 }
 
 #[test]

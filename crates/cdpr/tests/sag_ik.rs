@@ -35,7 +35,7 @@ fn solve(robot: &Robot, s: IkSettings, pose: [f64; 6]) -> IkReport {
 
 /// A pose in the central region of each spatial built-in, from unit samples.
 fn pose_in(robot: &Robot, s: [f64; 6]) -> [f64; 6] {
-    let (half, z0, z1, ang) = match robot.name.as_str() {
+    let (half, z0, z1, ang) = match robot.name() {
         "tho8" => (1.2, 0.6, 1.6, 0.06),
         "large16" => (4.0, 1.0, 4.0, 0.05),
         _ => unreachable!(),
@@ -114,8 +114,8 @@ proptest! {
         prop_assume!(r.status == IkStatus::Ok);
         prop_assert!(r.equilibrium_residual <= 1e-9, "residual {}", r.equilibrium_residual);
         for c in &r.cables {
-            prop_assert!(c.tension_n >= robot.cables[c.index].props.tension_min_n - 1e-9);
-            prop_assert!(c.tension_n <= robot.cables[c.index].props.tension_max_n + 1e-9);
+            prop_assert!(c.tension_n >= robot.cables()[c.index].props.tension_min_n - 1e-9);
+            prop_assert!(c.tension_n <= robot.cables()[c.index].props.tension_max_n + 1e-9);
         }
         let lengths: Vec<f64> = r.cables.iter().map(|c| c.length_m).collect();
         let fk = sagging_fk(&robot, model, &lengths, &Load::default(), None, &SagFkSettings::default()).unwrap();

@@ -30,7 +30,7 @@ fn quasi_static(
     payload_kg: f64,
     nodes: usize,
 ) -> cdpr::simulation::SimulationReport {
-    let (center, radius) = match robot.name.as_str() {
+    let (center, radius) = match robot.name() {
         "tho8" => ([0.0, 0.0, 1.0], 0.8),
         _ => ([0.0, 0.0, 2.0], 2.5),
     };

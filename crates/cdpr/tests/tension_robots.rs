@@ -212,21 +212,21 @@ fn every_motion_pattern_agrees_with_references() {
                 };
                 let rp = robot_problem_with(&robot, &pose, &load)
                     .ok_or_else(|| TestCaseError::fail("pose rejected"))?;
-                assert_eq!(rp.a.nrows(), robot.motion.dof());
+                assert_eq!(rp.a.nrows(), robot.motion().dof());
                 cross_check(&rp, &mut worst.borrow_mut()).map_err(TestCaseError::fail)?;
                 Ok(())
             },
         );
         eprintln!(
             "{} ({}): {:?}",
-            robot.name,
-            robot.motion.name(),
+            robot.name(),
+            robot.motion().name(),
             worst.borrow()
         );
         if let Err(e) = result {
-            panic!("{} ({}): {e}", robot.name, robot.motion.name());
+            panic!("{} ({}): {e}", robot.name(), robot.motion().name());
         }
         let w = worst.borrow();
-        assert!(w.feasible >= 10, "{}: too few feasible cases", robot.name);
+        assert!(w.feasible >= 10, "{}: too few feasible cases", robot.name());
     }
 }

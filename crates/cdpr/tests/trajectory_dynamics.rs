@@ -83,7 +83,7 @@ fn tensions_balance_the_inertial_wrench_on_a_circle() {
             );
         }
         assert!(node.residual_n < 1e-8);
-        for (t, c) in node.tensions_n.iter().zip(&robot.cables) {
+        for (t, c) in node.tensions_n.iter().zip(robot.cables()) {
             assert!(*t >= c.props.tension_min_n - 1e-9 && *t <= c.props.tension_max_n + 1e-9);
         }
         assert_eq!(node.length_m, node.chord_m);
@@ -152,7 +152,7 @@ fn cable_speeds_and_accelerations_match_finite_differences() {
         ik.chord_m.clone()
     };
     let h = 1e-4;
-    let winch = robot.winch;
+    let winch = robot.winch();
     for node in report.nodes.iter().skip(1).take(traj.samples.len() - 2) {
         let (lm, l0, lp) = (
             chords(node.time_s - h),
@@ -194,7 +194,7 @@ fn winch_angles_follow_the_paid_out_length() {
         .solve(&robot, &traj, &mut ElasticLength);
     assert_eq!(report.cable_model, "elastic");
     assert_eq!(report.home_length_m, report.nodes[0].length_m);
-    let w = robot.winch;
+    let w = robot.winch();
     for node in &report.nodes {
         for i in 0..8 {
             let paid = node.length_m[i] - report.home_length_m[i];
@@ -209,7 +209,7 @@ fn winch_angles_follow_the_paid_out_length() {
                 epsilon = 1e-11
             );
             // Elastic: L0 = L_s / (1 + τ/EA), shorter than the chord.
-            let ea = robot.cables[i].props.axial_stiffness_n().unwrap();
+            let ea = robot.cables()[i].props.axial_stiffness_n().unwrap();
             assert_relative_eq!(
                 node.length_m[i],
                 node.chord_m[i] / (1.0 + node.tensions_n[i] / ea),
@@ -368,7 +368,7 @@ fn planar_robot_on_a_vertical_circle() {
         ik.compute(&robot, &sample.pose).unwrap();
         let supplied = &ik.structure * DVector::from_column_slice(&node.tensions_n);
         let req = node.cable_wrench;
-        for (r, &k) in robot.motion.rows().iter().enumerate() {
+        for (r, &k) in robot.motion().rows().iter().enumerate() {
             assert!((supplied[r] - req[k]).abs() < 1e-8);
         }
         assert_eq!(supplied.len(), 3);

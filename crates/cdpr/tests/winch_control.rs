@@ -239,7 +239,7 @@ fn winches_track_the_inverse_dynamics_references_of_a_circle() {
         .unwrap()
         .solve(&robot, &traj, &mut StraightLength);
     assert_eq!(report.failed_nodes, 0);
-    let w = robot.winch;
+    let w = robot.winch();
     let mut winches = [WinchState::at_rest(0.0); 8];
     let mut worst: f64 = 0.0;
     let mut travel: f64 = 0.0;

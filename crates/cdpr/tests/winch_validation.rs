@@ -50,8 +50,8 @@ fn assert_err(table: &str, needles: &[&str]) {
 #[test]
 fn absent_table_gives_documented_defaults() {
     let r = Robot::from_toml(BASE, "w.toml").unwrap();
-    let w = r.winch;
-    assert_eq!(w, Winch::default());
+    let w = r.winch();
+    assert_eq!(w, &Winch::default());
     assert_eq!(w.drum_radius_m, 0.05);
     assert_eq!(w.gear_ratio, 10.0);
     assert_eq!(w.inertia_kg_m2, 1e-3);
@@ -69,14 +69,14 @@ fn absent_table_gives_documented_defaults() {
 #[test]
 fn builtins_use_defaults() {
     for name in builtin_names() {
-        assert_eq!(builtin(name).unwrap().winch, Winch::default(), "{name}");
+        assert_eq!(builtin(name).unwrap().winch(), &Winch::default(), "{name}");
     }
 }
 
 #[test]
 fn empty_table_gives_defaults() {
     let r = Robot::from_toml(&with_winch(""), "w.toml").unwrap();
-    assert_eq!(r.winch, Winch::default());
+    assert_eq!(r.winch(), &Winch::default());
 }
 
 #[test]
@@ -88,7 +88,7 @@ fn given_values_are_used_and_round_trip() {
          torque_limit_n_m = 8.0\nfeedforward_friction = false",
     );
     let r = Robot::from_toml(&text, "w.toml").unwrap();
-    let w = r.winch;
+    let w = r.winch();
     assert_eq!(w.drum_radius_m, 0.04);
     assert_eq!(w.gear_ratio, 5.0);
     assert_eq!(w.inertia_kg_m2, 2e-3);

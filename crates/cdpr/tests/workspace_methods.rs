@@ -25,7 +25,7 @@ fn random_pose(rng: &mut Rng, robot: &Robot) -> Pose {
         rng.range(-0.3, 0.3),
         rng.range(-0.3, 0.3),
     ];
-    let rows = robot.motion.rows();
+    let rows = robot.motion().rows();
     let v: Vec<f64> = (0..6)
         .map(|k| if rows.contains(&k) { raw[k] } else { 0.0 })
         .collect();
@@ -131,7 +131,7 @@ fn wfw_methods_agree_on_random_robots_and_boxes() {
                     "{motion} m={m} {pose:?}: {hp_td:?} {lp:?}"
                 );
                 let (a, w) = statics(&robot, &pose, &Load::default());
-                let reduced: Vec<f64> = robot.motion.rows().iter().map(|&k| half[k]).collect();
+                let reduced: Vec<f64> = robot.motion().rows().iter().map(|&k| half[k]).collect();
                 let reference = reference_box_feasible(&a, &w, &reduced, &tmin, &tmax);
                 assert_eq!(
                     hp_td.feasible, reference,
@@ -256,7 +256,7 @@ fn wcw_is_inside_the_wfw_of_huge_bounds_and_boxes_shrink_the_wfw() {
         for trial in 0..4 {
             let base = random_robot(&mut rng, motion, n + 1 + trial % 3);
             let cables: Vec<([f64; 3], [f64; 3])> = base
-                .cables
+                .cables()
                 .iter()
                 .map(|c| (c.anchor_m.into(), c.attachment_m.into()))
                 .collect();

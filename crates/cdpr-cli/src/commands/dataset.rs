@@ -180,7 +180,7 @@ fn cspa(a: &CspaDatasetArgs) -> Result<(), CliError> {
     writeln!(
         f,
         "# cdpr dataset cspa robot={} tension={} tension_ref={reference} box={} samples={} seed={} truth=catenary",
-        robot.name,
+        robot.name(),
         tension.method.name(),
         box_text(&pose_box),
         a.samples,

@@ -71,7 +71,7 @@ pub fn run(a: &FkArgs) -> Result<(), CliError> {
     if lengths.len() != robot.cable_count() {
         return Err(usage(format!(
             "--lengths: robot {} has {} cables, got {} lengths",
-            robot.name,
+            robot.name(),
             robot.cable_count(),
             lengths.len()
         )));

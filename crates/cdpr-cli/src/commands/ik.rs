@@ -81,14 +81,15 @@ pub fn parse_surrogate(
                 return Err(usage(format!(
                     "--cable cspa:{file}: the model has {} cables, robot `{}` has {}",
                     m.cable_count(),
-                    robot.name,
+                    robot.name(),
                     robot.cable_count()
                 )));
             }
-            if m.robot != robot.name {
+            if m.robot != robot.name() {
                 return Err(usage(format!(
                     "--cable cspa:{file}: the model was trained for robot `{}`, not `{}`",
-                    m.robot, robot.name
+                    m.robot,
+                    robot.name()
                 )));
             }
             if m.tension != *tension {

@@ -14,7 +14,7 @@ pub fn run() -> Result<(), CliError> {
         let r =
             builtin(name).ok_or_else(|| CliError::Internal(format!("built-in {name} missing")))?;
         let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-        for c in &r.cables {
+        for c in r.cables() {
             for k in 0..3 {
                 lo[k] = lo[k].min(c.anchor_m[k]);
                 hi[k] = hi[k].max(c.anchor_m[k]);
@@ -23,10 +23,10 @@ pub fn run() -> Result<(), CliError> {
         let dims = format!("{} x {} x {}", hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
         println!(
             "{:<10} {:<6} {:>6}  {:>8}  {:<22}",
-            r.name,
-            r.motion.name(),
+            r.name(),
+            r.motion().name(),
             r.cable_count(),
-            r.platform.mass_kg,
+            r.platform().mass_kg,
             dims
         );
     }

@@ -165,17 +165,17 @@ fn source(a: &SagArgs, has_diameter_column: bool) -> Result<Source, CliError> {
     let g = positive("--gravity-m-s2", a.gravity_m_s2)?;
     if let Some(r) = &a.robot {
         let robot = cdpr::model::load_robot(r)?;
-        let c = robot.cables.get(a.cable_index).ok_or_else(|| {
+        let c = robot.cables().get(a.cable_index).ok_or_else(|| {
             usage(format!(
                 "--cable-index: robot {} has {} cables, got index {}",
-                robot.name,
+                robot.name(),
                 robot.cable_count(),
                 a.cable_index
             ))
         })?;
         return Ok(Source::Fixed(CableParams::from_properties(
             &c.props,
-            &robot.gravity_m_s2,
+            robot.gravity_m_s2(),
         )));
     }
     if a.diameter_m.is_some() || a.linear_density_kg_per_m.is_some() {

@@ -217,7 +217,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
     }
     eprintln!(
         "simulate {} ({} plant, tension {}, payload {} kg): {} nodes over {:.3} s, {:.3} m; position error:",
-        robot.name,
+        robot.name(),
         report.mode,
         report.tension_method,
         settings.load.payload_kg,

@@ -469,7 +469,7 @@ fn print_summary(
     writeln!(
         out,
         "robot {}  criterion {}  method {}  margin: {}  cable {}",
-        robot.name,
+        robot.name(),
         settings.criterion.name(),
         method,
         margin,

@@ -172,7 +172,7 @@ fn run_robot(
         progress(base + share * (k + 1) as f64 / 5.0);
     }
     let wall = robot
-        .cables
+        .cables()
         .iter()
         .map(|c| c.anchor_m.x.abs())
         .fold(0.0, f64::max);

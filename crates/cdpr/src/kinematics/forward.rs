@@ -66,27 +66,27 @@ pub struct FkSolution {
 pub fn default_guess(robot: &Robot, lengths_m: &[f64]) -> Pose {
     let m = robot.cable_count() as f64;
     let mut c = robot
-        .cables
+        .cables()
         .iter()
         .map(|c| c.anchor_m)
         .sum::<Vector3<f64>>()
         / m;
     let zmin = robot
-        .cables
+        .cables()
         .iter()
         .map(|c| c.anchor_m.z)
         .fold(f64::INFINITY, f64::min);
     let zmax = robot
-        .cables
+        .cables()
         .iter()
         .map(|c| c.anchor_m.z)
         .fold(f64::NEG_INFINITY, f64::max);
-    if zmax - zmin < 1e-9 && robot.motion.rows().contains(&2) {
+    if zmax - zmin < 1e-9 && robot.motion().rows().contains(&2) {
         let mean_len = lengths_m.iter().sum::<f64>() / m;
         c.z -= 0.7 * mean_len;
     }
     let mut a = [c.x, c.y, c.z, 0.0, 0.0, 0.0];
-    let rows = robot.motion.rows();
+    let rows = robot.motion().rows();
     for (k, v) in a.iter_mut().enumerate() {
         if !rows.contains(&k) {
             *v = 0.0;
@@ -118,8 +118,8 @@ fn residuals(
         skew(Vector3::z()) * rot,
     ];
     let p = Vector3::new(q[0], q[1], q[2]);
-    let rows = robot.motion.rows();
-    for (i, c) in robot.cables.iter().enumerate() {
+    let rows = robot.motion().rows();
+    for (i, c) in robot.cables().iter().enumerate() {
         let l = c.anchor_m - p - rot * c.attachment_m;
         let len = l.norm().max(1e-300);
         let u = l / len;
@@ -164,7 +164,7 @@ pub fn forward_kinematics(
         }
         None => default_guess(robot, lengths_m),
     };
-    let rows = robot.motion.rows();
+    let rows = robot.motion().rows();
     let n = rows.len();
     let mut q = start.to_array();
     let mut r = DVector::zeros(m);

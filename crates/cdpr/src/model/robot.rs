@@ -62,21 +62,17 @@ pub struct Platform {
 }
 
 /// A validated robot: never half-valid. Build with [`Robot::from_spec`] or
-/// [`crate::model::load_robot`].
+/// [`crate::model::load_robot`]. The fields are private: a robot is changed by editing its
+/// [`RobotSpec`] ([`Robot::spec`]) and validating again, so [`Robot::to_toml`] always writes
+/// the robot that is in use.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Robot {
-    /// Name.
-    pub name: String,
-    /// Motion pattern.
-    pub motion: Motion,
-    /// Gravity, m/s², base frame.
-    pub gravity_m_s2: Vector3<f64>,
-    /// The platform.
-    pub platform: Platform,
-    /// The cables (at least `motion.dof()`).
-    pub cables: Vec<Cable>,
-    /// Winch and joint-controller parameters (`[winch]`, defaults where absent).
-    pub winch: Winch,
+    pub(super) name: String,
+    pub(super) motion: Motion,
+    pub(super) gravity_m_s2: Vector3<f64>,
+    pub(super) platform: Platform,
+    pub(super) cables: Vec<Cable>,
+    pub(super) winch: Winch,
     pub(super) spec: RobotSpec,
 }
 
@@ -91,7 +87,38 @@ impl Robot {
         Robot::from_spec(RobotSpec::from_toml(text, file)?, file)
     }
 
-    /// The spec this robot was built from.
+    /// Name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Motion pattern.
+    pub fn motion(&self) -> Motion {
+        self.motion
+    }
+
+    /// Gravity, m/s², base frame.
+    pub fn gravity_m_s2(&self) -> &Vector3<f64> {
+        &self.gravity_m_s2
+    }
+
+    /// The platform.
+    pub fn platform(&self) -> &Platform {
+        &self.platform
+    }
+
+    /// The cables (at least `motion().dof()`).
+    pub fn cables(&self) -> &[Cable] {
+        &self.cables
+    }
+
+    /// Winch and joint-controller parameters (`[winch]`, defaults where absent).
+    pub fn winch(&self) -> &Winch {
+        &self.winch
+    }
+
+    /// The spec this robot was built from (edit a clone and validate it again with
+    /// [`Robot::from_spec`] to change the robot).
     pub fn spec(&self) -> &RobotSpec {
         &self.spec
     }

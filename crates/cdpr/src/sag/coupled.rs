@@ -127,7 +127,7 @@ impl CoupledSolver {
         cables: &mut [CableSolution],
     ) -> CoupledOutcome {
         let m = robot.cable_count();
-        let rows = robot.motion.rows();
+        let rows = robot.motion().rows();
         let mut outcome = CoupledOutcome {
             status: CoupledStatus::Infeasible,
             iterations: 0,

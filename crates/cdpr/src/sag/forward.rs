@@ -87,11 +87,11 @@ impl Evaluator<'_> {
         let w6: Vector6<f64> = external_wrench(self.robot, &self.ik.rotation, self.load);
         let mut total = w6;
         let mut cables = Vec::with_capacity(self.lengths.len());
-        for (i, c) in self.robot.cables.iter().enumerate() {
+        for (i, c) in self.robot.cables().iter().enumerate() {
             let plane = CablePlane::new(
                 &c.anchor_m,
                 &self.ik.platform_point_m[i],
-                &self.robot.gravity_m_s2,
+                self.robot.gravity_m_s2(),
             )?;
             let sol = match &self.warm[i] {
                 Some(s) => {
@@ -111,7 +111,7 @@ impl Evaluator<'_> {
             }
             cables.push(sol);
         }
-        let rows = self.robot.motion.rows();
+        let rows = self.robot.motion().rows();
         Some((
             DVector::from_iterator(rows.len(), rows.iter().map(|&k| total[k])),
             cables,
@@ -139,7 +139,7 @@ pub fn sagging_fk(
             cables: Vec::new(),
         });
     }
-    let rows = robot.motion.rows();
+    let rows = robot.motion().rows();
     let mut ev = Evaluator {
         robot,
         load,
@@ -270,14 +270,14 @@ fn analytic_jacobian(
     let e = euler_rate_matrix(&pose.angles_rad);
     let cols: [Vector3<f64>; 3] = [e.column(0).into(), e.column(1).into(), e.column(2).into()];
     let mut full = Matrix6::<f64>::zeros();
-    for (i, c) in robot.cables.iter().enumerate() {
+    for (i, c) in robot.cables().iter().enumerate() {
         let sol = cables.get(i)?;
         let rb = rot * c.attachment_m;
         let k = match sol.status {
             CableStatus::Slack => Matrix3::zeros(),
             CableStatus::Converged => {
                 let plane =
-                    CablePlane::new(&c.anchor_m, &(pose.position_m + rb), &robot.gravity_m_s2)?;
+                    CablePlane::new(&c.anchor_m, &(pose.position_m + rb), robot.gravity_m_s2())?;
                 if plane.x_m <= 1e-9 * plane.chord_m() {
                     return None;
                 }
@@ -309,8 +309,8 @@ fn analytic_jacobian(
         }
     }
     // The platform weight's moment (R c) × m g turns with the platform.
-    let fg = robot.platform.mass_kg * robot.gravity_m_s2;
-    let rc = rot * robot.platform.com_m;
+    let fg = robot.platform().mass_kg * robot.gravity_m_s2();
+    let rc = rot * robot.platform().com_m;
     for (j, ej) in cols.iter().enumerate() {
         let dm = ej.cross(&rc).cross(&fg);
         for r in 0..3 {
@@ -333,7 +333,7 @@ fn plane_force(
     if sol.status == CableStatus::Slack {
         return Some(Vector3::zeros());
     }
-    let plane = CablePlane::new(&c.anchor_m, &(pose.position_m + rb), &robot.gravity_m_s2)?;
+    let plane = CablePlane::new(&c.anchor_m, &(pose.position_m + rb), robot.gravity_m_s2())?;
     Some(plane.force_on_platform(sol.h_n, sol.v_n))
 }
 

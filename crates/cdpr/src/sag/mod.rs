@@ -46,12 +46,12 @@ impl Coupling {
 /// One [`CableSolver`] per cable of `robot` with `model`.
 pub fn cable_solvers(robot: &Robot, model: CableModel) -> Vec<CableSolver> {
     robot
-        .cables
+        .cables()
         .iter()
         .map(|c| {
             CableSolver::new(
                 model,
-                CableParams::from_properties(&c.props, &robot.gravity_m_s2),
+                CableParams::from_properties(&c.props, robot.gravity_m_s2()),
             )
         })
         .collect()
@@ -75,7 +75,7 @@ pub fn equilibrium_residual(
         }
     }
     robot
-        .motion
+        .motion()
         .rows()
         .iter()
         .map(|&k| total[k] * total[k])

@@ -169,7 +169,7 @@ pub fn inverse_dynamics_with(
             .map(|n| n.length_m.clone())
             .unwrap_or_else(|| vec![f64::NAN; m])
     });
-    let (r, gear) = (robot.winch.drum_radius_m, robot.winch.gear_ratio);
+    let (r, gear) = (robot.winch().drum_radius_m, robot.winch().gear_ratio);
     for node in &mut report.nodes {
         node.drum_angle_rad = (0..m).map(|i| (node.length_m[i] - home[i]) / r).collect();
         node.motor_angle_rad = node.drum_angle_rad.iter().map(|d| gear * d).collect();

@@ -47,10 +47,10 @@ impl CablePlant {
     ) -> Option<Vector6<f64>> {
         let rot = state.rotation();
         let mut total = external_wrench(robot, &rot, load);
-        for (i, c) in robot.cables.iter().enumerate() {
+        for (i, c) in robot.cables().iter().enumerate() {
             let rb = rot * c.attachment_m;
             let point = state.position_m + rb;
-            let plane = CablePlane::new(&c.anchor_m, &point, &robot.gravity_m_s2)?;
+            let plane = CablePlane::new(&c.anchor_m, &point, robot.gravity_m_s2())?;
             let sol = match &self.warm[i] {
                 Some(w) => self.solvers[i].solve_length_warm(plane.x_m, plane.z_m, lengths_m[i], w),
                 None => self.solvers[i].solve_length(plane.x_m, plane.z_m, lengths_m[i]),
@@ -177,7 +177,7 @@ pub(super) fn run(
     let dt = settings.step_s;
     let load = &settings.load;
     let body = RigidBody::for_robot(robot, load);
-    let winch = robot.winch;
+    let winch = robot.winch();
     let mut out = Vec::with_capacity(nodes.samples.len());
     // Grid points 0..=steps plus one beyond for the reference differences.
     let plan = plan(robot, path, settings, &body, steps + 2);
@@ -287,7 +287,7 @@ pub(super) fn run(
             paid[i] = home[i] + w.paid_out_m(&winch);
         }
         let mut failed = false;
-        let stepped = body.rk4_step(robot.motion, &state, t, dt, &mut |ts, s| {
+        let stepped = body.rk4_step(robot.motion(), &state, t, dt, &mut |ts, s| {
             let f = ((ts - t) / dt).clamp(0.0, 1.0);
             let lengths = lerp(&before, &paid, f);
             plant.wrench(robot, load, s, &lengths).unwrap_or_else(|| {

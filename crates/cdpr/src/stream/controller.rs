@@ -221,7 +221,7 @@ impl<S: CommandSolver> StreamController<S> {
             .pose_limits
             .unwrap_or_else(|| PoseLimits::for_robot(robot));
         let mut in_pattern = [false; 6];
-        for &k in robot.motion.rows() {
+        for &k in robot.motion().rows() {
             in_pattern[k] = true;
         }
         StreamController {

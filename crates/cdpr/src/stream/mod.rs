@@ -110,7 +110,7 @@ impl PoseLimits {
     pub fn for_robot(robot: &Robot) -> PoseLimits {
         let mut lo = Vector3::repeat(f64::INFINITY);
         let mut hi = Vector3::repeat(f64::NEG_INFINITY);
-        for c in &robot.cables {
+        for c in robot.cables() {
             lo = lo.inf(&c.anchor_m);
             hi = hi.sup(&c.anchor_m);
         }

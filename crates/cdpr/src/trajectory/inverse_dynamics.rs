@@ -272,7 +272,7 @@ impl InverseDynamics {
         }
         Ok(InverseDynamics {
             body: RigidBody::for_robot(robot, &settings.load),
-            winch: robot.winch,
+            winch: *robot.winch(),
             ik: StraightIk::new(robot),
             solver: TensionSolver::new(settings.tension.clone(), n, m),
             solution: TensionSolution::new(m),
@@ -404,12 +404,12 @@ impl InverseDynamics {
             node.motor_accel_rad_s2[i] = k * node.chord_accel_m_s2[i];
             let geometry = CableGeometry {
                 index: i,
-                anchor_m: robot.cables[i].anchor_m,
+                anchor_m: robot.cables()[i].anchor_m,
                 platform_point_m: self.ik.platform_point_m[i],
                 chord_m: chord,
                 unit: u,
-                props: &robot.cables[i].props,
-                gravity_m_s2: robot.gravity_m_s2,
+                props: &robot.cables()[i].props,
+                gravity_m_s2: *robot.gravity_m_s2(),
             };
             match model.unstrained_length_m(&geometry, node.tensions_n[i]) {
                 Some(l0) => node.length_m[i] = l0,

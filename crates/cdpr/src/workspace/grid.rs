@@ -157,7 +157,7 @@ impl WorkspaceGrid {
     /// Checks the axes (finite, ordered, counts) and that components the robot's motion
     /// pattern lacks are fixed at 0.
     pub fn check_for(&self, robot: &Robot) -> Result<(), WorkspaceError> {
-        let rows = robot.motion.rows();
+        let rows = robot.motion().rows();
         for (k, a) in self.axes.iter().enumerate() {
             a.check(POSE_COMPONENTS[k])?;
             if !rows.contains(&k) && (a.start != 0.0 || a.end != 0.0) {
@@ -165,7 +165,7 @@ impl WorkspaceGrid {
                     axis: POSE_COMPONENTS[k],
                     reason: format!(
                         "must be 0 for motion pattern {} (got {}:{}:{})",
-                        robot.motion.name(),
+                        robot.motion().name(),
                         a.start,
                         a.end,
                         a.count

@@ -297,7 +297,7 @@ impl WorkspaceEvaluator {
                     wrenches.half_widths
                 )));
             }
-            for (r, &k) in robot.motion.rows().iter().enumerate() {
+            for (r, &k) in robot.motion().rows().iter().enumerate() {
                 half_widths[r] = wrenches.half_widths[k];
             }
             if settings.method == Method::LinearProgram

@@ -134,8 +134,8 @@ impl SagState {
         (tmin, tmax): (&[f64], &[f64]),
     ) -> PointResult {
         self.planes.clear();
-        for (i, c) in robot.cables.iter().enumerate() {
-            match CablePlane::new(&c.anchor_m, &ik.platform_point_m[i], &robot.gravity_m_s2) {
+        for (i, c) in robot.cables().iter().enumerate() {
+            match CablePlane::new(&c.anchor_m, &ik.platform_point_m[i], robot.gravity_m_s2()) {
                 Some(p) => self.planes.push(p),
                 None => {
                     return PointResult {
@@ -145,7 +145,7 @@ impl SagState {
                 }
             }
         }
-        let rows = robot.motion.rows();
+        let rows = robot.motion().rows();
         let n = w.len();
         let mut active = [0usize; 6];
         let mut count = 0;

@@ -138,7 +138,7 @@ pub fn lp_feasible(a: &DMatrix<f64>, b: &[f64], lo: &[f64], hi: &[f64]) -> bool 
 pub fn perturbed_tho8(rng: &mut Rng, motion: &str) -> Robot {
     let tho8 = cdpr::model::builtin("tho8").unwrap();
     let cables: Vec<([f64; 3], [f64; 3])> = tho8
-        .cables
+        .cables()
         .iter()
         .map(|c| {
             let a = c.anchor_m * 0.8;

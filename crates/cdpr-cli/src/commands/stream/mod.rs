@@ -275,7 +275,7 @@ pub fn run(a: &StreamArgs) -> Result<(), CliError> {
     };
     let what = format!(
         "{} with {} + {} cables, max cable speed {} m/s, watchdog {} ms",
-        robot.name,
+        robot.name(),
         a.tension.tension.name(),
         a.cable,
         a.max_cable_speed_m_s,

@@ -114,7 +114,8 @@ pub fn load_from(payload_kg: f64, wrench: Option<&str>) -> Result<Load, CliError
 }
 
 fn parse_method(s: &str) -> Result<TensionMethod, String> {
-    TensionMethod::from_name(s)
+    s.parse::<TensionMethod>()
+        .ok()
         .ok_or_else(|| format!("unknown tension method `{s}` (expected dsa, qpa, cf, fcdf or icf)"))
 }
 

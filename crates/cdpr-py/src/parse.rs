@@ -17,7 +17,7 @@ pub type ArgResult<T> = Result<T, String>;
 
 /// `--tension` (clap's value parser message of the CLI, prefixed with the flag).
 pub fn tension_method(s: &str) -> ArgResult<TensionMethod> {
-    TensionMethod::from_name(s).ok_or_else(|| {
+    s.parse::<TensionMethod>().ok().ok_or_else(|| {
         format!("--tension: unknown tension method `{s}` (expected dsa, qpa, cf, fcdf or icf)")
     })
 }
@@ -63,7 +63,7 @@ pub fn tension_settings(method: &str, reference: RefArg, m: usize) -> ArgResult<
 
 /// `--cable` of `ik` and `fk`.
 pub fn cable_model(s: &str) -> ArgResult<CableModel> {
-    CableModel::from_name(s).ok_or_else(|| {
+    s.parse::<CableModel>().ok().ok_or_else(|| {
         format!(
             "--cable: unknown cable model `{s}` (expected straight, elastic, catenary, elastic-catenary, icspa:FILE or cspa:FILE)"
         )
@@ -138,7 +138,7 @@ pub fn check_surrogate_use(
 
 /// `--model` of `sag`.
 pub fn sag_model(s: &str) -> ArgResult<CableModel> {
-    CableModel::from_name(s).ok_or_else(|| {
+    s.parse::<CableModel>().ok().ok_or_else(|| {
         format!(
             "--model: unknown cable model `{s}` (expected straight, elastic, catenary or elastic-catenary)"
         )
@@ -147,13 +147,15 @@ pub fn sag_model(s: &str) -> ArgResult<CableModel> {
 
 /// `--coupling`.
 pub fn coupling(s: &str) -> ArgResult<Coupling> {
-    Coupling::from_name(s)
+    s.parse::<Coupling>()
+        .ok()
         .ok_or_else(|| format!("--coupling: unknown value `{s}` (expected decoupled or coupled)"))
 }
 
 /// `--material`.
 pub fn material(s: &str) -> ArgResult<Material> {
-    Material::from_name(s)
+    s.parse::<Material>()
+        .ok()
         .ok_or_else(|| format!("--material: unknown material `{s}` (expected steel or dyneema)"))
 }
 

@@ -75,7 +75,7 @@ impl Robot {
     /// Robot name.
     #[getter]
     fn name(&self) -> &str {
-        &self.inner.name()
+        self.inner.name()
     }
 
     /// Motion pattern: `3R3T`, `2R3T`, `3T`, `1R2T` or `2T`.

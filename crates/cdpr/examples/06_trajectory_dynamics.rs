@@ -79,7 +79,7 @@ fn main() {
     for node in &report.nodes {
         for (i, s) in states.iter_mut().enumerate() {
             let tau = node.tensions_n[i];
-            let out = s.step(&winch, &node.winch_reference(i), tau, tau, period);
+            let out = s.step(winch, &node.winch_reference(i), tau, tau, period);
             worst = worst.max(winch.paid_out_m(out.error_rad.abs()));
             peak_torque = peak_torque.max(out.torque_n_m.abs());
         }

@@ -79,26 +79,15 @@ impl IkSettings {
     }
 }
 
-/// Per-pose outcome.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum IkStatus {
-    /// Tensions within bounds, cable lengths computed.
-    Ok,
-    /// No tension distribution within bounds (or the cable model cannot hold the pose).
-    Infeasible,
-    /// The pose (or row) is invalid.
-    Error,
-}
-
-impl IkStatus {
-    /// `ok`, `infeasible`, `error` (the JSON value).
-    pub fn name(self) -> &'static str {
-        match self {
-            IkStatus::Ok => "ok",
-            IkStatus::Infeasible => "infeasible",
-            IkStatus::Error => "error",
-        }
+crate::named_enum! {
+    /// Per-pose outcome.
+    pub enum IkStatus: "status", success = Ok {
+        /// Tensions within bounds, cable lengths computed.
+        Ok = "ok",
+        /// No tension distribution within bounds (or the cable model cannot hold the pose).
+        Infeasible = "infeasible",
+        /// The pose (or row) is invalid.
+        Error = "error",
     }
 }
 

@@ -16,6 +16,7 @@ pub mod stream;
 pub mod surrogate;
 pub mod tension;
 pub mod trajectory;
+pub mod vocab;
 pub mod workspace;
 
 pub use error::{ModelError, PoseError, TrajectoryError};

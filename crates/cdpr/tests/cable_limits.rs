@@ -10,13 +10,13 @@ fn steel5() -> CableParams {
 #[test]
 fn names_round_trip() {
     for m in CableModel::ALL {
-        assert_eq!(CableModel::from_name(m.name()), Some(m));
+        assert_eq!(m.name().parse::<CableModel>().ok(), Some(m));
     }
     assert_eq!(
-        CableModel::from_name("elastic-catenary"),
+        ("elastic-catenary").parse::<CableModel>().ok(),
         Some(CableModel::ElasticCatenary)
     );
-    assert_eq!(CableModel::from_name("irvine"), None);
+    assert_eq!(("irvine").parse::<CableModel>().ok(), None);
 }
 
 #[test]

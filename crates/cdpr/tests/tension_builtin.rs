@@ -425,10 +425,10 @@ fn solver_resizes_for_other_dimensions_and_keeps_out_length() {
 #[test]
 fn names_round_trip() {
     for m in TensionMethod::ALL {
-        assert_eq!(TensionMethod::from_name(m.name()), Some(m));
+        assert_eq!(m.name().parse::<TensionMethod>().ok(), Some(m));
     }
     assert_eq!(
-        TensionMethod::from_name("fcdf"),
+        ("fcdf").parse::<TensionMethod>().ok(),
         Some(TensionMethod::ClosedForm)
     );
     assert_eq!(TensionStatus::InvalidInput.name(), "invalid_input");

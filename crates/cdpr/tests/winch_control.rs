@@ -247,7 +247,7 @@ fn winches_track_the_inverse_dynamics_references_of_a_circle() {
         for (i, s) in winches.iter_mut().enumerate() {
             let r = node.winch_reference(i);
             // The plant sees the planned tension (ideal cable); e is measured before the step.
-            let out = s.step(&w, &r, node.tensions_n[i], node.tensions_n[i], period);
+            let out = s.step(w, &r, node.tensions_n[i], node.tensions_n[i], period);
             worst = worst.max(w.paid_out_m(out.error_rad.abs()));
             travel = travel.max(w.paid_out_m(r.angle_rad.abs()));
         }

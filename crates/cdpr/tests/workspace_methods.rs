@@ -82,7 +82,7 @@ fn wfw_methods_agree_on_random_robots_and_boxes() {
     let mut rng = Rng(0x5eed_1234_abcd_0001);
     let mut counts = [[0usize; 2]; 5];
     for (p, motion) in PATTERNS.iter().enumerate() {
-        let n = Motion::from_name(motion).unwrap().dof();
+        let n = motion.parse::<Motion>().ok().unwrap().dof();
         for trial in 0..6 {
             let m = n + trial % 4;
             let robot = if n >= 5 && trial % 2 == 0 {
@@ -163,7 +163,7 @@ fn wfw_methods_agree_on_random_robots_and_boxes() {
 fn gravity_tension_distance_matches_the_reference_lp() {
     let mut rng = Rng(0x0dd_ba11_2024);
     for motion in PATTERNS {
-        let n = Motion::from_name(motion).unwrap().dof();
+        let n = motion.parse::<Motion>().ok().unwrap().dof();
         for trial in 0..5 {
             let robot = random_robot(&mut rng, motion, n + 1 + trial % 3);
             let (tmin, tmax) = (robot.tension_min_n(), robot.tension_max_n());
@@ -201,7 +201,7 @@ fn wcw_margin_matches_both_lps() {
     let mut rng = Rng(0xc105_ed00_0003);
     let mut wcw_seen = 0;
     for motion in PATTERNS {
-        let n = Motion::from_name(motion).unwrap().dof();
+        let n = motion.parse::<Motion>().ok().unwrap().dof();
         for trial in 0..6 {
             let robot = random_robot(&mut rng, motion, n + 1 + trial % 3);
             let m = robot.cable_count();
@@ -252,7 +252,7 @@ fn wcw_margin_matches_both_lps() {
 fn wcw_is_inside_the_wfw_of_huge_bounds_and_boxes_shrink_the_wfw() {
     let mut rng = Rng(0x7e1a_7105);
     for motion in PATTERNS {
-        let n = Motion::from_name(motion).unwrap().dof();
+        let n = motion.parse::<Motion>().ok().unwrap().dof();
         for trial in 0..4 {
             let base = random_robot(&mut rng, motion, n + 1 + trial % 3);
             let cables: Vec<([f64; 3], [f64; 3])> = base

@@ -168,7 +168,7 @@ pub fn run_cmd(a: &ExperimentArgs) -> Result<(), CliError> {
     let scenarios: Vec<Scenario> = if a.name == "all" {
         Scenario::ALL.to_vec()
     } else {
-        vec![Scenario::from_name(&a.name).ok_or_else(|| {
+        vec![a.name.parse::<Scenario>().ok().ok_or_else(|| {
             let names: Vec<&str> = Scenario::ALL.iter().map(|s| s.name()).collect();
             usage(format!(
                 "unknown experiment `{}` (expected {} or all)",

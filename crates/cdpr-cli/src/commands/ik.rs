@@ -41,7 +41,7 @@ pub struct IkArgs {
 
 /// Parses `--cable`.
 pub fn parse_cable(s: &str) -> Result<CableModel, CliError> {
-    CableModel::from_name(s).ok_or_else(|| {
+    s.parse::<CableModel>().ok().ok_or_else(|| {
         usage(format!(
             "--cable: unknown cable model `{s}` (expected straight, elastic, catenary, elastic-catenary, icspa:FILE or cspa:FILE)"
         ))
@@ -50,7 +50,7 @@ pub fn parse_cable(s: &str) -> Result<CableModel, CliError> {
 
 /// Parses `--coupling`.
 pub fn parse_coupling(s: &str) -> Result<Coupling, CliError> {
-    Coupling::from_name(s).ok_or_else(|| {
+    s.parse::<Coupling>().ok().ok_or_else(|| {
         usage(format!(
             "--coupling: unknown value `{s}` (expected decoupled or coupled)"
         ))

@@ -153,7 +153,7 @@ fn positive(flag: &str, v: f64) -> Result<f64, CliError> {
 }
 
 fn material(a: &SagArgs) -> Result<Material, CliError> {
-    Material::from_name(&a.material).ok_or_else(|| {
+    a.material.parse::<Material>().ok().ok_or_else(|| {
         usage(format!(
             "--material: unknown material `{}` (expected steel or dyneema)",
             a.material
@@ -217,7 +217,7 @@ fn solve(model: CableModel, params: CableParams, x: f64, z: f64, t: f64) -> SagR
 
 /// Runs `cdpr sag`.
 pub fn run(a: &SagArgs) -> Result<(), CliError> {
-    let model = CableModel::from_name(&a.model).ok_or_else(|| {
+    let model = a.model.parse::<CableModel>().ok().ok_or_else(|| {
         usage(format!(
             "--model: unknown cable model `{}` (expected straight, elastic, catenary or elastic-catenary)",
             a.model

@@ -77,7 +77,7 @@ pub fn parse_compensation(s: &str) -> Result<(Compensation, Option<Arc<SagPredic
             return Ok((Compensation::Trda, Some(Arc::new(model))));
         }
     }
-    let c = Compensation::from_name(s).ok_or_else(|| {
+    let c = s.parse::<Compensation>().ok().ok_or_else(|| {
         usage(format!(
             "--compensation: unknown value `{s}` (expected none, trda, elastic-trda, coupled, \
              icspa:FILE or cspa:FILE)"

@@ -173,7 +173,7 @@ pub fn cspa_metadata(path: &Path) -> Result<(String, TensionSettings, PoseBox), 
     };
     let robot = get("robot")?;
     let method = get("tension")?;
-    let method = TensionMethod::from_name(&method).ok_or_else(|| {
+    let method = method.parse::<TensionMethod>().ok().ok_or_else(|| {
         usage(format!(
             "{}: unknown tension method `{method}`",
             path.display()

@@ -61,28 +61,17 @@ impl Default for DoglegSettings {
     }
 }
 
-/// Outcome of [`solve`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum DoglegStatus {
-    /// `‖F‖∞ ≤ ftol`.
-    Converged,
-    /// The evaluation budget ran out.
-    MaxIterations,
-    /// The iteration stalled (see the module docs): typically no root nearby.
-    NotProgressing,
-    /// The system cannot be evaluated at the starting point.
-    EvaluationFailed,
-}
-
-impl DoglegStatus {
-    /// `converged`, `max_iterations`, `not_progressing`, `evaluation_failed`.
-    pub fn name(self) -> &'static str {
-        match self {
-            DoglegStatus::Converged => "converged",
-            DoglegStatus::MaxIterations => "max_iterations",
-            DoglegStatus::NotProgressing => "not_progressing",
-            DoglegStatus::EvaluationFailed => "evaluation_failed",
-        }
+crate::named_enum! {
+    /// Outcome of [`solve`].
+    pub enum DoglegStatus: "dogleg status", success = Converged {
+        /// `‖F‖∞ ≤ ftol`.
+        Converged = "converged",
+        /// The evaluation budget ran out.
+        MaxIterations = "max_iterations",
+        /// The iteration stalled (see the module docs): typically no root nearby.
+        NotProgressing = "not_progressing",
+        /// The system cannot be evaluated at the starting point.
+        EvaluationFailed = "evaluation_failed",
     }
 }
 

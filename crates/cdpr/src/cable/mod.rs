@@ -60,44 +60,21 @@ use serde::Serialize;
 
 use crate::model::CableProperties;
 
-/// Which physics a cable follows (SPEC §3.3, `--cable`). Serialises as its name.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum CableModel {
-    /// Massless, inextensible: `L0 = L_s`.
-    Straight,
-    /// Massless linear spring: `L0 = L_s / (1 + τ/EA)`.
-    Elastic,
-    /// Heavy inextensible cable, thesis eq. 4.38: `L0` = arc length.
-    Catenary,
-    /// Heavy elastic cable (Irvine): `L0` unstrained.
-    ElasticCatenary,
+crate::named_enum! {
+    /// Which physics a cable follows (SPEC §3.3, `--cable`). Serialises as its name.
+    pub enum CableModel: "cable model" {
+        /// Massless, inextensible: `L0 = L_s`.
+        Straight = "straight",
+        /// Massless linear spring: `L0 = L_s / (1 + τ/EA)`.
+        Elastic = "elastic",
+        /// Heavy inextensible cable, thesis eq. 4.38: `L0` = arc length.
+        Catenary = "catenary",
+        /// Heavy elastic cable (Irvine): `L0` unstrained.
+        ElasticCatenary = "elastic-catenary",
+    }
 }
 
 impl CableModel {
-    /// All models.
-    pub const ALL: [CableModel; 4] = [
-        CableModel::Straight,
-        CableModel::Elastic,
-        CableModel::Catenary,
-        CableModel::ElasticCatenary,
-    ];
-
-    /// `straight`, `elastic`, `catenary`, `elastic-catenary`.
-    pub fn name(self) -> &'static str {
-        match self {
-            CableModel::Straight => "straight",
-            CableModel::Elastic => "elastic",
-            CableModel::Catenary => "catenary",
-            CableModel::ElasticCatenary => "elastic-catenary",
-        }
-    }
-
-    /// Parses a model name (see [`CableModel::name`]).
-    pub fn from_name(name: &str) -> Option<CableModel> {
-        CableModel::ALL.into_iter().find(|m| m.name() == name)
-    }
-
     /// Whether the model includes the cable's weight.
     pub fn is_heavy(self) -> bool {
         matches!(self, CableModel::Catenary | CableModel::ElasticCatenary)
@@ -183,44 +160,30 @@ impl CableParams {
     }
 }
 
-/// Outcome of a cable solve. Serialises as its name.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum CableStatus {
-    /// Solved: closed form, or TRDA residual within tolerance.
-    Converged,
-    /// No cable shape satisfies the inputs: the tension is too small to hold the hanging
-    /// cable over this span, or the length is shorter than an inextensible cable can span.
-    Infeasible,
-    /// A massless cable longer than the chord: it is slack, with zero tension.
-    Slack,
-    /// The tension is not determined (an inextensible, massless cable exactly as long as
-    /// its chord).
-    Indeterminate,
-    /// Non-finite, negative or zero inputs where positive ones are needed, or inputs so
-    /// extreme that the equations overflow.
-    InvalidInput,
-    /// TRDA ran out of evaluations.
-    MaxIterations,
-    /// TRDA stalled away from a root.
-    NotProgressing,
+crate::named_enum! {
+    /// Outcome of a cable solve. Serialises as its name.
+    pub enum CableStatus: "cable status", success = Converged {
+        /// Solved: closed form, or TRDA residual within tolerance.
+        Converged = "converged",
+        /// No cable shape satisfies the inputs: the tension is too small to hold the hanging
+        /// cable over this span, or the length is shorter than an inextensible cable can span.
+        Infeasible = "infeasible",
+        /// A massless cable longer than the chord: it is slack, with zero tension.
+        Slack = "slack",
+        /// The tension is not determined (an inextensible, massless cable exactly as long as
+        /// its chord).
+        Indeterminate = "indeterminate",
+        /// Non-finite, negative or zero inputs where positive ones are needed, or inputs so
+        /// extreme that the equations overflow.
+        InvalidInput = "invalid_input",
+        /// TRDA ran out of evaluations.
+        MaxIterations = "max_iterations",
+        /// TRDA stalled away from a root.
+        NotProgressing = "not_progressing",
+    }
 }
 
 impl CableStatus {
-    /// `converged`, `infeasible`, `slack`, `indeterminate`, `invalid_input`,
-    /// `max_iterations`, `not_progressing`.
-    pub fn name(self) -> &'static str {
-        match self {
-            CableStatus::Converged => "converged",
-            CableStatus::Infeasible => "infeasible",
-            CableStatus::Slack => "slack",
-            CableStatus::Indeterminate => "indeterminate",
-            CableStatus::InvalidInput => "invalid_input",
-            CableStatus::MaxIterations => "max_iterations",
-            CableStatus::NotProgressing => "not_progressing",
-        }
-    }
-
     /// `true` only for [`CableStatus::Converged`].
     pub fn is_converged(self) -> bool {
         self == CableStatus::Converged

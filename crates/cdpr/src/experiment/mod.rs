@@ -21,54 +21,24 @@ pub use workspace::{WorkspaceSpec, LARGE16_WORKSPACE, THO8_WORKSPACE};
 
 use crate::ModelError;
 
-/// The scenarios of SPEC §5.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Scenario {
-    /// tho8, circle Ø 2 m at (0, 0, 1), 126 nodes: sag per cable, TRDA vs CSPA, DSA tensions.
-    Fig421,
-    /// tho8, circle Ø 1.6 m at (0, 0, 1), 126 nodes: TRDA vs CSPA vs ICSPA, QPA tensions.
-    Fig427,
-    /// large16, circle Ø 5 m at (0, 0, 2) tilted 5° about x, 126 nodes: ICSPA vs TRDA.
-    Large16Circle,
-    /// Table 4.8 made quantitative: time per pose, continuity, RMSE/max error per method.
-    Table48,
-    /// Position error with and without sag compensation (tho8 and large16, circle and line).
-    Accuracy,
-    /// tho8 and large16, z-slices: WFW with straight vs sagging cables, DSA vs QPA.
-    Workspace,
-    /// Sensitivity study: which factor (cable, payload, tensions, frame size) drives sag and
-    /// position error.
-    Sensitivity,
-}
-
-impl Scenario {
-    /// The scenarios in report order.
-    pub const ALL: [Scenario; 7] = [
-        Scenario::Fig421,
-        Scenario::Fig427,
-        Scenario::Large16Circle,
-        Scenario::Table48,
-        Scenario::Accuracy,
-        Scenario::Workspace,
-        Scenario::Sensitivity,
-    ];
-
-    /// `fig4-21`, `fig4-27`, `large16-circle`, `table4-8`, `accuracy`, `workspace`, `sensitivity`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Scenario::Fig421 => "fig4-21",
-            Scenario::Fig427 => "fig4-27",
-            Scenario::Large16Circle => "large16-circle",
-            Scenario::Table48 => "table4-8",
-            Scenario::Accuracy => "accuracy",
-            Scenario::Workspace => "workspace",
-            Scenario::Sensitivity => "sensitivity",
-        }
-    }
-
-    /// Parses a scenario name.
-    pub fn from_name(s: &str) -> Option<Scenario> {
-        Scenario::ALL.into_iter().find(|x| x.name() == s)
+crate::named_enum! {
+    /// The scenarios of SPEC §5.
+    pub enum Scenario: "scenario" {
+        /// tho8, circle Ø 2 m at (0, 0, 1), 126 nodes: sag per cable, TRDA vs CSPA, DSA tensions.
+        Fig421 = "fig4-21",
+        /// tho8, circle Ø 1.6 m at (0, 0, 1), 126 nodes: TRDA vs CSPA vs ICSPA, QPA tensions.
+        Fig427 = "fig4-27",
+        /// large16, circle Ø 5 m at (0, 0, 2) tilted 5° about x, 126 nodes: ICSPA vs TRDA.
+        Large16Circle = "large16-circle",
+        /// Table 4.8 made quantitative: time per pose, continuity, RMSE/max error per method.
+        Table48 = "table4-8",
+        /// Position error with and without sag compensation (tho8 and large16, circle and line).
+        Accuracy = "accuracy",
+        /// tho8 and large16, z-slices: WFW with straight vs sagging cables, DSA vs QPA.
+        Workspace = "workspace",
+        /// Sensitivity study: which factor (cable, payload, tensions, frame size) drives sag and
+        /// position error.
+        Sensitivity = "sensitivity",
     }
 }
 

@@ -7,25 +7,15 @@ use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use super::Pose;
 use crate::{PoseError, Robot};
 
-/// Outcome of a forward-kinematics solve.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FkStatus {
-    /// Residual below the tolerance.
-    Converged,
-    /// Iteration limit reached; the pose is the best found.
-    MaxIterations,
-    /// The Jacobian lost rank (the lengths do not determine the pose here).
-    Singular,
-}
-
-impl FkStatus {
-    /// `converged`, `max_iterations`, `singular`.
-    pub fn name(self) -> &'static str {
-        match self {
-            FkStatus::Converged => "converged",
-            FkStatus::MaxIterations => "max_iterations",
-            FkStatus::Singular => "singular",
-        }
+crate::named_enum! {
+    /// Outcome of a forward-kinematics solve.
+    pub enum FkStatus: "forward kinematics status", success = Converged {
+        /// Residual below the tolerance.
+        Converged = "converged",
+        /// Iteration limit reached; the pose is the best found.
+        MaxIterations = "max_iterations",
+        /// The Jacobian lost rank (the lengths do not determine the pose here).
+        Singular = "singular",
     }
 }
 

@@ -1,56 +1,25 @@
 //! Motion patterns (SPEC §1): which wrench rows and pose components a robot has.
 
-use serde::{Deserialize, Serialize};
-
-/// The degrees of freedom of the platform.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum Motion {
-    /// 6 DOF: rows fx, fy, fz, mx, my, mz.
-    #[serde(rename = "3R3T")]
-    Spatial6,
-    /// Rotation about the platform z axis left free: rows fx, fy, fz, mx, my.
-    #[serde(rename = "2R3T")]
-    Spatial5,
-    /// Point mass: rows fx, fy, fz.
-    #[serde(rename = "3T")]
-    Point3,
-    /// Planar in the x–z plane: rows fx, fz, my.
-    #[serde(rename = "1R2T")]
-    Planar3,
-    /// Planar point in x–z: rows fx, fz.
-    #[serde(rename = "2T")]
-    Planar2,
+crate::named_enum! {
+    /// The degrees of freedom of the platform.
+    pub enum Motion: "motion pattern" {
+        /// 6 DOF: rows fx, fy, fz, mx, my, mz.
+        Spatial6 = "3R3T",
+        /// Rotation about the platform z axis left free: rows fx, fy, fz, mx, my.
+        Spatial5 = "2R3T",
+        /// Point mass: rows fx, fy, fz.
+        Point3 = "3T",
+        /// Planar in the x–z plane: rows fx, fz, my.
+        Planar3 = "1R2T",
+        /// Planar point in x–z: rows fx, fz.
+        Planar2 = "2T",
+    }
 }
 
 /// Names of the six pose / wrench components, in order.
 pub const POSE_COMPONENTS: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
 
 impl Motion {
-    /// All patterns.
-    pub const ALL: [Motion; 5] = [
-        Motion::Spatial6,
-        Motion::Spatial5,
-        Motion::Point3,
-        Motion::Planar3,
-        Motion::Planar2,
-    ];
-
-    /// The name used in robot files (`3R3T`, …).
-    pub fn name(self) -> &'static str {
-        match self {
-            Motion::Spatial6 => "3R3T",
-            Motion::Spatial5 => "2R3T",
-            Motion::Point3 => "3T",
-            Motion::Planar3 => "1R2T",
-            Motion::Planar2 => "2T",
-        }
-    }
-
-    /// Parses `3R3T`, `2R3T`, `3T`, `1R2T`, `2T`.
-    pub fn from_name(name: &str) -> Option<Motion> {
-        Motion::ALL.into_iter().find(|m| m.name() == name)
-    }
-
     /// Indices (0..6) of the wrench rows of `A` the pattern keeps; the same indices are the
     /// pose components `[x, y, z, rx, ry, rz]` the pattern may move.
     pub fn rows(self) -> &'static [usize] {

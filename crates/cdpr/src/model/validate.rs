@@ -42,7 +42,7 @@ pub(super) fn validate(spec: RobotSpec, file: &str) -> Result<Robot, ModelError>
     if spec.name.trim().is_empty() {
         return Err(cx.err("name", "must not be empty"));
     }
-    let motion = Motion::from_name(&spec.motion).ok_or_else(|| {
+    let motion = spec.motion.parse::<Motion>().ok().ok_or_else(|| {
         let names: Vec<_> = Motion::ALL.iter().map(|m| m.name()).collect();
         cx.err(
             "motion",
@@ -142,7 +142,7 @@ fn resolve_props(cx: &Ctx, i: usize, s: &CableDefaultsSpec) -> Result<CablePrope
     cx.positive(&field("diameter_m"), diameter_m)?;
     let material = match &s.material {
         None => None,
-        Some(name) => Some(Material::from_name(name).ok_or_else(|| {
+        Some(name) => Some(name.parse::<Material>().ok().ok_or_else(|| {
             cx.err(
                 field("material"),
                 format!("unknown material `{name}` (expected steel or dyneema)"),

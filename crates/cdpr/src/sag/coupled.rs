@@ -46,28 +46,17 @@ impl Default for CoupledSettings {
     }
 }
 
-/// Outcome of a coupled solve.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum CoupledStatus {
-    /// Fixed point found within tolerance.
-    Converged,
-    /// The tension method has no solution within bounds (straight start or on the way).
-    Infeasible,
-    /// A cable's catenary could not be solved for its tension.
-    CableFailure,
-    /// Iteration cap reached; the result is the last iterate.
-    MaxIterations,
-}
-
-impl CoupledStatus {
-    /// `converged`, `infeasible`, `cable_failure`, `max_iterations`.
-    pub fn name(self) -> &'static str {
-        match self {
-            CoupledStatus::Converged => "converged",
-            CoupledStatus::Infeasible => "infeasible",
-            CoupledStatus::CableFailure => "cable_failure",
-            CoupledStatus::MaxIterations => "max_iterations",
-        }
+crate::named_enum! {
+    /// Outcome of a coupled solve.
+    pub enum CoupledStatus: "coupled status", success = Converged {
+        /// Fixed point found within tolerance.
+        Converged = "converged",
+        /// The tension method has no solution within bounds (straight start or on the way).
+        Infeasible = "infeasible",
+        /// A cable's catenary could not be solved for its tension.
+        CableFailure = "cable_failure",
+        /// Iteration cap reached; the result is the last iterate.
+        MaxIterations = "max_iterations",
     }
 }
 

@@ -14,32 +14,16 @@ use nalgebra::{Vector3, Vector6};
 use crate::cable::{CableModel, CableParams, CableSolver};
 use crate::Robot;
 
-/// How the cable model and the tension distribution are combined (`--coupling`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Coupling {
-    /// The thesis: straight IK → tension method on the straight `A` → per-cable model with
-    /// `τ_i` as the platform-end tension. Leaves an equilibrium residual (the catenary end
-    /// forces are not along `u_i`).
-    Decoupled,
-    /// Catenary shapes and platform equilibrium together: `A_cat(τ) τ + w = 0`, redundancy
-    /// resolved by the tension method's objective (see [`CoupledSolver`]).
-    Coupled,
-}
-
-impl Coupling {
-    /// `decoupled`, `coupled`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Coupling::Decoupled => "decoupled",
-            Coupling::Coupled => "coupled",
-        }
-    }
-
-    /// Parses `decoupled` / `coupled`.
-    pub fn from_name(s: &str) -> Option<Coupling> {
-        [Coupling::Decoupled, Coupling::Coupled]
-            .into_iter()
-            .find(|c| c.name() == s)
+crate::named_enum! {
+    /// How the cable model and the tension distribution are combined (`--coupling`).
+    pub enum Coupling: "coupling" {
+        /// The thesis: straight IK → tension method on the straight `A` → per-cable model with
+        /// `τ_i` as the platform-end tension. Leaves an equilibrium residual (the catenary end
+        /// forces are not along `u_i`).
+        Decoupled = "decoupled",
+        /// Catenary shapes and platform equilibrium together: `A_cat(τ) τ + w = 0`, redundancy
+        /// resolved by the tension method's objective (see [`CoupledSolver`]).
+        Coupled = "coupled",
     }
 }
 

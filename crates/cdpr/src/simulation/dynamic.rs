@@ -283,8 +283,8 @@ pub(super) fn run(
                 acceleration_rad_s2: k_ref * (l_p - 2.0 * l_0 + l_m) / (dt * dt),
             };
             let ff = plan.tension_anchor_n[j * m + i];
-            w.step(&winch, &reference, ff, plant.tension_anchor_n[i], dt);
-            paid[i] = home[i] + w.paid_out_m(&winch);
+            w.step(winch, &reference, ff, plant.tension_anchor_n[i], dt);
+            paid[i] = home[i] + w.paid_out_m(winch);
         }
         let mut failed = false;
         let stepped = body.rk4_step(robot.motion(), &state, t, dt, &mut |ts, s| {

@@ -90,60 +90,27 @@ use crate::tension::TensionSettings;
 use crate::trajectory::{TimedPath, Trajectory};
 use crate::{Pose, Robot, TrajectoryError};
 
-/// Which cable model computes the commanded lengths (`--compensation`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Compensation {
-    /// Chord lengths: no sag compensation.
-    None,
-    /// Decoupled inextensible catenary (the thesis's TRDA).
-    Trda,
-    /// Decoupled elastic catenary.
-    ElasticTrda,
-    /// Coupled elastic catenary (catenary end forces in the platform equilibrium).
-    Coupled,
-}
-
-impl Compensation {
-    /// All compensations.
-    pub const ALL: [Compensation; 4] = [
-        Compensation::None,
-        Compensation::Trda,
-        Compensation::ElasticTrda,
-        Compensation::Coupled,
-    ];
-
-    /// `none`, `trda`, `elastic-trda`, `coupled`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Compensation::None => "none",
-            Compensation::Trda => "trda",
-            Compensation::ElasticTrda => "elastic-trda",
-            Compensation::Coupled => "coupled",
-        }
-    }
-
-    /// Parses a name (see [`Compensation::name`]).
-    pub fn from_name(s: &str) -> Option<Compensation> {
-        Compensation::ALL.into_iter().find(|c| c.name() == s)
+crate::named_enum! {
+    /// Which cable model computes the commanded lengths (`--compensation`).
+    pub enum Compensation: "compensation" {
+        /// Chord lengths: no sag compensation.
+        None = "none",
+        /// Decoupled inextensible catenary (the thesis's TRDA).
+        Trda = "trda",
+        /// Decoupled elastic catenary.
+        ElasticTrda = "elastic-trda",
+        /// Coupled elastic catenary (catenary end forces in the platform equilibrium).
+        Coupled = "coupled",
     }
 }
 
-/// Quasi-static or dynamic plant.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum SimulationMode {
-    /// Static equilibrium at every node.
-    QuasiStatic,
-    /// Closed-loop rigid-body dynamics with winch controllers.
-    Dynamic,
-}
-
-impl SimulationMode {
-    /// `quasi-static`, `dynamic`.
-    pub fn name(self) -> &'static str {
-        match self {
-            SimulationMode::QuasiStatic => "quasi-static",
-            SimulationMode::Dynamic => "dynamic",
-        }
+crate::named_enum! {
+    /// Quasi-static or dynamic plant.
+    pub enum SimulationMode: "simulation mode" {
+        /// Static equilibrium at every node.
+        QuasiStatic = "quasi-static",
+        /// Closed-loop rigid-body dynamics with winch controllers.
+        Dynamic = "dynamic",
     }
 }
 

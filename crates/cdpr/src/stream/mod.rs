@@ -66,28 +66,17 @@ pub struct StreamMessage {
     pub pose: [f64; 6],
 }
 
-/// Status of an answer.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum StreamStatus {
-    /// A new command for this message's pose (or, if `rate_limited`, for a pose towards it).
-    Ok,
-    /// The pose cannot be held within the tension bounds: the last command is repeated.
-    Infeasible,
-    /// The message is invalid: the last command is repeated.
-    Error,
-    /// Watchdog: no input for the watchdog time; the last command is repeated.
-    Hold,
-}
-
-impl StreamStatus {
-    /// `ok`, `infeasible`, `error`, `hold` (the JSON values).
-    pub fn name(self) -> &'static str {
-        match self {
-            StreamStatus::Ok => "ok",
-            StreamStatus::Infeasible => "infeasible",
-            StreamStatus::Error => "error",
-            StreamStatus::Hold => "hold",
-        }
+crate::named_enum! {
+    /// Status of an answer.
+    pub enum StreamStatus: "stream status", success = Ok {
+        /// A new command for this message's pose (or, if `rate_limited`, for a pose towards it).
+        Ok = "ok",
+        /// The pose cannot be held within the tension bounds: the last command is repeated.
+        Infeasible = "infeasible",
+        /// The message is invalid: the last command is repeated.
+        Error = "error",
+        /// Watchdog: no input for the watchdog time; the last command is repeated.
+        Hold = "hold",
     }
 }
 

@@ -8,25 +8,15 @@ use crate::cable::CableStatus;
 use crate::model::motion::POSE_COMPONENTS;
 use crate::tension::TensionStatus;
 
-/// A field of the input message.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum MessageField {
-    /// `seq`.
-    Seq,
-    /// `t`.
-    T,
-    /// `pose`.
-    Pose,
-}
-
-impl MessageField {
-    /// The JSON key.
-    pub fn name(self) -> &'static str {
-        match self {
-            MessageField::Seq => "seq",
-            MessageField::T => "t",
-            MessageField::Pose => "pose",
-        }
+crate::named_enum! {
+    /// A field of the input message.
+    pub enum MessageField: "message field" {
+        /// `seq`.
+        Seq = "seq",
+        /// `t`.
+        T = "t",
+        /// `pose`.
+        Pose = "pose",
     }
 }
 

@@ -107,26 +107,17 @@ impl IcspaDomain {
     }
 }
 
-/// Which target the fuzzy model learns (see the module docs).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum IcspaKind {
-    /// `icspa`: target `ΔL / L_s`.
-    #[serde(rename = "icspa")]
-    Plain,
-    /// `icspa-scaled`: target `ΔL / ΔL_par`.
-    #[serde(rename = "icspa-scaled")]
-    Scaled,
+crate::named_enum! {
+    /// Which target the fuzzy model learns (see the module docs).
+    pub enum IcspaKind: "surrogate kind" {
+        /// `icspa`: target `ΔL / L_s`.
+        Plain = "icspa",
+        /// `icspa-scaled`: target `ΔL / ΔL_par`.
+        Scaled = "icspa-scaled",
+    }
 }
 
 impl IcspaKind {
-    /// `icspa`, `icspa-scaled`.
-    pub fn name(self) -> &'static str {
-        match self {
-            IcspaKind::Plain => "icspa",
-            IcspaKind::Scaled => "icspa-scaled",
-        }
-    }
-
     /// Name of the ANFIS target.
     fn target(self) -> Variable {
         match self {

@@ -233,9 +233,13 @@ impl SagPredictor {
                 if f.icspa.is_some() {
                     return Err(invalid("a CSPA model must not have an `icspa` section"));
                 }
-                let method = TensionMethod::from_name(&info.tension_method).ok_or_else(|| {
-                    invalid(format!("unknown tension method `{}`", info.tension_method))
-                })?;
+                let method = info
+                    .tension_method
+                    .parse::<TensionMethod>()
+                    .ok()
+                    .ok_or_else(|| {
+                        invalid(format!("unknown tension method `{}`", info.tension_method))
+                    })?;
                 let tension = TensionSettings {
                     method,
                     reference: (&info.tension_reference).into(),

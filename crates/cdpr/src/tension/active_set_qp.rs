@@ -33,7 +33,7 @@
 
 use super::dual_simplex::{worst_free_violation, DualSimplex, VarState};
 use super::linalg::{cholesky, cholesky_solve, dot6, load_columns, max_abs, Mat, Vect, NMAX};
-use super::TensionStatus;
+use super::{SolverOutcome, TensionStatus};
 
 /// Relative Cholesky pivot below which `A_F A_Fᵀ` counts as singular (`cond(A_F) ≳ 3·10⁶`).
 pub(crate) const GRAM_TOL: f64 = 1e-13;
@@ -146,15 +146,6 @@ enum Start {
     Cap,
 }
 
-/// Outcome of one [`ActiveSetQp::solve`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct QpOutcome {
-    /// [`TensionStatus::Feasible`] means optimal.
-    pub status: TensionStatus,
-    /// LP pivots of the cold start plus working-set changes.
-    pub iterations: usize,
-}
-
 /// The primal active-set QP solver with its warm-start working set and scratch.
 #[derive(Debug, Clone)]
 pub struct ActiveSetQp {
@@ -221,9 +212,9 @@ impl ActiveSetQp {
     }
 
     /// The iteration cap was reached before optimality.
-    fn hit_cap(&mut self, iterations: usize) -> QpOutcome {
+    fn hit_cap(&mut self, iterations: usize) -> SolverOutcome {
         self.warm = false;
-        QpOutcome {
+        SolverOutcome {
             status: TensionStatus::MaxIterations,
             iterations,
         }
@@ -272,7 +263,7 @@ impl ActiveSetQp {
         hi: &[f64],
         lp: &mut DualSimplex,
         ones: &[f64],
-    ) -> QpOutcome {
+    ) -> SolverOutcome {
         let m = self.m;
         let scale = 1.0 + max_abs(&[lo, hi, b, r]);
         let tol_p = PRIMAL_TOL * scale;
@@ -303,7 +294,7 @@ impl ActiveSetQp {
             self.tau.copy_from_slice(lp.solution());
             if out.status != TensionStatus::Feasible {
                 self.warm = false;
-                return QpOutcome {
+                return SolverOutcome {
                     status: out.status,
                     iterations,
                 };
@@ -314,7 +305,7 @@ impl ActiveSetQp {
         loop {
             if !at_target && !self.eqp.solve(r, lo, hi, &self.state, &mut self.target) {
                 self.warm = false;
-                return QpOutcome {
+                return SolverOutcome {
                     status: TensionStatus::Singular,
                     iterations,
                 };
@@ -379,7 +370,7 @@ impl ActiveSetQp {
             match worst {
                 None => {
                     self.warm = true;
-                    return QpOutcome {
+                    return SolverOutcome {
                         status: TensionStatus::Feasible,
                         iterations,
                     };

@@ -42,7 +42,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::linalg::{crash_basis, dot6, invert, load_columns, max_abs, Mat, Vect, NMAX};
-use super::TensionStatus;
+use super::{SolverOutcome, TensionStatus};
 
 /// Where a variable of the simplex (or of the active-set QP) sits.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -81,15 +81,6 @@ pub(crate) fn worst_free_violation(
         }
     }
     worst
-}
-
-/// Outcome of one [`DualSimplex::solve`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct LpOutcome {
-    /// [`TensionStatus::Feasible`] means optimal.
-    pub status: TensionStatus,
-    /// Dual simplex pivots.
-    pub iterations: usize,
 }
 
 /// A bounded-variable dual simplex with a dense explicit basis inverse, sized for `n` rows
@@ -198,7 +189,14 @@ impl DualSimplex {
     /// length `n`, `c`, `lo`, `hi` length `m`; the caller checks dimensions, finiteness and
     /// `l ≤ u`. Status: `Feasible` (optimal), `Infeasible`, `Singular` (`rank A < n`) or
     /// `MaxIterations`. The iterate is in [`DualSimplex::solution`].
-    pub fn solve(&mut self, a: &[f64], b: &[f64], c: &[f64], lo: &[f64], hi: &[f64]) -> LpOutcome {
+    pub fn solve(
+        &mut self,
+        a: &[f64],
+        b: &[f64],
+        c: &[f64],
+        lo: &[f64],
+        hi: &[f64],
+    ) -> SolverOutcome {
         let (n, m) = (self.n, self.m);
         debug_assert!(a.len() == n * m && b.len() == n && c.len() == m);
         load_columns(a, n, &mut self.cols);
@@ -235,7 +233,7 @@ impl DualSimplex {
         if !started {
             self.warm = false;
             self.x.copy_from_slice(lo);
-            return LpOutcome {
+            return SolverOutcome {
                 status: TensionStatus::Singular,
                 iterations: 0,
             };
@@ -265,7 +263,7 @@ impl DualSimplex {
                 }
                 if self.leaving_row(lo, hi, tol_p, bland).is_none() {
                     self.warm = true;
-                    return LpOutcome {
+                    return SolverOutcome {
                         status: TensionStatus::Feasible,
                         iterations,
                     };
@@ -274,7 +272,7 @@ impl DualSimplex {
             };
             if iterations >= self.max_iterations {
                 self.warm = false;
-                return LpOutcome {
+                return SolverOutcome {
                     status: TensionStatus::MaxIterations,
                     iterations,
                 };
@@ -282,7 +280,7 @@ impl DualSimplex {
             let s = if below { 1.0 } else { -1.0 };
             let Some((q, step)) = self.entering(r, s, tol_d, bland) else {
                 self.warm = true;
-                return LpOutcome {
+                return SolverOutcome {
                     status: TensionStatus::Infeasible,
                     iterations,
                 };
@@ -343,7 +341,7 @@ impl DualSimplex {
         }
         // A basis turned numerically singular mid-solve (does not happen on robot data).
         self.warm = false;
-        LpOutcome {
+        SolverOutcome {
             status: TensionStatus::Singular,
             iterations,
         }

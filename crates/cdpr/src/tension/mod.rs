@@ -34,50 +34,23 @@ mod dual_simplex;
 mod linalg;
 mod solver;
 
-pub use active_set_qp::{ActiveSetQp, QpOutcome};
-pub use dual_simplex::{DualSimplex, LpOutcome, VarState};
+pub use active_set_qp::ActiveSetQp;
+pub use dual_simplex::{DualSimplex, VarState};
 pub use solver::{solve_tensions, TensionSolver};
 
 use nalgebra::DMatrix;
 
-/// Which tension distribution to compute.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum TensionMethod {
-    /// Linear program `min Σ τ_i` by a bounded-variable dual simplex (thesis DSA).
-    Dsa,
-    /// Quadratic program `min ½‖τ − τ_ref‖²`, exact active set (thesis QPA).
-    Qpa,
-    /// Pott's closed form `τ = τ_mid − A⁺(w + A τ_mid)` (alias `fcdf`).
-    ClosedForm,
-    /// Improved closed form: clamp the worst violator at its bound, remove it, repeat.
-    ImprovedClosedForm,
-}
-
-impl TensionMethod {
-    /// All methods.
-    pub const ALL: [TensionMethod; 4] = [
-        TensionMethod::Dsa,
-        TensionMethod::Qpa,
-        TensionMethod::ClosedForm,
-        TensionMethod::ImprovedClosedForm,
-    ];
-
-    /// `dsa`, `qpa`, `cf`, `icf`.
-    pub fn name(self) -> &'static str {
-        match self {
-            TensionMethod::Dsa => "dsa",
-            TensionMethod::Qpa => "qpa",
-            TensionMethod::ClosedForm => "cf",
-            TensionMethod::ImprovedClosedForm => "icf",
-        }
-    }
-
-    /// Parses `dsa`, `qpa`, `cf` (or `fcdf`), `icf`.
-    pub fn from_name(s: &str) -> Option<TensionMethod> {
-        match s {
-            "fcdf" => Some(TensionMethod::ClosedForm),
-            _ => TensionMethod::ALL.into_iter().find(|m| m.name() == s),
-        }
+crate::named_enum! {
+    /// Which tension distribution to compute.
+    pub enum TensionMethod: "tension method" {
+        /// Linear program `min Σ τ_i` by a bounded-variable dual simplex (thesis DSA).
+        Dsa = "dsa",
+        /// Quadratic program `min ½‖τ − τ_ref‖²`, exact active set (thesis QPA).
+        Qpa = "qpa",
+        /// Pott's closed form `τ = τ_mid − A⁺(w + A τ_mid)` (alias `fcdf`).
+        ClosedForm = "cf" | "fcdf",
+        /// Improved closed form: clamp the worst violator at its bound, remove it, repeat.
+        ImprovedClosedForm = "icf",
     }
 }
 
@@ -92,38 +65,37 @@ pub enum TensionReference {
     Given(Vec<f64>),
 }
 
-/// Outcome of a tension solve.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum TensionStatus {
-    /// Tensions within bounds, equilibrium satisfied.
-    Feasible,
-    /// No tensions within bounds balance the wrench (for `cf`: its formula leaves the bounds).
-    Infeasible,
-    /// `A` is rank-deficient: the pose is singular.
-    Singular,
-    /// Iteration limit reached (should not happen on well-posed problems).
-    MaxIterations,
-    /// The problem itself is malformed: dimensions of `A`, `w`, the bounds (or a given
-    /// `τ_ref`) disagree, or a number is NaN/infinite. Nothing was solved.
-    InvalidInput,
+crate::named_enum! {
+    /// Outcome of a tension solve.
+    pub enum TensionStatus: "tension status", success = Feasible {
+        /// Tensions within bounds, equilibrium satisfied.
+        Feasible = "feasible",
+        /// No tensions within bounds balance the wrench (for `cf`: its formula leaves the bounds).
+        Infeasible = "infeasible",
+        /// `A` is rank-deficient: the pose is singular.
+        Singular = "singular",
+        /// Iteration limit reached (should not happen on well-posed problems).
+        MaxIterations = "max_iterations",
+        /// The problem itself is malformed: dimensions of `A`, `w`, the bounds (or a given
+        /// `τ_ref`) disagree, or a number is NaN/infinite. Nothing was solved.
+        InvalidInput = "invalid_input",
+    }
 }
 
 impl TensionStatus {
-    /// `feasible`, `infeasible`, `singular`, `max_iterations`, `invalid_input`.
-    pub fn name(self) -> &'static str {
-        match self {
-            TensionStatus::Feasible => "feasible",
-            TensionStatus::Infeasible => "infeasible",
-            TensionStatus::Singular => "singular",
-            TensionStatus::MaxIterations => "max_iterations",
-            TensionStatus::InvalidInput => "invalid_input",
-        }
-    }
-
     /// `true` for [`TensionStatus::Feasible`].
     pub fn is_feasible(self) -> bool {
         self == TensionStatus::Feasible
     }
+}
+
+/// Outcome of one inner solve (the dual simplex of `dsa`, the active-set QP of `qpa`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SolverOutcome {
+    /// [`TensionStatus::Feasible`] means optimal.
+    pub status: TensionStatus,
+    /// Pivots (dual simplex), or LP pivots of the cold start plus working-set changes (QP).
+    pub iterations: usize,
 }
 
 /// One tension problem: `A τ + w = 0`, `τ_min ≤ τ ≤ τ_max`.

@@ -116,46 +116,30 @@ pub struct WrenchSet {
     pub half_widths: [f64; 6],
 }
 
-/// The margin reported by the hyperplane method for WFW.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum WfwMargin {
-    /// Capacity margin, N (the default: it accounts for the whole wrench set geometrically).
-    #[default]
-    Capacity,
-    /// Tension distance to the bounds, N.
-    TensionDistance,
-}
-
-impl WfwMargin {
-    /// `capacity` or `tension-distance`.
-    pub fn name(self) -> &'static str {
-        match self {
-            WfwMargin::Capacity => "capacity",
-            WfwMargin::TensionDistance => "tension-distance",
-        }
+crate::named_enum! {
+    /// The margin reported by the hyperplane method for WFW.
+    #[derive(Default)]
+    pub enum WfwMargin: "margin" {
+        /// Capacity margin, N (the default: it accounts for the whole wrench set geometrically).
+        #[default]
+        Capacity = "capacity",
+        /// Tension distance to the bounds, N.
+        TensionDistance = "tension-distance",
     }
 }
 
-/// How a criterion is decided.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Method {
-    /// Hyperplane shifting: exact facets of the available wrench set, no LP,
-    /// allocation-free (the default).
-    #[default]
-    HyperplaneShifting,
-    /// Linear programs on the dual simplex ([`lp`]): WCW `max t` s.t. `A τ = 0`, `t ≤ τ ≤ 1`;
-    /// WFW one tension-distance LP per wrench-box vertex (margin: always the tension
-    /// distance). Independent of the facets, much slower (~34 simplex solves per LP).
-    LinearProgram,
-}
-
-impl Method {
-    /// `hyperplane` or `lp`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::HyperplaneShifting => "hyperplane",
-            Method::LinearProgram => "lp",
-        }
+crate::named_enum! {
+    /// How a criterion is decided.
+    #[derive(Default)]
+    pub enum Method: "workspace method" {
+        /// Hyperplane shifting: exact facets of the available wrench set, no LP,
+        /// allocation-free (the default).
+        #[default]
+        HyperplaneShifting = "hyperplane",
+        /// Linear programs on the dual simplex ([`lp`]): WCW `max t` s.t. `A τ = 0`, `t ≤ τ ≤ 1`;
+        /// WFW one tension-distance LP per wrench-box vertex (margin: always the tension
+        /// distance). Independent of the facets, much slower (~34 simplex solves per LP).
+        LinearProgram = "lp",
     }
 }
 

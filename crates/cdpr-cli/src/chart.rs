@@ -6,7 +6,7 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use cdpr::experiment::{Figure, HeatMap};
+use cdpr_experiments::{Figure, HeatMap};
 
 use crate::error::CliError;
 

@@ -5,7 +5,6 @@ pub mod cable;
 pub mod control;
 pub mod dynamics;
 pub mod error;
-pub mod experiment;
 pub mod ik;
 pub mod kinematics;
 pub mod model;

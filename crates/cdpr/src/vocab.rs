@@ -20,6 +20,9 @@
 
 use std::fmt;
 
+#[doc(hidden)]
+pub use serde as __serde;
+
 /// A name that is none of an enum's names.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct UnknownName {
@@ -117,16 +120,16 @@ macro_rules! named_enum {
             }
         }
 
-        impl ::serde::Serialize for $name {
-            fn serialize<S: ::serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        impl $crate::vocab::__serde::Serialize for $name {
+            fn serialize<S: $crate::vocab::__serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
                 s.serialize_str(self.name())
             }
         }
 
-        impl<'de> ::serde::Deserialize<'de> for $name {
-            fn deserialize<D: ::serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-                let text = <::std::borrow::Cow<'de, str> as ::serde::Deserialize>::deserialize(d)?;
-                text.parse().map_err(::serde::de::Error::custom)
+        impl<'de> $crate::vocab::__serde::Deserialize<'de> for $name {
+            fn deserialize<D: $crate::vocab::__serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                let text = <::std::borrow::Cow<'de, str> as $crate::vocab::__serde::Deserialize>::deserialize(d)?;
+                text.parse().map_err($crate::vocab::__serde::de::Error::custom)
             }
         }
 

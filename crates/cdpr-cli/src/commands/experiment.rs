@@ -8,7 +8,7 @@ use std::time::Instant;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
-use cdpr::experiment::{run, Column, Models, Scenario, Section, Table};
+use cdpr_experiments::{run, Column, Models, Scenario, Section, Table};
 
 use crate::error::{usage, CliError};
 use crate::output::num;

@@ -2,11 +2,11 @@
 //! tensions), dyneema sags less than steel of the same diameter, sag grows with frame size,
 //! and on a large frame the compensations order as expected.
 
-use cdpr::experiment::sensitivity::{
-    measure, scaled, scaled_circle, settings, with_cable, Setting, THO8_FRAME_M,
-};
 use cdpr::model::builtin;
 use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
+use cdpr_experiments::sensitivity::{
+    measure, scaled, scaled_circle, settings, with_cable, Setting, THO8_FRAME_M,
+};
 
 fn setting(frame_m: f64, material: &str, diameter_m: f64, nodes: usize) -> Setting {
     let tho8 = builtin("tho8").unwrap().spec().clone();

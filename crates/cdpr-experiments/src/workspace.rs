@@ -5,7 +5,7 @@
 //! Five evaluations per robot on the same grid: the exact straight-cable WFW (hyperplane
 //! shifting, tension-distance margin), the per-pose tension method on the straight `A`
 //! (`straight_dsa`, `straight_qpa`: a cross-check, they must agree with the exact one), and
-//! the coupled sag model ([`crate::workspace::sagging`]) with each method (`sag_dsa`,
+//! the coupled sag model ([`cdpr::workspace::sagging`]) with each method (`sag_dsa`,
 //! `sag_qpa`). Then, per z-slice, the boundary along `y = 0` (x > 0) by bisection for the
 //! exact straight WFW and the sagging DSA/QPA ones: sag moves it by millimetres to
 //! centimetres, far below the grid step, so the grid tables rarely show a changed point while
@@ -13,15 +13,15 @@
 
 use std::time::Instant;
 
-use super::{Figure, Section, Series, Table};
-use crate::cable::CableModel;
-use crate::model::builtin;
-use crate::tension::{TensionMethod, TensionSettings};
-use crate::workspace::{
+use crate::{Figure, Section, Series, Table};
+use cdpr::cable::CableModel;
+use cdpr::model::builtin;
+use cdpr::tension::{TensionMethod, TensionSettings};
+use cdpr::workspace::{
     evaluate_grid, CableChoice, Criterion, GridAxis, PointResult, SaggingCables, WfwMargin,
     WorkspaceEvaluator, WorkspaceGrid, WorkspaceSettings, WrenchSet,
 };
-use crate::{ModelError, Pose, Robot};
+use cdpr::{ModelError, Pose, Robot};
 
 /// Bisection steps of the boundary search along `y = 0` (2⁻³⁰ of the wall distance: µm).
 const BISECTION_STEPS: usize = 30;
@@ -152,7 +152,7 @@ fn run_robot(
 ) -> Result<RobotRun, ModelError> {
     let robot: Robot = builtin(spec.robot).ok_or_else(|| ModelError::UnknownRobot {
         name: spec.robot.to_string(),
-        builtins: crate::model::builtin_names().join(", "),
+        builtins: cdpr::model::builtin_names().join(", "),
     })?;
     let grid = spec.grid();
     let eval = |settings: &WorkspaceSettings| -> (Vec<PointResult>, f64) {
@@ -330,7 +330,7 @@ fn fraction_figure(run: &RobotRun) -> Figure {
     }
 }
 
-pub(super) fn workspace(progress: &mut dyn FnMut(f64)) -> Result<Section, ModelError> {
+pub(crate) fn workspace(progress: &mut dyn FnMut(f64)) -> Result<Section, ModelError> {
     let specs = [THO8_WORKSPACE, LARGE16_WORKSPACE];
     let mut runs = Vec::new();
     for (k, spec) in specs.into_iter().enumerate() {

@@ -7,13 +7,13 @@ use std::sync::Arc;
 
 use nalgebra::Vector3;
 
-use super::{Figure, Section, Series, Table};
-use crate::model::builtin;
-use crate::simulation::{simulate, Compensation, SimulationMode, SimulationSettings};
-use crate::statics::Load;
-use crate::surrogate::SagPredictor;
-use crate::trajectory::{Path, Sampling, TimedPath, TrajectorySettings};
-use crate::ModelError;
+use crate::{Figure, Section, Series, Table};
+use cdpr::model::builtin;
+use cdpr::simulation::{simulate, Compensation, SimulationMode, SimulationSettings};
+use cdpr::statics::Load;
+use cdpr::surrogate::SagPredictor;
+use cdpr::trajectory::{Path, Sampling, TimedPath, TrajectorySettings};
+use cdpr::ModelError;
 
 struct Case {
     robot: &'static str,
@@ -58,7 +58,7 @@ fn cases() -> Vec<Case> {
 }
 
 /// Runs the scenario. `icspa` (if given) adds the ICSPA-compensated commands.
-pub(super) fn accuracy(
+pub(crate) fn accuracy(
     icspa: Option<Arc<SagPredictor>>,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Section, ModelError> {
@@ -81,7 +81,7 @@ pub(super) fn accuracy(
     for case in &cases {
         let robot = builtin(case.robot).ok_or_else(|| ModelError::UnknownRobot {
             name: case.robot.into(),
-            builtins: crate::model::builtin_names().join(", "),
+            builtins: cdpr::model::builtin_names().join(", "),
         })?;
         let settings = TrajectorySettings {
             sampling: Sampling::Nodes(126),

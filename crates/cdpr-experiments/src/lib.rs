@@ -1,3 +1,4 @@
+#![warn(missing_docs)]
 //! The thesis' reference scenarios (SPEC §5) as data: each scenario computes tables (one row
 //! per trajectory node), figure data (series to plot) and a short text with the measured
 //! numbers. Rendering (CSV, pictures, Markdown/HTML report) is the caller's job — the library
@@ -13,15 +14,15 @@ mod workspace;
 use std::path::Path;
 use std::sync::Arc;
 
-use crate::surrogate::SagPredictor;
+use cdpr::surrogate::SagPredictor;
 
 pub use circles::{circle_poses, CircleSpec};
 pub use data::{Column, Figure, HeatMap, Section, Series, Table};
 pub use workspace::{WorkspaceSpec, LARGE16_WORKSPACE, THO8_WORKSPACE};
 
-use crate::ModelError;
+use cdpr::ModelError;
 
-crate::named_enum! {
+cdpr::named_enum! {
     /// The scenarios of SPEC §5.
     pub enum Scenario: "scenario" {
         /// tho8, circle Ø 2 m at (0, 0, 1), 126 nodes: sag per cable, TRDA vs CSPA, DSA tensions.
@@ -93,7 +94,7 @@ pub fn run(
         Scenario::Table48 => circles::table4_8(models, progress),
         Scenario::Accuracy => accuracy::accuracy(models.icspa.clone(), progress),
         Scenario::Workspace => workspace::workspace(progress),
-        Scenario::Sensitivity => sensitivity::sensitivity(progress),
+        Scenario::Sensitivity => sensitivity_report::sensitivity(progress),
     }?;
     let uses_models = !matches!(
         scenario,

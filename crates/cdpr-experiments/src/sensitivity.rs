@@ -12,17 +12,16 @@ use std::sync::mpsc;
 use nalgebra::Vector3;
 use rayon::prelude::*;
 
-use super::circles::{circle_poses, CircleSpec, FIG4_21, LARGE16};
-use super::Section;
-use crate::cable::CableModel;
-use crate::ik::{IkSettings, IkSolver, IkStatus};
-use crate::model::builtin;
-use crate::sag::{CoupledSettings, Coupling};
-use crate::simulation::{simulate, Compensation, SimulationMode, SimulationSettings};
-use crate::statics::Load;
-use crate::tension::{TensionMethod, TensionReference, TensionSettings};
-use crate::trajectory::{Path, Sampling, TimedPath, TrajectorySettings};
-use crate::{ModelError, Robot, RobotSpec};
+use crate::circles::{circle_poses, CircleSpec, FIG4_21, LARGE16};
+use cdpr::cable::CableModel;
+use cdpr::ik::{IkSettings, IkSolver, IkStatus};
+use cdpr::model::builtin;
+use cdpr::sag::{CoupledSettings, Coupling};
+use cdpr::simulation::{simulate, Compensation, SimulationMode, SimulationSettings};
+use cdpr::statics::Load;
+use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
+use cdpr::trajectory::{Path, Sampling, TimedPath, TrajectorySettings};
+use cdpr::{ModelError, Robot, RobotSpec};
 
 /// Nodes per reference circle in the study (fewer than the thesis' 126, to keep it fast).
 pub const STUDY_NODES: usize = 36;
@@ -127,7 +126,7 @@ fn builtin_spec(name: &str) -> Result<RobotSpec, ModelError> {
         .map(|r| r.spec().clone())
         .ok_or_else(|| ModelError::UnknownRobot {
             name: name.into(),
-            builtins: crate::model::builtin_names().join(", "),
+            builtins: cdpr::model::builtin_names().join(", "),
         })
 }
 
@@ -254,7 +253,7 @@ fn along(
     robot: &Robot,
     poses: &[[f64; 6]],
     settings: IkSettings,
-    pick: fn(&crate::ik::CableReport) -> f64,
+    pick: fn(&cdpr::ik::CableReport) -> f64,
 ) -> (usize, Vec<f64>) {
     let mut solver = IkSolver::new(robot, settings);
     let mut report = solver.solve(robot, &poses[0]);
@@ -326,7 +325,7 @@ pub fn measure(setting: &Setting, with_plant: bool) -> Result<Metrics, ModelErro
             sampling: Sampling::Nodes(c.nodes),
             ..TrajectorySettings::default()
         };
-        let invalid = |e: crate::TrajectoryError| ModelError::Invalid {
+        let invalid = |e: cdpr::TrajectoryError| ModelError::Invalid {
             file: "sensitivity".into(),
             field: "path".into(),
             reason: e.to_string(),
@@ -394,11 +393,4 @@ pub fn measure_all(
             })
         })
     })
-}
-
-/// Runs the scenario.
-pub(super) fn sensitivity(progress: &mut dyn FnMut(f64)) -> Result<Section, ModelError> {
-    let settings = settings()?;
-    let metrics = measure_all(&settings, true, progress)?;
-    Ok(super::sensitivity_report::section(&settings, &metrics))
 }

@@ -6,15 +6,15 @@ use std::time::Instant;
 
 use nalgebra::Vector3;
 
-use super::{Figure, Section, Series, Table};
-use crate::cable::CableModel;
-use crate::ik::{IkSettings, IkSolver, IkStatus};
-use crate::model::builtin;
-use crate::sag::Coupling;
-use crate::surrogate::SagPredictor;
-use crate::tension::{TensionMethod, TensionReference, TensionSettings};
-use crate::trajectory::{plan, Path, Sampling, TrajectorySettings};
-use crate::{ModelError, Robot};
+use crate::{Figure, Section, Series, Table};
+use cdpr::cable::CableModel;
+use cdpr::ik::{IkSettings, IkSolver, IkStatus};
+use cdpr::model::builtin;
+use cdpr::sag::Coupling;
+use cdpr::surrogate::SagPredictor;
+use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
+use cdpr::trajectory::{plan, Path, Sampling, TrajectorySettings};
+use cdpr::{ModelError, Robot};
 
 /// A reference circle.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -72,7 +72,7 @@ pub fn circle_poses(spec: &CircleSpec) -> Vec<[f64; 6]> {
 
 /// Per-node, per-cable results of one IK configuration along a path.
 #[derive(Clone)]
-pub(super) struct Run {
+pub(crate) struct Run {
     pub ok: Vec<bool>,
     /// `[cable][node]`.
     pub tension: Vec<Vec<f64>>,
@@ -85,10 +85,10 @@ pub(super) struct Run {
 }
 
 /// A named surrogate model.
-pub(super) type Named = (String, Arc<SagPredictor>);
+pub(crate) type Named = (String, Arc<SagPredictor>);
 
 /// RMSE and max |error| (m) of `a` against `b` over all cables and nodes where both exist.
-pub(super) fn errors(a: &[Vec<f64>], b: &[Vec<f64>]) -> (f64, f64) {
+pub(crate) fn errors(a: &[Vec<f64>], b: &[Vec<f64>]) -> (f64, f64) {
     let d: Vec<f64> = a
         .iter()
         .flatten()
@@ -105,7 +105,7 @@ pub(super) fn errors(a: &[Vec<f64>], b: &[Vec<f64>]) -> (f64, f64) {
     )
 }
 
-pub(super) fn ik_settings(
+pub(crate) fn ik_settings(
     method: TensionMethod,
     reference: TensionReference,
     cable: CableModel,
@@ -119,7 +119,7 @@ pub(super) fn ik_settings(
     }
 }
 
-pub(super) fn run_ik(robot: &Robot, poses: &[[f64; 6]], settings: IkSettings) -> Run {
+pub(crate) fn run_ik(robot: &Robot, poses: &[[f64; 6]], settings: IkSettings) -> Run {
     let m = robot.cable_count();
     let mut solver = IkSolver::new(robot, settings);
     let mut report = solver.solve(robot, &poses[0]);
@@ -139,7 +139,7 @@ pub(super) fn run_ik(robot: &Robot, poses: &[[f64; 6]], settings: IkSettings) ->
         run.residual.push(report.equilibrium_residual);
         for i in 0..m {
             let c = report.cables.get(i);
-            let pick = |f: fn(&crate::ik::CableReport) -> f64| c.filter(|_| ok).map_or(f64::NAN, f);
+            let pick = |f: fn(&cdpr::ik::CableReport) -> f64| c.filter(|_| ok).map_or(f64::NAN, f);
             run.tension[i].push(pick(|c| c.tension_n));
             run.sag[i].push(pick(|c| c.sag_correction_m));
             run.length[i].push(pick(|c| c.length_m));
@@ -161,7 +161,7 @@ pub(super) fn run_ik(robot: &Robot, poses: &[[f64; 6]], settings: IkSettings) ->
 }
 
 /// Largest `|Δ|` between consecutive nodes of a closed path (including last → first).
-pub(super) fn max_step(v: &[f64]) -> f64 {
+pub(crate) fn max_step(v: &[f64]) -> f64 {
     let n = v.len();
     (0..n)
         .map(|k| (v[(k + 1) % n] - v[k]).abs())
@@ -169,7 +169,7 @@ pub(super) fn max_step(v: &[f64]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-pub(super) fn max_abs(v: &[f64]) -> f64 {
+pub(crate) fn max_abs(v: &[f64]) -> f64 {
     v.iter()
         .map(|x| x.abs())
         .filter(|d| d.is_finite())
@@ -177,7 +177,7 @@ pub(super) fn max_abs(v: &[f64]) -> f64 {
 }
 
 /// Path angle of each node, degrees (the abscissa of the along-path figures).
-pub(super) fn angles_deg(n: usize) -> Vec<f64> {
+pub(crate) fn angles_deg(n: usize) -> Vec<f64> {
     (0..n).map(|k| 360.0 * k as f64 / n as f64).collect()
 }
 
@@ -188,7 +188,7 @@ fn m_cables(robot: &Robot) -> usize {
 fn robot(name: &str) -> Result<Robot, ModelError> {
     builtin(name).ok_or_else(|| ModelError::UnknownRobot {
         name: name.to_string(),
-        builtins: crate::model::builtin_names().join(", "),
+        builtins: cdpr::model::builtin_names().join(", "),
     })
 }
 
@@ -421,8 +421,8 @@ fn circle_section(
     })
 }
 
-pub(super) fn fig4_21(
-    models: &super::Models,
+pub(crate) fn fig4_21(
+    models: &crate::Models,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Section, ModelError> {
     let sur: Vec<Named> = models
@@ -440,8 +440,8 @@ pub(super) fn fig4_21(
     )
 }
 
-pub(super) fn fig4_27(
-    models: &super::Models,
+pub(crate) fn fig4_27(
+    models: &crate::Models,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Section, ModelError> {
     let mut sur: Vec<Named> = models
@@ -465,8 +465,8 @@ pub(super) fn fig4_27(
     )
 }
 
-pub(super) fn large16_circle(
-    models: &super::Models,
+pub(crate) fn large16_circle(
+    models: &crate::Models,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Section, ModelError> {
     let sur: Vec<Named> = models
@@ -488,7 +488,7 @@ pub(super) fn large16_circle(
         t.columns
             .iter()
             .find_map(|c| match c {
-                super::Column::Num(n, v) if n == &format!("{prefix}_{i}_m") => Some(v.clone()),
+                crate::Column::Num(n, v) if n == &format!("{prefix}_{i}_m") => Some(v.clone()),
                 _ => None,
             })
             .unwrap_or_default()
@@ -515,8 +515,8 @@ pub(super) fn large16_circle(
     Ok(s)
 }
 
-pub(super) fn table4_8(
-    models: &super::Models,
+pub(crate) fn table4_8(
+    models: &crate::Models,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Section, ModelError> {
     let mut rows = Vec::new();

@@ -1,8 +1,9 @@
 //! The `sensitivity` scenario's outputs: the tidy CSV, the figures and the report text.
 
-use super::sensitivity::{tension_methods, Metrics, Setting};
-use super::{Figure, HeatMap, Section, Series, Table};
-use crate::simulation::Compensation;
+use crate::sensitivity::{measure_all, settings, tension_methods, Metrics, Setting};
+use crate::{Figure, HeatMap, Section, Series, Table};
+use cdpr::simulation::Compensation;
+use cdpr::ModelError;
 
 /// A quantity of the tidy table: name, unit, value (already in the unit).
 type Quantity = (String, &'static str, f64);
@@ -512,7 +513,7 @@ fn text(settings: &[Setting], metrics: &[Metrics]) -> String {
 }
 
 /// The report section of the scenario.
-pub(super) fn section(settings: &[Setting], metrics: &[Metrics]) -> Section {
+pub(crate) fn section(settings: &[Setting], metrics: &[Metrics]) -> Section {
     Section {
         name: "sensitivity".into(),
         title: "Sensitivity — what drives sag and position error".into(),
@@ -576,4 +577,11 @@ fn heatmaps(settings: &[Setting], metrics: &[Metrics]) -> Vec<HeatMap> {
         });
     }
     out
+}
+
+/// Runs the scenario: the sweep of [`crate::sensitivity`], then its report.
+pub(crate) fn sensitivity(progress: &mut dyn FnMut(f64)) -> Result<Section, ModelError> {
+    let settings = settings()?;
+    let metrics = measure_all(&settings, true, progress)?;
+    Ok(section(&settings, &metrics))
 }

@@ -23,14 +23,14 @@ pub fn check_robot_toml(data: &[u8]) {
     assert_eq!(again.spec(), robot.spec(), "round trip changed the robot");
     let m = robot.cable_count();
     let mut q = [0.0; 6];
-    for cable in &robot.cables {
+    for cable in robot.cables() {
         for k in 0..3 {
             q[k] += cable.anchor_m[k] / m as f64;
         }
     }
     q[2] -= 1.0;
     for (k, v) in q.iter_mut().enumerate() {
-        if !robot.motion.rows().contains(&k) {
+        if !robot.motion().rows().contains(&k) {
             *v = 0.0;
         }
     }

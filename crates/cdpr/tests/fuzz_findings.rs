@@ -154,7 +154,10 @@ fn f3_arrays_of_the_wrong_length_are_rejected() {
         "name = \"tho8\"\ngravity_m_s2 = [0.0, 0.0, -9.8]",
         1,
     );
-    assert_eq!(Robot::from_toml(&g, "g.toml").unwrap().gravity_m_s2.z, -9.8);
+    assert_eq!(
+        Robot::from_toml(&g, "g.toml").unwrap().gravity_m_s2().z,
+        -9.8
+    );
 }
 
 #[test]
@@ -284,7 +287,7 @@ fn f4_feasible_tensions_keep_their_bounds_whatever_tension_max_n() {
                             short <= eps,
                             "{} {method:?} τ_max {tmax:e}: cable {i} τ = {t} outside \
                              [{}, {}] by {short:e} N (ε = {eps:e})",
-                            robot.name,
+                            robot.name(),
                             lo[i],
                             hi[i]
                         );
@@ -294,7 +297,7 @@ fn f4_feasible_tensions_keep_their_bounds_whatever_tension_max_n() {
                     assert!(
                         out.residual_n <= 1e-12 * (1.0 + wn.max(tmax_used)),
                         "{} {method:?} τ_max {tmax:e}: residual {:e} N (|w| {wn:e}, max τ {tmax_used:e})",
-                        robot.name,
+                        robot.name(),
                         out.residual_n
                     );
                 }
@@ -418,5 +421,5 @@ fn lesser_simulate_step_too_long_for_the_winch_loop_is_refused() {
         simulate(&robot, &timed, &nodes, &quasi).is_ok(),
         "quasi-static has no step"
     );
-    assert!(cdpr::control::max_control_period_s(&robot.winch) >= 1e-3);
+    assert!(cdpr::control::max_control_period_s(robot.winch()) >= 1e-3);
 }

@@ -189,9 +189,9 @@ fn robot_of(seed: u64) -> (Robot, Vec<[f64; 6]>) {
 fn catenary_residual(robot: &Robot, pose: &[f64; 6], hv: &[(f64, f64, CableStatus)]) -> f64 {
     let p = Pose::from_slice(pose).unwrap();
     let rot = p.rotation();
-    let up = -robot.gravity_m_s2.normalize();
+    let up = -robot.gravity_m_s2().normalize();
     let mut total: Vector6<f64> = external_wrench(robot, &rot, &Load::default());
-    for (c, &(h, v, _)) in robot.cables.iter().zip(hv) {
+    for (c, &(h, v, _)) in robot.cables().iter().zip(hv) {
         let rb = rot * c.attachment_m;
         let d = p.position_m + rb - c.anchor_m;
         let horizontal = d - up * up.dot(&d);
@@ -208,7 +208,7 @@ fn catenary_residual(robot: &Robot, pose: &[f64; 6], hv: &[(f64, f64, CableStatu
         }
     }
     robot
-        .motion
+        .motion()
         .rows()
         .iter()
         .map(|&k| total[k] * total[k])

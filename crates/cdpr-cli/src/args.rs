@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 
+use cdpr::error::clip;
 use cdpr::statics::Load;
 use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
 
@@ -114,9 +115,12 @@ pub fn load_from(payload_kg: f64, wrench: Option<&str>) -> Result<Load, CliError
 }
 
 fn parse_method(s: &str) -> Result<TensionMethod, String> {
-    s.parse::<TensionMethod>()
-        .ok()
-        .ok_or_else(|| format!("unknown tension method `{s}` (expected dsa, qpa, cf, fcdf or icf)"))
+    s.parse::<TensionMethod>().ok().ok_or_else(|| {
+        format!(
+            "unknown tension method `{}` (expected dsa, qpa, cf, fcdf or icf)",
+            clip(s)
+        )
+    })
 }
 
 /// Parses `a,b,c` into finite numbers; the message names the flag.
@@ -125,15 +129,20 @@ pub fn parse_list(s: &str, flag: &str) -> Result<Vec<f64>, CliError> {
         .enumerate()
         .map(|(i, t)| {
             let t = t.trim();
-            let v: f64 = t
-                .parse()
-                .map_err(|_| usage(format!("{flag}: value {} `{t}` is not a number", i + 1)))?;
+            let v: f64 = t.parse().map_err(|_| {
+                usage(format!(
+                    "{flag}: value {} `{}` is not a number",
+                    i + 1,
+                    clip(t)
+                ))
+            })?;
             if v.is_finite() {
                 Ok(v)
             } else {
                 Err(usage(format!(
-                    "{flag}: value {} `{t}` is not finite",
-                    i + 1
+                    "{flag}: value {} `{}` is not finite",
+                    i + 1,
+                    clip(t)
                 )))
             }
         })

@@ -13,14 +13,12 @@ use std::fs::File;
 use std::io::{BufRead, BufReader, Read};
 use std::path::Path;
 
+use cdpr::error::clip;
+
 use crate::error::{usage, CliError};
 
 /// The longest line read, bytes (1 MiB: thousands of numbers). Longer lines are error rows.
 pub const MAX_LINE_BYTES: usize = 1 << 20;
-
-/// The longest piece of input text quoted in a message, characters; longer text is cut and
-/// ends with `…`.
-const ECHO_CHARS: usize = 40;
 
 /// One data row: the values of the requested columns, or the reason (naming the file and
 /// line) the row cannot be used.
@@ -185,14 +183,6 @@ impl<R: Read> Iterator for CsvRows<R> {
         Some(Row {
             values: values.map_err(|m| format!("{}: line {line}: {m}", self.file)),
         })
-    }
-}
-
-/// `text` for a message: at most [`ECHO_CHARS`] characters, cut ones ending with `…`.
-pub fn clip(text: &str) -> String {
-    match text.char_indices().nth(ECHO_CHARS) {
-        None => text.to_string(),
-        Some((cut, _)) => format!("{}…", &text[..cut]),
     }
 }
 

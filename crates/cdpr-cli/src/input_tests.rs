@@ -3,6 +3,7 @@
 //! panic; the committed fuzz corpus replays).
 
 use super::*;
+use cdpr::error::ECHO_CHARS;
 use proptest::prelude::*;
 
 const POSE: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];

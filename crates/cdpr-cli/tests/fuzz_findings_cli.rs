@@ -330,3 +330,25 @@ fn lesser_simulate_with_an_absurd_step_is_refused() {
         usage_error(&o, &["--step-s", "winch"]);
     }
 }
+
+#[test]
+fn lesser_huge_text_is_echoed_cut_in_flags_and_robot_files() {
+    let long = "q".repeat(100_000);
+    let robot = camera4_with("material = \"steel\"", &format!("material = \"{long}\""));
+    let material = temp_file("material.toml", robot.as_bytes());
+    let garbage = temp_file("garbage.toml", format!("name = {long}\n").as_bytes());
+    let pose = format!("--pose=0,0,{long},0,0,0");
+    let cable = format!("--cable={long}");
+    for args in [
+        vec!["ik", material.as_str(), "--pose", "0,0,1,0,0,0"],
+        vec!["ik", garbage.as_str(), "--pose", "0,0,1,0,0,0"],
+        vec!["ik", "tho8", pose.as_str()],
+        vec!["ik", "tho8", "--pose", "0,0,1,0,0,0", cable.as_str()],
+        vec!["ik", long.as_str(), "--pose", "0,0,1,0,0,0"],
+    ] {
+        let o = cdpr(&args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{}", &err[..err.len().min(300)]);
+        assert!(err.len() < 600, "{} bytes: {}…", err.len(), &err[..300]);
+    }
+}

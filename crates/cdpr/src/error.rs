@@ -1,7 +1,26 @@
 //! Error types of the library. `Err` is for malformed input only; a solver that does not
 //! converge or a pose that cannot be held is a status in the solver's solution.
 
+use std::borrow::Cow;
+
 use thiserror::Error;
+
+/// The longest piece of input text an error message quotes, characters.
+pub const ECHO_CHARS: usize = 40;
+
+/// `text` as an error message quotes it: at most [`ECHO_CHARS`] characters, longer text cut
+/// and ended with `…` (a 10⁶-character bad field must not be echoed whole; issue 21).
+pub fn clip(text: &str) -> Cow<'_, str> {
+    clip_to(text, ECHO_CHARS)
+}
+
+/// [`clip`] to at most `max_chars` characters.
+pub fn clip_to(text: &str, max_chars: usize) -> Cow<'_, str> {
+    match text.char_indices().nth(max_chars) {
+        None => Cow::Borrowed(text),
+        Some((cut, _)) => Cow::Owned(format!("{}…", &text[..cut])),
+    }
+}
 
 /// A robot model that cannot be loaded or validated.
 #[derive(Debug, Clone, PartialEq, Error)]

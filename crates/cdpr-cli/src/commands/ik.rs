@@ -6,6 +6,7 @@ use std::sync::Arc;
 use clap::Args;
 
 use cdpr::cable::CableModel;
+use cdpr::error::clip;
 use cdpr::ik::{CableReport, IkReport, IkSettings, IkSolver};
 use cdpr::sag::{CoupledSettings, Coupling};
 use cdpr::surrogate::SagPredictor;
@@ -42,6 +43,7 @@ pub struct IkArgs {
 /// Parses `--cable`.
 pub fn parse_cable(s: &str) -> Result<CableModel, CliError> {
     s.parse::<CableModel>().ok().ok_or_else(|| {
+        let s = clip(s);
         usage(format!(
             "--cable: unknown cable model `{s}` (expected straight, elastic, catenary, elastic-catenary, icspa:FILE or cspa:FILE)"
         ))
@@ -51,6 +53,7 @@ pub fn parse_cable(s: &str) -> Result<CableModel, CliError> {
 /// Parses `--coupling`.
 pub fn parse_coupling(s: &str) -> Result<Coupling, CliError> {
     s.parse::<Coupling>().ok().ok_or_else(|| {
+        let s = clip(s);
         usage(format!(
             "--coupling: unknown value `{s}` (expected decoupled or coupled)"
         ))

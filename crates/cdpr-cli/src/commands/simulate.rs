@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use std::path::Path;
 use std::sync::Arc;
 
+use cdpr::error::clip;
 use cdpr::surrogate::SagPredictor;
 use clap::Args;
 
@@ -78,6 +79,7 @@ pub fn parse_compensation(s: &str) -> Result<(Compensation, Option<Arc<SagPredic
         }
     }
     let c = s.parse::<Compensation>().ok().ok_or_else(|| {
+        let s = clip(s);
         usage(format!(
             "--compensation: unknown value `{s}` (expected none, trda, elastic-trda, coupled, \
              icspa:FILE or cspa:FILE)"

@@ -5,6 +5,7 @@
 use std::io::{BufRead, BufReader};
 use std::path::Path;
 
+use cdpr::error::clip;
 use cdpr::surrogate::{CspaSample, IcspaSample, PoseBox, SagPredictor};
 use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
 
@@ -61,6 +62,7 @@ pub fn parse_box(s: &str, flag: &str) -> Result<PoseBox, CliError> {
                 .ok()
                 .filter(|v| v.is_finite())
                 .ok_or_else(|| {
+                    let t = clip(t);
                     usage(format!(
                         "{flag}: `{t}` in range {} is not a finite number",
                         k + 1

@@ -7,6 +7,7 @@ use std::time::Instant;
 use clap::{Args, ValueEnum};
 
 use anfis::{MembershipKind, Partition, TrainSettings};
+use cdpr::error::clip;
 use cdpr::surrogate::{CspaModel, IcspaDomain, IcspaKind, IcspaModel, SagPredictor};
 
 use super::surrogate_io::{cspa_metadata, read_cspa, read_icspa};
@@ -75,7 +76,7 @@ fn counts(s: &str) -> Result<Vec<usize>, CliError> {
                 .parse::<usize>()
                 .ok()
                 .filter(|&c| c >= 1)
-                .ok_or_else(|| usage(format!("--mf-count: `{t}` is not an integer >= 1")))
+                .ok_or_else(|| usage(format!("--mf-count: `{}` is not an integer >= 1", clip(t))))
         })
         .collect()
 }

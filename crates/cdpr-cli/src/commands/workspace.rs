@@ -9,6 +9,7 @@ use std::time::Instant;
 use clap::{Args, ValueEnum};
 
 use cdpr::cable::CableModel;
+use cdpr::error::clip;
 use cdpr::statics::Load;
 use cdpr::tension::{TensionMethod, TensionSettings};
 use cdpr::workspace::{
@@ -166,6 +167,7 @@ fn parse_axes(s: &str, flag: &str) -> Result<[GridAxis; 3], CliError> {
                 .ok()
                 .filter(|v| v.is_finite())
                 .ok_or_else(|| {
+                    let (p, t) = (clip(p), clip(t));
                     usage(format!(
                         "{flag}: range {} `{p}`: `{t}` is not a finite number",
                         i + 1

@@ -29,7 +29,7 @@ pub fn load_robot(name_or_path: &str) -> Result<Robot, ModelError> {
     let path = std::path::Path::new(name_or_path);
     if !path.exists() {
         return Err(ModelError::UnknownRobot {
-            name: name_or_path.to_string(),
+            name: crate::error::clip(name_or_path).into_owned(),
             builtins: builtin_names().join(", "),
         });
     }

@@ -198,7 +198,14 @@ impl RobotSpec {
     pub fn from_toml(text: &str, file: &str) -> Result<RobotSpec, crate::ModelError> {
         toml::from_str(text).map_err(|e| crate::ModelError::Parse {
             file: file.to_string(),
-            reason: e.to_string().trim_end().replace('\n', " | "),
+            // The message shows the offending line: a long one is cut.
+            reason: e
+                .to_string()
+                .trim_end()
+                .lines()
+                .map(|l| crate::error::clip_to(l, 160))
+                .collect::<Vec<_>>()
+                .join(" | "),
         })
     }
 

@@ -145,7 +145,10 @@ fn resolve_props(cx: &Ctx, i: usize, s: &CableDefaultsSpec) -> Result<CablePrope
         Some(name) => Some(name.parse::<Material>().ok().ok_or_else(|| {
             cx.err(
                 field("material"),
-                format!("unknown material `{name}` (expected steel or dyneema)"),
+                format!(
+                    "unknown material `{}` (expected steel or dyneema)",
+                    crate::error::clip(name)
+                ),
             )
         })?),
     };

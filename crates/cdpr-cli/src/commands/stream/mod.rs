@@ -13,6 +13,7 @@ use std::time::{Duration, Instant};
 use clap::Args;
 
 use cdpr::cable::CableModel;
+use cdpr::error::clip;
 use cdpr::ik::IkSettings;
 use cdpr::sag::CoupledSettings;
 use cdpr::stream::{
@@ -145,13 +146,14 @@ fn command_solver(a: &StreamArgs, robot: &cdpr::Robot) -> Result<Box<dyn Command
 }
 
 fn udp_addr(s: &str, flag: &str) -> Result<SocketAddr, CliError> {
+    let text = clip(s);
     let rest = s
         .strip_prefix("udp://")
-        .ok_or_else(|| usage(format!("{flag}: expected udp://HOST:PORT, got `{s}`")))?;
+        .ok_or_else(|| usage(format!("{flag}: expected udp://HOST:PORT, got `{text}`")))?;
     rest.to_socket_addrs()
-        .map_err(|e| usage(format!("{flag}: `{s}`: {e}")))?
+        .map_err(|e| usage(format!("{flag}: `{text}`: {e}")))?
         .next()
-        .ok_or_else(|| usage(format!("{flag}: `{s}` resolves to no address")))
+        .ok_or_else(|| usage(format!("{flag}: `{text}` resolves to no address")))
 }
 
 /// The loop state shared by both transports.

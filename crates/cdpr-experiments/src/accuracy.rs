@@ -114,7 +114,7 @@ pub(crate) fn accuracy(
             let (name, comp, sur) = &comps[k];
             let s = SimulationSettings {
                 compensation: *comp,
-                surrogate: sur.clone(),
+                surrogate: sur.clone().map(|s| s as Arc<dyn cdpr::cable::SagModel>),
                 load: Load {
                     payload_kg: payload,
                     wrench: [0.0; 6],

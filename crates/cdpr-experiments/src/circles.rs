@@ -8,8 +8,8 @@ use nalgebra::Vector3;
 
 use crate::{Figure, Section, Series, Table};
 use cdpr::cable::CableModel;
-use cdpr::ik::{IkSettings, IkSolver, IkStatus};
 use cdpr::model::builtin;
+use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
 use cdpr::sag::Coupling;
 use cdpr::surrogate::SagPredictor;
 use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
@@ -110,18 +110,18 @@ pub(crate) fn ik_settings(
     reference: TensionReference,
     cable: CableModel,
     coupling: Coupling,
-) -> IkSettings {
-    IkSettings {
+) -> PipelineSettings {
+    PipelineSettings {
         tension: TensionSettings { method, reference },
         cable,
         coupling,
-        ..IkSettings::default()
+        ..PipelineSettings::default()
     }
 }
 
-pub(crate) fn run_ik(robot: &Robot, poses: &[[f64; 6]], settings: IkSettings) -> Run {
+pub(crate) fn run_ik(robot: &Robot, poses: &[[f64; 6]], settings: PipelineSettings) -> Run {
     let m = robot.cable_count();
-    let mut solver = IkSolver::new(robot, settings);
+    let mut solver = Pipeline::new(robot, settings);
     let mut report = solver.solve(robot, &poses[0]);
     let mut run = Run {
         ok: Vec::with_capacity(poses.len()),
@@ -139,7 +139,8 @@ pub(crate) fn run_ik(robot: &Robot, poses: &[[f64; 6]], settings: IkSettings) ->
         run.residual.push(report.equilibrium_residual);
         for i in 0..m {
             let c = report.cables.get(i);
-            let pick = |f: fn(&cdpr::ik::CableReport) -> f64| c.filter(|_| ok).map_or(f64::NAN, f);
+            let pick =
+                |f: fn(&cdpr::pipeline::CableReport) -> f64| c.filter(|_| ok).map_or(f64::NAN, f);
             run.tension[i].push(pick(|c| c.tension_n));
             run.sag[i].push(pick(|c| c.sag_correction_m));
             run.length[i].push(pick(|c| c.length_m));
@@ -554,7 +555,7 @@ pub(crate) fn table4_8(
         let robot = robot(spec.robot)?;
         let poses = circle_poses(&spec);
         for method in [TensionMethod::Dsa, TensionMethod::Qpa] {
-            let mut configs: Vec<(String, IkSettings)> = physics
+            let mut configs: Vec<(String, PipelineSettings)> = physics
                 .iter()
                 .map(|(label, cable, coupling)| {
                     (

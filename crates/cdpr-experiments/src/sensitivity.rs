@@ -14,8 +14,8 @@ use rayon::prelude::*;
 
 use crate::circles::{circle_poses, CircleSpec, FIG4_21, LARGE16};
 use cdpr::cable::CableModel;
-use cdpr::ik::{IkSettings, IkSolver, IkStatus};
 use cdpr::model::builtin;
+use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
 use cdpr::sag::{CoupledSettings, Coupling};
 use cdpr::simulation::{simulate, Compensation, SimulationMode, SimulationSettings};
 use cdpr::statics::Load;
@@ -233,8 +233,8 @@ pub fn settings() -> Result<Vec<Setting>, ModelError> {
     Ok(out)
 }
 
-fn ik(settings: &Setting, cable: CableModel) -> IkSettings {
-    IkSettings {
+fn ik(settings: &Setting, cable: CableModel) -> PipelineSettings {
+    PipelineSettings {
         tension: settings.tension.clone(),
         cable,
         coupling: Coupling::Decoupled,
@@ -252,10 +252,10 @@ fn ik(settings: &Setting, cable: CableModel) -> IkSettings {
 fn along(
     robot: &Robot,
     poses: &[[f64; 6]],
-    settings: IkSettings,
-    pick: fn(&cdpr::ik::CableReport) -> f64,
+    settings: PipelineSettings,
+    pick: fn(&cdpr::pipeline::CableReport) -> f64,
 ) -> (usize, Vec<f64>) {
-    let mut solver = IkSolver::new(robot, settings);
+    let mut solver = Pipeline::new(robot, settings);
     let mut report = solver.solve(robot, &poses[0]);
     let mut ok = 0;
     let mut values = Vec::new();

@@ -1,10 +1,10 @@
-//! `Robot.ik`: the `cdpr ik` pipeline ([`IkSolver`]) over a table of poses, in parallel.
+//! `Robot.ik`: the `cdpr ik` pipeline ([`Pipeline`]) over a table of poses, in parallel.
 
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use rayon::prelude::*;
 
-use cdpr::ik::{CableReport, IkReport, IkSettings, IkSolver, IkStatus};
+use cdpr::pipeline::{CableReport, IkReport, IkStatus, Pipeline, PipelineSettings};
 use cdpr::Robot;
 
 use crate::arrays::{matrix, status, statuses, Status};
@@ -119,7 +119,7 @@ struct Batch {
     message: Vec<Option<String>>,
 }
 
-/// Consecutive poses solved by one [`IkSolver`]: creating a solver costs about as much as
+/// Consecutive poses solved by one [`Pipeline`]: creating a solver costs about as much as
 /// solving a pose, so a block amortises it. Fixed blocks (instead of rayon's adaptive
 /// splits) make every result depend only on the input, never on the thread count or
 /// scheduling (with `warm_start` off the solver also cold-starts each pose's tension solve,
@@ -127,7 +127,7 @@ struct Batch {
 const BLOCK: usize = 256;
 
 /// Solves every pose of `poses` (row-major, 6 per pose) in parallel, order preserved.
-fn solve_all(robot: &Robot, settings: &IkSettings, poses: &[f64]) -> Batch {
+fn solve_all(robot: &Robot, settings: &PipelineSettings, poses: &[f64]) -> Batch {
     let n = poses.len() / 6;
     let m = robot.cable_count();
     let stride = FIELDS * m + 2;
@@ -141,7 +141,7 @@ fn solve_all(robot: &Robot, settings: &IkSettings, poses: &[f64]) -> Batch {
         .zip(message.par_chunks_mut(BLOCK))
         .zip(poses.par_chunks(6 * BLOCK))
         .for_each(|((((rows, inside), status), message), poses)| {
-            let mut solver = IkSolver::new(robot, settings.clone());
+            let mut solver = Pipeline::new(robot, settings.clone());
             let mut report = IkReport::error([f64::NAN; 6], settings, String::new());
             for ((((row, dom), st), msg), pose) in rows
                 .chunks_exact_mut(stride)
@@ -169,7 +169,7 @@ fn solve_all(robot: &Robot, settings: &IkSettings, poses: &[f64]) -> Batch {
 pub fn run(
     py: Python<'_>,
     robot: &Robot,
-    settings: IkSettings,
+    settings: PipelineSettings,
     poses: Vec<f64>,
 ) -> PyResult<IkSolution> {
     let n = poses.len() / 6;

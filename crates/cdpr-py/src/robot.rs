@@ -5,7 +5,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyString;
 
 use cdpr::cable::{CableParams, CableSolver};
-use cdpr::ik::IkSettings;
+use cdpr::pipeline::PipelineSettings;
 use cdpr::sag::{sagging_fk, CoupledSettings, SagFkSettings};
 use cdpr::Pose;
 
@@ -182,7 +182,7 @@ impl Robot {
         let load =
             parse::load(payload_kg, optional6(wrench, "--wrench")?.as_deref()).map_err(error)?;
         parse::check_surrogate_use(&surrogate, coupling, &load).map_err(error)?;
-        let settings = IkSettings {
+        let settings = PipelineSettings {
             tension,
             cable: match surrogate {
                 Some(_) => cdpr::cable::CableModel::Catenary,
@@ -192,7 +192,7 @@ impl Robot {
             coupled: CoupledSettings::default(),
             load,
             warm_start: false,
-            surrogate,
+            surrogate: surrogate.map(|s| s as std::sync::Arc<dyn cdpr::cable::SagModel>),
         };
         let (flat, _) = crate::arrays::table(&poses, 6, "poses")?;
         crate::ik::run(py, &self.inner, settings, flat)

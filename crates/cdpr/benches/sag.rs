@@ -4,8 +4,8 @@
 use std::hint::black_box;
 
 use cdpr::cable::CableModel;
-use cdpr::ik::{IkSettings, IkSolver};
 use cdpr::model::builtin;
+use cdpr::pipeline::{Pipeline, PipelineSettings};
 use cdpr::sag::{sagging_fk, CoupledSettings, Coupling, SagFkSettings};
 use cdpr::statics::Load;
 use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
@@ -28,8 +28,8 @@ fn poses(radius: f64, z: f64) -> Vec<[f64; 6]> {
         .collect()
 }
 
-fn settings(method: TensionMethod, cable: CableModel, coupling: Coupling) -> IkSettings {
-    IkSettings {
+fn settings(method: TensionMethod, cable: CableModel, coupling: Coupling) -> PipelineSettings {
+    PipelineSettings {
         tension: TensionSettings {
             method,
             reference: TensionReference::Min,
@@ -88,7 +88,7 @@ fn bench_ik(c: &mut Criterion) {
         ] {
             let mut s = settings(method, cable, coupling);
             s.warm_start = label.ends_with("_warm");
-            let mut solver = IkSolver::new(&robot, s);
+            let mut solver = Pipeline::new(&robot, s);
             let mut report = solver.solve(&robot, &ps[0]);
             let mut k = 0;
             g.bench_function(format!("{robot_name}/{label}"), |b| {
@@ -109,7 +109,7 @@ fn bench_fk(c: &mut Criterion) {
     let robot = builtin("tho8").unwrap();
     let ps = poses(1.0, 1.0);
     for model in [CableModel::Catenary, CableModel::ElasticCatenary] {
-        let mut solver = IkSolver::new(
+        let mut solver = Pipeline::new(
             &robot,
             settings(TensionMethod::Qpa, model, Coupling::Coupled),
         );

@@ -6,8 +6,8 @@
 use std::hint::black_box;
 
 use cdpr::cable::CableModel;
-use cdpr::ik::IkSettings;
 use cdpr::model::builtin;
+use cdpr::pipeline::PipelineSettings;
 use cdpr::sag::{CoupledSettings, Coupling};
 use cdpr::stream::{StreamAnswer, StreamController, StreamMessage, StreamSettings, StreamStatus};
 use cdpr::tension::{TensionMethod, TensionSettings};
@@ -37,7 +37,7 @@ fn bench_step(c: &mut Criterion) {
         ("dsa_catenary", dsa, cat, 1000, 100.0),
         ("qpa_straight", qpa, CableModel::Straight, 1000, 100.0),
     ] {
-        let ik = IkSettings {
+        let ik = PipelineSettings {
             tension: TensionSettings {
                 method,
                 ..Default::default()

@@ -7,10 +7,10 @@
 use cdpr::cable::CableModel;
 use cdpr::control::WinchState;
 use cdpr::model::builtin;
+use cdpr::pipeline::PipelineSettings;
 use cdpr::tension::{TensionMethod, TensionSettings};
 use cdpr::trajectory::{
-    plan, InverseDynamics, InverseDynamicsSettings, Path, SagLength, Sampling, StraightLength,
-    TrajectorySettings,
+    plan, InverseDynamics, InverseDynamicsSettings, Path, Sampling, TrajectorySettings,
 };
 use nalgebra::Vector3;
 
@@ -38,15 +38,18 @@ fn main() {
     );
     for method in [TensionMethod::Dsa, TensionMethod::Qpa] {
         let settings = InverseDynamicsSettings {
-            tension: TensionSettings {
-                method,
-                ..TensionSettings::default()
+            pipeline: PipelineSettings {
+                tension: TensionSettings {
+                    method,
+                    ..TensionSettings::default()
+                },
+                cable: CableModel::ElasticCatenary,
+                ..PipelineSettings::default()
             },
             ..InverseDynamicsSettings::default()
         };
         let mut id = InverseDynamics::new(&robot, settings).expect("valid settings");
-        let mut sag = SagLength::new(&robot, CableModel::ElasticCatenary);
-        let report = id.solve(&robot, &nodes, &mut sag);
+        let report = id.solve(&robot, &nodes);
         let max_sag = report
             .nodes
             .iter()
@@ -72,7 +75,7 @@ fn main() {
     .expect("valid circle");
     let mut id =
         InverseDynamics::new(&robot, InverseDynamicsSettings::default()).expect("valid settings");
-    let report = id.solve(&robot, &fine, &mut StraightLength);
+    let report = id.solve(&robot, &fine);
     let winch = robot.winch();
     let mut states = vec![WinchState::at_rest(0.0); robot.cable_count()];
     let (mut worst, mut peak_torque) = (0.0f64, 0.0f64);

@@ -24,9 +24,10 @@
 use std::hint::black_box;
 use std::time::Instant;
 
+use cdpr::cable::cable_solvers;
 use cdpr::cable::{CableModel, CablePlane};
-use cdpr::ik::{IkSettings, IkSolver};
-use cdpr::sag::{cable_solvers, CoupledSettings, Coupling};
+use cdpr::pipeline::{Pipeline, PipelineSettings};
+use cdpr::sag::{CoupledSettings, Coupling};
 use cdpr::statics::{external_wrench, reduce_wrench, Load};
 use cdpr::surrogate::{IcspaModel, SagPredictor};
 use cdpr::tension::{
@@ -225,7 +226,7 @@ fn main() {
             }
         }),
     ));
-    let settings = IkSettings {
+    let settings = PipelineSettings {
         tension: TensionSettings {
             method: TensionMethod::Dsa,
             reference: TensionReference::Min,
@@ -237,7 +238,7 @@ fn main() {
         surrogate: None,
         load,
     };
-    let mut solver = IkSolver::new(&robot, settings);
+    let mut solver = Pipeline::new(&robot, settings);
     let mut report = solver.solve(&robot, &[0.0; 6]);
     let raw: Vec<[f64; 6]> = poses.iter().map(Pose::to_array).collect();
     results.push((

@@ -7,7 +7,7 @@ mod forward;
 
 pub use forward::{default_guess, forward_kinematics, FkSettings, FkSolution, FkStatus};
 
-use nalgebra::{DMatrix, Rotation3, Vector3};
+use nalgebra::{DMatrix, Matrix3, Rotation3, Vector3};
 
 use crate::model::motion::POSE_COMPONENTS;
 use crate::{PoseError, Robot};
@@ -140,4 +140,33 @@ impl StraightIk {
     pub fn jacobian(&self) -> DMatrix<f64> {
         -self.structure.transpose()
     }
+}
+
+/// `E(α)` with `ω = E(α) α̇` for `R = Rz(γ) Ry(β) Rx(α₁)`, `α = [α₁, β, γ]`:
+/// `E = [[cγ cβ, −sγ, 0], [sγ cβ, cγ, 0], [−sβ, 0, 1]]` (columns: `Rz Ry x̂`, `Rz ŷ`, `ẑ`).
+pub fn euler_rate_matrix(angles_rad: &Vector3<f64>) -> Matrix3<f64> {
+    let (sb, cb) = angles_rad.y.sin_cos();
+    let (sg, cg) = angles_rad.z.sin_cos();
+    Matrix3::new(cg * cb, -sg, 0.0, sg * cb, cg, 0.0, -sb, 0.0, 1.0)
+}
+
+/// `Ė = Σ_k ∂E/∂α_k α̇_k`, so that `ω̇ = E α̈ + Ė α̇`.
+pub fn euler_rate_matrix_dot(
+    angles_rad: &Vector3<f64>,
+    rates_rad_s: &Vector3<f64>,
+) -> Matrix3<f64> {
+    let (sb, cb) = angles_rad.y.sin_cos();
+    let (sg, cg) = angles_rad.z.sin_cos();
+    let (db, dg) = (rates_rad_s.y, rates_rad_s.z);
+    Matrix3::new(
+        -sg * dg * cb - cg * sb * db,
+        -cg * dg,
+        0.0,
+        cg * dg * cb - sg * sb * db,
+        -sg * dg,
+        0.0,
+        -cb * db,
+        0.0,
+        0.0,
+    )
 }

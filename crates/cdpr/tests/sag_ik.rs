@@ -3,9 +3,9 @@
 //! (≤ 1e-9 m); everything tends to the straight cable as the cable weight → 0.
 
 use cdpr::cable::CableModel;
-use cdpr::ik::{IkReport, IkSettings, IkSolver, IkStatus};
 use cdpr::kinematics::FkStatus;
 use cdpr::model::builtin;
+use cdpr::pipeline::{IkReport, IkStatus, Pipeline, PipelineSettings};
 use cdpr::sag::{sagging_fk, CoupledSettings, Coupling, SagFkSettings};
 use cdpr::statics::Load;
 use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
@@ -17,8 +17,8 @@ fn settings(
     reference: TensionReference,
     cable: CableModel,
     coupling: Coupling,
-) -> IkSettings {
-    IkSettings {
+) -> PipelineSettings {
+    PipelineSettings {
         tension: TensionSettings { method, reference },
         cable,
         coupling,
@@ -29,8 +29,8 @@ fn settings(
     }
 }
 
-fn solve(robot: &Robot, s: IkSettings, pose: [f64; 6]) -> IkReport {
-    IkSolver::new(robot, s).solve(robot, &pose)
+fn solve(robot: &Robot, s: PipelineSettings, pose: [f64; 6]) -> IkReport {
+    Pipeline::new(robot, s).solve(robot, &pose)
 }
 
 /// A pose in the central region of each spatial built-in, from unit samples.

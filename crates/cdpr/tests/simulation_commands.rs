@@ -1,20 +1,22 @@
-//! The command hook of the simulation: each compensation gives exactly the `ik` pipeline's
+//! The commands of the simulation: each compensation gives exactly the `ik` pipeline's
 //! lengths, and the momentum rate enters as an extra wrench; coupled inverse dynamics along a
 //! trajectory keeps the catenary equilibrium.
 
 use cdpr::cable::CableModel;
-use cdpr::ik::{IkSettings, IkSolver, IkStatus};
 use cdpr::model::builtin;
+use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
 use cdpr::sag::{CoupledSettings, Coupling};
-use cdpr::simulation::{inverse_dynamics_with, CommandModel, Compensation};
+use cdpr::simulation::{Command, Compensation};
 use cdpr::statics::Load;
 use cdpr::tension::TensionSettings;
-use cdpr::trajectory::{plan, InverseDynamicsSettings, Path, Sampling, TrajectorySettings};
+use cdpr::trajectory::{
+    plan, InverseDynamics, InverseDynamicsSettings, Path, Sampling, TrajectorySettings,
+};
 use cdpr::Pose;
 use nalgebra::{Vector3, Vector6};
 
-fn ik(cable: CableModel, coupling: Coupling, load: Load) -> IkSettings {
-    IkSettings {
+fn ik(cable: CableModel, coupling: Coupling, load: Load) -> PipelineSettings {
+    PipelineSettings {
         tension: TensionSettings::default(),
         cable,
         coupling,
@@ -57,9 +59,13 @@ fn commands_are_the_ik_lengths_of_each_model() {
     ];
     let p = Pose::from_slice(&pose).unwrap();
     for (comp, cable, coupling) in cases {
-        let mut model = CommandModel::new(&robot, comp, TensionSettings::default(), load, None);
-        let c = model.command(&robot, &p, &Vector6::zeros());
-        let r = IkSolver::new(&robot, ik(cable, coupling, load)).solve(&robot, &pose);
+        let settings = comp.pipeline_settings(TensionSettings::default(), load, None);
+        assert_eq!(comp.cable(), (cable, coupling));
+        let mut model = Pipeline::new(&robot, settings);
+        let mut report = model.empty_report();
+        model.solve_with_momentum(&robot, &p, &Vector6::zeros(), &mut report);
+        let c = Command::from_report(&report, 8);
+        let r = Pipeline::new(&robot, ik(cable, coupling, load)).solve(&robot, &pose);
         assert_eq!(c.status, IkStatus::Ok);
         for (a, b) in c.length_m.iter().zip(&r.cables) {
             assert!(
@@ -80,12 +86,15 @@ fn commands_are_the_ik_lengths_of_each_model() {
         }
         // A momentum rate M v̇ + C v is the same as the opposite extra wrench.
         let rate = Vector6::new(5.0, -3.0, 40.0, 1.0, -2.0, 0.5);
-        let c = model.command(&robot, &p, &rate);
+        model.solve_with_momentum(&robot, &p, &rate, &mut report);
+        let c = Command::from_report(&report, 8);
+        // The load of the settings is left as it was.
+        assert_eq!(model.settings().load, load);
         let shifted = Load {
             payload_kg: 10.0,
             wrench: [-5.0, 3.0, -40.0, -1.0, 2.0, -0.5],
         };
-        let r = IkSolver::new(&robot, ik(cable, coupling, shifted)).solve(&robot, &pose);
+        let r = Pipeline::new(&robot, ik(cable, coupling, shifted)).solve(&robot, &pose);
         for (a, b) in c.tension_n.iter().zip(&r.cables) {
             assert!(
                 (a - b.tension_n).abs() <= 1e-8 * b.tension_n,
@@ -110,23 +119,21 @@ fn coupled_inverse_dynamics_along_a_circle() {
         ..Default::default()
     };
     let traj = plan(&circle, &settings).unwrap();
-    let mut model = CommandModel::with_cable(
-        &robot,
-        CableModel::ElasticCatenary,
-        Coupling::Coupled,
-        TensionSettings::default(),
-        Load::default(),
-    );
-    let r = inverse_dynamics_with(
-        &robot,
-        &traj,
-        InverseDynamicsSettings::default(),
-        &mut model,
-    )
-    .unwrap();
+    let settings = InverseDynamicsSettings {
+        pipeline: ik(
+            CableModel::ElasticCatenary,
+            Coupling::Coupled,
+            Load::default(),
+        ),
+        home_length_m: None,
+    };
+    let r = InverseDynamics::new(&robot, settings)
+        .unwrap()
+        .solve(&robot, &traj);
     assert_eq!(r.nodes.len(), 10);
     assert_eq!(r.failed_nodes, 0);
-    assert_eq!(r.cable_model, "elastic-catenary (coupled)");
+    assert_eq!(r.cable_model, "elastic-catenary");
+    assert_eq!(r.coupling, Coupling::Coupled);
     assert!(r.max_tension_step_n > 0.0);
     for n in &r.nodes {
         assert!(n.residual_n <= 1e-8, "{}", n.residual_n);

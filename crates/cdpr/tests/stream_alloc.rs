@@ -10,7 +10,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 use cdpr::cable::CableModel;
-use cdpr::ik::IkSettings;
+use cdpr::pipeline::PipelineSettings;
 use cdpr::sag::{CoupledSettings, Coupling};
 use cdpr::stream::{
     MessageError, MessageField, StreamAnswer, StreamController, StreamMessage, StreamSettings,
@@ -47,7 +47,7 @@ fn allocations() -> usize {
 
 fn controller(cable: CableModel, method: TensionMethod) -> StreamController {
     let robot = cdpr::model::builtin("tho8").unwrap();
-    let ik = IkSettings {
+    let ik = PipelineSettings {
         tension: TensionSettings {
             method,
             ..Default::default()

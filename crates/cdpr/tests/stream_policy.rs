@@ -2,8 +2,8 @@
 //! commands only, speed limit, watchdog hold, bad messages answered without stopping.
 
 use cdpr::cable::CableModel;
-use cdpr::ik::{IkSettings, IkSolver, IkStatus};
 use cdpr::model::builtin;
+use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
 use cdpr::sag::{CoupledSettings, Coupling};
 use cdpr::stream::{
     MessageError, MessageField, Rejection, StreamAnswer, StreamController, StreamMessage,
@@ -12,8 +12,8 @@ use cdpr::stream::{
 use cdpr::tension::{TensionMethod, TensionSettings, TensionStatus};
 use cdpr::Robot;
 
-fn ik_settings(cable: CableModel) -> IkSettings {
-    IkSettings {
+fn ik_settings(cable: CableModel) -> PipelineSettings {
+    PipelineSettings {
         tension: TensionSettings {
             method: TensionMethod::Qpa,
             ..Default::default()
@@ -63,9 +63,9 @@ fn in_bounds(robot: &Robot, a: &StreamAnswer) -> bool {
 fn circle_stream_matches_cold_ik() {
     let robot = builtin("tho8").unwrap();
     let mut ctl = controller(&robot, 1.0);
-    let mut cold = IkSolver::new(
+    let mut cold = Pipeline::new(
         &robot,
-        IkSettings {
+        PipelineSettings {
             warm_start: false,
             surrogate: None,
             ..ik_settings(CableModel::Catenary)
@@ -106,7 +106,7 @@ fn nothing_to_command_before_the_first_feasible_pose() {
 #[test]
 fn infeasible_pose_holds_the_last_command() {
     let robot = builtin("tho8").unwrap();
-    let r = IkSolver::new(&robot, ik_settings(CableModel::Catenary)).solve(&robot, &INFEASIBLE);
+    let r = Pipeline::new(&robot, ik_settings(CableModel::Catenary)).solve(&robot, &INFEASIBLE);
     assert_eq!(r.status, IkStatus::Infeasible);
     let mut ctl = controller(&robot, 1.0);
     let mut a = StreamAnswer::with_capacity(8);
@@ -210,7 +210,7 @@ fn speed_limit_moves_towards_the_target_with_feasible_commands() {
     let robot = builtin("tho8").unwrap();
     let speed = 0.5;
     let mut ctl = controller(&robot, speed);
-    let mut cold = IkSolver::new(&robot, ik_settings(CableModel::Catenary));
+    let mut cold = Pipeline::new(&robot, ik_settings(CableModel::Catenary));
     let mut a = StreamAnswer::with_capacity(8);
     ctl.step(&msg(0, 0.0, HOME), &mut a);
     let target = [0.8, -0.4, 1.3, 0.02, 0.0, 0.05];
@@ -344,7 +344,7 @@ fn random_streams_never_break_the_invariants() {
 #[test]
 fn dsa_stream_keeps_tracking_at_10_khz() {
     let robot = builtin("tho8").unwrap();
-    let settings = IkSettings {
+    let settings = PipelineSettings {
         tension: TensionSettings {
             method: TensionMethod::Dsa,
             ..Default::default()

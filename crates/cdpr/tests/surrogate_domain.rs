@@ -3,8 +3,8 @@
 
 mod surrogate_common;
 
-use cdpr::ik::{IkSettings, IkSolver, IkStatus};
 use cdpr::model::builtin;
+use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
 use cdpr::surrogate::{IcspaDomain, PoseBox, SagPredictor};
 use std::sync::Arc;
 use surrogate_common::shipped;
@@ -59,11 +59,11 @@ fn cspa_flags_poses_outside_the_box() {
 #[test]
 fn ik_report_carries_the_flag() {
     let robot = builtin("tho8").unwrap();
-    let settings = IkSettings {
+    let settings = PipelineSettings {
         surrogate: Some(Arc::new(shipped("cspa-tho8-qpa.json"))),
-        ..IkSettings::default()
+        ..PipelineSettings::default()
     };
-    let mut ik = IkSolver::new(&robot, settings);
+    let mut ik = Pipeline::new(&robot, settings);
     let r = ik.solve(&robot, &[0.2, 0.1, 1.0, 0.0, 0.0, 0.0]);
     assert_eq!(r.status, IkStatus::Ok);
     assert_eq!(r.in_domain, Some(true));
@@ -71,7 +71,7 @@ fn ik_report_carries_the_flag() {
     let r = ik.solve(&robot, &[0.2, 0.1, 1.9, 0.0, 0.0, 0.0]);
     assert_eq!(r.in_domain, Some(false));
     // Without a surrogate there is no flag.
-    let mut plain = IkSolver::new(&robot, IkSettings::default());
+    let mut plain = Pipeline::new(&robot, PipelineSettings::default());
     assert_eq!(
         plain
             .solve(&robot, &[0.2, 0.1, 1.0, 0.0, 0.0, 0.0])
@@ -83,11 +83,11 @@ fn ik_report_carries_the_flag() {
 #[test]
 fn cspa_for_another_robot_is_an_error_status() {
     let robot = builtin("planar4").unwrap();
-    let settings = IkSettings {
+    let settings = PipelineSettings {
         surrogate: Some(Arc::new(shipped("cspa-tho8-qpa.json"))),
-        ..IkSettings::default()
+        ..PipelineSettings::default()
     };
-    let r = IkSolver::new(&robot, settings).solve(&robot, &[0.0, 0.0, 1.0, 0.0, 0.0, 0.0]);
+    let r = Pipeline::new(&robot, settings).solve(&robot, &[0.0, 0.0, 1.0, 0.0, 0.0, 0.0]);
     assert_eq!(r.status, IkStatus::Error);
     assert!(r.message.unwrap().contains("CSPA model has 8 cables"));
 }

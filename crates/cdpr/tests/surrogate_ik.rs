@@ -6,8 +6,8 @@ mod surrogate_common;
 use std::sync::Arc;
 
 use cdpr::cable::CableModel;
-use cdpr::ik::{IkSettings, IkSolver, IkStatus};
 use cdpr::model::builtin;
+use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
 use cdpr::tension::{TensionMethod, TensionSettings};
 use surrogate_common::shipped;
 
@@ -26,17 +26,17 @@ fn compare(model: &str, method: TensionMethod, robot_name: &str, tol_m: f64) {
         method,
         ..Default::default()
     };
-    let truth = IkSettings {
+    let truth = PipelineSettings {
         tension: tension.clone(),
         cable: CableModel::Catenary,
-        ..IkSettings::default()
+        ..PipelineSettings::default()
     };
-    let surrogate = IkSettings {
+    let surrogate = PipelineSettings {
         surrogate: Some(Arc::new(shipped(model))),
         ..truth.clone()
     };
-    let mut a = IkSolver::new(&robot, truth);
-    let mut b = IkSolver::new(&robot, surrogate);
+    let mut a = Pipeline::new(&robot, truth);
+    let mut b = Pipeline::new(&robot, surrogate);
     for p in poses() {
         let ra = a.solve(&robot, &p);
         let rb = b.solve(&robot, &p);
@@ -75,15 +75,15 @@ fn ik_with_icspa_on_a_large_robot() {
     // large16: longer cables (up to ~14 m), 6 mm steel, tensions up to 2000 N: poses whose
     // tensions exceed the 1000 N ICSPA range are flagged; the others must match TRDA.
     let robot = builtin("large16").unwrap();
-    let truth = IkSettings {
+    let truth = PipelineSettings {
         cable: CableModel::Catenary,
-        ..IkSettings::default()
+        ..PipelineSettings::default()
     };
-    let sur = IkSettings {
+    let sur = PipelineSettings {
         surrogate: Some(Arc::new(shipped("icspa.json"))),
         ..truth.clone()
     };
-    let (mut a, mut b) = (IkSolver::new(&robot, truth), IkSolver::new(&robot, sur));
+    let (mut a, mut b) = (Pipeline::new(&robot, truth), Pipeline::new(&robot, sur));
     let p = [1.0, -2.0, 2.0, 0.0, 0.0, 0.0];
     let (ra, rb) = (a.solve(&robot, &p), b.solve(&robot, &p));
     assert_eq!(rb.status, IkStatus::Ok);

@@ -3,16 +3,20 @@
 //! cable-length hook, continuity (dsa vs qpa), reduced patterns, invalid poses.
 
 use approx::assert_relative_eq;
-use cdpr::cable::CableModel;
+use std::sync::{Arc, Mutex};
+
+use cdpr::cable::{
+    CableModel, CableSolution, CableSolver, CableStatus, SagInputs, SagModel, SagScratch,
+};
 use cdpr::dynamics::required_cable_wrench;
-use cdpr::ik::{IkSettings, IkSolver, IkStatus};
 use cdpr::model::builtin;
+use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
 use cdpr::sag::{CoupledSettings, Coupling};
 use cdpr::statics::Load;
 use cdpr::tension::{TensionMethod, TensionSettings};
 use cdpr::trajectory::{
-    plan, CableGeometry, CableLengthModel, ElasticLength, InverseDynamics, InverseDynamicsSettings,
-    Path, SagLength, Sampling, StraightLength, TimeScaling, TimedPath, TrajectorySettings,
+    plan, InverseDynamics, InverseDynamicsSettings, Path, Sampling, TimeScaling, TimedPath,
+    TrajectorySettings,
 };
 use cdpr::{Robot, StraightIk};
 use nalgebra::{DVector, Vector3};
@@ -42,16 +46,24 @@ const FAST: TimeScaling = TimeScaling::Trapezoidal {
 
 fn settings(method: TensionMethod) -> InverseDynamicsSettings {
     InverseDynamicsSettings {
-        tension: TensionSettings {
-            method,
-            ..TensionSettings::default()
-        },
-        load: Load {
-            payload_kg: 20.0,
-            ..Load::default()
+        pipeline: PipelineSettings {
+            tension: TensionSettings {
+                method,
+                ..TensionSettings::default()
+            },
+            load: Load {
+                payload_kg: 20.0,
+                ..Load::default()
+            },
+            ..PipelineSettings::default()
         },
         home_length_m: None,
     }
+}
+
+fn with_cable(mut s: InverseDynamicsSettings, cable: CableModel) -> InverseDynamicsSettings {
+    s.pipeline.cable = cable;
+    s
 }
 
 #[test]
@@ -60,7 +72,7 @@ fn tensions_balance_the_inertial_wrench_on_a_circle() {
     let traj = tho8_circle(Sampling::Nodes(126), FAST);
     let s = settings(TensionMethod::Qpa);
     let mut id = InverseDynamics::new(&robot, s.clone()).unwrap();
-    let report = id.solve(&robot, &traj, &mut StraightLength);
+    let report = id.solve(&robot, &traj);
     assert_eq!(report.nodes.len(), 126);
     assert_eq!(report.failed_nodes, 0);
     let mut ik = StraightIk::new(&robot);
@@ -71,7 +83,7 @@ fn tensions_balance_the_inertial_wrench_on_a_circle() {
         let supplied = &ik.structure * tau;
         let required = required_cable_wrench(
             &robot,
-            &s.load,
+            &s.pipeline.load,
             &ik.rotation,
             &sample.velocity,
             &sample.acceleration,
@@ -102,20 +114,19 @@ fn at_rest_the_tensions_are_the_static_ones() {
     let robot = builtin("tho8").unwrap();
     let traj = tho8_circle(Sampling::Nodes(10), FAST);
     let s = settings(TensionMethod::Qpa);
-    let report =
-        InverseDynamics::new(&robot, s.clone())
-            .unwrap()
-            .solve(&robot, &traj, &mut StraightLength);
-    let mut ik = IkSolver::new(
+    let report = InverseDynamics::new(&robot, s.clone())
+        .unwrap()
+        .solve(&robot, &traj);
+    let mut ik = Pipeline::new(
         &robot,
-        IkSettings {
-            tension: s.tension.clone(),
+        PipelineSettings {
+            tension: s.pipeline.tension.clone(),
             cable: CableModel::Straight,
             coupling: Coupling::Decoupled,
             coupled: CoupledSettings::default(),
             warm_start: false,
             surrogate: None,
-            load: s.load,
+            load: s.pipeline.load,
         },
     );
     let statics = ik.solve(&robot, &traj.samples[0].pose.to_array());
@@ -145,7 +156,7 @@ fn cable_speeds_and_accelerations_match_finite_differences() {
     let traj = timed.sample(ts.sampling).unwrap();
     let report = InverseDynamics::new(&robot, settings(TensionMethod::Qpa))
         .unwrap()
-        .solve(&robot, &traj, &mut StraightLength);
+        .solve(&robot, &traj);
     let mut ik = StraightIk::new(&robot);
     let mut chords = |t: f64| {
         ik.compute(&robot, &timed.evaluate(t).pose).unwrap();
@@ -189,9 +200,10 @@ fn cable_speeds_and_accelerations_match_finite_differences() {
 fn winch_angles_follow_the_paid_out_length() {
     let robot = builtin("tho8").unwrap();
     let traj = tho8_circle(Sampling::Nodes(40), FAST);
-    let report = InverseDynamics::new(&robot, settings(TensionMethod::Qpa))
+    let s = with_cable(settings(TensionMethod::Qpa), CableModel::Elastic);
+    let report = InverseDynamics::new(&robot, s)
         .unwrap()
-        .solve(&robot, &traj, &mut ElasticLength);
+        .solve(&robot, &traj);
     assert_eq!(report.cable_model, "elastic");
     assert_eq!(report.home_length_m, report.nodes[0].length_m);
     let w = robot.winch();
@@ -223,11 +235,11 @@ fn winch_angles_follow_the_paid_out_length() {
     let home = vec![4.0; 8];
     let s = InverseDynamicsSettings {
         home_length_m: Some(home.clone()),
-        ..settings(TensionMethod::Qpa)
+        ..with_cable(settings(TensionMethod::Qpa), CableModel::Elastic)
     };
     let r2 = InverseDynamics::new(&robot, s)
         .unwrap()
-        .solve(&robot, &traj, &mut ElasticLength);
+        .solve(&robot, &traj);
     assert_relative_eq!(
         r2.nodes[3].drum_angle_rad[2],
         (r2.nodes[3].length_m[2] - 4.0) / w.drum_radius_m,
@@ -235,63 +247,88 @@ fn winch_angles_follow_the_paid_out_length() {
     );
 }
 
-/// A cable model that records what the hook receives and fails on request.
+/// A cable model (a [`SagModel`] like the surrogates) that records what the pipeline gives
+/// it and fails on request.
+#[derive(Debug)]
 struct Recorder {
-    calls: Vec<(usize, f64, f64)>,
+    calls: Mutex<Vec<(usize, f64, f64)>>,
     fail_cable: Option<usize>,
 }
 
-impl CableLengthModel for Recorder {
-    fn name(&self) -> &str {
+impl SagModel for Recorder {
+    fn name(&self) -> &'static str {
         "recorder"
     }
-    fn unstrained_length_m(&mut self, g: &CableGeometry, tension_n: f64) -> Option<f64> {
-        assert_relative_eq!(
-            (g.anchor_m - g.platform_point_m).norm(),
-            g.chord_m,
-            epsilon = 1e-12
-        );
-        assert_relative_eq!(
-            g.unit,
-            (g.anchor_m - g.platform_point_m) / g.chord_m,
-            epsilon = 1e-12
-        );
-        self.calls.push((g.index, tension_n, g.chord_m));
-        if Some(g.index) == self.fail_cable {
-            None
-        } else {
-            Some(g.chord_m + 1e-3)
+    fn exact_model(&self) -> Option<CableModel> {
+        None
+    }
+    fn check(&self, _robot: &cdpr::Robot) -> Result<(), String> {
+        Ok(())
+    }
+    fn scratch(&self) -> SagScratch {
+        Box::new(())
+    }
+    fn solve(
+        &self,
+        inputs: &SagInputs,
+        _warm: bool,
+        _scratch: &mut SagScratch,
+        out: &mut [CableSolution],
+    ) -> Option<bool> {
+        let robot = builtin("tho8").unwrap();
+        let pose = cdpr::Pose::from_slice(inputs.pose).unwrap();
+        let mut ik = StraightIk::new(&robot);
+        ik.compute(&robot, &pose).unwrap();
+        let solver = CableSolver::new(CableModel::Straight, inputs.params[0]);
+        for (i, c) in out.iter_mut().enumerate() {
+            let chord = inputs.chords_m[i];
+            assert_relative_eq!(ik.chord_m[i], chord, epsilon = 1e-12);
+            assert_relative_eq!(inputs.planes[i].chord_m(), chord, epsilon = 1e-12);
+            let tau = inputs.tensions_n[i];
+            self.calls.lock().unwrap().push((i, tau, chord));
+            *c = solver.solve_tension(inputs.planes[i].x_m, inputs.planes[i].z_m, tau);
+            c.length_m = chord + 1e-3;
+            if Some(i) == self.fail_cable {
+                c.status = CableStatus::NotProgressing;
+            }
         }
+        Some(true)
     }
 }
 
+fn recording(fail_cable: Option<usize>) -> (Arc<Recorder>, InverseDynamicsSettings) {
+    let rec = Arc::new(Recorder {
+        calls: Mutex::new(Vec::new()),
+        fail_cable,
+    });
+    let mut s = settings(TensionMethod::Qpa);
+    s.pipeline.surrogate = Some(rec.clone());
+    (rec, s)
+}
+
 #[test]
-fn cable_length_hook_gets_each_cable_tension_and_geometry() {
+fn cable_stage_gets_each_cable_tension_and_geometry() {
     let robot = builtin("tho8").unwrap();
     let traj = tho8_circle(Sampling::Nodes(5), FAST);
-    let mut rec = Recorder {
-        calls: Vec::new(),
-        fail_cable: None,
-    };
-    let report = InverseDynamics::new(&robot, settings(TensionMethod::Qpa))
+    let (rec, s) = recording(None);
+    let report = InverseDynamics::new(&robot, s)
         .unwrap()
-        .solve(&robot, &traj, &mut rec);
-    assert_eq!(rec.calls.len(), 5 * 8);
+        .solve(&robot, &traj);
+    assert_eq!(report.cable_model, "recorder");
+    let calls = rec.calls.lock().unwrap().clone();
+    assert_eq!(calls.len(), 5 * 8);
     for (k, node) in report.nodes.iter().enumerate() {
         for i in 0..8 {
-            let (idx, tau, chord) = rec.calls[8 * k + i];
+            let (idx, tau, chord) = calls[8 * k + i];
             assert_eq!(idx, i);
             assert_eq!(tau, node.tensions_n[i]);
             assert_eq!(node.length_m[i], chord + 1e-3);
         }
     }
-    let mut failing = Recorder {
-        calls: Vec::new(),
-        fail_cable: Some(3),
-    };
-    let report = InverseDynamics::new(&robot, settings(TensionMethod::Qpa))
+    let (_, s) = recording(Some(3));
+    let report = InverseDynamics::new(&robot, s)
         .unwrap()
-        .solve(&robot, &traj, &mut failing);
+        .solve(&robot, &traj);
     assert_eq!(report.failed_nodes, 5);
     assert!(report
         .nodes
@@ -319,7 +356,7 @@ fn continuity_is_reported_and_qpa_is_smoother_than_dsa() {
     let run = |m| {
         InverseDynamics::new(&robot, settings(m))
             .unwrap()
-            .solve(&robot, &traj, &mut StraightLength)
+            .solve(&robot, &traj)
     };
     let (dsa, qpa) = (run(TensionMethod::Dsa), run(TensionMethod::Qpa));
     for r in [&dsa, &qpa] {
@@ -358,10 +395,9 @@ fn planar_robot_on_a_vertical_circle() {
     )
     .unwrap();
     let s = InverseDynamicsSettings::default();
-    let report =
-        InverseDynamics::new(&robot, s.clone())
-            .unwrap()
-            .solve(&robot, &traj, &mut StraightLength);
+    let report = InverseDynamics::new(&robot, s.clone())
+        .unwrap()
+        .solve(&robot, &traj);
     assert_eq!(report.failed_nodes, 0);
     let mut ik = StraightIk::new(&robot);
     for (node, sample) in report.nodes.iter().zip(&traj.samples) {
@@ -395,7 +431,7 @@ fn invalid_poses_are_per_node_errors() {
     .unwrap();
     let report = InverseDynamics::new(&robot, InverseDynamicsSettings::default())
         .unwrap()
-        .solve(&robot, &traj, &mut StraightLength);
+        .solve(&robot, &traj);
     // φ = 0 and π lie on the x axis (y = 0 exactly? sin π ≠ 0 in floating point).
     assert_eq!(report.nodes[0].status, IkStatus::Ok);
     assert_eq!(report.nodes[1].status, IkStatus::Error);
@@ -409,31 +445,25 @@ fn sag_models_through_the_hook_match_decoupled_ik() {
     let robot = builtin("tho8").unwrap();
     let traj = tho8_circle(Sampling::Nodes(20), FAST);
     let s = settings(TensionMethod::Qpa);
-    // Elastic through the cable module equals the closed form here.
-    let mut id = InverseDynamics::new(&robot, s.clone()).unwrap();
-    let closed = id.solve(&robot, &traj, &mut ElasticLength);
-    let mut elastic = SagLength::new(&robot, CableModel::Elastic);
-    let via = id.solve(&robot, &traj, &mut elastic);
-    for (a, b) in closed.nodes.iter().zip(&via.nodes) {
-        for i in 0..8 {
-            assert_relative_eq!(a.length_m[i], b.length_m[i], max_relative = 1e-12);
-        }
-    }
+    let closed = InverseDynamics::new(&robot, with_cable(s.clone(), CableModel::Elastic))
+        .unwrap()
+        .solve(&robot, &traj);
     // Elastic catenary: at rest (first node) the same L0 as the decoupled `ik` pipeline.
-    let mut sag = SagLength::new(&robot, CableModel::ElasticCatenary);
-    let report = id.solve(&robot, &traj, &mut sag);
+    let report = InverseDynamics::new(&robot, with_cable(s.clone(), CableModel::ElasticCatenary))
+        .unwrap()
+        .solve(&robot, &traj);
     assert_eq!(report.failed_nodes, 0);
     assert_eq!(report.cable_model, "elastic-catenary");
-    let mut ik = IkSolver::new(
+    let mut ik = Pipeline::new(
         &robot,
-        IkSettings {
-            tension: s.tension.clone(),
+        PipelineSettings {
+            tension: s.pipeline.tension.clone(),
             cable: CableModel::ElasticCatenary,
             coupling: Coupling::Decoupled,
             coupled: CoupledSettings::default(),
             warm_start: false,
             surrogate: None,
-            load: s.load,
+            load: s.pipeline.load,
         },
     );
     let at_rest = ik.solve(&robot, &traj.samples[0].pose.to_array());
@@ -450,8 +480,6 @@ fn sag_models_through_the_hook_match_decoupled_ik() {
             assert!(n_sag.length_m[i] > n_el.length_m[i]);
         }
     }
-    let last = sag.last_solution(0).unwrap();
-    assert!(last.sag_correction_m > 0.0);
 }
 
 #[test]

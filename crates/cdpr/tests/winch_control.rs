@@ -215,8 +215,7 @@ fn reference_from_cable_scales_by_gear_over_radius() {
 fn winches_track_the_inverse_dynamics_references_of_a_circle() {
     use cdpr::model::builtin;
     use cdpr::trajectory::{
-        plan, InverseDynamics, InverseDynamicsSettings, Path, Sampling, StraightLength,
-        TrajectorySettings,
+        plan, InverseDynamics, InverseDynamicsSettings, Path, Sampling, TrajectorySettings,
     };
     use nalgebra::Vector3;
     let robot = builtin("tho8").unwrap();
@@ -237,7 +236,7 @@ fn winches_track_the_inverse_dynamics_references_of_a_circle() {
     .unwrap();
     let report = InverseDynamics::new(&robot, InverseDynamicsSettings::default())
         .unwrap()
-        .solve(&robot, &traj, &mut StraightLength);
+        .solve(&robot, &traj);
     assert_eq!(report.failed_nodes, 0);
     let w = robot.winch();
     let mut winches = [WinchState::at_rest(0.0); 8];

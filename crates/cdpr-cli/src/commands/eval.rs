@@ -12,7 +12,7 @@ use std::time::Instant;
 use clap::Args;
 use serde::Serialize;
 
-use cdpr::ik::IkSolver;
+use cdpr::pipeline::Pipeline;
 use cdpr::surrogate::dataset::{cspa_ik_settings, icspa_truth};
 use cdpr::surrogate::{Metrics, SagPredictor};
 
@@ -154,7 +154,7 @@ pub fn run(a: &EvalArgs) -> Result<(), CliError> {
                     sink += out[0];
                 }
             });
-            let mut solver = IkSolver::new(&robot, cspa_ik_settings(m.tension.clone()));
+            let mut solver = Pipeline::new(&robot, cspa_ik_settings(m.tension.clone()));
             trda_ns = best_ns(a.repeat, data.len(), || {
                 for s in &data {
                     let r = solver.solve(&robot, &s.pose);

@@ -5,8 +5,8 @@ use std::sync::Arc;
 
 use clap::Args;
 
-use cdpr::cable::CableModel;
-use cdpr::ik::{CableReport, IkReport, IkSettings, IkSolver};
+use cdpr::cable::{CableModel, SagModel};
+use cdpr::pipeline::{CableReport, IkReport, Pipeline, PipelineSettings};
 use cdpr::sag::{CoupledSettings, Coupling};
 use cdpr::surrogate::SagPredictor;
 use cdpr::tension::TensionSettings;
@@ -128,7 +128,7 @@ pub fn run(a: &IkArgs) -> Result<(), CliError> {
             ));
         }
     }
-    let settings = IkSettings {
+    let settings = PipelineSettings {
         tension,
         cable: match surrogate {
             Some(_) => CableModel::Catenary,
@@ -138,7 +138,7 @@ pub fn run(a: &IkArgs) -> Result<(), CliError> {
         coupled: CoupledSettings::default(),
         warm_start: false,
         load: a.tension.load()?,
-        surrogate,
+        surrogate: surrogate.map(|s| s as Arc<dyn SagModel>),
     };
     let rows = pose_rows(a.poses.pose.as_deref(), a.poses.poses.as_deref())?;
     let (format, single) = (a.poses.format(), a.poses.poses.is_none());
@@ -146,7 +146,7 @@ pub fn run(a: &IkArgs) -> Result<(), CliError> {
     crate::batch::run_blocks(
         rows,
         || {
-            let solver = IkSolver::new(&robot, settings.clone());
+            let solver = Pipeline::new(&robot, settings.clone());
             let report = IkReport::error([f64::NAN; 6], solver.settings(), String::new());
             (solver, report)
         },
@@ -187,11 +187,11 @@ pub fn write_json(r: &IkReport, buf: &mut Vec<u8>) {
         str_json(buf, m);
     }
     buf.extend_from_slice(b",\"tension_method\":");
-    str_json(buf, r.tension_method);
+    str_json(buf, r.tension_method.name());
     buf.extend_from_slice(b",\"cable_model\":");
     str_json(buf, r.cable_model);
     buf.extend_from_slice(b",\"coupling\":");
-    str_json(buf, r.coupling);
+    str_json(buf, r.coupling.name());
     buf.extend_from_slice(b",\"equilibrium_residual\":");
     num_json(buf, r.equilibrium_residual);
     buf.extend_from_slice(b",\"iterations\":");
@@ -330,16 +330,16 @@ mod tests {
         for cable in ["straight", "catenary", "icspa"] {
             let sur = (cable == "icspa").then(|| surrogate.clone());
             let cable = if cable == "icspa" { "catenary" } else { cable };
-            let settings = IkSettings {
+            let settings = PipelineSettings {
                 tension: cdpr::tension::TensionSettings::default(),
                 cable: parse_cable(cable).unwrap(),
                 coupling: Coupling::Decoupled,
                 coupled: CoupledSettings::default(),
                 warm_start: false,
                 load: Default::default(),
-                surrogate: sur,
+                surrogate: sur.map(|s| s as Arc<dyn SagModel>),
             };
-            let mut solver = IkSolver::new(&robot, settings.clone());
+            let mut solver = Pipeline::new(&robot, settings.clone());
             // ok, infeasible (far outside), error (NaN pose), and a quoted message.
             for p in [
                 [0.1, -0.2, 1.0, 0.01, 0.02, -0.03],

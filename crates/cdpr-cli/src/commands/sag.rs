@@ -6,7 +6,7 @@ use clap::Args;
 use serde::Serialize;
 
 use cdpr::cable::{CableModel, CableParams, CableSolution, CableSolver};
-use cdpr::ik::CableReport;
+use cdpr::pipeline::CableReport;
 use cdpr::Material;
 
 use crate::args::Format;

@@ -187,7 +187,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
     let (compensation, surrogate) = parse_compensation(&a.compensation)?;
     let settings = SimulationSettings {
         compensation,
-        surrogate,
+        surrogate: surrogate.map(|s| s as Arc<dyn cdpr::cable::SagModel>),
         tension: a.tension.settings(robot.cable_count())?,
         load: a.tension.load()?,
         mode: if a.quasi_static {

@@ -4,7 +4,7 @@ use clap::Args;
 use serde::Serialize;
 
 use cdpr::cable::CableModel;
-use cdpr::ik::{IkReport, IkSettings, IkSolver, IkStatus};
+use cdpr::pipeline::{IkReport, IkStatus, Pipeline, PipelineSettings};
 use cdpr::sag::{CoupledSettings, Coupling};
 
 use super::{pose_rows, row_pose, POSE_COLUMNS};
@@ -52,11 +52,11 @@ impl TensionReport {
     }
 
     /// The tension part of the straight-cable IK pipeline's result.
-    fn from_ik(solver: &IkSolver, ik: &IkReport) -> TensionReport {
+    fn from_ik(solver: &Pipeline, ik: &IkReport) -> TensionReport {
         if ik.status == IkStatus::Error {
             return TensionReport::error(
                 ik.pose,
-                ik.tension_method,
+                ik.tension_method.name(),
                 ik.message.clone().unwrap_or_default(),
             );
         }
@@ -65,7 +65,7 @@ impl TensionReport {
             pose: ik.pose,
             status: s.status.name().to_string(),
             message: None,
-            tension_method: ik.tension_method,
+            tension_method: ik.tension_method.name(),
             tension_n: s.tensions_n.clone(),
             objective: s.objective,
             residual: s.residual_n,
@@ -77,7 +77,7 @@ impl TensionReport {
 /// Runs the tension distribution on every pose, streaming.
 pub fn run(a: &TensionArgs) -> Result<(), CliError> {
     let robot = cdpr::model::load_robot(&a.robot)?;
-    let settings = IkSettings {
+    let settings = PipelineSettings {
         tension: a.tension.settings(robot.cable_count())?,
         cable: CableModel::Straight,
         coupling: Coupling::Decoupled,
@@ -92,7 +92,7 @@ pub fn run(a: &TensionArgs) -> Result<(), CliError> {
     let m = robot.cable_count();
     crate::batch::run(
         rows,
-        || IkSolver::new(&robot, settings.clone()),
+        || Pipeline::new(&robot, settings.clone()),
         |s, row, index| {
             let mut r = match &row.values {
                 Ok(v) => {

@@ -8,13 +8,13 @@ use clap::{Args, ValueEnum};
 use serde::Serialize;
 
 use cdpr::cable::CableModel;
-use cdpr::ik::IkStatus;
+use cdpr::pipeline::IkStatus;
+use cdpr::pipeline::PipelineSettings;
 use cdpr::sag::Coupling;
-use cdpr::simulation::{inverse_dynamics_with, CommandModel};
+use cdpr::statics::Load;
 use cdpr::tension::{TensionMethod, TensionSettings};
 use cdpr::trajectory::{
-    DynamicsNode, DynamicsReport, ElasticLength, InverseDynamics, InverseDynamicsSettings,
-    SagLength, StraightLength, Trajectory,
+    DynamicsNode, DynamicsReport, InverseDynamics, InverseDynamicsSettings, Trajectory,
 };
 use cdpr::Robot;
 
@@ -167,31 +167,27 @@ impl Report for Row<'_> {
     }
 }
 
-/// Inverse dynamics of `traj` with the given cable model and coupling.
+/// Inverse dynamics of `traj` with the given tensions, load, cable model and coupling.
 fn solve(
     robot: &Robot,
     traj: &Trajectory,
-    settings: InverseDynamicsSettings,
+    tension: TensionSettings,
+    load: Load,
     cable: CableModel,
     coupling: Coupling,
 ) -> Result<DynamicsReport, CliError> {
-    let err = |e: cdpr::TrajectoryError| usage(e.to_string());
-    if coupling == Coupling::Coupled && cable.is_heavy() {
-        let mut model = CommandModel::with_cable(
-            robot,
+    let settings = InverseDynamicsSettings {
+        pipeline: PipelineSettings {
+            tension,
             cable,
             coupling,
-            settings.tension.clone(),
-            settings.load,
-        );
-        return inverse_dynamics_with(robot, traj, settings, &mut model).map_err(err);
-    }
-    let mut id = InverseDynamics::new(robot, settings).map_err(err)?;
-    Ok(match cable {
-        CableModel::Straight => id.solve(robot, traj, &mut StraightLength),
-        CableModel::Elastic => id.solve(robot, traj, &mut ElasticLength),
-        heavy => id.solve(robot, traj, &mut SagLength::new(robot, heavy)),
-    })
+            load,
+            ..PipelineSettings::default()
+        },
+        home_length_m: None,
+    };
+    let mut id = InverseDynamics::new(robot, settings).map_err(|e| usage(e.to_string()))?;
+    Ok(id.solve(robot, traj))
 }
 
 /// Runs the command.
@@ -203,12 +199,7 @@ pub fn run(a: &TrajectoryArgs) -> Result<(), CliError> {
     let load = a.tension.load()?;
     let (_, traj) = a.path.plan()?;
     let start = std::time::Instant::now();
-    let settings = InverseDynamicsSettings {
-        tension: tension.clone(),
-        load,
-        home_length_m: None,
-    };
-    let report = solve(&robot, &traj, settings, cable, coupling)?;
+    let report = solve(&robot, &traj, tension.clone(), load, cable, coupling)?;
     let elapsed = start.elapsed().as_secs_f64();
     let mut out = Emitter::to_file(a.format.format(), false, a.out.as_deref())?;
     for (k, n) in report.nodes.iter().enumerate() {
@@ -219,15 +210,18 @@ pub fn run(a: &TrajectoryArgs) -> Result<(), CliError> {
     // decoupled tensions do not depend on the cable model).
     let mut by_method = Vec::new();
     for method in TensionMethod::ALL {
-        let s = InverseDynamicsSettings {
-            tension: TensionSettings {
-                method,
-                reference: tension.reference.clone(),
-            },
-            load,
-            home_length_m: None,
+        let t = TensionSettings {
+            method,
+            reference: tension.reference.clone(),
         };
-        let r = solve(&robot, &traj, s, CableModel::Straight, Coupling::Decoupled)?;
+        let r = solve(
+            &robot,
+            &traj,
+            t,
+            load,
+            CableModel::Straight,
+            Coupling::Decoupled,
+        )?;
         by_method.push(format!(
             "{} {:.3} N{}",
             method.name(),
@@ -251,7 +245,7 @@ pub fn run(a: &TrajectoryArgs) -> Result<(), CliError> {
         traj.duration_s,
         traj.length_m,
         report.tension_method,
-        report.cable_model,
+        cable_label(&report),
         report.failed_nodes,
         report.max_tension_step_n,
         worst.0,
@@ -262,4 +256,12 @@ pub fn run(a: &TrajectoryArgs) -> Result<(), CliError> {
         by_method.join(", ")
     );
     Ok(())
+}
+
+/// The cable model as the summary names it: `elastic-catenary (coupled)` for a coupled run.
+fn cable_label(report: &DynamicsReport) -> String {
+    match report.coupling {
+        Coupling::Coupled => format!("{} (coupled)", report.cable_model),
+        Coupling::Decoupled => report.cable_model.to_string(),
+    }
 }

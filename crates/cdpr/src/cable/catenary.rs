@@ -28,7 +28,7 @@ pub fn parabolic_sag_correction_m(
 /// unstrained length divides by the stretch under the mean tension `τ − w z/2`.
 /// Returns `(H, V, L0)`.
 pub(crate) fn parabolic_guess(w: f64, c: f64, x: f64, z: f64, tau: f64) -> (f64, f64, f64) {
-    let chord = super::trda::chord(x, z);
+    let chord = chord(x, z);
     let arc = chord + parabolic_sag_correction_m(w, chord, x, tau);
     // Chord direction (cos θ, sin θ) turned up by δ, tan δ = k.
     let (ct, st) = (x / chord, z / chord);
@@ -214,4 +214,9 @@ pub(crate) fn length_guess(w: f64, c: f64, x: f64, z: f64, l0: f64) -> Option<(f
     let m = (z / le).clamp(-1.0, 1.0).atanh();
     let v = h * (m + u).sinh();
     (h.is_finite() && v.is_finite()).then_some((h, v))
+}
+
+/// The chord `√(x² + z²)` of an end point `(x, z)` in the cable plane, m.
+pub(crate) fn chord(x: f64, z: f64) -> f64 {
+    (x * x + z * z).sqrt()
 }

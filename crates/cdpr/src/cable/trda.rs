@@ -21,7 +21,7 @@ use std::cell::Cell;
 
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 
-use super::catenary;
+use super::catenary::{self, chord};
 use super::dogleg::{self, DoglegStatus, DoglegSystem, Newton};
 use super::elastic_catenary::{self as ec, end_point_jacobian, Integrals};
 use super::straight;
@@ -230,10 +230,6 @@ fn valid_end(x: f64, z: f64) -> bool {
 /// `√(x² + z²)`: cable geometry is far from overflow, and `hypot` costs several times more
 /// on the per-cable hot path.
 #[inline]
-pub(crate) fn chord(x: f64, z: f64) -> f64 {
-    (x * x + z * z).sqrt()
-}
-
 /// A converged answer must be finite and within tolerance; inputs so extreme that the
 /// equations overflow are reported as [`CableStatus::InvalidInput`] instead.
 pub(crate) fn finalize(solver: &CableSolver, mut sol: CableSolution) -> CableSolution {

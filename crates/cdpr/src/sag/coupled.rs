@@ -73,6 +73,28 @@ pub struct CoupledOutcome {
     pub tension_status: TensionStatus,
 }
 
+/// One pose's coupled problem: the straight kinematics and cable planes of the pose, the
+/// per-cable solvers, the wrench and the tension bounds.
+#[derive(Debug, Clone, Copy)]
+pub struct CoupledProblem<'a> {
+    /// The robot.
+    pub robot: &'a Robot,
+    /// Straight IK at the pose (`R b_i`, platform points).
+    pub ik: &'a StraightIk,
+    /// Each cable's vertical plane at the pose.
+    pub planes: &'a [CablePlane],
+    /// Each cable's solver (the cable model).
+    pub solvers: &'a [CableSolver],
+    /// The full six-component external wrench `w`.
+    pub w6: &'a Vector6<f64>,
+    /// `w` on the motion pattern's rows (what the tension problem balances).
+    pub wrench: &'a [f64],
+    /// Lower tension bounds, N.
+    pub tension_min_n: &'a [f64],
+    /// Upper tension bounds, N.
+    pub tension_max_n: &'a [f64],
+}
+
 /// Scratch of the coupled solve for one robot (reused across poses).
 #[derive(Debug, Clone)]
 pub struct CoupledSolver {
@@ -96,25 +118,28 @@ impl CoupledSolver {
         }
     }
 
-    /// Solves the coupled problem at the pose of `ik` (already computed). `solution` holds the
-    /// starting tensions on entry (status feasible; normally the straight-cable tension
-    /// solution, or any tensions within the bounds, e.g. mid-range when the straight problem
-    /// is infeasible) and the coupled tensions on exit; `cables` receives each cable's
-    /// catenary at its final tension.
-    #[allow(clippy::too_many_arguments)]
+    /// Solves the coupled problem at the pose of `problem.ik` (already computed).
+    /// `solution` holds the starting tensions on entry (status feasible; normally the
+    /// straight-cable tension solution, or any tensions within the bounds, e.g. mid-range
+    /// when the straight problem is infeasible) and the coupled tensions on exit; `cables`
+    /// receives each cable's catenary at its final tension.
     pub fn solve(
         &mut self,
-        robot: &Robot,
-        ik: &StraightIk,
-        planes: &[CablePlane],
-        solvers: &[CableSolver],
-        w6: &Vector6<f64>,
-        problem_wrench: &[f64],
-        bounds: (&[f64], &[f64]),
+        problem: &CoupledProblem,
         tension: &mut TensionSolver,
         solution: &mut TensionSolution,
         cables: &mut [CableSolution],
     ) -> CoupledOutcome {
+        let CoupledProblem {
+            robot,
+            ik,
+            planes,
+            solvers,
+            w6,
+            wrench: problem_wrench,
+            tension_min_n: tmin,
+            tension_max_n: tmax,
+        } = *problem;
         let m = robot.cable_count();
         let rows = robot.motion().rows();
         let mut outcome = CoupledOutcome {
@@ -127,7 +152,6 @@ impl CoupledSolver {
             return outcome;
         }
         self.anderson.reset();
-        let (tmin, tmax) = bounds;
         let mut tau = DVector::from_column_slice(&solution.tensions_n);
         let mut warm: Option<Vec<CableState>> = None;
         for it in 0..self.settings.max_iterations {

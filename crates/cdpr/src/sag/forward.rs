@@ -22,11 +22,11 @@ use std::ops::AddAssign;
 
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector3, Vector6};
 
-use super::cable_solvers;
+use crate::cable::cable_solvers;
 use crate::cable::{CableModel, CablePlane, CableSolution, CableSolver, CableState, CableStatus};
+use crate::kinematics::euler_rate_matrix;
 use crate::kinematics::{forward_kinematics, FkSettings, FkStatus};
 use crate::statics::{external_wrench, Load};
-use crate::trajectory::euler_rate_matrix;
 use crate::{Pose, PoseError, Robot, StraightIk};
 
 /// Settings of [`sagging_fk`].

@@ -6,12 +6,11 @@ pub mod anderson;
 mod coupled;
 mod forward;
 
-pub use coupled::{CoupledOutcome, CoupledSettings, CoupledSolver, CoupledStatus};
+pub use coupled::{CoupledOutcome, CoupledProblem, CoupledSettings, CoupledSolver, CoupledStatus};
 pub use forward::{sagging_fk, SagFkSettings, SagFkSolution};
 
 use nalgebra::{Vector3, Vector6};
 
-use crate::cable::{CableModel, CableParams, CableSolver};
 use crate::Robot;
 
 crate::named_enum! {
@@ -25,20 +24,6 @@ crate::named_enum! {
         /// resolved by the tension method's objective (see [`CoupledSolver`]).
         Coupled = "coupled",
     }
-}
-
-/// One [`CableSolver`] per cable of `robot` with `model`.
-pub fn cable_solvers(robot: &Robot, model: CableModel) -> Vec<CableSolver> {
-    robot
-        .cables()
-        .iter()
-        .map(|c| {
-            CableSolver::new(
-                model,
-                CableParams::from_properties(&c.props, robot.gravity_m_s2()),
-            )
-        })
-        .collect()
 }
 
 /// `‖Σ_i [f_i ; (R b_i) × f_i] + w‖₂` over the motion pattern's rows: the equilibrium residual

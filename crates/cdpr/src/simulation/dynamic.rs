@@ -3,15 +3,16 @@
 use nalgebra::{Vector3, Vector6};
 
 use super::{
-    empty_report, pose_error, CommandModel, NodeStatus, SimulationNode, SimulationReport,
+    empty_report, pose_error, Command, NodeStatus, SimulationNode, SimulationReport,
     SimulationSettings,
 };
+use crate::cable::cable_solvers;
 use crate::cable::{CableModel, CablePlane, CableSolver, CableState, CableStatus};
 use crate::control::{WinchReference, WinchState};
 use crate::dynamics::{PlatformState, RigidBody};
-use crate::ik::IkStatus;
 use crate::kinematics::FkStatus;
-use crate::sag::{cable_solvers, sagging_fk};
+use crate::pipeline::{IkStatus, Pipeline};
+use crate::sag::sagging_fk;
 use crate::statics::{external_wrench, Load};
 use crate::trajectory::{TimedPath, Trajectory};
 use crate::{Pose, Robot};
@@ -95,13 +96,15 @@ fn plan(
     points: usize,
 ) -> Plan {
     let m = robot.cable_count();
-    let mut model = CommandModel::new(
+    let mut pipeline = Pipeline::new(
         robot,
-        settings.compensation,
-        settings.tension.clone(),
-        settings.load,
-        settings.surrogate.clone(),
+        settings.compensation.pipeline_settings(
+            settings.tension.clone(),
+            settings.load,
+            settings.surrogate.clone(),
+        ),
     );
+    let mut report = pipeline.empty_report();
     let mut p = Plan {
         length_m: Vec::with_capacity(points * m),
         tension_n: Vec::with_capacity(points * m),
@@ -111,7 +114,8 @@ fn plan(
     for j in 0..points {
         let s = path.evaluate(j as f64 * settings.step_s);
         let rate = body.momentum_rate(&s.pose.rotation(), &s.velocity, &s.acceleration);
-        let c = model.command(robot, &s.pose, &rate);
+        pipeline.solve_with_momentum(robot, &s.pose, &rate, &mut report);
+        let c = Command::from_report(&report, m);
         let usable = c.length_m.iter().all(|l| l.is_finite() && *l > 0.0)
             && c.tension_anchor_n.iter().all(|t| t.is_finite());
         let message = (c.status != IkStatus::Ok)

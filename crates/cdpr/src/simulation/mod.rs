@@ -5,7 +5,7 @@
 //!
 //! # Commands
 //! At each instant the desired pose and the wrench the cables must supply go through
-//! [`CommandModel`] (the `cdpr ik` pipeline): the chosen tension method on the straight
+//! [`crate::pipeline::Pipeline`] (the `cdpr ik` pipeline): the chosen tension method on the straight
 //! structure matrix, then per cable
 //!
 //! | [`Compensation`] | `L0` commanded |
@@ -79,11 +79,11 @@ mod command;
 mod dynamic;
 mod quasi_static;
 
-pub use command::{inverse_dynamics_with, Command, CommandModel};
+pub use command::Command;
 
 use serde::Serialize;
 
-use crate::ik::IkStatus;
+use crate::pipeline::IkStatus;
 use crate::sag::SagFkSettings;
 use crate::statics::Load;
 use crate::tension::TensionSettings;
@@ -134,7 +134,7 @@ pub struct SimulationSettings {
     pub fk: SagFkSettings,
     /// An ICSPA/CSPA surrogate replacing the per-cable solve of a decoupled compensation
     /// (`--compensation icspa:FILE|cspa:FILE` = `trda` with the surrogate). Default: none.
-    pub surrogate: Option<std::sync::Arc<crate::surrogate::SagPredictor>>,
+    pub surrogate: Option<std::sync::Arc<dyn crate::cable::SagModel>>,
 }
 
 impl Default for SimulationSettings {
@@ -247,7 +247,7 @@ pub struct SimulationReport {
     /// `quasi-static` or `dynamic`.
     pub mode: &'static str,
     /// Tension method name.
-    pub tension_method: &'static str,
+    pub tension_method: crate::tension::TensionMethod,
     /// Integration steps taken (0 for quasi-static).
     pub steps: usize,
     /// Integration step, s (dynamic).
@@ -317,7 +317,7 @@ fn empty_report(settings: &SimulationSettings, nodes: Vec<SimulationNode>) -> Si
     SimulationReport {
         compensation: settings.compensation.name(),
         mode: settings.mode.name(),
-        tension_method: settings.tension.method.name(),
+        tension_method: settings.tension.method,
         steps: 0,
         step_s: settings.step_s,
         max_plant_residual_n: None,

@@ -3,11 +3,12 @@
 use nalgebra::Vector6;
 
 use super::{
-    command_status, empty_report, pose_error, CommandModel, NodeStatus, SimulationNode,
+    command_status, empty_report, pose_error, Command, NodeStatus, SimulationNode,
     SimulationReport, SimulationSettings,
 };
 use crate::cable::CableModel;
 use crate::kinematics::FkStatus;
+use crate::pipeline::Pipeline;
 use crate::sag::sagging_fk;
 use crate::trajectory::Trajectory;
 use crate::{Pose, Robot};
@@ -17,13 +18,15 @@ pub(super) fn run(
     nodes: &Trajectory,
     settings: &SimulationSettings,
 ) -> SimulationReport {
-    let mut model = CommandModel::new(
+    let mut pipeline = Pipeline::new(
         robot,
-        settings.compensation,
-        settings.tension.clone(),
-        settings.load,
-        settings.surrogate.clone(),
+        settings.compensation.pipeline_settings(
+            settings.tension.clone(),
+            settings.load,
+            settings.surrogate.clone(),
+        ),
     );
+    let mut report = pipeline.empty_report();
     let m = robot.cable_count();
     let mut out = Vec::with_capacity(nodes.samples.len());
     // Warm start: the desired pose shifted by the previous node's error (the equilibrium
@@ -32,7 +35,8 @@ pub(super) fn run(
     let mut max_residual: f64 = 0.0;
     for (k, s) in nodes.samples.iter().enumerate() {
         let desired = s.pose;
-        let cmd = model.command(robot, &desired, &Vector6::zeros());
+        pipeline.solve_with_momentum(robot, &desired, &Vector6::zeros(), &mut report);
+        let cmd = Command::from_report(&report, m);
         let (mut status, mut message) = command_status(&cmd);
         let mut node = SimulationNode {
             node: k,

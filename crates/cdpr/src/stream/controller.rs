@@ -1,7 +1,8 @@
 //! [`StreamController`]: the safety policy of the streaming mode (see the module docs of
-//! [`crate::stream`]) on top of a [`CommandSolver`] (the IK pipeline, or later a surrogate).
+//! [`crate::stream`]) on top of the pose → joint-commands [`Pipeline`] (any cable model or
+//! surrogate).
 
-use crate::ik::{IkReport, IkSettings, IkSolver, IkStatus};
+use crate::pipeline::{IkReport, IkStatus, Pipeline, PipelineSettings};
 use crate::tension::TensionStatus;
 use crate::Robot;
 
@@ -50,95 +51,44 @@ impl JointCommand {
     }
 }
 
-/// Pose → joint command. The stream's plug-in point for the cable model: the IK pipeline
-/// ([`IkCommandSolver`], physical cable models) today, surrogate models (CSPA/ICSPA) later.
-/// Implementations should not allocate once warmed up.
-pub trait CommandSolver {
-    /// The robot (motion pattern and default pose limits).
-    fn robot(&self) -> &Robot;
-    /// Lower and upper tension bounds, N, one per cable.
-    fn tension_bounds(&self) -> (&[f64], &[f64]);
-    /// Writes the command for `pose` into `out` (sized for the robot's cables) or says why
-    /// there is none. The pose has been checked: finite, within the limits, in the motion
-    /// pattern.
-    fn solve(&mut self, pose: &[f64; 6], out: &mut JointCommand) -> Result<(), Rejection>;
-}
-
-/// A boxed solver is a solver: lets a program choose the cable model at run time
-/// (`StreamController<Box<dyn CommandSolver>>`).
-impl<T: CommandSolver + ?Sized> CommandSolver for Box<T> {
-    fn robot(&self) -> &Robot {
-        (**self).robot()
-    }
-
-    fn tension_bounds(&self) -> (&[f64], &[f64]) {
-        (**self).tension_bounds()
-    }
-
-    fn solve(&mut self, pose: &[f64; 6], out: &mut JointCommand) -> Result<(), Rejection> {
-        (**self).solve(pose, out)
-    }
-}
-
-/// The [`IkSolver`] pipeline as a [`CommandSolver`], warm-started along the stream.
-pub struct IkCommandSolver {
+/// The pipeline of a stream with its report buffer and the robot it runs on.
+struct StreamSolver {
     robot: Robot,
-    solver: IkSolver,
+    pipeline: Pipeline,
     report: IkReport,
     tension_min_n: Vec<f64>,
     tension_max_n: Vec<f64>,
 }
 
-impl IkCommandSolver {
-    /// The pipeline for `robot`; `settings.warm_start` is forced on (consecutive stream poses
-    /// are close: the catenary solves start from the previous solution, and the tension
-    /// solver always keeps its simplex basis / QP working set).
-    pub fn new(robot: &Robot, mut settings: IkSettings) -> IkCommandSolver {
+impl StreamSolver {
+    fn new(robot: &Robot, mut settings: PipelineSettings) -> StreamSolver {
         settings.warm_start = true;
-        let solver = IkSolver::new(robot, settings);
-        let mut report = IkReport::error([0.0; 6], solver.settings(), String::new());
-        report.cables.reserve(robot.cable_count());
-        IkCommandSolver {
+        let pipeline = Pipeline::new(robot, settings);
+        StreamSolver {
             robot: robot.clone(),
-            solver,
-            report,
+            report: pipeline.empty_report(),
+            pipeline,
             tension_min_n: robot.tension_min_n(),
             tension_max_n: robot.tension_max_n(),
         }
     }
 
-    /// The IK solver.
-    pub fn ik(&self) -> &IkSolver {
-        &self.solver
-    }
-
-    /// The full IK report of the last solve.
-    pub fn last_report(&self) -> &IkReport {
-        &self.report
-    }
-}
-
-impl CommandSolver for IkCommandSolver {
-    fn robot(&self) -> &Robot {
-        &self.robot
-    }
-
-    fn tension_bounds(&self) -> (&[f64], &[f64]) {
-        (&self.tension_min_n, &self.tension_max_n)
-    }
-
+    /// Writes the command for `pose` into `out` (sized for the robot's cables) or says why
+    /// there is none. The pose has been checked: finite, within the limits, in the motion
+    /// pattern.
     fn solve(&mut self, pose: &[f64; 6], out: &mut JointCommand) -> Result<(), Rejection> {
-        self.solver.solve_into(&self.robot, pose, &mut self.report);
+        self.pipeline
+            .solve_into(&self.robot, pose, &mut self.report);
         match self.report.status {
             IkStatus::Ok => {}
             IkStatus::Error => return Err(Rejection::InvalidPose),
             IkStatus::Infeasible => {
-                let ts = self.solver.tension_solution().status;
+                let ts = self.pipeline.tension_solution().status;
                 if ts != TensionStatus::Feasible {
                     return Err(Rejection::Tension(ts));
                 }
                 let failed = self
-                    .solver
+                    .pipeline
                     .cable_solutions()
                     .iter()
                     .enumerate()
@@ -166,17 +116,17 @@ impl CommandSolver for IkCommandSolver {
 ///
 /// ```
 /// use cdpr::cable::CableModel;
-/// use cdpr::ik::IkSettings;
+/// use cdpr::pipeline::PipelineSettings;
 /// use cdpr::sag::{CoupledSettings, Coupling};
 /// use cdpr::stream::{StreamAnswer, StreamController, StreamMessage, StreamSettings, StreamStatus};
 ///
 /// let robot = cdpr::model::builtin("tho8").unwrap();
-/// let ik = IkSettings {
+/// let ik = PipelineSettings {
 ///     cable: CableModel::Catenary,
 ///     coupling: Coupling::Decoupled,
 ///     coupled: CoupledSettings::default(),
 ///     warm_start: true,
-///     ..IkSettings::default()
+///     ..PipelineSettings::default()
 /// };
 /// let mut ctl = StreamController::new(&robot, ik, StreamSettings::default());
 /// let mut answer = StreamAnswer::with_capacity(8);
@@ -191,8 +141,8 @@ impl CommandSolver for IkCommandSolver {
 /// assert!(answer.rate_limited);
 /// assert!(answer.length_m.iter().zip(&before).all(|(a, b)| (a - b).abs() <= 1e-3 + 1e-12));
 /// ```
-pub struct StreamController<S: CommandSolver = IkCommandSolver> {
-    solver: S,
+pub struct StreamController {
+    solver: StreamSolver,
     settings: StreamSettings,
     limits: PoseLimits,
     in_pattern: [bool; 6],
@@ -205,17 +155,14 @@ pub struct StreamController<S: CommandSolver = IkCommandSolver> {
     last_t: Option<f64>,
 }
 
-impl StreamController<IkCommandSolver> {
-    /// A controller running the IK pipeline with `ik` settings on `robot`.
-    pub fn new(robot: &Robot, ik: IkSettings, settings: StreamSettings) -> Self {
-        StreamController::with_solver(IkCommandSolver::new(robot, ik), settings)
-    }
-}
-
-impl<S: CommandSolver> StreamController<S> {
-    /// A controller on any command solver.
-    pub fn with_solver(solver: S, settings: StreamSettings) -> Self {
-        let robot = solver.robot();
+impl StreamController {
+    /// A controller running the pipeline with `pipeline` settings on `robot`;
+    /// `pipeline.warm_start` is forced on (consecutive stream poses are close: the catenary
+    /// solves start from the previous solution, and the tension solver always keeps its
+    /// simplex basis / QP working set).
+    pub fn new(robot: &Robot, pipeline: PipelineSettings, settings: StreamSettings) -> Self {
+        let solver = StreamSolver::new(robot, pipeline);
+        let robot = &solver.robot;
         let m = robot.cable_count();
         let limits = settings
             .pose_limits
@@ -249,9 +196,14 @@ impl<S: CommandSolver> StreamController<S> {
         &self.limits
     }
 
-    /// The command solver.
-    pub fn solver(&self) -> &S {
-        &self.solver
+    /// The pipeline.
+    pub fn pipeline(&self) -> &Pipeline {
+        &self.solver.pipeline
+    }
+
+    /// The pipeline's full report of the last pose solved.
+    pub fn last_report(&self) -> &IkReport {
+        &self.solver.report
     }
 
     /// The last command sent, if any.
@@ -397,7 +349,7 @@ impl<S: CommandSolver> StreamController<S> {
             &mut self.trial
         };
         self.solver.solve(pose, out)?;
-        let (lo, hi) = self.solver.tension_bounds();
+        let (lo, hi) = (&self.solver.tension_min_n, &self.solver.tension_max_n);
         let tol = self.settings.tension_tolerance_n;
         for i in 0..out.length_m.len() {
             let tau = out.tension_n[i];

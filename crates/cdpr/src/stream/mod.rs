@@ -45,7 +45,7 @@
 mod controller;
 mod reason;
 
-pub use controller::{CommandSolver, IkCommandSolver, JointCommand, StreamController};
+pub use controller::{JointCommand, StreamController};
 pub use reason::{MessageError, MessageField, Rejection, StreamReason};
 
 use nalgebra::Vector3;

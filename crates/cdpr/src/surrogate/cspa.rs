@@ -8,7 +8,6 @@
 use anfis::{Anfis, Dataset, EpochReport, Scratch, TrainSettings, Variable};
 use serde::{Deserialize, Serialize};
 
-use super::dataset::CspaSample;
 use super::{SagPrediction, SurrogateError};
 use crate::tension::{TensionMethod, TensionReference, TensionSettings};
 
@@ -210,4 +209,13 @@ impl CspaModel {
     pub fn tension_method(&self) -> TensionMethod {
         self.tension.method
     }
+}
+
+/// One CSPA sample: a pose and the TRDA sag correction of every cable.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CspaSample {
+    /// `x, y, z, rx, ry, rz` (m, rad).
+    pub pose: [f64; 6],
+    /// `sag_correction_m` per cable, m.
+    pub sag_correction_m: Vec<f64>,
 }

@@ -4,12 +4,12 @@
 
 use rayon::prelude::*;
 
-use super::cspa::PoseBox;
-use super::icspa::IcspaDomain;
+use super::cspa::{CspaSample, PoseBox};
+use super::icspa::{IcspaDomain, IcspaSample};
 use super::sampling::{latin_hypercube, scale};
 use super::scaled::{horizontal_from, steel_weight_per_m_n};
 use crate::cable::{CableModel, CableParams, CableSolver};
-use crate::ik::{IkSettings, IkSolver, IkStatus};
+use crate::pipeline::{IkStatus, Pipeline, PipelineSettings};
 use crate::sag::Coupling;
 use crate::tension::TensionSettings;
 use crate::Robot;
@@ -17,22 +17,6 @@ use crate::Robot;
 /// Samples per parallel work unit (and per progress callback).
 const CHUNK: usize = 256;
 
-/// One ICSPA sample: a single steel cable and its TRDA sag correction.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct IcspaSample {
-    /// Chord `L_s`, m.
-    pub chord_m: f64,
-    /// Height of the platform end above the anchor `z_m`, m.
-    pub vertical_m: f64,
-    /// Horizontal distance `x_m = √(L_s² − z_m²)`, m.
-    pub horizontal_m: f64,
-    /// Platform-end tension `τ`, N.
-    pub tension_n: f64,
-    /// Steel cable diameter, m.
-    pub diameter_m: f64,
-    /// TRDA `arc_length − chord`, m.
-    pub sag_correction_m: f64,
-}
 
 /// Settings of [`icspa_dataset`].
 #[derive(Debug, Clone, PartialEq)]
@@ -144,14 +128,6 @@ fn collect<T>(chunks: Vec<Vec<Option<T>>>) -> Generated<T> {
     Generated { samples, dropped }
 }
 
-/// One CSPA sample: a pose and the TRDA sag correction of every cable.
-#[derive(Debug, Clone, PartialEq)]
-pub struct CspaSample {
-    /// `x, y, z, rx, ry, rz` (m, rad).
-    pub pose: [f64; 6],
-    /// `sag_correction_m` per cable, m.
-    pub sag_correction_m: Vec<f64>,
-}
 
 /// Settings of [`cspa_dataset`].
 #[derive(Debug, Clone, PartialEq)]
@@ -179,12 +155,12 @@ impl Default for CspaDatasetSettings {
 
 /// The IK settings of the CSPA ground truth: decoupled (thesis), catenary cables, the given
 /// tension method, gravity only, cold starts.
-pub fn cspa_ik_settings(tension: TensionSettings) -> IkSettings {
-    IkSettings {
+pub fn cspa_ik_settings(tension: TensionSettings) -> PipelineSettings {
+    PipelineSettings {
         tension,
         cable: CableModel::Catenary,
         coupling: Coupling::Decoupled,
-        ..IkSettings::default()
+        ..PipelineSettings::default()
     }
 }
 
@@ -203,7 +179,7 @@ pub fn cspa_dataset(
     let chunks: Vec<Vec<Option<CspaSample>>> = points
         .par_chunks(6 * CHUNK)
         .map(|chunk| {
-            let mut solver = IkSolver::new(robot, ik.clone());
+            let mut solver = Pipeline::new(robot, ik.clone());
             let out: Vec<_> = chunk
                 .chunks_exact(6)
                 .map(|u| {

@@ -23,7 +23,6 @@
 use anfis::{Anfis, Dataset, EpochReport, Scratch, TrainSettings, Variable};
 use serde::{Deserialize, Serialize};
 
-use super::dataset::IcspaSample;
 use super::scaled::{lambda, parabolic_sag_m, steel_equivalent_diameter_m, steel_weight_per_m_n};
 use super::{SagPrediction, SurrogateError};
 
@@ -255,4 +254,21 @@ impl IcspaModel {
         let anfis = anfis::train_with_progress(&data, settings, progress)?;
         Self::new(kind, domain, anfis)
     }
+}
+
+/// One ICSPA sample: a single steel cable and its TRDA sag correction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IcspaSample {
+    /// Chord `L_s`, m.
+    pub chord_m: f64,
+    /// Height of the platform end above the anchor `z_m`, m.
+    pub vertical_m: f64,
+    /// Horizontal distance `x_m = √(L_s² − z_m²)`, m.
+    pub horizontal_m: f64,
+    /// Platform-end tension `τ`, N.
+    pub tension_n: f64,
+    /// Steel cable diameter, m.
+    pub diameter_m: f64,
+    /// TRDA `arc_length − chord`, m.
+    pub sag_correction_m: f64,
 }

@@ -3,7 +3,7 @@
 //! files, and accuracy metrics.
 //!
 //! A [`SagPredictor`] replaces the per-cable TRDA solve of the decoupled inverse kinematics
-//! (`IkSettings::surrogate`): it predicts each cable's `sag_correction_m = arc − chord` of
+//! (`crate::pipeline::PipelineSettings::surrogate`): it predicts each cable's `sag_correction_m = arc − chord` of
 //! the inextensible catenary (thesis eq. 4.38, the ground truth of every data set here), and
 //! the joint command becomes `length_m = chord + predicted sag`.
 //!
@@ -23,15 +23,15 @@ pub mod cspa;
 pub mod dataset;
 pub mod icspa;
 pub mod metrics;
+mod sag_model;
 pub mod sampling;
 pub mod scaled;
 
-pub use cspa::{CspaModel, PoseBox};
+pub use cspa::{CspaModel, CspaSample, PoseBox};
 pub use dataset::{
-    cspa_dataset, icspa_dataset, CspaDatasetSettings, CspaSample, Generated, IcspaDatasetSettings,
-    IcspaSample,
+    cspa_dataset, icspa_dataset, CspaDatasetSettings, Generated, IcspaDatasetSettings,
 };
-pub use icspa::{IcspaDomain, IcspaKind, IcspaModel};
+pub use icspa::{IcspaDomain, IcspaKind, IcspaModel, IcspaSample};
 pub use metrics::Metrics;
 
 use std::path::Path;

@@ -28,7 +28,7 @@
 //! # Example: the thesis's circle with inverse dynamics
 //! ```
 //! use cdpr::trajectory::{plan, InverseDynamics, InverseDynamicsSettings, Path, Sampling,
-//!     StraightLength, TrajectorySettings};
+//!     TrajectorySettings};
 //! use nalgebra::Vector3;
 //!
 //! let robot = cdpr::model::builtin("tho8").unwrap();
@@ -42,7 +42,7 @@
 //! let trajectory = plan(&circle, &settings).unwrap();
 //! assert_eq!(trajectory.samples.len(), 126);
 //! let mut id = InverseDynamics::new(&robot, InverseDynamicsSettings::default()).unwrap();
-//! let report = id.solve(&robot, &trajectory, &mut StraightLength);
+//! let report = id.solve(&robot, &trajectory);
 //! assert_eq!(report.failed_nodes, 0);
 //! assert!(report.max_tension_step_n > 0.0);
 //! ```
@@ -52,15 +52,15 @@ mod path;
 mod timing;
 
 pub use inverse_dynamics::{
-    CableGeometry, CableLengthModel, DynamicsNode, DynamicsReport, ElasticLength, InverseDynamics,
-    InverseDynamicsSettings, SagLength, StraightLength,
+    DynamicsNode, DynamicsReport, InverseDynamics, InverseDynamicsSettings,
 };
 pub use path::Path;
 pub use timing::{Profile, TimeScaling};
 
-use nalgebra::{Matrix3, Vector3, Vector6};
+use nalgebra::{Vector3, Vector6};
 
 use crate::error::TrajectoryError;
+use crate::kinematics::{euler_rate_matrix, euler_rate_matrix_dot};
 use crate::Pose;
 use path::Segment;
 
@@ -124,35 +124,6 @@ pub struct Trajectory {
     pub length_m: f64,
     /// Whether the path is closed (circle).
     pub closed: bool,
-}
-
-/// `E(α)` with `ω = E(α) α̇` for `R = Rz(γ) Ry(β) Rx(α₁)`, `α = [α₁, β, γ]`:
-/// `E = [[cγ cβ, −sγ, 0], [sγ cβ, cγ, 0], [−sβ, 0, 1]]` (columns: `Rz Ry x̂`, `Rz ŷ`, `ẑ`).
-pub fn euler_rate_matrix(angles_rad: &Vector3<f64>) -> Matrix3<f64> {
-    let (sb, cb) = angles_rad.y.sin_cos();
-    let (sg, cg) = angles_rad.z.sin_cos();
-    Matrix3::new(cg * cb, -sg, 0.0, sg * cb, cg, 0.0, -sb, 0.0, 1.0)
-}
-
-/// `Ė = Σ_k ∂E/∂α_k α̇_k`, so that `ω̇ = E α̈ + Ė α̇`.
-pub fn euler_rate_matrix_dot(
-    angles_rad: &Vector3<f64>,
-    rates_rad_s: &Vector3<f64>,
-) -> Matrix3<f64> {
-    let (sb, cb) = angles_rad.y.sin_cos();
-    let (sg, cg) = angles_rad.z.sin_cos();
-    let (db, dg) = (rates_rad_s.y, rates_rad_s.z);
-    Matrix3::new(
-        -sg * dg * cb - cg * sb * db,
-        -cg * dg,
-        0.0,
-        cg * dg * cb - sg * sb * db,
-        -sg * dg,
-        0.0,
-        -cb * db,
-        0.0,
-        0.0,
-    )
 }
 
 /// A path with its time scaling: evaluable at any time (for a controller or a simulation)

@@ -48,8 +48,9 @@
 use nalgebra::Vector6;
 
 use super::PointResult;
+use crate::cable::cable_solvers;
 use crate::cable::{CableModel, CablePlane, CableSolution, CableSolver};
-use crate::sag::{cable_solvers, CoupledSettings, CoupledSolver, CoupledStatus};
+use crate::sag::{CoupledProblem, CoupledSettings, CoupledSolver, CoupledStatus};
 use crate::tension::{
     TensionProblem, TensionSettings, TensionSolution, TensionSolver, TensionStatus,
 };
@@ -222,14 +223,18 @@ impl SagState {
                 } else {
                     &mut self.coupled
                 };
-                let o = solver.solve(
+                let problem = CoupledProblem {
                     robot,
                     ik,
-                    &self.planes,
-                    &self.solvers,
+                    planes: &self.planes,
+                    solvers: &self.solvers,
                     w6,
-                    &self.wrench,
-                    (tmin, tmax),
+                    wrench: &self.wrench,
+                    tension_min_n: tmin,
+                    tension_max_n: tmax,
+                };
+                let o = solver.solve(
+                    &problem,
                     &mut self.tension,
                     &mut self.solution,
                     &mut self.cables,

@@ -5,7 +5,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 use cdpr::cable::CableModel;
-use cdpr::ik::IkSettings;
+use cdpr::pipeline::PipelineSettings;
 use cdpr::sag::{CoupledSettings, Coupling};
 use cdpr::stream::{
     MessageError, MessageField, StreamAnswer, StreamController, StreamSettings, StreamStatus,
@@ -139,7 +139,7 @@ fn rejects_bad_messages_with_the_reason() {
 
 fn controller() -> StreamController {
     let robot = cdpr::model::builtin("tho8").unwrap();
-    let ik = IkSettings {
+    let ik = PipelineSettings {
         tension: Default::default(),
         cable: CableModel::Catenary,
         coupling: Coupling::Decoupled,

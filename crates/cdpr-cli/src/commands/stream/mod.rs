@@ -12,13 +12,10 @@ use std::time::{Duration, Instant};
 
 use clap::Args;
 
-use cdpr::cable::CableModel;
-use cdpr::ik::IkSettings;
+use cdpr::cable::{CableModel, SagModel};
+use cdpr::pipeline::PipelineSettings;
 use cdpr::sag::CoupledSettings;
-use cdpr::stream::{
-    CommandSolver, IkCommandSolver, MessageError, StreamAnswer, StreamController, StreamSettings,
-    StreamStatus,
-};
+use cdpr::stream::{MessageError, StreamAnswer, StreamController, StreamSettings, StreamStatus};
 
 use super::ik::{parse_cable, parse_coupling};
 use crate::args::TensionFlags;
@@ -112,8 +109,8 @@ pub fn parse_stream_cable(s: &str) -> Result<StreamCable, CliError> {
     }
 }
 
-/// The command solver for the `--cable` choice.
-fn command_solver(a: &StreamArgs, robot: &cdpr::Robot) -> Result<Box<dyn CommandSolver>, CliError> {
+/// The pipeline settings for the `--cable` choice.
+fn pipeline_settings(a: &StreamArgs, robot: &cdpr::Robot) -> Result<PipelineSettings, CliError> {
     let tension = a.tension.settings(robot.cable_count())?;
     let (model, surrogate) = match parse_stream_cable(&a.cable)? {
         StreamCable::Physical(m) => (m, None),
@@ -132,16 +129,16 @@ fn command_solver(a: &StreamArgs, robot: &cdpr::Robot) -> Result<Box<dyn Command
             "--coupling coupled needs a physical cable model (a surrogate predicts sag only)",
         ));
     }
-    let settings = IkSettings {
+    let settings = PipelineSettings {
         tension,
         cable: model,
         coupling,
         coupled: CoupledSettings::default(),
         load: a.tension.load()?,
         warm_start: true,
-        surrogate,
+        surrogate: surrogate.map(|s| s as std::sync::Arc<dyn SagModel>),
     };
-    Ok(Box::new(IkCommandSolver::new(robot, settings)))
+    Ok(settings)
 }
 
 fn udp_addr(s: &str, flag: &str) -> Result<SocketAddr, CliError> {
@@ -156,7 +153,7 @@ fn udp_addr(s: &str, flag: &str) -> Result<SocketAddr, CliError> {
 
 /// The loop state shared by both transports.
 struct Session {
-    ctl: StreamController<Box<dyn CommandSolver>>,
+    ctl: StreamController,
     answer: StreamAnswer,
     out: String,
     stats: Stats,
@@ -264,10 +261,10 @@ pub fn run(a: &StreamArgs) -> Result<(), CliError> {
         };
         return Err(usage(format!("{flag}: must be a positive number")));
     }
-    let solver = command_solver(a, &robot)?;
+    let pipeline = pipeline_settings(a, &robot)?;
     let m = robot.cable_count();
     let mut session = Session {
-        ctl: StreamController::with_solver(solver, settings),
+        ctl: StreamController::new(&robot, pipeline, settings),
         answer: StreamAnswer::with_capacity(m),
         out: String::with_capacity(256 + 96 * m),
         stats: Stats::new(),

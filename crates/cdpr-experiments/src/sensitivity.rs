@@ -32,6 +32,62 @@ pub const FRAMES_M: [f64; 4] = [4.0, 8.0, 16.0, 32.0];
 /// Frame size of `tho8` itself, m (its anchors span 5 m).
 pub const THO8_FRAME_M: f64 = 5.0;
 
+cdpr::named_enum! {
+    /// A factor of the study (the names are the `factor` column of `sensitivity.csv`).
+    pub enum Factor: "sensitivity factor" {
+        /// Cable diameter, mm.
+        DiameterMm = "diameter_mm",
+        /// Cable material (`steel`, `dyneema`).
+        Material = "material",
+        /// Payload at the platform origin, kg.
+        PayloadKg = "payload_kg",
+        /// Tension method and reference (the names of [`tension_methods`]).
+        TensionMethod = "tension_method",
+        /// Minimum cable tension, N.
+        TensionMinN = "tension_min_n",
+        /// Frame size of the scaled `tho8` family, m.
+        FrameM = "frame_m",
+    }
+}
+
+/// The level of a factor: a number in the factor's unit, or a name.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Level {
+    /// A number (mm, kg, N or m: see [`Factor`]).
+    Number(f64),
+    /// A name (a material or a tension method).
+    Name(&'static str),
+}
+
+impl Level {
+    /// The number, or NaN for a name.
+    pub fn number(&self) -> f64 {
+        match self {
+            Level::Number(v) => *v,
+            Level::Name(_) => f64::NAN,
+        }
+    }
+}
+
+impl std::fmt::Display for Level {
+    /// A number as Rust writes it (`2`, `0.5`), a name as it is.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Level::Number(v) => write!(f, "{v}"),
+            Level::Name(n) => f.write_str(n),
+        }
+    }
+}
+
+/// A factor at a level.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FactorLevel {
+    /// The factor.
+    pub factor: Factor,
+    /// Its level.
+    pub level: Level,
+}
+
 /// One setting of the study: a robot, a circle, tensions and a payload, and the factor
 /// levels it stands for.
 #[derive(Debug, Clone)]
@@ -46,14 +102,25 @@ pub struct Setting {
     pub tension: TensionSettings,
     /// Payload at the platform origin, kg.
     pub payload_kg: f64,
-    /// Name of the swept factor.
-    pub factor: String,
-    /// Its level.
-    pub value: String,
-    /// Name of the second factor (`-` for one-factor sweeps).
-    pub factor2: String,
-    /// Its level (`-` for one-factor sweeps).
-    pub value2: String,
+    /// The swept factor and its level.
+    pub factor: FactorLevel,
+    /// The second factor of a two-factor sweep (`None` for one-factor sweeps).
+    pub second: Option<FactorLevel>,
+}
+
+impl Setting {
+    /// Whether this setting is `factor` at `level` (any second factor).
+    pub fn is(&self, factor: Factor, level: &Level) -> bool {
+        self.factor.factor == factor && self.factor.level == *level
+    }
+
+    /// The second factor's level if it is `factor`.
+    pub fn second_level(&self, factor: Factor) -> Option<&Level> {
+        self.second
+            .as_ref()
+            .filter(|s| s.factor == factor)
+            .map(|s| &s.level)
+    }
 }
 
 /// What was measured for one setting (lengths in m; NaN: not available).
@@ -167,66 +234,69 @@ pub fn settings() -> Result<Vec<Setting>, ModelError> {
         ("tho8", &tho8, tho8_circle),
         ("large16", &large16, large16_circle),
     ] {
-        let one = |spec: RobotSpec, factor: &str, value: String| Setting {
+        let one = |spec: RobotSpec, factor: Factor, level: Level| Setting {
             robot: label.into(),
             spec,
             circle,
             tension: qpa_min(),
             payload_kg: 0.0,
-            factor: factor.into(),
-            value,
-            factor2: "-".into(),
-            value2: "-".into(),
+            factor: FactorLevel { factor, level },
+            second: None,
         };
         for material in ["steel", "dyneema"] {
             for d_mm in [2.0, 4.0, 6.0, 8.0] {
                 let mut s = one(
                     with_cable(base, material, d_mm * 1e-3),
-                    "diameter_mm",
-                    format!("{d_mm}"),
+                    Factor::DiameterMm,
+                    Level::Number(d_mm),
                 );
-                s.factor2 = "material".into();
-                s.value2 = material.into();
+                s.second = Some(FactorLevel {
+                    factor: Factor::Material,
+                    level: Level::Name(material),
+                });
                 out.push(s);
             }
         }
         for payload in [0.0, 25.0, 50.0, 100.0] {
-            let mut s = one(base.clone(), "payload_kg", format!("{payload}"));
+            let mut s = one(base.clone(), Factor::PayloadKg, Level::Number(payload));
             s.payload_kg = payload;
             out.push(s);
         }
         for (name, t) in tension_methods() {
-            let mut s = one(base.clone(), "tension_method", name.into());
+            let mut s = one(base.clone(), Factor::TensionMethod, Level::Name(name));
             s.tension = t;
             out.push(s);
         }
         for tmin in [10.0, 50.0, 100.0, 200.0] {
             out.push(one(
                 with_tension_min(base, tmin),
-                "tension_min_n",
-                format!("{tmin}"),
+                Factor::TensionMinN,
+                Level::Number(tmin),
             ));
         }
     }
     for frame in FRAMES_M {
         let spec = scaled(&tho8, frame / THO8_FRAME_M);
-        let one = |spec: RobotSpec, factor2: &str, value2: String| Setting {
+        let one = |spec: RobotSpec, second: Option<FactorLevel>| Setting {
             robot: "scaled".into(),
             spec,
             circle: scaled_circle(frame),
             tension: qpa_min(),
             payload_kg: 0.0,
-            factor: "frame_m".into(),
-            value: format!("{frame}"),
-            factor2: factor2.into(),
-            value2,
+            factor: FactorLevel {
+                factor: Factor::FrameM,
+                level: Level::Number(frame),
+            },
+            second,
         };
-        out.push(one(spec.clone(), "-", "-".into()));
+        out.push(one(spec.clone(), None));
         for d_mm in [2.0, 4.0, 6.0, 8.0] {
             out.push(one(
                 with_cable(&spec, "steel", d_mm * 1e-3),
-                "diameter_mm",
-                format!("{d_mm}"),
+                Some(FactorLevel {
+                    factor: Factor::DiameterMm,
+                    level: Level::Number(d_mm),
+                }),
             ));
         }
     }

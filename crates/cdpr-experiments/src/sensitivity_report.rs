@@ -1,6 +1,6 @@
 //! The `sensitivity` scenario's outputs: the tidy CSV, the figures and the report text.
 
-use crate::sensitivity::{measure_all, settings, tension_methods, Metrics, Setting};
+use crate::sensitivity::{measure_all, settings, tension_methods, Factor, Level, Metrics, Setting};
 use crate::{Figure, HeatMap, Section, Series, Table};
 use cdpr::simulation::Compensation;
 use cdpr::ModelError;
@@ -37,10 +37,11 @@ fn tidy(settings: &[Setting], metrics: &[Metrics]) -> Table {
     for (s, m) in settings.iter().zip(metrics) {
         for (name, u, v) in quantities(m) {
             robot.push(s.robot.clone());
-            factor.push(s.factor.clone());
-            value.push(s.value.clone());
-            factor2.push(s.factor2.clone());
-            value2.push(s.value2.clone());
+            factor.push(s.factor.factor.to_string());
+            value.push(s.factor.level.to_string());
+            let second = s.second.as_ref();
+            factor2.push(second.map_or("-".into(), |f| f.factor.to_string()));
+            value2.push(second.map_or("-".into(), |f| f.level.to_string()));
             quantity.push(name);
             result.push(v);
             unit.push(u.to_string());
@@ -67,17 +68,13 @@ fn select<'a>(
     settings.iter().zip(metrics).filter(|(s, _)| f(s)).collect()
 }
 
-fn num(s: &str) -> f64 {
-    s.parse().unwrap_or(f64::NAN)
-}
-
 fn figures(settings: &[Setting], metrics: &[Metrics]) -> Vec<Figure> {
     let mut figs = Vec::new();
     // Error vs frame size, one line per compensation.
     let frame = select(settings, metrics, |s| {
-        s.robot == "scaled" && s.factor2 == "-"
+        s.robot == "scaled" && s.second.is_none()
     });
-    let x: Vec<f64> = frame.iter().map(|(s, _)| num(&s.value)).collect();
+    let x: Vec<f64> = frame.iter().map(|(s, _)| s.factor.level.number()).collect();
     figs.push(Figure {
         name: "sensitivity-error-vs-frame".into(),
         title: "Scaled tho8 family (5 mm steel, qpa): max position error vs frame size".into(),
@@ -100,11 +97,16 @@ fn figures(settings: &[Setting], metrics: &[Metrics]) -> Vec<Figure> {
     let mut series = Vec::new();
     for robot in ["tho8", "large16"] {
         let sel = select(settings, metrics, |s| {
-            s.robot == robot && s.factor == "tension_method"
+            s.robot == robot && s.factor.factor == Factor::TensionMethod
         });
         let xs = sel
             .iter()
-            .map(|(s, _)| 1.0 + methods.iter().position(|m| *m == s.value).unwrap_or(0) as f64)
+            .map(|(s, _)| {
+                let at = methods
+                    .iter()
+                    .position(|m| s.factor.level == Level::Name(m));
+                1.0 + at.unwrap_or(0) as f64
+            })
             .collect::<Vec<_>>();
         series.push(Series::line(
             format!("{robot} max"),
@@ -150,13 +152,13 @@ fn figures(settings: &[Setting], metrics: &[Metrics]) -> Vec<Figure> {
         ),
     ] {
         let mut series = Vec::new();
-        for d in ["2", "4", "6", "8"] {
+        for d in [2.0, 4.0, 6.0, 8.0] {
             let sel = select(settings, metrics, |s| {
-                s.robot == "scaled" && s.factor2 == "diameter_mm" && s.value2 == d
+                s.robot == "scaled" && s.second_level(Factor::DiameterMm) == Some(&Level::Number(d))
             });
             series.push(Series::line(
                 format!("{d} mm"),
-                sel.iter().map(|(s, _)| num(&s.value)).collect(),
+                sel.iter().map(|(s, _)| s.factor.level.number()).collect(),
                 sel.iter().map(|(_, m)| pick(m) * 1e3).collect(),
             ));
         }
@@ -173,11 +175,13 @@ fn figures(settings: &[Setting], metrics: &[Metrics]) -> Vec<Figure> {
     for robot in ["tho8", "large16"] {
         for material in ["steel", "dyneema"] {
             let sel = select(settings, metrics, |s| {
-                s.robot == robot && s.factor == "diameter_mm" && s.value2 == material
+                s.robot == robot
+                    && s.factor.factor == Factor::DiameterMm
+                    && s.second_level(Factor::Material) == Some(&Level::Name(material))
             });
             series.push(Series::line(
                 format!("{robot} {material}"),
-                sel.iter().map(|(s, _)| num(&s.value)).collect(),
+                sel.iter().map(|(s, _)| s.factor.level.number()).collect(),
                 sel.iter().map(|(_, m)| m.sag_max_m * 1e3).collect(),
             ));
         }
@@ -194,10 +198,9 @@ fn figures(settings: &[Setting], metrics: &[Metrics]) -> Vec<Figure> {
 
 /// The factor (or factor pair) a setting belongs to.
 fn group(s: &Setting) -> String {
-    if s.factor2 == "-" {
-        s.factor.clone()
-    } else {
-        format!("{} × {}", s.factor, s.factor2)
+    match &s.second {
+        None => s.factor.factor.to_string(),
+        Some(f2) => format!("{} × {}", s.factor.factor, f2.factor),
     }
 }
 
@@ -206,9 +209,9 @@ fn at(
     settings: &[Setting],
     metrics: &[Metrics],
     robot: &str,
-    factor: &str,
-    value: &str,
-    value2: Option<&str>,
+    factor: Factor,
+    value: Level,
+    material: Option<&'static str>,
     pick: fn(&Metrics) -> f64,
 ) -> f64 {
     settings
@@ -216,9 +219,9 @@ fn at(
         .zip(metrics)
         .find(|(s, _)| {
             s.robot == robot
-                && s.factor == factor
-                && s.value == value
-                && value2.is_none_or(|v| s.value2 == v)
+                && s.is(factor, &value)
+                && material
+                    .is_none_or(|m| s.second_level(Factor::Material) == Some(&Level::Name(m)))
         })
         .map_or(f64::NAN, |(_, m)| pick(m))
 }
@@ -231,24 +234,30 @@ fn findings(settings: &[Setting], metrics: &[Metrics]) -> String {
     let feas = |m: &Metrics| m.feasible_fraction;
     let mut out = String::from("Findings:\n\n");
     for robot in ["tho8", "large16"] {
-        let g = |f: &str, v: &str, v2: Option<&str>, p: fn(&Metrics) -> f64| {
+        let g = |f: Factor, v: Level, v2: Option<&'static str>, p: fn(&Metrics) -> f64| {
             at(settings, metrics, robot, f, v, v2, p)
         };
+        let n = Level::Number;
         let methods: Vec<(&str, f64)> = tension_methods()
             .iter()
-            .map(|(n, _)| (*n, g("tension_method", n, None, sag)))
+            .map(|(name, _)| {
+                (
+                    *name,
+                    g(Factor::TensionMethod, Level::Name(name), None, sag),
+                )
+            })
             .collect();
         let (worst, worst_sag) = methods.iter().copied().filter(|(_, v)| v.is_finite()).fold(
             ("-", f64::NEG_INFINITY),
             |a, b| if b.1 > a.1 { b } else { a },
         );
-        let infeasible: Vec<String> = ["10", "50", "100", "200"]
-            .iter()
-            .filter(|v| g("tension_min_n", v, None, feas) < 1.0)
+        let infeasible: Vec<String> = [10.0, 50.0, 100.0, 200.0]
+            .into_iter()
+            .filter(|&v| g(Factor::TensionMinN, n(v), None, feas) < 1.0)
             .map(|v| {
                 format!(
                     "{v} N ({:.0} % feasible)",
-                    100.0 * g("tension_min_n", v, None, feas)
+                    100.0 * g(Factor::TensionMinN, n(v), None, feas)
                 )
             })
             .collect();
@@ -260,19 +269,19 @@ fn findings(settings: &[Setting], metrics: &[Metrics]) -> String {
              {} mm against {} mm; the uncompensated error at 2 mm dyneema is {} mm. Minimum \
              tension barely changes the sag (10 N: {} mm, 100 N: {} mm) but limits the \
              feasible path: {}.\n",
-            mm(g("payload_kg", "0", None, sag)),
-            mm(g("payload_kg", "100", None, sag)),
-            mm(g("payload_kg", "0", None, el)),
-            mm(g("payload_kg", "100", None, el)),
+            mm(g(Factor::PayloadKg, n(0.0), None, sag)),
+            mm(g(Factor::PayloadKg, n(100.0), None, sag)),
+            mm(g(Factor::PayloadKg, n(0.0), None, el)),
+            mm(g(Factor::PayloadKg, n(100.0), None, el)),
             mm(worst_sag),
-            mm(g("tension_method", "qpa-min", None, sag)),
-            mm(g("diameter_mm", "6", Some("steel"), sag)),
-            mm(g("diameter_mm", "6", Some("dyneema"), sag)),
-            mm(g("diameter_mm", "6", Some("dyneema"), el)),
-            mm(g("diameter_mm", "6", Some("steel"), el)),
-            mm(g("diameter_mm", "2", Some("dyneema"), none)),
-            mm(g("tension_min_n", "10", None, sag)),
-            mm(g("tension_min_n", "100", None, sag)),
+            mm(g(Factor::TensionMethod, Level::Name("qpa-min"), None, sag)),
+            mm(g(Factor::DiameterMm, n(6.0), Some("steel"), sag)),
+            mm(g(Factor::DiameterMm, n(6.0), Some("dyneema"), sag)),
+            mm(g(Factor::DiameterMm, n(6.0), Some("dyneema"), el)),
+            mm(g(Factor::DiameterMm, n(6.0), Some("steel"), el)),
+            mm(g(Factor::DiameterMm, n(2.0), Some("dyneema"), none)),
+            mm(g(Factor::TensionMinN, n(10.0), None, sag)),
+            mm(g(Factor::TensionMinN, n(100.0), None, sag)),
             if infeasible.is_empty() {
                 "all levels feasible along the whole circle".to_string()
             } else {
@@ -289,10 +298,10 @@ fn findings(settings: &[Setting], metrics: &[Metrics]) -> String {
 }
 
 fn level(s: &Setting) -> String {
-    if s.factor2 == "-" {
-        format!("{} = {}", s.factor, s.value)
-    } else {
-        format!("{} = {}, {} = {}", s.factor, s.value, s.factor2, s.value2)
+    let first = format!("{} = {}", s.factor.factor, s.factor.level);
+    match &s.second {
+        None => first,
+        Some(f2) => format!("{first}, {} = {}", f2.factor, f2.level),
     }
 }
 
@@ -389,7 +398,7 @@ fn text(settings: &[Setting], metrics: &[Metrics]) -> String {
     out.push_str(&findings(settings, metrics));
     // Frame sweep.
     let frame = select(settings, metrics, |s| {
-        s.robot == "scaled" && s.factor2 == "-"
+        s.robot == "scaled" && s.second.is_none()
     });
     out.push_str(
         "**Frame size** (scaled `tho8`, 5 mm steel, `qpa`):\n\n\
@@ -399,7 +408,7 @@ fn text(settings: &[Setting], metrics: &[Metrics]) -> String {
     for (s, m) in &frame {
         out.push_str(&format!(
             "| {} | {} | {} | {} | {} | {} | {} | {:.0} % |\n",
-            s.value,
+            s.factor.level,
             mm(m.sag_max_m),
             mm(m.elongation_max_m),
             mm(m.error_max_m[0]),
@@ -415,9 +424,9 @@ fn text(settings: &[Setting], metrics: &[Metrics]) -> String {
             "\nFrom {} m to {} m (×{:.0}) the max sag grows ×{:.1} and the elongation ×{:.1}: the \
              sag of a catenary grows with the square of the span at a given tension, the stretch \
              only linearly, so sag takes over on large frames.\n\n",
-            s0.value,
-            s1.value,
-            num(&s1.value) / num(&s0.value),
+            s0.factor.level,
+            s1.factor.level,
+            s1.factor.level.number() / s0.factor.level.number(),
             ratio(m0.sag_max_m, m1.sag_max_m),
             ratio(m0.elongation_max_m, m1.elongation_max_m),
         ));
@@ -527,12 +536,13 @@ pub(crate) fn section(settings: &[Setting], metrics: &[Metrics]) -> Section {
 /// The two-factor sweep (frame size × steel diameter) as heat maps: max sag and the
 /// uncompensated max position error.
 fn heatmaps(settings: &[Setting], metrics: &[Metrics]) -> Vec<HeatMap> {
-    let diameters = ["2", "4", "6", "8"];
+    let diameters = [2.0, 4.0, 6.0, 8.0];
+    let at_diameter = |s: &Setting, d: f64| {
+        s.robot == "scaled" && s.second_level(Factor::DiameterMm) == Some(&Level::Number(d))
+    };
     let frames: Vec<f64> = {
-        let sel = select(settings, metrics, |s| {
-            s.robot == "scaled" && s.factor2 == "diameter_mm" && s.value2 == diameters[0]
-        });
-        sel.iter().map(|(s, _)| num(&s.value)).collect()
+        let sel = select(settings, metrics, |s| at_diameter(s, diameters[0]));
+        sel.iter().map(|(s, _)| s.factor.level.number()).collect()
     };
     let mut out = Vec::new();
     for (name, title, z_label, pick) in [
@@ -551,13 +561,11 @@ fn heatmaps(settings: &[Setting], metrics: &[Metrics]) -> Vec<HeatMap> {
     ] {
         let mut z = Vec::with_capacity(frames.len() * diameters.len());
         for d in diameters {
-            let sel = select(settings, metrics, |s| {
-                s.robot == "scaled" && s.factor2 == "diameter_mm" && s.value2 == d
-            });
+            let sel = select(settings, metrics, |s| at_diameter(s, d));
             for f in &frames {
                 let v = sel
                     .iter()
-                    .find(|(s, _)| num(&s.value) == *f)
+                    .find(|(s, _)| s.factor.level.number() == *f)
                     .map_or(f64::NAN, |(_, m)| pick(m) * 1e3);
                 z.push(v);
             }
@@ -569,10 +577,7 @@ fn heatmaps(settings: &[Setting], metrics: &[Metrics]) -> Vec<HeatMap> {
             y_label: "steel diameter (mm)".into(),
             z_label: z_label.into(),
             x: frames.clone(),
-            y: diameters
-                .iter()
-                .map(|d| d.parse().unwrap_or(f64::NAN))
-                .collect(),
+            y: diameters.to_vec(),
             z,
         });
     }

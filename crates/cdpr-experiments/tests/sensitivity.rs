@@ -5,7 +5,8 @@
 use cdpr::model::builtin;
 use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
 use cdpr_experiments::sensitivity::{
-    measure, scaled, scaled_circle, settings, with_cable, Setting, THO8_FRAME_M,
+    measure, scaled, scaled_circle, settings, with_cable, Factor, FactorLevel, Level, Setting,
+    THO8_FRAME_M,
 };
 
 fn setting(frame_m: f64, material: &str, diameter_m: f64, nodes: usize) -> Setting {
@@ -22,10 +23,11 @@ fn setting(frame_m: f64, material: &str, diameter_m: f64, nodes: usize) -> Setti
             reference: TensionReference::Min,
         },
         payload_kg: 0.0,
-        factor: "frame_m".into(),
-        value: format!("{frame_m}"),
-        factor2: "-".into(),
-        value2: "-".into(),
+        factor: FactorLevel {
+            factor: Factor::FrameM,
+            level: Level::Number(frame_m),
+        },
+        second: None,
     }
 }
 
@@ -82,17 +84,15 @@ fn compensations_order_on_a_large_frame() {
 #[test]
 fn the_study_covers_every_factor() {
     let all = settings().unwrap();
-    for f in [
-        "diameter_mm",
-        "payload_kg",
-        "tension_method",
-        "tension_min_n",
-        "frame_m",
-    ] {
-        assert!(all.iter().any(|s| s.factor == f), "{f}");
+    for f in Factor::ALL {
+        let swept = all.iter().any(|s| s.factor.factor == f)
+            || all.iter().any(|s| s.second_level(f).is_some());
+        assert!(swept, "{f}");
     }
-    assert!(all
-        .iter()
-        .any(|s| s.factor == "frame_m" && s.factor2 == "diameter_mm"));
+    assert!(
+        all.iter()
+            .any(|s| s.factor.factor == Factor::FrameM
+                && s.second_level(Factor::DiameterMm).is_some())
+    );
     assert!(all.iter().all(|s| s.circle.nodes < 126));
 }

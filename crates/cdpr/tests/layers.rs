@@ -188,14 +188,20 @@ fn graph() -> Graph {
         if rel == Path::new("lib.rs") {
             continue;
         }
-        let first = rel.components().next().unwrap().as_os_str().to_string_lossy();
+        let first = rel
+            .components()
+            .next()
+            .unwrap()
+            .as_os_str()
+            .to_string_lossy();
         let module = first.trim_end_matches(".rs").to_string();
         let code = code_of(&fs::read_to_string(&file).unwrap());
         let deps = g.modules.entry(module.clone()).or_default();
         for seg in crate_paths(&code) {
             let target = roots.get(&seg).cloned().unwrap_or(seg);
             if target != module {
-                deps.entry(target).or_insert_with(|| rel.display().to_string());
+                deps.entry(target)
+                    .or_insert_with(|| rel.display().to_string());
             }
         }
         // `super::x` from a file that is not a folder's mod.rs: x is a sibling file.
@@ -295,7 +301,11 @@ fn imports_run_from_higher_layers_to_lower_ones() {
             }
         }
     }
-    assert!(back.is_empty(), "imports against the layers:\n{}", back.join("\n"));
+    assert!(
+        back.is_empty(),
+        "imports against the layers:\n{}",
+        back.join("\n")
+    );
 }
 
 #[test]

@@ -98,7 +98,11 @@ fn tensions_balance_the_inertial_wrench_on_a_circle() {
         for (t, c) in node.tensions_n.iter().zip(robot.cables()) {
             assert!(*t >= c.props.tension_min_n - 1e-9 && *t <= c.props.tension_max_n + 1e-9);
         }
-        assert_eq!(node.length_m, node.chord_m);
+        // Straight cables: L0 is the chord (the cable model computes it from the cable
+        // plane's coordinates, the kinematics from the 3-D vector: equal to round-off).
+        for (l, c) in node.length_m.iter().zip(&node.chord_m) {
+            assert_relative_eq!(*l, *c, max_relative = 4.0 * f64::EPSILON);
+        }
     }
     // The inertial wrench matters: centripetal force m v²/R at cruise speed ~ 100 N.
     let peak = report

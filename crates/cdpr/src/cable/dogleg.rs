@@ -48,6 +48,10 @@ pub struct DoglegSettings {
     pub max_evaluations: usize,
     /// Initial trust radius factor (MINPACK `factor`, range 0.1–100). Default 100.
     pub factor: f64,
+    /// Plain Newton steps tried before the trust-region solve when a caller starts from a
+    /// physical guess (the cable solves: from the parabolic or exact-catenary guess 2–4
+    /// steps reach `ftol`). Default 8.
+    pub newton_steps: usize,
 }
 
 impl Default for DoglegSettings {
@@ -57,6 +61,7 @@ impl Default for DoglegSettings {
             xtol: 1e-15,
             max_evaluations: 100,
             factor: 100.0,
+            newton_steps: 8,
         }
     }
 }

@@ -353,10 +353,6 @@ fn physical(st: &CableState) -> bool {
     st.h_n >= 0.0 && st.length_m > 0.0
 }
 
-/// Newton steps tried before the trust-region solve of a given-tension attempt: from the
-/// parabolic or exact-catenary guess 2–4 steps reach `ftol`.
-const NEWTON_STEPS: usize = 8;
-
 /// How a given-tension solve is started.
 #[derive(Debug, Clone, Copy)]
 pub(crate) enum Start<'a> {
@@ -437,7 +433,7 @@ pub(crate) fn solve_tension(
     let mut attempt = |st: CableState| -> Option<CableSolution> {
         let y0 = sys.scale(&st);
         // Newton first (the usual case from a physical guess), the full dogleg if it stalls.
-        let sol = dogleg::newton(&sys, y0, settings, NEWTON_STEPS)
+        let sol = dogleg::newton(&sys, y0, settings, settings.newton_steps)
             .filter(|s| physical(&sys.unscale(&s.x)))
             .unwrap_or_else(|| dogleg::solve(&sys, y0, settings));
         iterations += sol.iterations;
@@ -598,14 +594,18 @@ impl TensionBatch {
             for (lane, solver) in lanes.iter_mut().zip(solvers) {
                 if lane.state == LaneState::Running {
                     let settings = &solver.settings.dogleg;
-                    lane.state = match lane.newton.advance(&lane.sys, settings, NEWTON_STEPS) {
-                        Some(false) => {
-                            running = true;
-                            LaneState::Running
-                        }
-                        Some(true) => LaneState::Converged,
-                        None => LaneState::Scalar,
-                    };
+                    lane.state =
+                        match lane
+                            .newton
+                            .advance(&lane.sys, settings, settings.newton_steps)
+                        {
+                            Some(false) => {
+                                running = true;
+                                LaneState::Running
+                            }
+                            Some(true) => LaneState::Converged,
+                            None => LaneState::Scalar,
+                        };
                 }
             }
         }

@@ -11,9 +11,6 @@ use super::{
     StreamStatus, MAX_TIME_S,
 };
 
-/// Attempts to find a speed-limited pose before giving up and holding the command.
-const RATE_LIMIT_TRIES: usize = 4;
-
 /// A joint command: one value per cable.
 #[derive(Debug, Clone, PartialEq)]
 pub struct JointCommand {
@@ -272,7 +269,7 @@ impl StreamController {
         // nearly meets the limit, and a few shrinking retries absorb the curvature.
         out.rate_limited = true;
         let mut s = allowed / needed;
-        for _ in 0..RATE_LIMIT_TRIES {
+        for _ in 0..self.settings.rate_limit_tries.max(1) {
             let mut p = [0.0; 6];
             for (k, pk) in p.iter_mut().enumerate() {
                 let c = self.command_pose[k];

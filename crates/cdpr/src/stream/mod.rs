@@ -144,6 +144,10 @@ pub struct StreamSettings {
     /// Tolerance of the controller's own check of the tension bounds, N (≥ 0). Default
     /// 1e-6 N: far above the solvers' round-off (≈ 1e-12 N), far below any physical effect.
     pub tension_tolerance_n: f64,
+    /// Attempts at a speed-limited pose (each shrinking the step towards the target) before
+    /// the stream gives up and holds the last command (≥ 1). Default 4: lengths are nearly
+    /// linear in the pose over one step, so the first attempt nearly always fits.
+    pub rate_limit_tries: usize,
 }
 
 impl StreamSettings {
@@ -172,6 +176,7 @@ impl Default for StreamSettings {
             max_time_jump_s: 60.0,
             pose_limits: None,
             tension_tolerance_n: 1e-6,
+            rate_limit_tries: 4,
         }
     }
 }

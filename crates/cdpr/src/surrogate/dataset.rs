@@ -17,7 +17,6 @@ use crate::Robot;
 /// Samples per parallel work unit (and per progress callback).
 const CHUNK: usize = 256;
 
-
 /// Settings of [`icspa_dataset`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct IcspaDatasetSettings {
@@ -127,7 +126,6 @@ fn collect<T>(chunks: Vec<Vec<Option<T>>>) -> Generated<T> {
     }
     Generated { samples, dropped }
 }
-
 
 /// Settings of [`cspa_dataset`].
 #[derive(Debug, Clone, PartialEq)]

@@ -5,9 +5,9 @@
 use std::sync::mpsc;
 use std::time::Duration;
 
-use cdpr::cable::{CableModel, CableStatus};
+use cdpr::cable::{cable_solvers, CableModel, CableStatus};
 use cdpr::kinematics::{forward_kinematics, FkSettings, FkStatus};
-use cdpr::sag::{cable_solvers, sagging_fk, SagFkSettings};
+use cdpr::sag::{sagging_fk, SagFkSettings};
 use cdpr::simulation::{simulate, SimulationMode, SimulationSettings};
 use cdpr::statics::{external_wrench, reduce_wrench, Load};
 use cdpr::stream::StreamSettings;

@@ -23,7 +23,7 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use cdpr::cable::{CableModel, CableStatus};
-use cdpr::ik::{IkReport, IkSettings, IkSolver, IkStatus};
+use cdpr::pipeline::{IkReport, IkStatus, Pipeline, PipelineSettings};
 use cdpr::sag::Coupling;
 use cdpr::statics::{external_wrench, Load};
 use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
@@ -82,7 +82,7 @@ enum Order {
 
 struct Job {
     robot: Arc<Robot>,
-    settings: IkSettings,
+    settings: PipelineSettings,
     poses: Vec<[f64; 6]>,
     order: Order,
 }
@@ -99,14 +99,14 @@ impl Worker {
         let (tx, answers) = mpsc::channel();
         std::thread::spawn(move || {
             for job in job_rx {
-                let mut shared = IkSolver::new(&job.robot, job.settings.clone());
+                let mut shared = Pipeline::new(&job.robot, job.settings.clone());
                 let idx: Vec<usize> = match job.order {
                     Order::Reverse => (0..job.poses.len()).rev().collect(),
                     _ => (0..job.poses.len()).collect(),
                 };
                 for k in idx {
                     let report = if job.order == Order::Fresh {
-                        let mut fresh = IkSolver::new(&job.robot, job.settings.clone());
+                        let mut fresh = Pipeline::new(&job.robot, job.settings.clone());
                         let r = fresh.solve(&job.robot, &job.poses[k]);
                         shared = fresh;
                         r
@@ -219,7 +219,7 @@ fn catenary_residual(robot: &Robot, pose: &[f64; 6], hv: &[(f64, f64, CableStatu
 fn check_ok_row(
     robot: &Robot,
     pose: &[f64; 6],
-    settings: &IkSettings,
+    settings: &PipelineSettings,
     a: &Answer,
 ) -> Result<(), String> {
     let r = &a.report;
@@ -295,11 +295,11 @@ fn check_robot(worker: &Worker, seed: u64, counts: &mut [usize; 3]) -> Result<()
     for tension in methods() {
         for cable in MODELS {
             for coupling in [Coupling::Decoupled, Coupling::Coupled] {
-                let settings = IkSettings {
+                let settings = PipelineSettings {
                     tension: tension.clone(),
                     cable,
                     coupling,
-                    ..IkSettings::default()
+                    ..PipelineSettings::default()
                 };
                 let job = |order| Job {
                     robot: robot.clone(),

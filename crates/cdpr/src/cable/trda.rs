@@ -21,7 +21,7 @@ use std::cell::Cell;
 
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 
-use super::catenary;
+use super::catenary::{self, chord};
 use super::dogleg::{self, DoglegStatus, DoglegSystem, Newton};
 use super::elastic_catenary::{self as ec, end_point_jacobian, Integrals};
 use super::straight;
@@ -242,10 +242,6 @@ fn valid_end(x: f64, z: f64) -> bool {
 /// `√(x² + z²)`: cable geometry is far from overflow, and `hypot` costs several times more
 /// on the per-cable hot path.
 #[inline]
-pub(crate) fn chord(x: f64, z: f64) -> f64 {
-    (x * x + z * z).sqrt()
-}
-
 /// A converged answer must be finite and within tolerance; inputs so extreme that the
 /// equations overflow are reported as [`CableStatus::InvalidInput`] instead.
 pub(crate) fn finalize(solver: &CableSolver, mut sol: CableSolution) -> CableSolution {
@@ -369,10 +365,6 @@ fn physical(st: &CableState) -> bool {
     st.h_n >= 0.0 && st.length_m > 0.0
 }
 
-/// Newton steps tried before the trust-region solve of a given-tension attempt: from the
-/// parabolic or exact-catenary guess 2–4 steps reach `ftol`.
-const NEWTON_STEPS: usize = 8;
-
 /// How a given-tension solve is started.
 #[derive(Debug, Clone, Copy)]
 pub(crate) enum Start<'a> {
@@ -453,7 +445,7 @@ pub(crate) fn solve_tension(
     let mut attempt = |st: CableState| -> Option<CableSolution> {
         let y0 = sys.scale(&st);
         // Newton first (the usual case from a physical guess), the full dogleg if it stalls.
-        let sol = dogleg::newton(&sys, y0, settings, NEWTON_STEPS)
+        let sol = dogleg::newton(&sys, y0, settings, settings.newton_steps)
             .filter(|s| physical(&sys.unscale(&s.x)))
             .unwrap_or_else(|| dogleg::solve(&sys, y0, settings));
         iterations += sol.iterations;
@@ -614,14 +606,18 @@ impl TensionBatch {
             for (lane, solver) in lanes.iter_mut().zip(solvers) {
                 if lane.state == LaneState::Running {
                     let settings = &solver.settings.dogleg;
-                    lane.state = match lane.newton.advance(&lane.sys, settings, NEWTON_STEPS) {
-                        Some(false) => {
-                            running = true;
-                            LaneState::Running
-                        }
-                        Some(true) => LaneState::Converged,
-                        None => LaneState::Scalar,
-                    };
+                    lane.state =
+                        match lane
+                            .newton
+                            .advance(&lane.sys, settings, settings.newton_steps)
+                        {
+                            Some(false) => {
+                                running = true;
+                                LaneState::Running
+                            }
+                            Some(true) => LaneState::Converged,
+                            None => LaneState::Scalar,
+                        };
                 }
             }
         }

@@ -189,13 +189,13 @@ fn resolve_props(cx: &Ctx, i: usize, s: &CableDefaultsSpec) -> Result<CablePrope
             format!("must be ≥ 0, got {tension_min_n}"),
         ));
     }
-    if tension_max_n > crate::tension::MAX_TENSION_N {
+    if tension_max_n > super::MAX_TENSION_N {
         return Err(cx.err(
             field("tension_max_n"),
             format!(
                 "{tension_max_n} N is beyond any cable's breaking load (at most {:e} N; \
                  the tension solvers lose precision with larger bounds)",
-                crate::tension::MAX_TENSION_N
+                super::MAX_TENSION_N
             ),
         ));
     }

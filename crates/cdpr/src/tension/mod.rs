@@ -45,12 +45,10 @@ pub use solver::{solve_tensions, TensionSolver};
 
 use nalgebra::DMatrix;
 
-/// The largest accepted tension bound, N (10⁹ N, the weight of 100 000 t: beyond the
-/// breaking load of any cable). The model validator rejects larger `tension_max_n`, and
-/// [`TensionSolver::solve`] reports larger bounds as [`TensionStatus::InvalidInput`]: with
-/// `τ_ref = mid` the closed forms subtract numbers of that size, and far beyond it
-/// (10¹⁵⁴ N) their squares overflow.
-pub const MAX_TENSION_N: f64 = 1e9;
+/// The largest accepted tension bound (defined with the robot model, which rejects larger
+/// `tension_max_n`): [`TensionSolver::solve`] reports larger bounds as
+/// [`TensionStatus::InvalidInput`].
+pub use crate::model::MAX_TENSION_N;
 
 crate::named_enum! {
     /// Which tension distribution to compute.

@@ -99,7 +99,8 @@ impl TensionSolver {
     /// - dimension mismatch between `A` (`n × m`), `w` (`n`), the bounds (`m`) or a given
     ///   `τ_ref` (`m`, qpa only), an empty `A`, more than 6 rows (a rigid body has at most
     ///   6 DOF), a NaN/infinite number anywhere in the input, or a bound larger than
-    ///   [`MAX_TENSION_N`] in magnitude ⇒ [`TensionStatus::InvalidInput`], `τ = 0`, objective and residual NaN;
+    ///   [`MAX_TENSION_N`] in magnitude ⇒ [`TensionStatus::InvalidInput`], `τ = 0`,
+    ///   objective and residual NaN;
     /// - `τ_min,i > τ_max,i` ⇒ [`TensionStatus::Infeasible`] with `τ = τ_min`;
     /// - `rank A < n` (including `m < n`) ⇒ [`TensionStatus::Singular`].
     ///

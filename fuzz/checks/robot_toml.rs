@@ -24,8 +24,8 @@ pub fn check_robot_toml(data: &[u8]) {
     let m = robot.cable_count();
     let mut q = [0.0; 6];
     for cable in robot.cables() {
-        for k in 0..3 {
-            q[k] += cable.anchor_m[k] / m as f64;
+        for (v, a) in q.iter_mut().zip(cable.anchor_m.iter()) {
+            *v += a / m as f64;
         }
     }
     q[2] -= 1.0;

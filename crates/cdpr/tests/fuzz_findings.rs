@@ -110,7 +110,8 @@ fn f2_a_trajectory_too_large_to_hold_is_refused() {
     };
     assert_eq!(name, "nodes");
     assert!(timed.sample(Sampling::Period(1e-9)).is_err());
-    assert!(MAX_SAMPLES <= 1_000_000);
+    assert!(timed.sample(Sampling::Nodes(MAX_SAMPLES + 1)).is_err());
+    const { assert!(MAX_SAMPLES <= 1_000_000) };
 }
 
 #[test]

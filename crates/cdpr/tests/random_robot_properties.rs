@@ -270,18 +270,20 @@ fn check_ok_row(
         }
     }
     let res = r.equilibrium_residual;
+    // Above the limit, or NaN.
+    let over = |x: f64, limit: f64| x.is_nan() || x > limit;
     if settings.is_coupled() {
-        if !(res <= 1e-9) {
+        if over(res, 1e-9) {
             return Err(format!("coupled residual {res:e} N > 1e-9 N"));
         }
     } else if settings.cable.is_heavy() {
         let reference = catenary_residual(robot, pose, &a.hv);
-        if !((res - reference).abs() <= 1e-9 * (1.0 + reference + scale)) {
+        if over((res - reference).abs(), 1e-9 * (1.0 + reference + scale)) {
             return Err(format!(
                 "decoupled residual {res:e} N, recomputed {reference:e} N"
             ));
         }
-    } else if !(res <= 1e-9 * scale) {
+    } else if over(res, 1e-9 * scale) {
         return Err(format!(
             "straight/elastic residual {res:e} N (scale {scale:e} N)"
         ));

@@ -64,6 +64,28 @@ fn jsonl(o: &Output) -> Vec<serde_json::Value> {
         .collect()
 }
 
+/// `cdpr ik tho8 --poses FILE` on `csv`: the rows and their statuses.
+fn ik_rows(name: &str, csv: &[u8]) -> (Vec<serde_json::Value>, Vec<String>) {
+    let p = temp_file(name, csv);
+    let rows = jsonl(&cdpr(&["ik", "tho8", "--poses", &p]));
+    let statuses = rows
+        .iter()
+        .map(|r| r["status"].as_str().unwrap().to_string())
+        .collect();
+    (rows, statuses)
+}
+
+/// A small circle for `trajectory` and `simulate`.
+const CIRCLE: [&str; 7] = [
+    "--path",
+    "circle",
+    "--center=0,0,1",
+    "--radius",
+    "0.5",
+    "--nodes",
+    "5",
+];
+
 fn temp_file(name: &str, text: &[u8]) -> String {
     let dir = std::env::temp_dir().join(format!("cdpr-fuzz-findings-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -119,16 +141,14 @@ fn f2_a_workspace_grid_too_large_to_hold_is_refused() {
 
 #[test]
 fn f2_a_trajectory_too_large_to_hold_is_refused() {
-    let o = cdpr(&[
-        "trajectory",
-        "tho8",
-        "--path",
-        "circle",
-        "--center=0,0,1",
-        "--radius",
-        "0.5",
-        "--nodes=100000000",
-    ]);
+    let o = cdpr(
+        &[
+            &["trajectory", "tho8"][..],
+            &CIRCLE[..5],
+            &["--nodes=100000000"],
+        ]
+        .concat(),
+    );
     usage_error(&o, &["--nodes"]);
 }
 
@@ -229,18 +249,7 @@ fn f6_a_denormal_speed_is_refused_not_turned_into_t_inf() {
         ("--max-velocity-m-s=5e-324", "--max-velocity-m-s"),
         ("--max-acceleration-m-s2=5e-324", "--max-acceleration-m-s2"),
     ] {
-        let o = cdpr(&[
-            "trajectory",
-            "tho8",
-            "--path",
-            "circle",
-            "--center=0,0,1",
-            "--radius",
-            "0.5",
-            "--nodes",
-            "3",
-            flag,
-        ]);
+        let o = cdpr(&[&["trajectory", "tho8"][..], &CIRCLE, &[flag]].concat());
         usage_error(&o, &[name, "finite"]);
     }
 }
@@ -267,12 +276,10 @@ fn f8_sag_with_a_vanishing_tension_reports_it() {
 
 #[test]
 fn lesser_a_row_with_more_fields_than_the_header_is_an_error_row() {
-    let p = temp_file(
+    let (rows, statuses) = ik_rows(
         "extra.csv",
         b"x,y,z,rx,ry,rz\n0,0,1,0,0,0\n0,0,1,0,0,0,5\n0.1,0,1,0,0,0\n",
     );
-    let rows = jsonl(&cdpr(&["ik", "tho8", "--poses", &p]));
-    let statuses: Vec<&str> = rows.iter().map(|r| r["status"].as_str().unwrap()).collect();
     assert_eq!(statuses, ["ok", "error", "ok"]);
     let msg = rows[1]["message"].as_str().unwrap();
     assert!(
@@ -283,12 +290,10 @@ fn lesser_a_row_with_more_fields_than_the_header_is_an_error_row() {
 
 #[test]
 fn lesser_an_unterminated_quote_spoils_only_its_row() {
-    let p = temp_file(
+    let (rows, statuses) = ik_rows(
         "quote.csv",
         b"x,y,z,rx,ry,rz\n0,0,\"1,0,0,0\n0.1,0,1,0,0,0\n0.2,0,1,0,0,0\n",
     );
-    let rows = jsonl(&cdpr(&["ik", "tho8", "--poses", &p]));
-    let statuses: Vec<&str> = rows.iter().map(|r| r["status"].as_str().unwrap()).collect();
     assert_eq!(statuses, ["error", "ok", "ok"]);
     assert!(rows[0]["message"]
         .as_str()
@@ -315,18 +320,7 @@ fn lesser_a_huge_bad_field_is_echoed_cut() {
 #[test]
 fn lesser_simulate_with_an_absurd_step_is_refused() {
     for step in ["--step-s=1e300", "--step-s=0.5"] {
-        let o = cdpr(&[
-            "simulate",
-            "tho8",
-            "--path",
-            "circle",
-            "--center=0,0,1",
-            "--radius",
-            "0.5",
-            "--nodes",
-            "5",
-            step,
-        ]);
+        let o = cdpr(&[&["simulate", "tho8"][..], &CIRCLE, &[step]].concat());
         usage_error(&o, &["--step-s", "winch"]);
     }
 }

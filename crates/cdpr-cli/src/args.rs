@@ -5,10 +5,11 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 
+use cdpr::request::{self, Arg, Frontend, IkOptions, Opt};
 use cdpr::statics::Load;
-use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
+use cdpr::tension::{TensionMethod, TensionSettings};
 
-use crate::error::{usage, CliError};
+use crate::error::CliError;
 
 /// Output format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -73,79 +74,42 @@ pub struct TensionFlags {
 impl TensionFlags {
     /// The tension settings for a robot with `m` cables.
     pub fn settings(&self, m: usize) -> Result<TensionSettings, CliError> {
-        let reference = match self.tension_ref.as_str() {
-            "min" => TensionReference::Min,
-            "mid" => TensionReference::Mid,
-            s => {
-                let v = parse_list(s, "--tension-ref")?;
-                if v.len() != m {
-                    return Err(usage(format!(
-                        "--tension-ref: expected min, mid or {m} comma-separated tensions, got {} values",
-                        v.len()
-                    )));
-                }
-                TensionReference::Given(v)
-            }
-        };
-        Ok(TensionSettings {
-            method: self.tension,
-            reference,
-        })
+        Ok(self.options("straight", "decoupled").tension_settings(m)?)
     }
 
     /// The load.
     pub fn load(&self) -> Result<Load, CliError> {
         load_from(self.payload_kg, self.wrench.as_deref())
     }
+
+    /// The pipeline options with `--cable` and `--coupling`.
+    pub fn options<'a>(&'a self, cable: &'a str, coupling: &'a str) -> IkOptions<'a> {
+        IkOptions {
+            tension: self.tension,
+            tension_ref: Arg::Text(&self.tension_ref),
+            cable,
+            coupling,
+            payload_kg: self.payload_kg,
+            wrench: self.wrench.as_deref().map(Arg::Text),
+        }
+    }
 }
 
 /// The load from `--payload-kg` and `--wrench`.
 pub fn load_from(payload_kg: f64, wrench: Option<&str>) -> Result<Load, CliError> {
-    if !payload_kg.is_finite() || payload_kg < 0.0 {
-        return Err(usage(format!(
-            "--payload-kg: must be a finite number ≥ 0, got {payload_kg}"
-        )));
-    }
-    let wrench = match wrench {
-        None => [0.0; 6],
-        Some(s) => parse_array::<6>(s, "--wrench")?,
-    };
-    Ok(Load { payload_kg, wrench })
+    Ok(request::load(payload_kg, wrench.map(Arg::Text))?)
 }
 
 fn parse_method(s: &str) -> Result<TensionMethod, String> {
-    TensionMethod::from_name(s)
-        .ok_or_else(|| format!("unknown tension method `{s}` (expected dsa, qpa, cf, fcdf or icf)"))
+    request::tension_method(s).map_err(|e| e.reason(Frontend::Cli))
 }
 
 /// Parses `a,b,c` into finite numbers; the message names the flag.
-pub fn parse_list(s: &str, flag: &str) -> Result<Vec<f64>, CliError> {
-    s.split(',')
-        .enumerate()
-        .map(|(i, t)| {
-            let t = t.trim();
-            let v: f64 = t
-                .parse()
-                .map_err(|_| usage(format!("{flag}: value {} `{t}` is not a number", i + 1)))?;
-            if v.is_finite() {
-                Ok(v)
-            } else {
-                Err(usage(format!(
-                    "{flag}: value {} `{t}` is not finite",
-                    i + 1
-                )))
-            }
-        })
-        .collect()
+pub fn parse_list(s: &str, flag: &'static str) -> Result<Vec<f64>, CliError> {
+    Ok(request::parse_list(s, Opt::label(flag))?)
 }
 
 /// Parses exactly `N` comma-separated finite numbers.
-pub fn parse_array<const N: usize>(s: &str, flag: &str) -> Result<[f64; N], CliError> {
-    let v = parse_list(s, flag)?;
-    v.as_slice().try_into().map_err(|_| {
-        usage(format!(
-            "{flag}: expected {N} comma-separated numbers, got {}",
-            v.len()
-        ))
-    })
+pub fn parse_array<const N: usize>(s: &str, flag: &'static str) -> Result<[f64; N], CliError> {
+    Ok(request::parse_array::<N>(s, Opt::label(flag))?)
 }

@@ -33,3 +33,9 @@ impl From<cdpr::ModelError> for CliError {
         CliError::Usage(e.to_string())
     }
 }
+
+impl From<cdpr::request::RequestError> for CliError {
+    fn from(e: cdpr::request::RequestError) -> Self {
+        CliError::Usage(e.to_string())
+    }
+}

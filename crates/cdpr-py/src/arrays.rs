@@ -8,7 +8,9 @@ use numpy::{
 };
 use pyo3::prelude::*;
 
-use crate::error;
+use cdpr::request::Opt;
+
+use crate::args::bad;
 
 /// Any array-like of numbers, cast to float64 by NumPy.
 pub type FloatsLike<'py> = PyArrayLikeDyn<'py, f64, AllowTypeChange>;
@@ -20,29 +22,35 @@ pub const STATUS_WIDTH: usize = 16;
 pub type Status = PyFixedUnicode<STATUS_WIDTH>;
 
 /// An input table of shape `(N, k)` or `(k,)` copied row-major; returns `(values, N)`.
-pub fn table(a: &FloatsLike<'_>, k: usize, what: &str) -> PyResult<(Vec<f64>, usize)> {
+pub fn table(a: &FloatsLike<'_>, k: usize, what: Opt) -> PyResult<(Vec<f64>, usize)> {
     let shape = a.shape().to_vec();
     let n = match shape.as_slice() {
         [c] if *c == k => 1,
         [n, c] if *c == k => *n,
         _ => {
-            return Err(error(format!(
-                "{what}: expected an array of shape (N, {k}) or ({k},), got shape {}",
-                shape_text(&shape)
-            )))
+            return Err(bad(
+                what,
+                format!(
+                    "expected an array of shape (N, {k}) or ({k},), got shape {}",
+                    shape_text(&shape)
+                ),
+            ))
         }
     };
     Ok((a.as_array().iter().copied().collect(), n))
 }
 
 /// A flat vector of exactly `k` numbers (any shape with `k` elements is refused unless 1-D).
-pub fn vector(a: &FloatsLike<'_>, k: usize, what: &str) -> PyResult<Vec<f64>> {
+pub fn vector(a: &FloatsLike<'_>, k: usize, what: Opt) -> PyResult<Vec<f64>> {
     let shape = a.shape().to_vec();
     if shape.len() != 1 || shape[0] != k {
-        return Err(error(format!(
-            "{what}: expected {k} numbers (shape ({k},)), got shape {}",
-            shape_text(&shape)
-        )));
+        return Err(bad(
+            what,
+            format!(
+                "expected {k} numbers (shape ({k},)), got shape {}",
+                shape_text(&shape)
+            ),
+        ));
     }
     Ok(a.as_array().iter().copied().collect())
 }

@@ -6,9 +6,10 @@
 //! Build and install with maturin (see `docs/python.md`); the Python-side tests are in
 //! `tests/test_cdpr.py` (run by `run_tests.sh`).
 
+mod args;
 mod arrays;
+mod fk;
 mod ik;
-mod parse;
 mod robot;
 mod sag;
 mod surrogate;
@@ -46,7 +47,7 @@ fn _cdpr(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sag::sag, m)?)?;
     m.add_class::<robot::Robot>()?;
     m.add_class::<ik::IkSolution>()?;
-    m.add_class::<robot::FkSolution>()?;
+    m.add_class::<fk::FkSolution>()?;
     m.add_class::<sag::SagResult>()?;
     m.add_class::<surrogate::Surrogate>()?;
     m.add_class::<workspace::WorkspaceResult>()?;

@@ -1,16 +1,14 @@
 //! `cdpr.Robot`: a validated robot model with `ik`, `fk`, `sag` and `workspace`.
 
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
-use pyo3::types::PyString;
 
 use cdpr::cable::{CableParams, CableSolver};
-use cdpr::ik::IkSettings;
-use cdpr::sag::{sagging_fk, CoupledSettings, SagFkSettings};
-use cdpr::Pose;
+use cdpr::request::{self, opt, Arg, IkOptions};
 
+use crate::args::{optional_flat, req, TextOrNumbers};
 use crate::arrays::{matrix, vector, FloatsLike};
-use crate::parse::{self, RefArg};
+use crate::fk::FkSolution;
 use crate::sag::{sag_table, SagResult};
 use crate::{error, workspace};
 
@@ -18,32 +16,6 @@ use crate::{error, workspace};
 #[pyclass(module = "cdpr", name = "Robot", frozen)]
 pub struct Robot {
     pub(crate) inner: cdpr::Robot,
-}
-
-/// `tension_ref`: `"min"`, `"mid"`, `"v0,v1,…"` or a sequence/array of `m` tensions (N).
-fn reference_arg(ob: &Bound<'_, PyAny>) -> PyResult<RefArg> {
-    if ob.cast::<PyString>().is_ok() {
-        return Ok(RefArg::Text(ob.extract()?));
-    }
-    let v: FloatsLike<'_> = ob.extract()?;
-    Ok(RefArg::Values(v.as_array().iter().copied().collect()))
-}
-
-/// An optional 6-vector argument (`wrench`, `guess`), checked like the CLI flag.
-pub(crate) fn optional6(v: Option<FloatsLike<'_>>, flag: &str) -> PyResult<Option<Vec<f64>>> {
-    v.map(|v| {
-        let flat: Vec<f64> = v.as_array().iter().copied().collect();
-        if v.shape().len() > 1 {
-            return Err(error(format!(
-                "{flag}: expected 6 comma-separated numbers, got shape {}",
-                crate::arrays::shape_text(v.shape())
-            )));
-        }
-        parse::array::<6>(&flat, flag)
-            .map(|a| a.to_vec())
-            .map_err(error)
-    })
-    .transpose()
 }
 
 #[pymethods]
@@ -171,38 +143,35 @@ impl Robot {
         payload_kg: f64,
         wrench: Option<FloatsLike<'_>>,
     ) -> PyResult<crate::ik::IkSolution> {
-        let m = self.inner.cable_count();
+        let tension = request::tension_method(tension).map_err(req)?;
         let reference = match tension_ref {
-            None => RefArg::Text("min".into()),
-            Some(ob) => reference_arg(ob)?,
+            None => TextOrNumbers::Text("min".into()),
+            Some(ob) => TextOrNumbers::extract(ob)?,
         };
-        let tension = parse::tension_settings(tension, reference, m).map_err(error)?;
-        let surrogate = parse::surrogate(cable, &self.inner, &tension).map_err(error)?;
-        let coupling = parse::coupling(coupling).map_err(error)?;
-        let load =
-            parse::load(payload_kg, optional6(wrench, "--wrench")?.as_deref()).map_err(error)?;
-        parse::check_surrogate_use(&surrogate, coupling, &load).map_err(error)?;
-        let settings = IkSettings {
+        let wrench = optional_flat(wrench, opt::WRENCH)?;
+        let settings = IkOptions {
             tension,
-            cable: match surrogate {
-                Some(_) => cdpr::cable::CableModel::Catenary,
-                None => parse::cable_model(cable).map_err(error)?,
-            },
+            tension_ref: reference.arg(),
+            cable,
             coupling,
-            coupled: CoupledSettings::default(),
-            load,
-            warm_start: false,
-            surrogate,
-        };
-        let (flat, _) = crate::arrays::table(&poses, 6, "poses")?;
+            payload_kg,
+            wrench: wrench.as_deref().map(Arg::Numbers),
+        }
+        .settings(&self.inner)
+        .map_err(req)?;
+        let (flat, _) = crate::arrays::table(&poses, 6, crate::args::POSES)?;
         crate::ik::run(py, &self.inner, settings, flat)
     }
 
-    /// Forward kinematics (`cdpr fk`): the pose for `m` unstrained cable lengths (m).
+    /// Forward kinematics (`cdpr fk`): the pose for `m` unstrained cable lengths (m), or for
+    /// every row of an `(N, m)` array (in parallel, without the GIL).
     ///
     /// `cable="straight"` solves the geometric problem; a sagging model lets the platform
     /// settle in static equilibrium under the cables' end forces and the load (SPEC §3.5).
-    /// `guess` is the initial pose (default: below the centroid of the anchors).
+    /// `guess` is the initial pose (default: below the centroid of the anchors): `(6,)`, or
+    /// `(N, 6)` one per row. For `(N, m)` lengths the results gain a leading `N` axis and a
+    /// row that cannot be solved (a NaN length, a guess outside the motion pattern) has
+    /// status `"error"` and a message instead of raising.
     #[pyo3(signature = (lengths, cable = "straight", guess = None, payload_kg = 0.0, wrench = None))]
     fn fk(
         &self,
@@ -213,56 +182,10 @@ impl Robot {
         payload_kg: f64,
         wrench: Option<FloatsLike<'_>>,
     ) -> PyResult<FkSolution> {
-        let robot = &self.inner;
-        let model = parse::cable_model(cable).map_err(error)?;
-        let load =
-            parse::load(payload_kg, optional6(wrench, "--wrench")?.as_deref()).map_err(error)?;
-        let lengths: Vec<f64> = lengths.as_array().iter().copied().collect();
-        parse::check_finite(&lengths, "--lengths").map_err(error)?;
-        if lengths.len() != robot.cable_count() {
-            return Err(error(format!(
-                "--lengths: robot {} has {} cables, got {} lengths",
-                robot.name,
-                robot.cable_count(),
-                lengths.len()
-            )));
-        }
-        let guess = match optional6(guess, "--guess")? {
-            None => None,
-            Some(g) => {
-                let p = Pose::from_slice(&g).map_err(|e| error(format!("--guess: {e}")))?;
-                p.check_for(robot)
-                    .map_err(|e| error(format!("--guess: {e}")))?;
-                Some(p)
-            }
-        };
-        let sol = py
-            .detach(|| {
-                sagging_fk(
-                    robot,
-                    model,
-                    &lengths,
-                    &load,
-                    guess.as_ref(),
-                    &SagFkSettings::default(),
-                )
-            })
-            .map_err(|e| error(format!("--lengths: {e}")))?;
-        let per = |f: fn(&cdpr::cable::CableSolution) -> f64| {
-            PyArray1::from_iter(py, sol.cables.iter().map(f)).unbind()
-        };
-        Ok(FkSolution {
-            pose: PyArray1::from_slice(py, &sol.pose.to_array()).unbind(),
-            status: sol.status.name(),
-            residual: sol.residual,
-            iterations: sol.iterations,
-            cable_model: model.name(),
-            h_n: per(|c| c.h_n),
-            v_n: per(|c| c.v_n),
-            tension_n: per(|c| c.tension_n),
-            chord_m: per(|c| c.chord_m),
-            sag_correction_m: per(|c| c.sag_correction_m),
-        })
+        let model = request::cable_model(cable).map_err(req)?;
+        let wrench = optional_flat(wrench, opt::WRENCH)?;
+        let load = request::load(payload_kg, wrench.as_deref().map(Arg::Numbers)).map_err(req)?;
+        crate::fk::run(py, &self.inner, model, &load, &lengths, guess.as_ref())
     }
 
     /// One cable of this robot under `cdpr sag --robot … --cable-index i`: vectorised over
@@ -277,16 +200,9 @@ impl Robot {
         cable_index: usize,
         model: &str,
     ) -> PyResult<SagResult> {
-        let model = parse::sag_model(model).map_err(error)?;
+        let model = request::sag_model(model).map_err(req)?;
         let robot = &self.inner;
-        let c = robot.cables.get(cable_index).ok_or_else(|| {
-            error(format!(
-                "--cable-index: robot {} has {} cables, got index {}",
-                robot.name,
-                robot.cable_count(),
-                cable_index
-            ))
-        })?;
+        let c = request::robot_cable(robot, cable_index).map_err(req)?;
         let params = CableParams::from_properties(&c.props, &robot.gravity_m_s2);
         let solver = CableSolver::new(model, params);
         sag_table(
@@ -327,66 +243,18 @@ impl Robot {
             criterion,
             grid,
             orientation: orientation
-                .map(|o| vector(&o, 3, "--orientation"))
+                .map(|o| vector(&o, 3, opt::ORIENTATION))
                 .transpose()?,
-            position: position.map(|p| vector(&p, 3, "--position")).transpose()?,
+            position: position.map(|p| vector(&p, 3, opt::POSITION)).transpose()?,
             orientation_grid,
             cable,
             tension,
             method,
             margin,
             payload_kg,
-            wrench: optional6(wrench, "--wrench")?,
-            wrench_box: optional6(wrench_box, "--wrench-box")?,
+            wrench: optional_flat(wrench, opt::WRENCH)?,
+            wrench_box: optional_flat(wrench_box, opt::WRENCH_BOX)?,
         };
         workspace::run(py, &self.inner, &args)
-    }
-}
-
-/// Forward-kinematics result (`cdpr fk`).
-#[pyclass(module = "cdpr", name = "FkSolution", frozen)]
-pub struct FkSolution {
-    /// `(6,)` pose `[x, y, z, rx, ry, rz]`, m and rad.
-    #[pyo3(get)]
-    pose: Py<PyArray1<f64>>,
-    /// `converged`, `max_iterations` or `singular`.
-    #[pyo3(get)]
-    status: &'static str,
-    /// Straight: largest length residual, m; sagging: equilibrium/endpoint residual.
-    #[pyo3(get)]
-    residual: f64,
-    /// Solver iterations.
-    #[pyo3(get)]
-    iterations: usize,
-    /// Cable model name.
-    #[pyo3(get)]
-    cable_model: &'static str,
-    /// `(m,)` horizontal tension components at the platform end, N (empty for straight).
-    #[pyo3(get, name = "H_n")]
-    h_n: Py<PyArray1<f64>>,
-    /// `(m,)` vertical tension components at the platform end, N (empty for straight).
-    #[pyo3(get, name = "V_n")]
-    v_n: Py<PyArray1<f64>>,
-    /// `(m,)` platform-end tensions, N (empty for straight).
-    #[pyo3(get)]
-    tension_n: Py<PyArray1<f64>>,
-    /// `(m,)` chords at the found pose, m (empty for straight).
-    #[pyo3(get)]
-    chord_m: Py<PyArray1<f64>>,
-    /// `(m,)` sag corrections at the found pose, m (empty for straight).
-    #[pyo3(get)]
-    sag_correction_m: Py<PyArray1<f64>>,
-}
-
-#[pymethods]
-impl FkSolution {
-    fn __repr__(&self, py: Python<'_>) -> String {
-        let p = self.pose.bind(py).readonly();
-        format!(
-            "FkSolution(pose={:?}, status={}, residual={:.3e})",
-            p.as_slice().unwrap_or(&[]),
-            self.status,
-            self.residual
-        )
     }
 }

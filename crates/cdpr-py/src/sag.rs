@@ -8,11 +8,12 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
 
-use cdpr::cable::{CableModel, CableParams, CableSolver};
+use cdpr::cable::{CableModel, CableSolver};
+use cdpr::request::{self, SagCableOptions};
 
+use crate::args::req;
 use crate::arrays::{shape_text, shaped, status, statuses_shaped, FloatsLike};
 use crate::error;
-use crate::parse::{self, positive};
 
 /// Output columns, in the order of the `cdpr sag` CSV.
 const KEYS: [&str; 12] = [
@@ -237,53 +238,27 @@ pub fn sag(
     axial_stiffness_n: Option<f64>,
     gravity_m_s2: f64,
 ) -> PyResult<SagResult> {
-    let model = parse::sag_model(model).map_err(error)?;
-    let g = positive("--gravity-m-s2", gravity_m_s2).map_err(error)?;
-    let mat = parse::material(material).map_err(error)?;
-    if youngs_modulus_pa.is_some() && axial_stiffness_n.is_some() {
-        return Err(error(
-            "--youngs-modulus-pa and --axial-stiffness-n cannot be used together",
-        ));
-    }
-    let rho = linear_density_kg_per_m
-        .map(|r| positive("--linear-density-kg-per-m", r))
-        .transpose()
-        .map_err(error)?;
-    let ea_fixed = axial_stiffness_n
-        .map(|ea| positive("--axial-stiffness-n", ea))
-        .transpose()
-        .map_err(error)?;
-    let e = youngs_modulus_pa
-        .map(|e| positive("--youngs-modulus-pa", e))
-        .transpose()
-        .map_err(error)?;
-    // A scalar diameter is a flag (`--diameter-m`, checked up front); an array is a column
+    let model = request::sag_model(model).map_err(req)?;
+    // A scalar diameter is an option (`diameter_m=`, checked up front); an array is a column
     // (`diameter_m`, checked per element, like rows of `cdpr sag --input`).
     let default_d = numpy::PyArray0::<f64>::from_owned_array(py, numpy::ndarray::arr0(0.005))
         .into_any()
         .extract::<FloatsLike<'_>>()?;
     let d_arr = diameter_m.unwrap_or(default_d);
-    if d_arr.ndim() == 0 {
-        let d = d_arr.as_array().iter().copied().next().unwrap_or(f64::NAN);
-        positive("--diameter-m", d).map_err(error)?;
+    let scalar_d = (d_arr.ndim() == 0).then(|| d_arr.as_array().iter().copied().next());
+    let cable = SagCableOptions {
+        diameter_m: scalar_d.map(|d| d.unwrap_or(f64::NAN)),
+        material,
+        linear_density_kg_per_m,
+        youngs_modulus_pa,
+        axial_stiffness_n,
+        gravity_m_s2,
     }
+    .resolve(scalar_d.is_none())
+    .map_err(req)?
+    .expect("a diameter is always given");
     let params = move |d: f64| -> Result<CableSolver, String> {
-        if !(d.is_finite() && d > 0.0) {
-            return Err(format!("column `diameter_m`: must be positive, got {d}"));
-        }
-        let area = std::f64::consts::PI * d * d / 4.0;
-        let p = match rho {
-            None => {
-                let ea = ea_fixed.or(Some(e.unwrap_or(mat.youngs_modulus_pa()) * area));
-                let base = CableParams::of_material(mat, d, g);
-                CableParams::new(base.weight_per_m_n, ea)
-            }
-            Some(rho) => {
-                let ea = ea_fixed.or(e.map(|e| e * area));
-                CableParams::new(rho * g, ea)
-            }
-        };
-        Ok(CableSolver::new(model, p))
+        Ok(CableSolver::new(model, cable.params(d)?))
     };
     sag_table(
         py,

@@ -80,7 +80,7 @@ impl Surrogate {
     /// Every row of `x` without the GIL: (outputs row-major, in-domain flags, rows).
     fn run(&self, py: Python<'_>, x: &FloatsLike<'_>) -> PyResult<(Vec<f64>, Vec<bool>, usize)> {
         let (k, m) = (self.n_in(), self.n_out());
-        let (flat, n) = table(x, k, "X")?;
+        let (flat, n) = table(x, k, crate::args::X)?;
         let (y, inside) = py.detach(|| {
             let mut y = vec![f64::NAN; n * m];
             let mut inside = vec![false; n];

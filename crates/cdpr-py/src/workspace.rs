@@ -4,15 +4,11 @@
 use numpy::{PyArray1, PyArray2, PyArrayDyn};
 use pyo3::prelude::*;
 
-use cdpr::cable::CableModel;
-use cdpr::statics::Load;
-use cdpr::tension::{TensionMethod, TensionSettings};
-use cdpr::workspace::{
-    evaluate_grid, CableChoice, Criterion, GridAxis, GridSummary, Method, SaggingCables, WfwMargin,
-    WorkspaceGrid, WorkspaceSettings, WrenchSet,
-};
+use cdpr::request::{self, opt, Arg, Opt, RequestError, WorkspaceOptions};
+use cdpr::workspace::{evaluate_grid, GridAxis, GridSummary, WorkspaceGrid, WorkspaceSettings};
 use cdpr::Robot;
 
+use crate::args::{bad, req};
 use crate::arrays::{matrix, shaped};
 use crate::error;
 
@@ -32,181 +28,84 @@ pub struct Args<'a> {
     pub wrench_box: Option<Vec<f64>>,
 }
 
-fn axes(v: &[(f64, f64, usize)], flag: &str) -> PyResult<[GridAxis; 3]> {
+fn axes(v: &[(f64, f64, usize)], option: Opt) -> PyResult<[GridAxis; 3]> {
     if v.len() != 3 {
-        return Err(error(format!(
-            "{flag}: expected 3 comma-separated ranges start:end:count, got {}",
-            v.len()
-        )));
+        return Err(bad(
+            option,
+            format!("expected 3 ranges (start, end, count), got {}", v.len()),
+        ));
     }
     Ok([0, 1, 2].map(|i| GridAxis::new(v[i].0, v[i].1, v[i].2)))
 }
 
-fn array3(v: &Option<Vec<f64>>, flag: &str) -> PyResult<Option<[f64; 3]>> {
+fn array3(v: &Option<Vec<f64>>, option: Opt) -> PyResult<Option<[f64; 3]>> {
     v.as_deref()
-        .map(|v| crate::parse::array::<3>(v, flag).map_err(error))
+        .map(|v| request::array::<3>(v, option).map_err(req))
         .transpose()
+}
+
+/// `"{a} {text} {b}"` with both options named for Python.
+fn pair(a: Opt, text: &str, b: Opt) -> PyErr {
+    req(RequestError::about(a).opt(a).text(text).opt(b))
 }
 
 impl Args<'_> {
     fn grid(&self) -> PyResult<WorkspaceGrid> {
         match (&self.grid, &self.orientation_grid) {
-            (Some(_), Some(_)) => Err(error(
-                "the argument '--grid' cannot be used with '--orientation-grid'",
+            (Some(_), Some(_)) => Err(pair(
+                opt::GRID,
+                " cannot be used with ",
+                opt::ORIENTATION_GRID,
             )),
             (Some(g), None) => {
                 if self.position.is_some() {
-                    return Err(error("--position applies to --orientation-grid only"));
+                    return Err(pair(opt::POSITION, " applies to ", opt::ORIENTATION_GRID));
                 }
-                let [x, y, z] = axes(g, "--grid")?;
-                let angles = array3(&self.orientation, "--orientation")?.unwrap_or([0.0; 3]);
+                let [x, y, z] = axes(g, opt::GRID)?;
+                let angles = array3(&self.orientation, opt::ORIENTATION)?.unwrap_or([0.0; 3]);
                 Ok(WorkspaceGrid::positions(x, y, z, angles))
             }
             (None, Some(o)) => {
                 if self.orientation.is_some() {
-                    return Err(error("--orientation applies to --grid only"));
+                    return Err(pair(opt::ORIENTATION, " applies to ", opt::GRID));
                 }
-                let [rx, ry, rz] = axes(o, "--orientation-grid")?;
-                let p = array3(&self.position, "--position")?
-                    .ok_or_else(|| error("--orientation-grid needs --position x,y,z"))?;
+                let [rx, ry, rz] = axes(o, opt::ORIENTATION_GRID)?;
+                let p = array3(&self.position, opt::POSITION)?
+                    .ok_or_else(|| pair(opt::ORIENTATION_GRID, " needs ", opt::POSITION))?;
                 Ok(WorkspaceGrid::orientations(p, rx, ry, rz))
             }
-            (None, None) => Err(error("give --grid … or --position … --orientation-grid …")),
+            (None, None) => Err(req(RequestError::about(opt::GRID)
+                .text("give ")
+                .opt(opt::GRID)
+                .text(" or ")
+                .opt(opt::POSITION)
+                .text(" and ")
+                .opt(opt::ORIENTATION_GRID))),
         }
     }
 
-    /// The settings, with the messages of `cdpr workspace`.
+    /// The settings: the option names first, then how they go together (the checks of
+    /// `cdpr workspace`).
     fn settings(&self) -> PyResult<WorkspaceSettings> {
-        let model = match self.cable {
-            "straight" => None,
-            "catenary" => Some(CableModel::Catenary),
-            "elastic-catenary" => Some(CableModel::ElasticCatenary),
-            s => {
-                return Err(error(format!(
-                    "--cable: unknown cable model `{s}` (expected straight, catenary or elastic-catenary)"
-                )))
-            }
+        let options = WorkspaceOptions {
+            criterion: request::criterion_name(self.criterion).map_err(req)?,
+            cable: request::workspace_cable_name(self.cable).map_err(req)?,
+            tension: self
+                .tension
+                .map(request::workspace_tension_name)
+                .transpose()
+                .map_err(req)?,
+            method: request::method_name(self.method).map_err(req)?,
+            margin: self
+                .margin
+                .map(request::margin_name)
+                .transpose()
+                .map_err(req)?,
+            payload_kg: self.payload_kg,
+            wrench: self.wrench.as_deref().map(Arg::Numbers),
+            wrench_box: self.wrench_box.as_deref().map(Arg::Numbers),
         };
-        let cable = match model {
-            None => {
-                if self.tension.is_some() {
-                    return Err(error(
-                        "--tension applies to sagging cables (--cable catenary|elastic-catenary) only",
-                    ));
-                }
-                CableChoice::Straight
-            }
-            Some(model) => {
-                if self.criterion == "wcw" {
-                    return Err(error(
-                        "--cable: sagging cables apply to --criterion wfw only (WCW allows unbounded \
-                         tensions, under which sagging cables become straight)",
-                    ));
-                }
-                if self.margin.is_some() {
-                    return Err(error(
-                        "--margin: with sagging cables the margin is the coupled solution's tension slack",
-                    ));
-                }
-                let method = match self.tension.unwrap_or("qpa") {
-                    "dsa" => TensionMethod::Dsa,
-                    "qpa" => TensionMethod::Qpa,
-                    s => {
-                        return Err(error(format!(
-                            "--tension: unknown value `{s}` (expected dsa or qpa)"
-                        )))
-                    }
-                };
-                CableChoice::Sagging(SaggingCables {
-                    model,
-                    tension: TensionSettings {
-                        method,
-                        ..TensionSettings::default()
-                    },
-                    ..SaggingCables::default()
-                })
-            }
-        };
-        let method = match self.method {
-            "hyperplane" => Method::HyperplaneShifting,
-            "lp" => Method::LinearProgram,
-            s => {
-                return Err(error(format!(
-                    "--method: unknown value `{s}` (expected hyperplane or lp)"
-                )))
-            }
-        };
-        let margin = match self.margin {
-            None => None,
-            Some("capacity") => Some(WfwMargin::Capacity),
-            Some("tension-distance") => Some(WfwMargin::TensionDistance),
-            Some(s) => {
-                return Err(error(format!(
-                    "--margin: unknown value `{s}` (expected capacity or tension-distance)"
-                )))
-            }
-        };
-        let wfw_margin = match (margin, method) {
-            (Some(WfwMargin::Capacity), Method::LinearProgram) => {
-                return Err(error(
-                    "--margin capacity needs --method hyperplane (the LP method computes the tension distance)",
-                ))
-            }
-            (Some(m), _) => m,
-            (None, Method::HyperplaneShifting) => WfwMargin::Capacity,
-            (None, Method::LinearProgram) => WfwMargin::TensionDistance,
-        };
-        let criterion = match self.criterion {
-            "wcw" => {
-                if self.wrench.is_some() || self.wrench_box.is_some() || self.payload_kg != 0.0 {
-                    return Err(error(
-                        "--wrench, --wrench-box and --payload-kg apply to --criterion wfw only",
-                    ));
-                }
-                if self.margin.is_some() {
-                    return Err(error("--margin applies to --criterion wfw only"));
-                }
-                Criterion::Wcw
-            }
-            "wfw" => {
-                if !self.payload_kg.is_finite() || self.payload_kg < 0.0 {
-                    return Err(error(format!(
-                        "--payload-kg: must be a finite number ≥ 0, got {}",
-                        self.payload_kg
-                    )));
-                }
-                let six = |v: &Option<Vec<f64>>| -> [f64; 6] {
-                    v.as_deref()
-                        .and_then(|v| v.try_into().ok())
-                        .unwrap_or([0.0; 6])
-                };
-                let half_widths = six(&self.wrench_box);
-                if let Some(v) = half_widths.iter().find(|v| **v < 0.0) {
-                    return Err(error(format!(
-                        "--wrench-box: half-widths must be ≥ 0, got {v}"
-                    )));
-                }
-                Criterion::Wfw(WrenchSet {
-                    load: Load {
-                        payload_kg: self.payload_kg,
-                        wrench: six(&self.wrench),
-                    },
-                    half_widths,
-                })
-            }
-            s => {
-                return Err(error(format!(
-                    "--criterion: unknown value `{s}` (expected wcw or wfw)"
-                )))
-            }
-        };
-        Ok(WorkspaceSettings {
-            criterion,
-            method,
-            wfw_margin,
-            cable,
-            ..WorkspaceSettings::default()
-        })
+        options.settings().map_err(req)
     }
 }
 
@@ -274,8 +173,14 @@ impl WorkspaceResult {
 pub fn run(py: Python<'_>, robot: &Robot, a: &Args<'_>) -> PyResult<WorkspaceResult> {
     let settings = a.settings()?;
     let grid = a.grid()?;
-    grid.check_for(robot)
-        .map_err(|e| error(format!("grid: {e}")))?;
+    grid.check_for(robot).map_err(|e| {
+        let grid = if a.grid.is_some() {
+            opt::GRID
+        } else {
+            opt::ORIENTATION_GRID
+        };
+        bad(grid, e.to_string())
+    })?;
     let results = py
         .detach(|| evaluate_grid(robot, &settings, &grid, &|_| {}))
         .map_err(|e| error(format!("workspace: {e}")))?;

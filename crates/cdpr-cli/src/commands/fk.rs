@@ -3,12 +3,12 @@
 use clap::Args;
 use serde::Serialize;
 
+use cdpr::request::{self, opt, Arg, RequestError};
 use cdpr::sag::{sagging_fk, SagFkSettings};
-use cdpr::Pose;
 
 use super::POSE_COLUMNS;
-use crate::args::{parse_array, parse_list, Format};
-use crate::error::{usage, CliError};
+use crate::args::Format;
+use crate::error::CliError;
 use crate::output::{num, pose_text, Emitter, Report};
 
 /// Arguments of `cdpr fk`.
@@ -65,27 +65,10 @@ struct FkCable {
 /// Solves forward kinematics for one set of lengths.
 pub fn run(a: &FkArgs) -> Result<(), CliError> {
     let robot = cdpr::model::load_robot(&a.robot)?;
-    let model = super::ik::parse_cable(&a.cable)?;
+    let model = request::cable_model(&a.cable)?;
     let load = crate::args::load_from(a.payload_kg, a.wrench.as_deref())?;
-    let lengths = parse_list(&a.lengths, "--lengths")?;
-    if lengths.len() != robot.cable_count() {
-        return Err(usage(format!(
-            "--lengths: robot {} has {} cables, got {} lengths",
-            robot.name,
-            robot.cable_count(),
-            lengths.len()
-        )));
-    }
-    let guess = match &a.guess {
-        None => None,
-        Some(g) => {
-            let p = Pose::from_slice(&parse_array::<6>(g, "--guess")?)
-                .map_err(|e| usage(format!("--guess: {e}")))?;
-            p.check_for(&robot)
-                .map_err(|e| usage(format!("--guess: {e}")))?;
-            Some(p)
-        }
-    };
+    let lengths = request::lengths(Arg::Text(&a.lengths), &robot)?;
+    let guess = request::guess(a.guess.as_deref().map(Arg::Text), &robot)?;
     let sol = sagging_fk(
         &robot,
         model,
@@ -94,7 +77,7 @@ pub fn run(a: &FkArgs) -> Result<(), CliError> {
         guess.as_ref(),
         &SagFkSettings::default(),
     )
-    .map_err(|e| usage(format!("--lengths: {e}")))?;
+    .map_err(|e| RequestError::new(opt::LENGTHS, e.to_string()))?;
     let report = FkReport {
         pose: sol.pose.to_array(),
         status: sol.status.name(),

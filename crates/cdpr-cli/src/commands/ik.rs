@@ -1,21 +1,12 @@
 //! `cdpr ik ROBOT --pose …|--poses FILE …`.
 
-use std::path::Path;
-use std::sync::Arc;
-
 use clap::Args;
 
-use cdpr::cable::CableModel;
-use cdpr::ik::{CableReport, IkReport, IkSettings, IkSolver};
-use cdpr::sag::{CoupledSettings, Coupling};
-use cdpr::surrogate::SagPredictor;
-use cdpr::tension::TensionSettings;
-use cdpr::Robot;
+use cdpr::ik::{CableReport, IkReport, IkSolver};
 
-use super::surrogate_io::load_model;
 use super::{pose_rows, row_pose, POSE_COLUMNS};
 use crate::args::{Format, PoseArgs, TensionFlags};
-use crate::error::{usage, CliError};
+use crate::error::CliError;
 use crate::output::{num, pose_text, render, Emitter, Report};
 
 /// Arguments of `cdpr ik`.
@@ -39,106 +30,10 @@ pub struct IkArgs {
     pub coupling: String,
 }
 
-/// Parses `--cable`.
-pub fn parse_cable(s: &str) -> Result<CableModel, CliError> {
-    CableModel::from_name(s).ok_or_else(|| {
-        usage(format!(
-            "--cable: unknown cable model `{s}` (expected straight, elastic, catenary, elastic-catenary, icspa:FILE or cspa:FILE)"
-        ))
-    })
-}
-
-/// Parses `--coupling`.
-pub fn parse_coupling(s: &str) -> Result<Coupling, CliError> {
-    Coupling::from_name(s).ok_or_else(|| {
-        usage(format!(
-            "--coupling: unknown value `{s}` (expected decoupled or coupled)"
-        ))
-    })
-}
-
-/// Loads `--cable icspa:FILE|cspa:FILE` for `robot` (checks kind, robot and tension method);
-/// `None` for a physical cable model.
-pub fn parse_surrogate(
-    s: &str,
-    robot: &Robot,
-    tension: &TensionSettings,
-) -> Result<Option<Arc<SagPredictor>>, CliError> {
-    let (prefix, file) = match s.split_once(':') {
-        Some((p @ ("icspa" | "cspa"), f)) => (p, f),
-        _ => return Ok(None),
-    };
-    if file.is_empty() {
-        return Err(usage(format!(
-            "--cable {prefix}:FILE: the model file is missing"
-        )));
-    }
-    let model = load_model(Path::new(file))?;
-    match (&model, prefix) {
-        (SagPredictor::Icspa(_), "icspa") => {}
-        (SagPredictor::Cspa(m), "cspa") => {
-            if m.cable_count() != robot.cable_count() {
-                return Err(usage(format!(
-                    "--cable cspa:{file}: the model has {} cables, robot `{}` has {}",
-                    m.cable_count(),
-                    robot.name,
-                    robot.cable_count()
-                )));
-            }
-            if m.robot != robot.name {
-                return Err(usage(format!(
-                    "--cable cspa:{file}: the model was trained for robot `{}`, not `{}`",
-                    m.robot, robot.name
-                )));
-            }
-            if m.tension != *tension {
-                return Err(usage(format!(
-                    "--cable cspa:{file}: the model was trained with --tension {} (and its reference); this run uses --tension {}",
-                    m.tension.method.name(),
-                    tension.method.name()
-                )));
-            }
-        }
-        (m, p) => {
-            return Err(usage(format!(
-                "--cable {p}:{file}: the file holds a {} model",
-                m.name()
-            )))
-        }
-    }
-    Ok(Some(Arc::new(model)))
-}
-
 /// Runs the inverse kinematics on every pose, streaming.
 pub fn run(a: &IkArgs) -> Result<(), CliError> {
     let robot = cdpr::model::load_robot(&a.robot)?;
-    let tension = a.tension.settings(robot.cable_count())?;
-    let surrogate = parse_surrogate(&a.cable, &robot, &tension)?;
-    let coupling = parse_coupling(&a.coupling)?;
-    if surrogate.is_some() && coupling == Coupling::Coupled {
-        return Err(usage(
-            "--coupling coupled needs a physical cable model: a surrogate predicts sag only, not the end-force direction",
-        ));
-    }
-    if surrogate.is_some() && a.tension.load()? != Default::default() {
-        if let Some(SagPredictor::Cspa(_)) = surrogate.as_deref() {
-            return Err(usage(
-                "--cable cspa:FILE: a CSPA model is trained for gravity alone; --payload-kg/--wrench change the tensions it learned (use icspa)",
-            ));
-        }
-    }
-    let settings = IkSettings {
-        tension,
-        cable: match surrogate {
-            Some(_) => CableModel::Catenary,
-            None => parse_cable(&a.cable)?,
-        },
-        coupling,
-        coupled: CoupledSettings::default(),
-        warm_start: false,
-        load: a.tension.load()?,
-        surrogate,
-    };
+    let settings = a.tension.options(&a.cable, &a.coupling).settings(&robot)?;
     let rows = pose_rows(a.poses.pose.as_deref(), a.poses.poses.as_deref())?;
     let (format, single) = (a.poses.format(), a.poses.poses.is_none());
     let mut out = Emitter::new(format, single);
@@ -310,7 +205,9 @@ impl Report for IkReport {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use cdpr::ik::IkSettings;
     use cdpr::model::builtin;
+    use cdpr::sag::{CoupledSettings, Coupling};
 
     fn check(r: &IkReport) {
         let mut b = Vec::new();
@@ -331,7 +228,7 @@ mod tests {
             let cable = if cable == "icspa" { "catenary" } else { cable };
             let settings = IkSettings {
                 tension: cdpr::tension::TensionSettings::default(),
-                cable: parse_cable(cable).unwrap(),
+                cable: cdpr::request::cable_model(cable).unwrap(),
                 coupling: Coupling::Decoupled,
                 coupled: CoupledSettings::default(),
                 warm_start: false,

@@ -7,7 +7,7 @@ use serde::Serialize;
 
 use cdpr::cable::{CableModel, CableParams, CableSolution, CableSolver};
 use cdpr::ik::CableReport;
-use cdpr::Material;
+use cdpr::request::{self, opt, SagCable, SagCableOptions};
 
 use crate::args::Format;
 use crate::error::{usage, CliError};
@@ -139,75 +139,34 @@ impl SagReport {
 /// How the cable parameters are found.
 enum Source {
     Fixed(CableParams),
-    ByDiameter(Material, f64),
-}
-
-fn positive(flag: &str, v: f64) -> Result<f64, CliError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        Err(usage(format!(
-            "{flag}: must be a finite positive number, got {v}"
-        )))
-    }
-}
-
-fn material(a: &SagArgs) -> Result<Material, CliError> {
-    Material::from_name(&a.material).ok_or_else(|| {
-        usage(format!(
-            "--material: unknown material `{}` (expected steel or dyneema)",
-            a.material
-        ))
-    })
+    PerRow(SagCable),
 }
 
 fn source(a: &SagArgs, has_diameter_column: bool) -> Result<Source, CliError> {
-    let g = positive("--gravity-m-s2", a.gravity_m_s2)?;
     if let Some(r) = &a.robot {
+        request::positive(opt::GRAVITY_M_S2, a.gravity_m_s2)?;
         let robot = cdpr::model::load_robot(r)?;
-        let c = robot.cables.get(a.cable_index).ok_or_else(|| {
-            usage(format!(
-                "--cable-index: robot {} has {} cables, got index {}",
-                robot.name,
-                robot.cable_count(),
-                a.cable_index
-            ))
-        })?;
+        let c = request::robot_cable(&robot, a.cable_index)?;
         return Ok(Source::Fixed(CableParams::from_properties(
             &c.props,
             &robot.gravity_m_s2,
         )));
     }
-    if a.diameter_m.is_some() || a.linear_density_kg_per_m.is_some() {
-        let d = a
-            .diameter_m
-            .map(|d| positive("--diameter-m", d))
-            .transpose()?;
-        let mat = material(a)?;
-        let rho = match (a.linear_density_kg_per_m, d) {
-            (Some(rho), _) => positive("--linear-density-kg-per-m", rho)?,
-            (None, Some(d)) => mat.linear_density_kg_per_m(d),
-            (None, None) => return Err(usage("give --diameter-m or --linear-density-kg-per-m")),
-        };
-        let area = d.map(|d| std::f64::consts::PI * d * d / 4.0);
-        let ea = match (a.axial_stiffness_n, a.youngs_modulus_pa, area) {
-            (Some(ea), _, _) => Some(positive("--axial-stiffness-n", ea)?),
-            (None, Some(e), Some(area)) => Some(positive("--youngs-modulus-pa", e)? * area),
-            // A diameter with a material: the material's modulus.
-            (None, None, Some(area)) if a.linear_density_kg_per_m.is_none() => {
-                Some(mat.youngs_modulus_pa() * area)
-            }
-            _ => None,
-        };
-        return Ok(Source::Fixed(CableParams::new(rho * g, ea)));
+    let options = SagCableOptions {
+        diameter_m: a.diameter_m,
+        material: &a.material,
+        linear_density_kg_per_m: a.linear_density_kg_per_m,
+        youngs_modulus_pa: a.youngs_modulus_pa,
+        axial_stiffness_n: a.axial_stiffness_n,
+        gravity_m_s2: a.gravity_m_s2,
+    };
+    match options.resolve(has_diameter_column)? {
+        Some(c) => Ok(c.fixed().map_or(Source::PerRow(c), Source::Fixed)),
+        None => Err(usage(
+            "give the cable: --robot R [--cable-index i], --diameter-m D [--material M], \
+             --linear-density-kg-per-m P, or a diameter_m column in --input",
+        )),
     }
-    if has_diameter_column {
-        return Ok(Source::ByDiameter(material(a)?, g));
-    }
-    Err(usage(
-        "give the cable: --robot R [--cable-index i], --diameter-m D [--material M], \
-         --linear-density-kg-per-m P, or a diameter_m column in --input",
-    ))
 }
 
 fn solve(model: CableModel, params: CableParams, x: f64, z: f64, t: f64) -> SagReport {
@@ -217,12 +176,7 @@ fn solve(model: CableModel, params: CableParams, x: f64, z: f64, t: f64) -> SagR
 
 /// Runs `cdpr sag`.
 pub fn run(a: &SagArgs) -> Result<(), CliError> {
-    let model = CableModel::from_name(&a.model).ok_or_else(|| {
-        usage(format!(
-            "--model: unknown cable model `{}` (expected straight, elastic, catenary or elastic-catenary)",
-            a.model
-        ))
-    })?;
+    let model = request::sag_model(&a.model)?;
     let Some(path) = &a.input else {
         let x = a.horizontal_m.unwrap_or(f64::NAN);
         let z = a.vertical_m.unwrap_or(f64::NAN);
@@ -249,15 +203,14 @@ pub fn run(a: &SagArgs) -> Result<(), CliError> {
             let report = match &row.values {
                 Err(m) => SagReport::error(model, m.clone()),
                 Ok(v) => {
-                    let params = match (&src, v[3]) {
-                        (Source::ByDiameter(mat, g), d) if d.is_finite() && d > 0.0 => {
-                            CableParams::of_material(*mat, d, *g)
-                        }
-                        (Source::ByDiameter(..), d) => {
-                            let msg = format!("column `diameter_m`: must be positive, got {d}");
-                            return render(format, false, &SagReport::error(model, msg), index);
-                        }
-                        (Source::Fixed(p), _) => *p,
+                    let params = match &src {
+                        Source::PerRow(c) => match c.params(v[3]) {
+                            Ok(p) => p,
+                            Err(msg) => {
+                                return render(format, false, &SagReport::error(model, msg), index)
+                            }
+                        },
+                        Source::Fixed(p) => *p,
                     };
                     solve(model, params, v[0], v[1], v[2])
                 }

@@ -18,12 +18,12 @@ use cdpr::trajectory::{
 };
 use cdpr::Robot;
 
-use super::ik::{parse_cable, parse_coupling};
 use super::path::PathArgs;
 use super::POSE_COLUMNS;
 use crate::args::{Format, TensionFlags};
 use crate::error::{usage, CliError};
 use crate::output::{num, Emitter, Report};
+use cdpr::request;
 
 /// Row output format of `trajectory` and `simulate`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -197,8 +197,8 @@ fn solve(
 /// Runs the command.
 pub fn run(a: &TrajectoryArgs) -> Result<(), CliError> {
     let robot = cdpr::model::load_robot(&a.robot)?;
-    let cable = parse_cable(&a.cable)?;
-    let coupling = parse_coupling(&a.coupling)?;
+    let cable = request::cable_model(&a.cable)?;
+    let coupling = request::coupling(&a.coupling)?;
     let tension = a.tension.settings(robot.cable_count())?;
     let load = a.tension.load()?;
     let (_, traj) = a.path.plan()?;

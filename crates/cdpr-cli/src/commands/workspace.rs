@@ -9,11 +9,11 @@ use std::time::Instant;
 use clap::{Args, ValueEnum};
 
 use cdpr::cable::CableModel;
-use cdpr::statics::Load;
-use cdpr::tension::{TensionMethod, TensionSettings};
+use cdpr::request::{Arg, CriterionKind, WorkspaceOptions};
+use cdpr::tension::TensionMethod;
 use cdpr::workspace::{
-    evaluate_grid, CableChoice, Criterion, GridAxis, GridSummary, Method, PointResult,
-    SaggingCables, WfwMargin, WorkspaceGrid, WorkspaceSettings, WrenchSet,
+    evaluate_grid, CableChoice, Criterion, GridAxis, GridSummary, Method, PointResult, WfwMargin,
+    WorkspaceGrid, WorkspaceSettings,
 };
 
 use crate::args::parse_array;
@@ -213,111 +213,33 @@ impl WorkspaceArgs {
     }
 
     fn settings(&self) -> Result<WorkspaceSettings, CliError> {
-        let model = match self.cable {
-            CableArg::Straight => None,
-            CableArg::Catenary => Some(CableModel::Catenary),
-            CableArg::ElasticCatenary => Some(CableModel::ElasticCatenary),
+        let options = WorkspaceOptions {
+            criterion: match self.criterion {
+                CriterionArg::Wcw => CriterionKind::Wcw,
+                CriterionArg::Wfw => CriterionKind::Wfw,
+            },
+            cable: match self.cable {
+                CableArg::Straight => None,
+                CableArg::Catenary => Some(CableModel::Catenary),
+                CableArg::ElasticCatenary => Some(CableModel::ElasticCatenary),
+            },
+            tension: self.tension.map(|t| match t {
+                TensionArg::Dsa => TensionMethod::Dsa,
+                TensionArg::Qpa => TensionMethod::Qpa,
+            }),
+            method: match self.method {
+                MethodArg::Hyperplane => Method::HyperplaneShifting,
+                MethodArg::Lp => Method::LinearProgram,
+            },
+            margin: self.margin.map(|m| match m {
+                MarginArg::Capacity => WfwMargin::Capacity,
+                MarginArg::TensionDistance => WfwMargin::TensionDistance,
+            }),
+            payload_kg: self.payload_kg,
+            wrench: self.wrench.as_deref().map(Arg::Text),
+            wrench_box: self.wrench_box.as_deref().map(Arg::Text),
         };
-        let cable = match model {
-            None => {
-                if self.tension.is_some() {
-                    return Err(usage(
-                        "--tension applies to sagging cables (--cable catenary|elastic-catenary) only",
-                    ));
-                }
-                CableChoice::Straight
-            }
-            Some(model) => {
-                if self.criterion == CriterionArg::Wcw {
-                    return Err(usage(
-                        "--cable: sagging cables apply to --criterion wfw only (WCW allows unbounded \
-                         tensions, under which sagging cables become straight)",
-                    ));
-                }
-                if self.margin.is_some() {
-                    return Err(usage(
-                        "--margin: with sagging cables the margin is the coupled solution's tension slack",
-                    ));
-                }
-                let method = match self.tension.unwrap_or(TensionArg::Qpa) {
-                    TensionArg::Dsa => TensionMethod::Dsa,
-                    TensionArg::Qpa => TensionMethod::Qpa,
-                };
-                CableChoice::Sagging(SaggingCables {
-                    model,
-                    tension: TensionSettings {
-                        method,
-                        ..TensionSettings::default()
-                    },
-                    ..SaggingCables::default()
-                })
-            }
-        };
-        let method = match self.method {
-            MethodArg::Hyperplane => Method::HyperplaneShifting,
-            MethodArg::Lp => Method::LinearProgram,
-        };
-        let wfw_margin = match (self.margin, method) {
-            (Some(MarginArg::Capacity), Method::LinearProgram) => {
-                return Err(usage(
-                    "--margin capacity needs --method hyperplane (the LP method computes the tension distance)",
-                ))
-            }
-            (Some(MarginArg::Capacity), _) | (None, Method::HyperplaneShifting) => {
-                WfwMargin::Capacity
-            }
-            (Some(MarginArg::TensionDistance), _) | (None, Method::LinearProgram) => {
-                WfwMargin::TensionDistance
-            }
-        };
-        let criterion = match self.criterion {
-            CriterionArg::Wcw => {
-                if self.wrench.is_some() || self.wrench_box.is_some() || self.payload_kg != 0.0 {
-                    return Err(usage(
-                        "--wrench, --wrench-box and --payload-kg apply to --criterion wfw only",
-                    ));
-                }
-                if self.margin.is_some() {
-                    return Err(usage("--margin applies to --criterion wfw only"));
-                }
-                Criterion::Wcw
-            }
-            CriterionArg::Wfw => {
-                if !self.payload_kg.is_finite() || self.payload_kg < 0.0 {
-                    return Err(usage(format!(
-                        "--payload-kg: must be a finite number ≥ 0, got {}",
-                        self.payload_kg
-                    )));
-                }
-                let wrench = match &self.wrench {
-                    Some(s) => parse_array::<6>(s, "--wrench")?,
-                    None => [0.0; 6],
-                };
-                let half_widths = match &self.wrench_box {
-                    Some(s) => parse_array::<6>(s, "--wrench-box")?,
-                    None => [0.0; 6],
-                };
-                if let Some(v) = half_widths.iter().find(|v| **v < 0.0) {
-                    return Err(usage(format!(
-                        "--wrench-box: half-widths must be ≥ 0, got {v}"
-                    )));
-                }
-                Criterion::Wfw(WrenchSet {
-                    load: Load {
-                        payload_kg: self.payload_kg,
-                        wrench,
-                    },
-                    half_widths,
-                })
-            }
-        };
-        Ok(WorkspaceSettings {
-            criterion,
-            method,
-            wfw_margin,
-            cable,
-            ..WorkspaceSettings::default()
-        })
+        Ok(options.settings()?)
     }
 }
 

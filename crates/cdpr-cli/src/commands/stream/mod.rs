@@ -20,9 +20,9 @@ use cdpr::stream::{
     StreamStatus,
 };
 
-use super::ik::{parse_cable, parse_coupling};
 use crate::args::TensionFlags;
 use crate::error::{usage, CliError};
+use cdpr::request;
 
 /// Longest accepted message (line or datagram), bytes.
 const MAX_MESSAGE: usize = 65_536;
@@ -108,7 +108,7 @@ pub fn parse_stream_cable(s: &str) -> Result<StreamCable, CliError> {
     } else if let Some(f) = s.strip_prefix("cspa:") {
         Ok(StreamCable::Cspa(f.to_string()))
     } else {
-        parse_cable(s).map(StreamCable::Physical)
+        Ok(request::cable_model(s).map(StreamCable::Physical)?)
     }
 }
 
@@ -122,11 +122,11 @@ fn command_solver(a: &StreamArgs, robot: &cdpr::Robot) -> Result<Box<dyn Command
             // replaces the per-cable TRDA solve of the decoupled inextensible catenary.
             (
                 CableModel::Catenary,
-                super::ik::parse_surrogate(&a.cable, robot, &tension)?,
+                request::surrogate(&a.cable, robot, &tension)?,
             )
         }
     };
-    let coupling = parse_coupling(&a.coupling)?;
+    let coupling = request::coupling(&a.coupling)?;
     if surrogate.is_some() && coupling == cdpr::sag::Coupling::Coupled {
         return Err(usage(
             "--coupling coupled needs a physical cable model (a surrogate predicts sag only)",

@@ -13,40 +13,21 @@ import subprocess
 import sys
 import threading
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 import cdpr
 
-REPO = Path(__file__).resolve().parents[3]
+from support import REPO, as_python, cli_error, needs_cli, run_cli
 
 
-def cli_path() -> Path | None:
-    p = Path(os.environ.get("CDPR_CLI", REPO / "target" / "release" / "cdpr"))
-    return p if p.is_file() and os.access(p, os.X_OK) else None
-
-
-CLI = cli_path()
-needs_cli = pytest.mark.skipif(CLI is None, reason="cdpr CLI binary not built")
-
-
-def run_cli(*args: str, expect_ok: bool = True) -> subprocess.CompletedProcess:
-    assert CLI is not None
-    r = subprocess.run([str(CLI), *args], capture_output=True, text=True, timeout=600)
-    if expect_ok:
-        assert r.returncode == 0, r.stderr
-    return r
-
-
-def cli_error(*args: str) -> str:
-    """The message of a CLI usage error (exit code 2), without the `error: ` prefix."""
-    r = run_cli(*args, expect_ok=False)
-    assert r.returncode == 2, (r.returncode, r.stdout, r.stderr)
-    msg = r.stderr.strip()
-    assert msg.startswith("error: "), msg
-    return msg[len("error: "):]
+def test_as_python():
+    assert as_python("--tension-ref: expected min") == "tension_ref=: expected min"
+    assert as_python("--cable cspa:a/b.json: the model was trained with --tension qpa (and its reference)") == \
+        "cable='cspa:a/b.json': the model was trained with tension='qpa' (and its reference)"
+    assert as_python("--wrench, --wrench-box and --payload-kg apply to --criterion wfw only") == \
+        "wrench=, wrench_box= and payload_kg= apply to criterion='wfw' only"
 
 
 @pytest.fixture(scope="module")
@@ -316,20 +297,21 @@ def test_ik_batch_independent_of_thread_count(tmp_path, tho8):
 def test_ik_bad_options_raise(tho8):
     p = circle_poses(2)
     cases = [
-        (dict(tension="foo"), "--tension: unknown tension method `foo` (expected dsa, qpa, cf, fcdf or icf)"),
-        (dict(cable="rope"), "--cable: unknown cable model `rope` (expected straight, elastic, catenary, elastic-catenary, icspa:FILE or cspa:FILE)"),
-        (dict(coupling="tight"), "--coupling: unknown value `tight` (expected decoupled or coupled)"),
-        (dict(tension_ref=[1.0, 2.0]), "--tension-ref: expected min, mid or 8 comma-separated tensions, got 2 values"),
-        (dict(tension_ref="low"), "--tension-ref: value 1 `low` is not a number"),
-        (dict(payload_kg=-1.0), "--payload-kg: must be a finite number ≥ 0, got -1"),
-        (dict(wrench=[1, 2, 3]), "--wrench: expected 6 comma-separated numbers, got 3"),
+        (dict(tension="foo"), "tension=: unknown tension method `foo` (expected dsa, qpa, cf, fcdf or icf)"),
+        (dict(cable="rope"), "cable=: unknown cable model `rope` (expected straight, elastic, catenary, elastic-catenary, icspa:FILE or cspa:FILE)"),
+        (dict(coupling="tight"), "coupling=: unknown value `tight` (expected decoupled or coupled)"),
+        (dict(tension_ref=[1.0, 2.0]), "tension_ref=: expected min, mid or 8 comma-separated tensions, got 2 values"),
+        (dict(tension_ref="low"), "tension_ref=: value 1 `low` is not a number"),
+        (dict(payload_kg=-1.0), "payload_kg=: must be a finite number ≥ 0, got -1"),
+        (dict(wrench=[1, 2, 3]), "wrench=: expected 6 comma-separated numbers, got 3"),
+        (dict(wrench=np.zeros((2, 3))), "wrench=: expected a sequence of numbers, got shape (2, 3)"),
     ]
     for kw, msg in cases:
         with pytest.raises(cdpr.Error) as e:
             tho8.ik(p, **kw)
         assert str(e.value) == msg, kw
         assert isinstance(e.value, ValueError)
-    with pytest.raises(ValueError, match=r"poses: expected an array of shape \(N, 6\) or \(6,\), got shape \(3, 5\)"):
+    with pytest.raises(ValueError, match=r"poses=: expected an array of shape \(N, 6\) or \(6,\), got shape \(3, 5\)"):
         tho8.ik(np.zeros((3, 5)))
 
 
@@ -347,12 +329,13 @@ def test_ik_error_messages_equal_cli(tho8):
     for kw, flags in same:
         with pytest.raises(cdpr.Error) as e:
             tho8.ik(np.zeros(6) + [0, 0, 1, 0, 0, 0], **kw)
-        assert str(e.value) == cli_error("ik", "tho8", pose, *flags), kw
+        assert str(e.value) == as_python(cli_error("ik", "tho8", pose, *flags)), kw
     # clap reports the tension method through its own frame; the reason is the same text
     with pytest.raises(cdpr.Error) as e:
         tho8.ik([0, 0, 1, 0, 0, 0], tension="foo")
     reason = str(e.value).split(": ", 1)[1]
     assert reason in cli_error("ik", "tho8", pose, "--tension", "foo")
+    assert str(e.value).startswith("tension=: ")
 
 
 def test_ik_releases_the_gil(tho8):
@@ -419,9 +402,9 @@ def test_fk_equals_cli(tho8):
 
 
 def test_fk_bad_input(tho8):
-    with pytest.raises(cdpr.Error, match="--lengths: robot tho8 has 8 cables, got 3 lengths"):
+    with pytest.raises(cdpr.Error, match="lengths=: robot tho8 has 8 cables, got 3 lengths"):
         tho8.fk([4.0, 4.0, 4.0])
-    with pytest.raises(cdpr.Error, match="--guess: expected 6 comma-separated numbers, got 2"):
+    with pytest.raises(cdpr.Error, match="guess=: expected 6 comma-separated numbers, got 2"):
         tho8.fk(np.full(8, 4.0), guess=[0, 0])
 
 
@@ -480,11 +463,11 @@ def test_sag_statuses_and_errors():
     assert list(r.status) == ["ok", "error"]
     assert r.message == [None, "column `diameter_m`: must be positive, got -0.001"]
     assert np.isnan(r.length_m[1])
-    with pytest.raises(cdpr.Error, match="--material: unknown material `gold` \\(expected steel or dyneema\\)"):
+    with pytest.raises(cdpr.Error, match="material=: unknown material `gold` \\(expected steel or dyneema\\)"):
         cdpr.sag(3.0, -2.0, 100.0, material="gold")
-    with pytest.raises(cdpr.Error, match="--model: unknown cable model `x`"):
+    with pytest.raises(cdpr.Error, match="model=: unknown cable model `x`"):
         cdpr.sag(3.0, -2.0, 100.0, model="x")
-    with pytest.raises(cdpr.Error, match="--diameter-m: must be a finite positive number, got -1"):
+    with pytest.raises(cdpr.Error, match="diameter_m=: must be a finite positive number, got -1"):
         cdpr.sag(3.0, -2.0, 100.0, diameter_m=-1.0)
 
 
@@ -515,15 +498,15 @@ def test_sag_equals_cli():
     ]:
         with pytest.raises(cdpr.Error) as e:
             cdpr.sag(3.0, -2.0, 100.0, **kw)
-        assert str(e.value) == cli_error("sag", "--horizontal-m", "3", "--vertical-m=-2",
-                                         "--tension-n", "100", *msg_flags)
+        assert str(e.value) == as_python(cli_error("sag", "--horizontal-m", "3", "--vertical-m=-2",
+                                                   "--tension-n", "100", *msg_flags))
 
 
 def test_robot_sag_uses_robot_cable(tho8):
     a = tho8.sag(3.0, -2.0, [100.0, 200.0], cable_index=2, model="elastic-catenary")
     b = cdpr.sag(3.0, -2.0, [100.0, 200.0], diameter_m=0.005, model="elastic-catenary")
     np.testing.assert_array_equal(a.length_m, b.length_m)
-    with pytest.raises(cdpr.Error, match="--cable-index: robot tho8 has 8 cables, got index 8"):
+    with pytest.raises(cdpr.Error, match="cable_index=: robot tho8 has 8 cables, got index 8"):
         tho8.sag(3.0, -2.0, 100.0, cable_index=8)
 
 
@@ -570,7 +553,7 @@ def test_surrogate_predicts_takagi_sugeno(tmp_path):
     np.testing.assert_array_equal(inside, (x >= 0) & (x <= 2))
     np.testing.assert_array_equal(s.input_ranges, [[0.0, 2.0]])
     assert np.isnan(s.predict([[np.nan]]))[0]
-    with pytest.raises(cdpr.Error, match=r"X: expected an array of shape \(N, 1\)"):
+    with pytest.raises(cdpr.Error, match=r"x=: expected an array of shape \(N, 1\)"):
         s.predict(np.zeros((3, 4)))
 
 
@@ -649,7 +632,7 @@ def test_ik_with_surrogate(tho8):
     assert trda.in_domain is None
     np.testing.assert_allclose(sol.sag_correction_m, trda.sag_correction_m, atol=1e-5)
     np.testing.assert_array_equal(sol.length_m, sol.chord_m + sol.sag_correction_m)
-    with pytest.raises(cdpr.Error, match="--coupling coupled needs a physical cable model"):
+    with pytest.raises(cdpr.Error, match="coupling='coupled' needs a physical cable model"):
         tho8.ik(p, cable=f"icspa:{model}", coupling="coupled")
     with pytest.raises(cdpr.Error, match="the file holds a icspa model"):
         tho8.ik(p, cable=f"cspa:{model}")
@@ -674,7 +657,7 @@ def test_ik_surrogate_equals_cli(tho8):
     ]:
         with pytest.raises(cdpr.Error) as e:
             tho8.ik([0, 0, 1, 0, 0, 0], **kw)
-        assert str(e.value) == cli_error("ik", "tho8", "--pose=0,0,1,0,0,0", *cli_flags(kw))
+        assert str(e.value) == as_python(cli_error("ik", "tho8", "--pose=0,0,1,0,0,0", *cli_flags(kw)))
 
 
 # --------------------------------------------------------------------------- workspace
@@ -707,9 +690,9 @@ def test_workspace_options(tho8):
     assert heavy.feasible_count <= wfw.feasible_count
     ori = tho8.workspace(criterion="wfw", position=(0, 0, 1), orientation_grid=((-0.1, 0.1, 3),) * 3)
     assert ori.feasible.shape == (3, 3, 3)
-    with pytest.raises(cdpr.Error, match="--margin applies to --criterion wfw only"):
+    with pytest.raises(cdpr.Error, match="margin= applies to criterion='wfw' only"):
         tho8.workspace(criterion="wcw", grid=GRID, margin="capacity")
-    with pytest.raises(cdpr.Error, match="grid: grid axis `x`: end -1 < start 1"):
+    with pytest.raises(cdpr.Error, match="grid=: grid axis `x`: end -1 < start 1"):
         tho8.workspace(grid=((1.0, -1.0, 3), (0, 0, 1), (1, 1, 1)))
 
 
@@ -724,8 +707,9 @@ def test_workspace_equals_cli(tmp_path, tho8):
     np.testing.assert_allclose(ws.margin.ravel(), data["margin"], rtol=1e-12)
     with pytest.raises(cdpr.Error) as e:
         tho8.workspace(criterion="wcw", grid=GRID, payload_kg=5.0)
-    assert str(e.value) == cli_error("workspace", "tho8", "--criterion", "wcw", "--grid=-1:1:5,-1:1:4,0.5:1.5:3",
-                                     "--payload-kg", "5", "--out", str(out))
+    assert str(e.value) == as_python(cli_error("workspace", "tho8", "--criterion", "wcw",
+                                               "--grid=-1:1:5,-1:1:4,0.5:1.5:3", "--payload-kg", "5",
+                                               "--out", str(out)))
 
 
 def test_workspace_sagging_cables(tho8):
@@ -733,9 +717,9 @@ def test_workspace_sagging_cables(tho8):
     sag = tho8.workspace(criterion="wfw", grid=grid, cable="catenary", tension="qpa")
     assert sag.feasible.shape == (3, 3, 1)
     assert sag.feasible[1, 1, 0]  # the centre holds its weight with sagging cables too
-    with pytest.raises(cdpr.Error, match="--tension applies to sagging cables"):
+    with pytest.raises(cdpr.Error, match="tension= applies to sagging cables"):
         tho8.workspace(criterion="wfw", grid=grid, tension="dsa")
-    with pytest.raises(cdpr.Error, match="sagging cables apply to --criterion wfw only"):
+    with pytest.raises(cdpr.Error, match="sagging cables apply to criterion='wfw' only"):
         tho8.workspace(criterion="wcw", grid=grid, cable="catenary")
 
 
@@ -749,5 +733,6 @@ def test_workspace_sagging_equals_cli(tmp_path, tho8):
     np.testing.assert_array_equal(ws.feasible.ravel(), data["feasible"])
     with pytest.raises(cdpr.Error) as e:
         tho8.workspace(criterion="wcw", grid=((-1.0, 1.0, 3), (-1.0, 1.0, 3), (1.0, 1.0, 1)), cable="catenary")
-    assert str(e.value) == cli_error("workspace", "tho8", "--criterion", "wcw", "--grid=-1:1:3,-1:1:3,1:1:1",
-                                     "--cable", "catenary", "--out", str(out))
+    assert str(e.value) == as_python(cli_error("workspace", "tho8", "--criterion", "wcw",
+                                               "--grid=-1:1:3,-1:1:3,1:1:1", "--cable", "catenary",
+                                               "--out", str(out)))

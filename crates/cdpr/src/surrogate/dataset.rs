@@ -2,6 +2,8 @@
 //! inextensible catenary) in parallel, in a fixed order: the same settings and seed give
 //! bit-identical samples whatever the thread count.
 
+use std::ops::Range;
+
 use rayon::prelude::*;
 
 use super::cspa::PoseBox;
@@ -111,10 +113,21 @@ pub fn icspa_dataset(
     settings: &IcspaDatasetSettings,
     progress: impl Fn(usize) + Sync,
 ) -> Generated<IcspaSample> {
-    let n = settings.samples;
-    let points = latin_hypercube(n, 4, settings.seed);
+    icspa_dataset_draws(settings, 0..settings.samples, progress)
+}
+
+/// The draws `draws` (indices among the `settings.samples` draws of the Latin hypercube,
+/// clamped to them; e.g. a [`Shard`](crate::shard::Shard)'s range) of [`icspa_dataset`]:
+/// the kept samples are bit for bit the ones the whole data set keeps from those draws, so
+/// concatenating consecutive ranges gives the whole data set.
+pub fn icspa_dataset_draws(
+    settings: &IcspaDatasetSettings,
+    draws: Range<usize>,
+    progress: impl Fn(usize) + Sync,
+) -> Generated<IcspaSample> {
+    let points = latin_hypercube(settings.samples, 4, settings.seed);
     let done = std::sync::atomic::AtomicUsize::new(0);
-    let chunks: Vec<Vec<Option<IcspaSample>>> = points
+    let chunks: Vec<Vec<Option<IcspaSample>>> = rows(&points, 4, draws)
         .par_chunks(4 * CHUNK)
         .map(|chunk| {
             let out: Vec<_> = chunk
@@ -130,6 +143,13 @@ pub fn icspa_dataset(
         })
         .collect();
     collect(chunks)
+}
+
+/// Rows `range` (clamped) of a row-major table with `d` columns.
+fn rows(table: &[f64], d: usize, range: Range<usize>) -> &[f64] {
+    let n = table.len() / d;
+    let end = range.end.min(n);
+    &table[d * range.start.min(end)..d * end]
 }
 
 fn collect<T>(chunks: Vec<Vec<Option<T>>>) -> Generated<T> {
@@ -196,11 +216,21 @@ pub fn cspa_dataset(
     settings: &CspaDatasetSettings,
     progress: impl Fn(usize) + Sync,
 ) -> Generated<CspaSample> {
-    let n = settings.samples;
-    let points = latin_hypercube(n, 6, settings.seed);
+    cspa_dataset_draws(robot, settings, 0..settings.samples, progress)
+}
+
+/// The draws `draws` of [`cspa_dataset`] (like [`icspa_dataset_draws`]): every pose is
+/// solved from a cold start, so a range's samples are bit for bit the whole data set's.
+pub fn cspa_dataset_draws(
+    robot: &Robot,
+    settings: &CspaDatasetSettings,
+    draws: Range<usize>,
+    progress: impl Fn(usize) + Sync,
+) -> Generated<CspaSample> {
+    let points = latin_hypercube(settings.samples, 6, settings.seed);
     let ik = cspa_ik_settings(settings.tension.clone());
     let done = std::sync::atomic::AtomicUsize::new(0);
-    let chunks: Vec<Vec<Option<CspaSample>>> = points
+    let chunks: Vec<Vec<Option<CspaSample>>> = rows(&points, 6, draws)
         .par_chunks(6 * CHUNK)
         .map(|chunk| {
             let mut solver = IkSolver::new(robot, ik.clone());

@@ -28,8 +28,8 @@ pub mod scaled;
 
 pub use cspa::{CspaModel, PoseBox};
 pub use dataset::{
-    cspa_dataset, icspa_dataset, CspaDatasetSettings, CspaSample, Generated, IcspaDatasetSettings,
-    IcspaSample,
+    cspa_dataset, cspa_dataset_draws, icspa_dataset, icspa_dataset_draws, CspaDatasetSettings,
+    CspaSample, Generated, IcspaDatasetSettings, IcspaSample,
 };
 pub use icspa::{IcspaDomain, IcspaKind, IcspaModel};
 pub use metrics::Metrics;

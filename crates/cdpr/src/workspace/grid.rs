@@ -6,7 +6,9 @@
 
 use rayon::prelude::*;
 
-use super::{PointResult, WorkspaceError, WorkspaceEvaluator, WorkspaceSettings};
+use std::ops::Range;
+
+use super::{Method, PointResult, WorkspaceError, WorkspaceEvaluator, WorkspaceSettings};
 use crate::model::motion::POSE_COMPONENTS;
 use crate::{Pose, Robot};
 
@@ -224,26 +226,72 @@ pub fn evaluate_grid(
     grid: &WorkspaceGrid,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Vec<PointResult>, WorkspaceError> {
+    evaluate_grid_points(robot, settings, grid, 0..grid.len(), progress)
+}
+
+/// Evaluates the points `points` of `grid` (indices in grid order, e.g. a
+/// [`Shard`](crate::shard::Shard)'s range), in parallel, in order: the results are bit for bit
+/// those of the same points in [`evaluate_grid`], whatever the range and the thread count.
+///
+/// The grid is cut into fixed blocks of 2048 consecutive points, each evaluated by a
+/// fresh [`WorkspaceEvaluator`] in order. The linear programs of [`Method::LinearProgram`]
+/// warm-start from the block's previous point, so a range that starts inside a block first
+/// evaluates the block's earlier points (at most 2047) and discards them; the other
+/// methods keep no state between points.
+pub fn evaluate_grid_points(
+    robot: &Robot,
+    settings: &WorkspaceSettings,
+    grid: &WorkspaceGrid,
+    points: Range<usize>,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<Vec<PointResult>, WorkspaceError> {
     grid.check_for(robot)?;
+    if points.start > points.end || points.end > grid.len() {
+        return Err(WorkspaceError::InvalidSettings(format!(
+            "points {}..{} are not within the grid's {} points",
+            points.start,
+            points.end,
+            grid.len()
+        )));
+    }
     // validates the settings once, before any thread starts
     WorkspaceEvaluator::new(robot, settings.clone())?;
+    let replay = settings.method == Method::LinearProgram && !settings.cable.is_sagging();
     let mut results = vec![
         PointResult {
             feasible: false,
             margin: f64::NAN,
         };
-        grid.len()
+        points.len()
     ];
-    results.par_chunks_mut(CHUNK).enumerate().for_each_init(
-        || WorkspaceEvaluator::new(robot, settings.clone()).expect("settings checked above"),
-        |evaluator, (c, chunk)| {
-            for (i, out) in chunk.iter_mut().enumerate() {
-                let p = grid.point(c * CHUNK + i);
-                let pose = Pose::from_slice(&p).expect("grid values are finite (checked)");
-                *out = evaluator.evaluate(robot, &pose);
+    // the results cut at the block boundaries: (first grid index, slice)
+    let mut blocks = Vec::new();
+    let mut rest = results.as_mut_slice();
+    let mut at = points.start;
+    while !rest.is_empty() {
+        let len = ((at / CHUNK + 1) * CHUNK - at).min(rest.len());
+        let (block, tail) = rest.split_at_mut(len);
+        blocks.push((at, block));
+        rest = tail;
+        at += len;
+    }
+    blocks.into_par_iter().for_each(|(first, out)| {
+        let mut evaluator =
+            WorkspaceEvaluator::new(robot, settings.clone()).expect("settings checked above");
+        let mut evaluate = |i: usize| {
+            let p = grid.point(i);
+            let pose = Pose::from_slice(&p).expect("grid values are finite (checked)");
+            evaluator.evaluate(robot, &pose)
+        };
+        if replay {
+            for i in first / CHUNK * CHUNK..first {
+                evaluate(i);
             }
-            progress(chunk.len());
-        },
-    );
+        }
+        for (k, o) in out.iter_mut().enumerate() {
+            *o = evaluate(first + k);
+        }
+        progress(out.len());
+    });
     Ok(results)
 }

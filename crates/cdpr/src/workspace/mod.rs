@@ -20,7 +20,8 @@
 //! within the tension bounds for every required wrench (box vertices: approximate for
 //! sagging cables), margin = the coupled solution's tension slack; see [`sagging`].
 //!
-//! Grids: [`WorkspaceGrid`] and [`evaluate_grid`] (parallel, progress through a callback).
+//! Grids: [`WorkspaceGrid`] and [`evaluate_grid`] (parallel, progress through a callback;
+//! [`evaluate_grid_points`] for a range of the points, e.g. a shard).
 //! Per-pose: [`WorkspaceEvaluator`] (owns every buffer; allocation-free per pose with the
 //! hyperplane method).
 
@@ -30,7 +31,7 @@ pub mod lp;
 pub mod sagging;
 pub mod vertices;
 
-pub use grid::{evaluate_grid, GridAxis, GridSummary, WorkspaceGrid};
+pub use grid::{evaluate_grid, evaluate_grid_points, GridAxis, GridSummary, WorkspaceGrid};
 
 use thiserror::Error;
 

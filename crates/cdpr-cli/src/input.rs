@@ -79,6 +79,24 @@ impl CsvRows {
         })
     }
 
+    /// The number of rows the iterator yields (one per record, bad ones included), without
+    /// parsing them: a first pass over the file for `--shard`.
+    pub fn count(mut self) -> usize {
+        let mut n = 0;
+        loop {
+            match self.reader.read_byte_record(&mut self.record) {
+                Ok(false) => return n,
+                Ok(true) => n += 1,
+                Err(e) => {
+                    n += 1;
+                    if matches!(e.kind(), csv::ErrorKind::Io(_)) {
+                        return n;
+                    }
+                }
+            }
+        }
+    }
+
     /// Whether the `k`-th optional column is in the header.
     pub fn has_optional(&self, k: usize) -> bool {
         let required = self.index.len() - self.optional;

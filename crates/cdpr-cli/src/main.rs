@@ -58,6 +58,8 @@ enum Command {
     Predict(commands::predict::PredictArgs),
     /// Accuracy and speed of a surrogate against TRDA on a (held-out) data set.
     Eval(commands::eval::EvalArgs),
+    /// Join the outputs of `--shard 1/n … n/n` into the whole run's output.
+    Merge(commands::merge::MergeArgs),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -77,6 +79,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Train(a) => commands::train::run(&a),
         Command::Predict(a) => commands::predict::run(&a),
         Command::Eval(a) => commands::eval::run(&a),
+        Command::Merge(a) => commands::merge::run(&a),
     }
 }
 

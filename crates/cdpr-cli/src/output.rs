@@ -99,6 +99,19 @@ pub fn render<R: Report>(
     r: &R,
     row: usize,
 ) -> Result<String, CliError> {
+    render_at(format, single, r, row, row)
+}
+
+/// Like [`render`] for the report at `position` (0-based) of this output that stands for input
+/// row `row` (they differ in a `--shard`, whose output starts with its first row, header and
+/// all, but numbers the rows as the whole batch does).
+pub fn render_at<R: Report>(
+    format: Format,
+    single: bool,
+    r: &R,
+    position: usize,
+    row: usize,
+) -> Result<String, CliError> {
     let json =
         |r: &R| serde_json::to_string(r).map_err(|e| CliError::Internal(format!("JSON: {e}")));
     let mut out = String::new();
@@ -115,11 +128,11 @@ pub fn render<R: Report>(
             out.push('\n');
         }
         Format::Json => {
-            out.push_str(if row == 0 { "[\n" } else { ",\n" });
+            out.push_str(if position == 0 { "[\n" } else { ",\n" });
             out.push_str(&json(r)?);
         }
         Format::Csv => {
-            if row == 0 {
+            if position == 0 {
                 out.push_str(&r.csv_header().join(","));
                 out.push('\n');
             }
@@ -129,7 +142,7 @@ pub fn render<R: Report>(
             }
         }
         Format::Table => {
-            if row > 0 {
+            if position > 0 {
                 out.push('\n');
             }
             out.push_str(&r.table());

@@ -2,13 +2,15 @@
 //! as CSV (numbers in shortest round-trip form, so training reads back the exact values).
 
 use std::io::{BufWriter, Write};
+use std::ops::Range;
 use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::{Args, Subcommand};
 
+use cdpr::request;
 use cdpr::surrogate::{
-    cspa_dataset, icspa_dataset, CspaDatasetSettings, IcspaDatasetSettings, PoseBox,
+    cspa_dataset_draws, icspa_dataset_draws, CspaDatasetSettings, IcspaDatasetSettings, PoseBox,
 };
 
 use super::surrogate_io::{box_text, cspa_column, parse_box, TARGET};
@@ -48,6 +50,10 @@ pub struct IcspaDatasetArgs {
     /// Output CSV file.
     #[arg(long, value_name = "FILE.csv")]
     pub out: PathBuf,
+    /// Only the draws of shard i of n (1 ≤ i ≤ n): a contiguous block of the `--samples`
+    /// draws; `cdpr merge` joins the shards' files into the whole data set.
+    #[arg(long, value_name = "i/n")]
+    pub shard: Option<String>,
 }
 
 /// Arguments of `cdpr dataset cspa`.
@@ -70,6 +76,10 @@ pub struct CspaDatasetArgs {
     /// Output CSV file.
     #[arg(long, value_name = "FILE.csv")]
     pub out: PathBuf,
+    /// Only the draws of shard i of n (1 ≤ i ≤ n): a contiguous block of the `--samples`
+    /// draws; `cdpr merge` joins the shards' files into the whole data set.
+    #[arg(long, value_name = "i/n")]
+    pub shard: Option<String>,
 }
 
 /// Runs `cdpr dataset`.
@@ -97,17 +107,30 @@ fn check_samples(n: usize) -> Result<(), CliError> {
     Ok(())
 }
 
+/// The draws of `--shard` among `samples`, and the note the summary line ends with.
+fn draws(shard: Option<&str>, samples: usize) -> Result<(Range<usize>, String), CliError> {
+    Ok(match shard.map(request::shard).transpose()? {
+        None => (0..samples, String::new()),
+        Some(s) => {
+            let r = s.range(samples);
+            let note = format!(" (shard {s}: draws {}..{} of {samples})", r.start, r.end);
+            (r, note)
+        }
+    })
+}
+
 fn icspa(a: &IcspaDatasetArgs) -> Result<(), CliError> {
     check_samples(a.samples)?;
+    let (draws, note) = draws(a.shard.as_deref(), a.samples)?;
     let settings = IcspaDatasetSettings {
         samples: a.samples,
         seed: a.seed,
         ..IcspaDatasetSettings::default()
     };
     let mut f = create(&a.out)?;
-    let pb = crate::progress::bar(a.samples as u64, "icspa data");
+    let pb = crate::progress::bar(draws.len() as u64, "icspa data");
     let start = Instant::now();
-    let data = icspa_dataset(&settings, |done| pb.set_position(done as u64));
+    let data = icspa_dataset_draws(&settings, draws, |done| pb.set_position(done as u64));
     pb.finish_and_clear();
     let we = write_err(&a.out);
     writeln!(
@@ -136,7 +159,7 @@ fn icspa(a: &IcspaDatasetArgs) -> Result<(), CliError> {
     }
     f.flush().map_err(&we)?;
     eprintln!(
-        "wrote {} samples to {} ({} dropped: TRDA did not converge) in {:.2} s",
+        "wrote {} samples to {} ({} dropped: TRDA did not converge) in {:.2} s{note}",
         data.samples.len(),
         a.out.display(),
         data.dropped,
@@ -147,6 +170,7 @@ fn icspa(a: &IcspaDatasetArgs) -> Result<(), CliError> {
 
 fn cspa(a: &CspaDatasetArgs) -> Result<(), CliError> {
     check_samples(a.samples)?;
+    let (draws, note) = draws(a.shard.as_deref(), a.samples)?;
     let robot = cdpr::model::load_robot(&a.robot)?;
     let pose_box = match &a.pose_box {
         Some(s) => parse_box(s, "--box")?,
@@ -165,9 +189,11 @@ fn cspa(a: &CspaDatasetArgs) -> Result<(), CliError> {
         tension: tension.clone(),
     };
     let mut f = create(&a.out)?;
-    let pb = crate::progress::bar(a.samples as u64, "cspa data");
+    let pb = crate::progress::bar(draws.len() as u64, "cspa data");
     let start = Instant::now();
-    let data = cspa_dataset(&robot, &settings, |done| pb.set_position(done as u64));
+    let data = cspa_dataset_draws(&robot, &settings, draws.clone(), |done| {
+        pb.set_position(done as u64)
+    });
     pb.finish_and_clear();
     let we = write_err(&a.out);
     let reference = match &tension.reference {
@@ -202,11 +228,11 @@ fn cspa(a: &CspaDatasetArgs) -> Result<(), CliError> {
     }
     f.flush().map_err(&we)?;
     eprintln!(
-        "wrote {} poses to {} ({} of {} dropped: infeasible tension distribution or cable solve) in {:.2} s",
+        "wrote {} poses to {} ({} of {} dropped: infeasible tension distribution or cable solve) in {:.2} s{note}",
         data.samples.len(),
         a.out.display(),
         data.dropped,
-        a.samples,
+        draws.len(),
         start.elapsed().as_secs_f64()
     );
     Ok(())

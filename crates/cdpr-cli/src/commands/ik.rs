@@ -3,11 +3,13 @@
 use clap::Args;
 
 use cdpr::ik::{CableReport, IkReport, IkSolver};
+use cdpr::request;
 
 use super::{pose_rows, row_pose, POSE_COLUMNS};
 use crate::args::{Format, PoseArgs, TensionFlags};
-use crate::error::CliError;
-use crate::output::{num, pose_text, render, Emitter, Report};
+use crate::error::{usage, CliError};
+use crate::input::CsvRows;
+use crate::output::{num, pose_text, render_at, Emitter, Report};
 
 /// Arguments of `cdpr ik`.
 #[derive(Debug, Args)]
@@ -28,14 +30,33 @@ pub struct IkArgs {
     /// forces in the equilibrium).
     #[arg(long, default_value = "decoupled")]
     pub coupling: String,
+    /// Only the rows of shard i of n of --poses (1 ≤ i ≤ n): a contiguous block, numbered as in
+    /// the whole file; `cdpr merge` joins the shards' outputs (jsonl, json or csv).
+    #[arg(long, value_name = "i/n")]
+    pub shard: Option<String>,
 }
 
 /// Runs the inverse kinematics on every pose, streaming.
 pub fn run(a: &IkArgs) -> Result<(), CliError> {
     let robot = cdpr::model::load_robot(&a.robot)?;
     let settings = a.tension.options(&a.cable, &a.coupling).settings(&robot)?;
-    let rows = pose_rows(a.poses.pose.as_deref(), a.poses.poses.as_deref())?;
     let (format, single) = (a.poses.format(), a.poses.poses.is_none());
+    let shard = a.shard.as_deref().map(request::shard).transpose()?;
+    let mut rows = pose_rows(a.poses.pose.as_deref(), a.poses.poses.as_deref())?;
+    let mut first = 0;
+    if let Some(shard) = shard {
+        let Some(path) = a.poses.poses.as_deref() else {
+            return Err(usage("--shard applies to --poses FILE.csv only"));
+        };
+        if format == Format::Table {
+            return Err(usage(
+                "--shard: table output cannot be merged; use --format jsonl, json or csv",
+            ));
+        }
+        let range = shard.range(CsvRows::open(path, &POSE_COLUMNS, &[])?.count());
+        first = range.start;
+        rows = Box::new(rows.skip(range.start).take(range.len()));
+    }
     let mut out = Emitter::new(format, single);
     crate::batch::run_blocks(
         rows,
@@ -60,7 +81,9 @@ pub fn run(a: &IkArgs) -> Result<(), CliError> {
                     buf.extend_from_slice(if index == 0 { b"[\n" } else { b",\n" });
                     write_json(report, buf);
                 }
-                _ => buf.extend_from_slice(render(format, single, &*report, index)?.as_bytes()),
+                _ => buf.extend_from_slice(
+                    render_at(format, single, &*report, index, first + index)?.as_bytes(),
+                ),
             }
             Ok(())
         },

@@ -3,17 +3,19 @@
 
 use std::fs::File;
 use std::io::{BufWriter, IsTerminal, Write};
+use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use clap::{Args, ValueEnum};
 
 use cdpr::cable::CableModel;
-use cdpr::request::{Arg, CriterionKind, WorkspaceOptions};
+use cdpr::request::{self, Arg, CriterionKind, WorkspaceOptions};
+use cdpr::shard::Shard;
 use cdpr::tension::TensionMethod;
 use cdpr::workspace::{
-    evaluate_grid, CableChoice, Criterion, GridAxis, GridSummary, Method, PointResult, WfwMargin,
-    WorkspaceGrid, WorkspaceSettings,
+    evaluate_grid_points, CableChoice, Criterion, GridAxis, GridSummary, Method, PointResult,
+    WfwMargin, WorkspaceGrid, WorkspaceSettings,
 };
 
 use crate::args::parse_array;
@@ -141,6 +143,10 @@ pub struct WorkspaceArgs {
     /// Slice picture (.png or .svg).
     #[arg(long, value_name = "FILE.png|FILE.svg")]
     pub plot: Option<PathBuf>,
+    /// Only the points of shard i of n (1 ≤ i ≤ n): a contiguous block of the grid, in grid
+    /// order; `cdpr merge` joins the shards' CSV files into the whole grid's.
+    #[arg(long, value_name = "i/n", conflicts_with = "plot")]
+    pub shard: Option<String>,
 }
 
 /// Parses `a:b:n,c:d:n,e:f:n` (the message names the flag).
@@ -250,6 +256,8 @@ pub fn run(a: &WorkspaceArgs) -> Result<(), CliError> {
     let grid = a.grid()?;
     grid.check_for(&robot)
         .map_err(|e| usage(format!("grid: {e}")))?;
+    let shard = a.shard.as_deref().map(request::shard).transpose()?;
+    let points = shard.map_or(0..grid.len(), |s| s.range(grid.len()));
     let plot_format = match &a.plot {
         Some(p) => Some(PlotFormat::from_path(p)?),
         None => None,
@@ -262,8 +270,8 @@ pub fn run(a: &WorkspaceArgs) -> Result<(), CliError> {
     let file = File::create(&a.out)
         .map_err(|e| usage(format!("--out {}: cannot create: {e}", a.out.display())))?;
 
-    let bar = (grid.len() >= PROGRESS_MIN_POINTS && std::io::stderr().is_terminal()).then(|| {
-        let bar = indicatif::ProgressBar::new(grid.len() as u64);
+    let bar = (points.len() >= PROGRESS_MIN_POINTS && std::io::stderr().is_terminal()).then(|| {
+        let bar = indicatif::ProgressBar::new(points.len() as u64);
         bar.set_style(
             indicatif::ProgressStyle::with_template(
                 "{elapsed_precise} [{bar:40}] {human_pos}/{human_len} points, eta {eta}",
@@ -274,7 +282,7 @@ pub fn run(a: &WorkspaceArgs) -> Result<(), CliError> {
         bar
     });
     let start = Instant::now();
-    let results = evaluate_grid(&robot, &settings, &grid, &|k| {
+    let results = evaluate_grid_points(&robot, &settings, &grid, points.clone(), &|k| {
         if let Some(b) = &bar {
             b.inc(k as u64);
         }
@@ -287,7 +295,7 @@ pub fn run(a: &WorkspaceArgs) -> Result<(), CliError> {
             ..settings.clone()
         };
         Some(
-            evaluate_grid(&robot, &s, &grid, &|_| {})
+            evaluate_grid_points(&robot, &s, &grid, points.clone(), &|_| {})
                 .map_err(|e| usage(format!("workspace: {e}")))?,
         )
     } else {
@@ -297,7 +305,14 @@ pub fn run(a: &WorkspaceArgs) -> Result<(), CliError> {
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    write_csv(file, &a.out, &grid, &results, straight.as_deref())?;
+    write_csv(
+        file,
+        &a.out,
+        &grid,
+        points.start,
+        &results,
+        straight.as_deref(),
+    )?;
     let summary = GridSummary::new(&grid, &results);
     if let (Some(path), Some(format)) = (&a.plot, plot_format) {
         SlicePlot {
@@ -309,17 +324,28 @@ pub fn run(a: &WorkspaceArgs) -> Result<(), CliError> {
         .write(path, format)?;
     }
     let total_s = start.elapsed().as_secs_f64();
-    print_summary(a, &robot, &settings, &grid, &summary, compute_s, total_s)?;
+    let shard = shard.map(|s| (s, points));
+    print_summary(
+        a,
+        &robot,
+        &settings,
+        &grid,
+        &summary,
+        shard,
+        [compute_s, total_s],
+    )?;
     if let Some(st) = &straight {
         print_comparison(&grid, &results, st)?;
     }
     Ok(())
 }
 
+/// Writes the points `first..` of `grid` with their results.
 fn write_csv(
     file: File,
     path: &Path,
     grid: &WorkspaceGrid,
+    first: usize,
     results: &[PointResult],
     straight: Option<&[PointResult]>,
 ) -> Result<(), CliError> {
@@ -335,7 +361,7 @@ fn write_csv(
     for (i, r) in results.iter().enumerate() {
         use std::fmt::Write as _;
         line.clear();
-        for v in grid.point(i) {
+        for v in grid.point(first + i) {
             // shortest round-trip representation, like `num`, without an allocation
             let _ = write!(line, "{v},");
         }
@@ -358,8 +384,8 @@ fn print_summary(
     settings: &WorkspaceSettings,
     grid: &WorkspaceGrid,
     s: &GridSummary,
-    compute_s: f64,
-    total_s: f64,
+    shard: Option<(Shard, Range<usize>)>,
+    [compute_s, total_s]: [f64; 2],
 ) -> Result<(), CliError> {
     let names = super::POSE_COLUMNS;
     let varying = grid.varying_axes();
@@ -404,13 +430,23 @@ fn print_summary(
         s.feasible,
         100.0 * s.fraction
     )?;
-    writeln!(
-        out,
-        "feasible {kind} {:.6} {unit}{power}  (fraction × box {} = {:.6} {unit}{power})",
-        s.feasible_measure,
-        dims.join(" × "),
-        s.box_measure
-    )?;
+    match shard {
+        // a shard's fraction is not the grid's: `cdpr merge` the shards for the volume
+        Some((shard, r)) => writeln!(
+            out,
+            "shard {shard}: points {}..{} of {}",
+            r.start,
+            r.end,
+            grid.len()
+        )?,
+        None => writeln!(
+            out,
+            "feasible {kind} {:.6} {unit}{power}  (fraction × box {} = {:.6} {unit}{power})",
+            s.feasible_measure,
+            dims.join(" × "),
+            s.box_measure
+        )?,
+    }
     writeln!(
         out,
         "time {:.3} s ({:.3} s evaluating, {} threads)  {:.0} points/s",

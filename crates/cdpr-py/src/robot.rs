@@ -47,13 +47,13 @@ impl Robot {
     /// Robot name.
     #[getter]
     fn name(&self) -> &str {
-        &self.inner.name
+        self.inner.name()
     }
 
     /// Motion pattern: `3R3T`, `2R3T`, `3T`, `1R2T` or `2T`.
     #[getter]
     fn motion(&self) -> &'static str {
-        self.inner.motion.name()
+        self.inner.motion().name()
     }
 
     /// Number of cables `m`.
@@ -71,7 +71,7 @@ impl Robot {
     /// Platform mass, kg.
     #[getter]
     fn mass_kg(&self) -> f64 {
-        self.inner.platform.mass_kg
+        self.inner.platform().mass_kg
     }
 
     /// `(m, 3)` anchors `a_i` in the base frame, m.
@@ -79,7 +79,7 @@ impl Robot {
     fn anchors_m<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         let v = self
             .inner
-            .cables
+            .cables()
             .iter()
             .flat_map(|c| c.anchor_m.iter().copied());
         matrix(py, v.collect(), self.inner.cable_count(), 3)
@@ -90,7 +90,7 @@ impl Robot {
     fn attachments_m<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         let v = self
             .inner
-            .cables
+            .cables()
             .iter()
             .flat_map(|c| c.attachment_m.iter().copied());
         matrix(py, v.collect(), self.inner.cable_count(), 3)
@@ -99,7 +99,7 @@ impl Robot {
     /// `(m,)` cable diameters, m.
     #[getter]
     fn diameters_m<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_iter(py, self.inner.cables.iter().map(|c| c.props.diameter_m))
+        PyArray1::from_iter(py, self.inner.cables().iter().map(|c| c.props.diameter_m))
     }
 
     /// `(m,)` lower tension bounds, N.
@@ -117,8 +117,8 @@ impl Robot {
     fn __repr__(&self) -> String {
         format!(
             "Robot(name={:?}, motion={}, cables={})",
-            self.inner.name,
-            self.inner.motion.name(),
+            self.inner.name(),
+            self.inner.motion().name(),
             self.inner.cable_count()
         )
     }
@@ -203,7 +203,7 @@ impl Robot {
         let model = request::sag_model(model).map_err(req)?;
         let robot = &self.inner;
         let c = request::robot_cable(robot, cable_index).map_err(req)?;
-        let params = CableParams::from_properties(&c.props, &robot.gravity_m_s2);
+        let params = CableParams::from_properties(&c.props, robot.gravity_m_s2());
         let solver = CableSolver::new(model, params);
         sag_table(
             py,

@@ -65,7 +65,7 @@ fn check_shards(robot: &Robot, settings: &WorkspaceSettings, grid: &WorkspaceGri
     assert!(
         (feasible > 0 || wcw) && feasible < whole.len(),
         "{} {:?}: {feasible} of {} feasible",
-        robot.name,
+        robot.name(),
         settings.method,
         whole.len()
     );
@@ -75,7 +75,12 @@ fn check_shards(robot: &Robot, settings: &WorkspaceSettings, grid: &WorkspaceGri
             let range = Shard::new(i, n).unwrap().range(grid.len());
             joined.extend(evaluate_grid_points(robot, settings, grid, range, &|_| {}).unwrap());
         }
-        assert_eq!(bits(&joined), bits(&whole), "{} in {n} shards", robot.name);
+        assert_eq!(
+            bits(&joined),
+            bits(&whole),
+            "{} in {n} shards",
+            robot.name()
+        );
     }
     // any range, e.g. one that starts and ends inside a block
     let (a, b) = (grid.len() / 3 + 5, grid.len() - 17);
@@ -185,14 +190,14 @@ fn dataset_shards_join_to_the_whole_data_set() {
         };
         cspa.pose_box.0[..3].copy_from_slice(&b);
         let whole = cspa_dataset(robot, &cspa, |_| {});
-        assert!(!whole.samples.is_empty(), "{}", robot.name);
+        assert!(!whole.samples.is_empty(), "{}", robot.name());
         for n in [3, 4] {
             let mut joined = Vec::new();
             for i in 1..=n {
                 let r = Shard::new(i, n).unwrap().range(cspa.samples);
                 joined.extend(cspa_dataset_draws(robot, &cspa, r, |_| {}).samples);
             }
-            assert_eq!(joined, whole.samples, "{}", robot.name);
+            assert_eq!(joined, whole.samples, "{}", robot.name());
         }
     }
     // ranges are clamped to the draws

@@ -149,7 +149,7 @@ fn source(a: &SagArgs, has_diameter_column: bool) -> Result<Source, CliError> {
         let c = request::robot_cable(&robot, a.cable_index)?;
         return Ok(Source::Fixed(CableParams::from_properties(
             &c.props,
-            &robot.gravity_m_s2,
+            robot.gravity_m_s2(),
         )));
     }
     let options = SagCableOptions {

@@ -16,7 +16,7 @@ use crate::{Pose, Robot};
 
 /// `tension`: `dsa`, `qpa`, `cf` (alias `fcdf`) or `icf`.
 pub fn tension_method(s: &str) -> Result<TensionMethod, RequestError> {
-    TensionMethod::from_name(s).ok_or_else(|| {
+    s.parse::<TensionMethod>().ok().ok_or_else(|| {
         RequestError::new(
             opt::TENSION,
             format!("unknown tension method `{s}` (expected dsa, qpa, cf, fcdf or icf)"),
@@ -47,7 +47,7 @@ pub fn tension_reference(r: Arg<'_>, m: usize) -> Result<TensionReference, Reque
 /// `cable` of the pipeline: a physical model name (`icspa:FILE` and `cspa:FILE` are
 /// handled by [`surrogate`] first).
 pub fn cable_model(s: &str) -> Result<CableModel, RequestError> {
-    CableModel::from_name(s).ok_or_else(|| {
+    s.parse::<CableModel>().ok().ok_or_else(|| {
         RequestError::new(
             opt::CABLE,
             format!(
@@ -59,7 +59,7 @@ pub fn cable_model(s: &str) -> Result<CableModel, RequestError> {
 
 /// `coupling`: `decoupled` or `coupled`.
 pub fn coupling(s: &str) -> Result<Coupling, RequestError> {
-    Coupling::from_name(s).ok_or_else(|| {
+    s.parse::<Coupling>().ok().ok_or_else(|| {
         RequestError::new(
             opt::COUPLING,
             format!("unknown value `{s}` (expected decoupled or coupled)"),
@@ -108,14 +108,15 @@ pub fn surrogate(
                 return Err(here().text(format!(
                     ": the model has {} cables, robot `{}` has {}",
                     m.cable_count(),
-                    robot.name,
+                    robot.name(),
                     robot.cable_count()
                 )));
             }
-            if m.robot != robot.name {
+            if m.robot != robot.name() {
                 return Err(here().text(format!(
                     ": the model was trained for robot `{}`, not `{}`",
-                    m.robot, robot.name
+                    m.robot,
+                    robot.name()
                 )));
             }
             if m.tension != *tension {
@@ -214,7 +215,7 @@ pub fn lengths(v: Arg<'_>, robot: &Robot) -> Result<Vec<f64>, RequestError> {
             opt::LENGTHS,
             format!(
                 "robot {} has {} cables, got {} lengths",
-                robot.name,
+                robot.name(),
                 robot.cable_count(),
                 lengths.len()
             ),

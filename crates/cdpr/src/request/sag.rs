@@ -9,7 +9,7 @@ use crate::{Material, Robot};
 
 /// `model` of one cable: `straight`, `elastic`, `catenary` or `elastic-catenary`.
 pub fn sag_model(s: &str) -> Result<CableModel, RequestError> {
-    CableModel::from_name(s).ok_or_else(|| {
+    s.parse::<CableModel>().ok().ok_or_else(|| {
         RequestError::new(
             opt::MODEL,
             format!(
@@ -21,7 +21,7 @@ pub fn sag_model(s: &str) -> Result<CableModel, RequestError> {
 
 /// `material`: `steel` or `dyneema`.
 pub fn material(s: &str) -> Result<Material, RequestError> {
-    Material::from_name(s).ok_or_else(|| {
+    s.parse::<Material>().ok().ok_or_else(|| {
         RequestError::new(
             opt::MATERIAL,
             format!("unknown material `{s}` (expected steel or dyneema)"),
@@ -31,12 +31,12 @@ pub fn material(s: &str) -> Result<Material, RequestError> {
 
 /// `cable_index`: cable `index` of `robot`.
 pub fn robot_cable(robot: &Robot, index: usize) -> Result<&Cable, RequestError> {
-    robot.cables.get(index).ok_or_else(|| {
+    robot.cables().get(index).ok_or_else(|| {
         RequestError::new(
             opt::CABLE_INDEX,
             format!(
                 "robot {} has {} cables, got index {index}",
-                robot.name,
+                robot.name(),
                 robot.cable_count()
             ),
         )

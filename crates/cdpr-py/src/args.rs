@@ -6,7 +6,8 @@ use numpy::PyUntypedArrayMethods;
 use pyo3::prelude::*;
 use pyo3::types::PyString;
 
-use cdpr::request::{Frontend, Opt, RequestError};
+use cdpr::request::{opt, Frontend, Opt, RequestError};
+use cdpr::shard::Shard;
 
 use crate::arrays::{shape_text, FloatsLike};
 use crate::error;
@@ -72,4 +73,17 @@ pub fn flat(v: &FloatsLike<'_>, option: Opt) -> PyResult<Vec<f64>> {
 /// An optional one-dimensional argument (`wrench`, `guess`, `wrench_box`).
 pub fn optional_flat(v: Option<FloatsLike<'_>>, option: Opt) -> PyResult<Option<Vec<f64>>> {
     v.map(|v| flat(&v, option)).transpose()
+}
+
+/// `shard=(i, n)`: shard `i` of `n` (`1 ≤ i ≤ n`, as `--shard i/n`).
+pub fn shard(v: Option<(usize, usize)>) -> PyResult<Option<Shard>> {
+    v.map(|(i, n)| {
+        Shard::new(i, n).ok_or_else(|| {
+            bad(
+                opt::SHARD,
+                format!("expected (i, n) with 1 ≤ i ≤ n, got ({i}, {n})"),
+            )
+        })
+    })
+    .transpose()
 }

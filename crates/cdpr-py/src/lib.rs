@@ -8,6 +8,7 @@
 
 mod args;
 mod arrays;
+mod dataset;
 mod fk;
 mod ik;
 mod robot;
@@ -45,6 +46,8 @@ fn _cdpr(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_function(wrap_pyfunction!(robots, m)?)?;
     m.add_function(wrap_pyfunction!(sag::sag, m)?)?;
+    m.add_function(wrap_pyfunction!(dataset::icspa_dataset, m)?)?;
+    m.add_function(wrap_pyfunction!(dataset::shard_range, m)?)?;
     m.add_class::<robot::Robot>()?;
     m.add_class::<ik::IkSolution>()?;
     m.add_class::<fk::FkSolution>()?;

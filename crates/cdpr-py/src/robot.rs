@@ -44,6 +44,46 @@ impl Robot {
         self.inner.to_toml()
     }
 
+    /// Pickling (to send a robot to other processes, e.g. Dask workers): rebuilt from its TOML.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, (String, String))> {
+        let from_toml = py.get_type::<Robot>().getattr("from_toml")?;
+        Ok((from_toml, (self.inner.to_toml(), self.inner.name().to_string())))
+    }
+
+    /// The CSPA data set of this robot (`cdpr dataset cspa`): poses drawn from a Latin
+    /// hypercube over `box` (six `(lo, hi)` ranges, m and rad; default the SPEC box for
+    /// tho8), loaded with the tension method's tensions (gravity alone), the TRDA sag of
+    /// every cable. A dict: `pose` `(K, 6)`, `sag_correction_m` `(K, m)`, `dropped`
+    /// (infeasible draws), `draws`. `shard=(i, n)`: only shard `i` of `n` of the draws
+    /// (joined in order, the shards are the whole data set, bit for bit).
+    #[pyo3(signature = (samples = 8000, seed = 1, r#box = None, tension = "qpa", tension_ref = None, shard = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn cspa_dataset<'py>(
+        &self,
+        py: Python<'py>,
+        samples: usize,
+        seed: u64,
+        r#box: Option<Vec<(f64, f64)>>,
+        tension: &str,
+        tension_ref: Option<&Bound<'_, PyAny>>,
+        shard: Option<(usize, usize)>,
+    ) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+        let method = request::tension_method(tension).map_err(req)?;
+        let reference = match tension_ref {
+            None => TextOrNumbers::Text("min".into()),
+            Some(ob) => TextOrNumbers::extract(ob)?,
+        };
+        let tension = cdpr::tension::TensionSettings {
+            method,
+            reference: request::tension_reference(reference.arg(), self.inner.cable_count())
+                .map_err(req)?,
+        };
+        crate::dataset::cspa_dataset(py, &self.inner, samples, seed, r#box, tension, shard)
+    }
+
     /// Robot name.
     #[getter]
     fn name(&self) -> &str {
@@ -219,9 +259,13 @@ impl Robot {
     /// `orientation` (rad), or over an `orientation_grid` of (rx, ry, rz) ranges at a fixed
     /// `position`. `cable="catenary"|"elastic-catenary"` decides WFW with the coupled sag IK
     /// (`tension`: dsa | qpa, default qpa). Runs in parallel without the GIL.
+    ///
+    /// `shard=(i, n)` evaluates only shard `i` of `n` of the grid's points (`1 ≤ i ≤ n`, a
+    /// contiguous block in grid order, as `cdpr workspace --shard i/n`): its results are bit
+    /// for bit those of the same points of the whole grid (`cdpr.dask.workspace` joins them).
     #[pyo3(signature = (criterion = "wfw", grid = None, orientation = None, position = None,
                         orientation_grid = None, cable = "straight", tension = None, method = "hyperplane",
-                        margin = None, payload_kg = 0.0, wrench = None, wrench_box = None))]
+                        margin = None, payload_kg = 0.0, wrench = None, wrench_box = None, shard = None))]
     #[allow(clippy::too_many_arguments)]
     fn workspace(
         &self,
@@ -238,6 +282,7 @@ impl Robot {
         payload_kg: f64,
         wrench: Option<FloatsLike<'_>>,
         wrench_box: Option<FloatsLike<'_>>,
+        shard: Option<(usize, usize)>,
     ) -> PyResult<workspace::WorkspaceResult> {
         let args = workspace::Args {
             criterion,
@@ -254,6 +299,7 @@ impl Robot {
             payload_kg,
             wrench: optional_flat(wrench, opt::WRENCH)?,
             wrench_box: optional_flat(wrench_box, opt::WRENCH_BOX)?,
+            shard: crate::args::shard(shard)?,
         };
         workspace::run(py, &self.inner, &args)
     }

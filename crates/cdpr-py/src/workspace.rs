@@ -5,7 +5,10 @@ use numpy::{PyArray1, PyArray2, PyArrayDyn};
 use pyo3::prelude::*;
 
 use cdpr::request::{self, opt, Arg, Opt, RequestError, WorkspaceOptions};
-use cdpr::workspace::{evaluate_grid, GridAxis, GridSummary, WorkspaceGrid, WorkspaceSettings};
+use cdpr::shard::Shard;
+use cdpr::workspace::{
+    evaluate_grid_points, GridAxis, GridSummary, WorkspaceGrid, WorkspaceSettings,
+};
 use cdpr::Robot;
 
 use crate::args::{bad, req};
@@ -26,6 +29,7 @@ pub struct Args<'a> {
     pub payload_kg: f64,
     pub wrench: Option<Vec<f64>>,
     pub wrench_box: Option<Vec<f64>>,
+    pub shard: Option<Shard>,
 }
 
 fn axes(v: &[(f64, f64, usize)], option: Opt) -> PyResult<[GridAxis; 3]> {
@@ -138,7 +142,17 @@ pub struct WorkspaceResult {
     /// Margin unit (`N`, or empty when normalised).
     #[pyo3(get)]
     margin_unit: &'static str,
-    /// Number of grid points.
+    /// `(i, n)` when this is shard `i` of `n` of the grid (then `feasible`, `margin` and
+    /// `points` hold its points only, `(P,)`, and the counts are over them), else None.
+    #[pyo3(get)]
+    shard: Option<(usize, usize)>,
+    /// Grid index of the first point of `points` (0 unless a shard).
+    #[pyo3(get)]
+    first_point: usize,
+    /// Number of points of the whole grid.
+    #[pyo3(get)]
+    grid_points: usize,
+    /// Number of points evaluated (the grid's, or the shard's).
     #[pyo3(get)]
     points_count: usize,
     /// Number of feasible points.
@@ -181,15 +195,19 @@ pub fn run(py: Python<'_>, robot: &Robot, a: &Args<'_>) -> PyResult<WorkspaceRes
         };
         bad(grid, e.to_string())
     })?;
+    let range = a.shard.map_or(0..grid.len(), |s| s.range(grid.len()));
     let results = py
-        .detach(|| evaluate_grid(robot, &settings, &grid, &|_| {}))
+        .detach(|| evaluate_grid_points(robot, &settings, &grid, range.clone(), &|_| {}))
         .map_err(|e| error(format!("workspace: {e}")))?;
     let summary = GridSummary::new(&grid, &results);
     let k0 = if a.grid.is_some() { 0 } else { 3 };
-    let shape: Vec<usize> = (k0..k0 + 3).map(|k| grid.axes[k].count).collect();
+    let shape: Vec<usize> = match a.shard {
+        None => (k0..k0 + 3).map(|k| grid.axes[k].count).collect(),
+        Some(_) => vec![range.len()],
+    };
     let feasible: Vec<bool> = results.iter().map(|r| r.feasible).collect();
     let margin: Vec<f64> = results.iter().map(|r| r.margin).collect();
-    let points: Vec<f64> = (0..grid.len()).flat_map(|i| grid.point(i)).collect();
+    let points: Vec<f64> = range.clone().flat_map(|i| grid.point(i)).collect();
     let axes = (k0..k0 + 3)
         .map(|k| {
             let ax = grid.axes[k];
@@ -201,7 +219,10 @@ pub fn run(py: Python<'_>, robot: &Robot, a: &Args<'_>) -> PyResult<WorkspaceRes
     Ok(WorkspaceResult {
         feasible: numpy::IntoPyArray::into_pyarray(feasible, py).unbind(),
         margin: shaped(py, margin, &shape).unbind(),
-        points: matrix(py, points, grid.len(), 6).unbind(),
+        points: matrix(py, points, range.len(), 6).unbind(),
+        shard: a.shard.map(|s| (s.number(), s.count())),
+        first_point: range.start,
+        grid_points: grid.len(),
         axes,
         criterion: settings.criterion.name(),
         method: settings.method.name(),

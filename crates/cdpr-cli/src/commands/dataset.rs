@@ -101,9 +101,7 @@ fn write_err(path: &std::path::Path) -> impl Fn(std::io::Error) -> CliError + '_
 }
 
 fn check_samples(n: usize) -> Result<(), CliError> {
-    if n == 0 {
-        return Err(usage("--samples: must be at least 1"));
-    }
+    request::samples(n)?;
     Ok(())
 }
 

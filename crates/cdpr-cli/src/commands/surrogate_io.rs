@@ -5,6 +5,7 @@
 use std::io::{BufRead, BufReader};
 use std::path::Path;
 
+use cdpr::request::{self, Opt};
 use cdpr::surrogate::{CspaSample, IcspaSample, PoseBox, SagPredictor};
 use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
 
@@ -42,7 +43,7 @@ pub fn metadata(path: &Path) -> Result<Vec<(String, String)>, CliError> {
 }
 
 /// `x0:x1,y0:y1,…` (six ranges) as a pose box.
-pub fn parse_box(s: &str, flag: &str) -> Result<PoseBox, CliError> {
+pub fn parse_box(s: &str, flag: &'static str) -> Result<PoseBox, CliError> {
     let parts: Vec<&str> = s.split(',').collect();
     if parts.len() != 6 {
         return Err(usage(format!(
@@ -67,14 +68,7 @@ pub fn parse_box(s: &str, flag: &str) -> Result<PoseBox, CliError> {
                     ))
                 })
         };
-        let (lo, hi) = (num(lo)?, num(hi)?);
-        if lo > hi {
-            return Err(usage(format!(
-                "{flag}: range {} has lo > hi ({lo} > {hi})",
-                k + 1
-            )));
-        }
-        b[k] = (lo, hi);
+        b[k] = request::pose_range(k, num(lo)?, num(hi)?, Opt::label(flag))?;
     }
     Ok(PoseBox(b))
 }

@@ -19,8 +19,10 @@ from ._cdpr import (
     Surrogate,
     WorkspaceResult,
     __version__,
+    icspa_dataset,
     robots,
     sag,
+    shard_range,
 )
 
 __all__ = [
@@ -32,6 +34,11 @@ __all__ = [
     "Surrogate",
     "WorkspaceResult",
     "__version__",
+    "icspa_dataset",
     "robots",
     "sag",
+    "shard_range",
 ]
+
+# `cdpr.dask` (scale-out on a Dask cluster) is imported on demand: it needs the optional
+# dependency dask.distributed (`pip install 'dask[distributed]'`).

@@ -21,12 +21,14 @@
 //! );
 //! ```
 
+mod dataset;
 mod ik;
 mod numbers;
 mod sag;
 mod shard;
 mod workspace;
 
+pub use dataset::{pose_box, pose_range, samples};
 pub use ik::{
     cable_model, coupling, guess, lengths, load, surrogate, tension_method, tension_reference,
     IkOptions,

@@ -45,12 +45,12 @@ impl Robot {
     }
 
     /// Pickling (to send a robot to other processes, e.g. Dask workers): rebuilt from its TOML.
-    fn __reduce__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyAny>, (String, String))> {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (String, String))> {
         let from_toml = py.get_type::<Robot>().getattr("from_toml")?;
-        Ok((from_toml, (self.inner.to_toml(), self.inner.name().to_string())))
+        Ok((
+            from_toml,
+            (self.inner.to_toml(), self.inner.name().to_string()),
+        ))
     }
 
     /// The CSPA data set of this robot (`cdpr dataset cspa`): poses drawn from a Latin

@@ -2,7 +2,7 @@
 
 use clap::Args;
 
-use cdpr::ik::{CableReport, IkReport, IkSolver};
+use cdpr::pipeline::{CableReport, IkReport, Pipeline};
 use cdpr::request;
 
 use super::{pose_rows, row_pose, POSE_COLUMNS};
@@ -61,7 +61,7 @@ pub fn run(a: &IkArgs) -> Result<(), CliError> {
     crate::batch::run_blocks(
         rows,
         || {
-            let solver = IkSolver::new(&robot, settings.clone());
+            let solver = Pipeline::new(&robot, settings.clone());
             let report = IkReport::error([f64::NAN; 6], solver.settings(), String::new());
             (solver, report)
         },
@@ -104,11 +104,11 @@ pub fn write_json(r: &IkReport, buf: &mut Vec<u8>) {
         str_json(buf, m);
     }
     buf.extend_from_slice(b",\"tension_method\":");
-    str_json(buf, r.tension_method);
+    str_json(buf, r.tension_method.name());
     buf.extend_from_slice(b",\"cable_model\":");
     str_json(buf, r.cable_model);
     buf.extend_from_slice(b",\"coupling\":");
-    str_json(buf, r.coupling);
+    str_json(buf, r.coupling.name());
     buf.extend_from_slice(b",\"equilibrium_residual\":");
     num_json(buf, r.equilibrium_residual);
     buf.extend_from_slice(b",\"iterations\":");
@@ -228,9 +228,11 @@ impl Report for IkReport {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use cdpr::ik::IkSettings;
+    use cdpr::cable::SagModel;
     use cdpr::model::builtin;
+    use cdpr::pipeline::PipelineSettings;
     use cdpr::sag::{CoupledSettings, Coupling};
+    use std::sync::Arc;
 
     fn check(r: &IkReport) {
         let mut b = Vec::new();
@@ -249,16 +251,16 @@ mod tests {
         for cable in ["straight", "catenary", "icspa"] {
             let sur = (cable == "icspa").then(|| surrogate.clone());
             let cable = if cable == "icspa" { "catenary" } else { cable };
-            let settings = IkSettings {
+            let settings = PipelineSettings {
                 tension: cdpr::tension::TensionSettings::default(),
                 cable: cdpr::request::cable_model(cable).unwrap(),
                 coupling: Coupling::Decoupled,
                 coupled: CoupledSettings::default(),
                 warm_start: false,
                 load: Default::default(),
-                surrogate: sur,
+                surrogate: sur.map(|s| s as Arc<dyn SagModel>),
             };
-            let mut solver = IkSolver::new(&robot, settings.clone());
+            let mut solver = Pipeline::new(&robot, settings.clone());
             // ok, infeasible (far outside), error (NaN pose), and a quoted message.
             for p in [
                 [0.1, -0.2, 1.0, 0.01, 0.02, -0.03],

@@ -7,10 +7,7 @@ use crate::surrogate::PoseBox;
 /// `samples`: at least one draw.
 pub fn samples(n: usize) -> Result<usize, RequestError> {
     if n == 0 {
-        return Err(RequestError::new(
-            Opt::new("samples"),
-            "must be at least 1",
-        ));
+        return Err(RequestError::new(Opt::new("samples"), "must be at least 1"));
     }
     Ok(n)
 }
@@ -57,18 +54,30 @@ mod tests {
 
     #[test]
     fn boxes_and_samples() {
-        let b = [(-1.0, 1.0), (-1.0, 1.0), (0.5, 1.5), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0)];
+        let b = [
+            (-1.0, 1.0),
+            (-1.0, 1.0),
+            (0.5, 1.5),
+            (0.0, 0.0),
+            (0.0, 0.0),
+            (0.0, 0.0),
+        ];
         assert_eq!(pose_box(&b, Opt::new("box")).unwrap(), PoseBox(b));
         let mut bad = b;
         bad[2] = (2.0, 1.0);
         assert_eq!(
-            pose_box(&bad, Opt::new("box")).unwrap_err().message(Frontend::Python),
+            pose_box(&bad, Opt::new("box"))
+                .unwrap_err()
+                .message(Frontend::Python),
             "box=: range 3 has lo > hi (2 > 1)"
         );
         assert_eq!(
             pose_box(&b[..2], Opt::new("box")).unwrap_err().to_string(),
             "--box: expected 6 comma-separated ranges lo:hi (x,y,z,rx,ry,rz), got 2"
         );
-        assert_eq!(samples(0).unwrap_err().to_string(), "--samples: must be at least 1");
+        assert_eq!(
+            samples(0).unwrap_err().to_string(),
+            "--samples: must be at least 1"
+        );
     }
 }

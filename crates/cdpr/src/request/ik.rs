@@ -6,8 +6,8 @@ use std::path::Path;
 use std::sync::Arc;
 
 use super::{opt, Arg, RequestError};
-use crate::cable::CableModel;
-use crate::ik::IkSettings;
+use crate::cable::{CableModel, SagModel};
+use crate::pipeline::PipelineSettings;
 use crate::sag::{CoupledSettings, Coupling};
 use crate::statics::Load;
 use crate::surrogate::SagPredictor;
@@ -171,7 +171,7 @@ impl IkOptions<'_> {
     /// The pipeline settings for `robot` (cold starts), checked in a fixed order: tension
     /// reference, surrogate file, coupling, the surrogate's limits (decoupled only; CSPA:
     /// gravity alone), cable model, load.
-    pub fn settings(&self, robot: &Robot) -> Result<IkSettings, RequestError> {
+    pub fn settings(&self, robot: &Robot) -> Result<PipelineSettings, RequestError> {
         let tension = self.tension_settings(robot.cable_count())?;
         let surrogate = surrogate(self.cable, robot, &tension)?;
         let coupling = coupling(self.coupling)?;
@@ -195,14 +195,14 @@ impl IkOptions<'_> {
             Some(_) => CableModel::Catenary,
             None => cable_model(self.cable)?,
         };
-        Ok(IkSettings {
+        Ok(PipelineSettings {
             tension,
             cable,
             coupling,
             coupled: CoupledSettings::default(),
             load: self.load()?,
             warm_start: false,
-            surrogate,
+            surrogate: surrogate.map(|s| s as Arc<dyn SagModel>),
         })
     }
 }

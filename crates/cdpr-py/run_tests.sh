@@ -3,9 +3,13 @@
 #
 #   crates/cdpr-py/run_tests.sh [pytest args…]
 #
-# Needs python3 (≥ 3.9, with venv) and cargo; fetches maturin, numpy and pytest from PyPI.
-# The venv is reused between runs ($CDPR_PY_VENV, default target/py-venv). The CLI binary
-# target/release/cdpr is built too, so the tests can compare against it.
+# Needs python3 (≥ 3.9, with venv) and cargo; fetches maturin, numpy, pytest and
+# dask[distributed] (for the cdpr.dask tests) from PyPI. The venv is reused between runs
+# ($CDPR_PY_VENV, default target/py-venv). The CLI binary target/release/cdpr is built too,
+# so the tests can compare against it.
+#
+# CDPR_PY_WHEEL=1 (CI): build the wheel with `maturin build` and pip-install it, instead of
+# `maturin develop` (an editable install of the same build).
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -18,18 +22,28 @@ if [ ! -x "$venv/bin/python" ]; then
     "$python" -m venv "$venv"
 fi
 "$venv/bin/python" -m pip install --quiet --upgrade pip
-"$venv/bin/python" -m pip install --quiet "maturin>=1.9.4,<2" numpy pytest
+"$venv/bin/python" -m pip install --quiet "maturin>=1.9.4,<2" numpy pytest "dask[distributed]"
+echo "run_tests.sh: venv ready after $(( $(date +%s) - start )) s"
 
 cargo build --release -p cdpr-cli --manifest-path "$root/Cargo.toml"
 (
     cd "$root"
-    VIRTUAL_ENV="$venv" PATH="$venv/bin:$PATH" \
+    export VIRTUAL_ENV="$venv" PATH="$venv/bin:$PATH"
+    if [ "${CDPR_PY_WHEEL:-0}" = 1 ]; then
+        wheels="$(mktemp -d)"
+        maturin build --release -m crates/cdpr-py/Cargo.toml --interpreter "$venv/bin/python" \
+            --out "$wheels"
+        "$venv/bin/python" -m pip install --quiet --force-reinstall --no-deps "$wheels"/cdpr-*.whl
+        rm -rf "$wheels"
+    else
         maturin develop --release -m crates/cdpr-py/Cargo.toml
+    fi
 )
+echo "run_tests.sh: module built after $(( $(date +%s) - start )) s"
 
 cd "$root"
 status=0
 CDPR_CLI="${CDPR_CLI:-$root/target/release/cdpr}" \
-    "$venv/bin/python" -m pytest "$here/tests" -q "$@" || status=$?
+    "$venv/bin/python" -m pytest "$here/tests" -q -p no:cacheprovider "$@" || status=$?
 echo "run_tests.sh: $(( $(date +%s) - start )) s"
 exit "$status"

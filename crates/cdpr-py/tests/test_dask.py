@@ -77,7 +77,7 @@ def test_robot_pickles_to_the_same_robot(tho8):
 
 def test_workspace_shards_join_to_the_grid(tho8):
     kw = dict(criterion="wfw", grid=((-1.2, 1.2, 9), (-1.2, 1.2, 8), (0.5, 1.8, 30)),
-              method="lp", wrench_box=(5, 5, 5, 1, 1, 1))
+              wrench_box=(5, 5, 5, 1, 1, 1))
     whole = tho8.workspace(**kw)
     parts = [tho8.workspace(shard=(i, 3), **kw) for i in (1, 2, 3)]
     assert parts[1].shard == (2, 3) and parts[1].first_point == 720 and parts[1].grid_points == 2160
@@ -87,13 +87,18 @@ def test_workspace_shards_join_to_the_grid(tho8):
     assert sum(p.feasible_count for p in parts) == whole.feasible_count
     with pytest.raises(cdpr.Error, match="shard="):
         tho8.workspace(shard=(4, 3), **kw)
+    # the warm-started LP method (its shards replay the start of their block of points)
+    lp = dict(criterion="wfw", grid=((-1.2, 1.2, 5), (-1.2, 1.2, 5), (0.5, 1.8, 4)), method="lp")
+    whole = tho8.workspace(**lp)
+    parts = [tho8.workspace(shard=(i, 7), **lp) for i in range(1, 8)]
+    np.testing.assert_array_equal(np.concatenate([p.margin for p in parts]), whole.margin.ravel())
 
 
 @needs_cli
 def test_datasets_equal_the_cli(tmp_path, tho8):
     f = tmp_path / "icspa.csv"
     run_cli("dataset", "icspa", "--samples", "1200", "--seed", "5", "--out", str(f))
-    cli = np.genfromtxt(f, delimiter=",", names=True, comments="#")
+    cli = np.genfromtxt(f, delimiter=",", names=True, skip_header=1)
     d = cdpr.icspa_dataset(samples=1200, seed=5)
     for k in ["chord_m", "vertical_m", "horizontal_m", "tension_n", "diameter_m", "sag_correction_m"]:
         np.testing.assert_array_equal(d[k], cli[k], err_msg=k)
@@ -154,15 +159,18 @@ def test_ik_file_on_the_cluster_equals_the_cli(client, tho8, tmp_path):
 
 def test_workspace_on_the_cluster_equals_one_process(client, tho8):
     kw = dict(criterion="wfw", grid=((-1.2, 1.2, 13), (-1.2, 1.2, 11), (0.5, 1.8, 21)),
-              method="lp", wrench_box=(5, 5, 5, 1, 1, 1))
+              wrench_box=(5, 5, 5, 1, 1, 1))
     one = tho8.workspace(**kw)
     many = cdpr.dask.workspace(client, tho8, shards=4, **kw)
     assert many.feasible.shape == one.feasible.shape == (13, 11, 21)
     assert_same(many, one, ["feasible", "margin", "points", "feasible_count", "points_count",
                             "fraction", "feasible_measure", "box_measure"])
-    sag = dict(criterion="wfw", grid=((-1.0, 1.0, 4), (-1.0, 1.0, 3), (1.0, 1.2, 2)), cable="catenary")
-    assert_same(cdpr.dask.workspace(client, tho8, shards=3, **sag), tho8.workspace(**sag),
-                ["feasible", "margin"])
+    for other in [dict(criterion="wfw", grid=((-1.0, 1.0, 4), (-1.0, 1.0, 3), (1.0, 1.2, 2)),
+                       cable="catenary"),
+                  dict(criterion="wfw", grid=((-1.2, 1.2, 5), (-1.2, 1.2, 5), (0.5, 1.8, 4)),
+                       method="lp")]:
+        assert_same(cdpr.dask.workspace(client, tho8, shards=3, **other), tho8.workspace(**other),
+                    ["feasible", "margin"])
 
 
 def test_datasets_on_the_cluster_equal_one_process(client, tho8):

@@ -130,7 +130,7 @@ def _run(client: Any, fn: Callable, args: Sequence[tuple], **kwargs: Any) -> lis
 def _scatter_rows(client: Any, table: np.ndarray, shards: Optional[int]) -> list:
     n = shards or default_shards(client)
     ranges = shard_ranges(len(table), n)
-    return client.scatter([np.ascontiguousarray(table[a:b]) for a, b in ranges])
+    return client.scatter([np.ascontiguousarray(table[a:b]) for a, b in ranges], hash=False)
 
 
 # ------------------------------------------------------------------ poses and lengths
@@ -311,5 +311,5 @@ def sweep(client: Any, robot: Robot, poses: Any, settings: Sequence[dict], *,
     function of a :class:`Result`) shrinks each result on its worker, e.g. to the largest
     sag: ``reduce=lambda r: np.nanmax(r.sag_correction_m)``."""
     poses = np.atleast_2d(np.asarray(poses, dtype=np.float64))
-    [shared] = client.scatter([poses], broadcast=True)
+    [shared] = client.scatter([poses], broadcast=True, hash=False)
     return _run(client, _sweep_task, [(robot, shared, s, reduce) for s in settings])

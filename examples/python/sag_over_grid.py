@@ -61,7 +61,7 @@ ax.plot(*robot.anchors_m[:, :2].T, "r^", label="anchors")
 ax.set(xlabel="x, m", ylabel="y, m", aspect="equal",
        title=f"{robot.name}: largest sag correction at z = {args.z:g} m")
 fig.colorbar(c, ax=ax, label="ΔL = arc − chord, mm")
-ax.legend(loc="upper right")
+ax.legend(loc="center right")
 fig.tight_layout()
 fig.savefig(args.out, dpi=110)
 print(f"wrote {args.out}")

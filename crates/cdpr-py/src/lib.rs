@@ -25,7 +25,8 @@ create_exception!(
     Error,
     PyValueError,
     "Bad input (unknown option, wrong shape, invalid robot file …). A subclass of ValueError; \
-     the message is the one the `cdpr` command line prints for the same mistake."
+     the reason is the one the `cdpr` command line gives for the same mistake, the option named \
+     as the keyword argument (`tension_ref=` for `--tension-ref`)."
 );
 
 /// A `cdpr.Error` with `msg`.

@@ -3,8 +3,9 @@
 Units are SI throughout: m, N, kg, s, rad. Poses are ``[x, y, z, rx, ry, rz]`` with
 ``R = Rz(rz) · Ry(ry) · Rx(rx)``. ``m`` is the robot's number of cables, ``N`` the number of
 rows of a batch. Every array-like argument accepts NumPy arrays, lists and tuples (cast to
-float64). Bad options raise :class:`Error` with the message the ``cdpr`` command line prints
-for the same mistake; per-row problems are statuses in the result, never exceptions.
+float64). Bad options raise :class:`Error` with the reason the ``cdpr`` command line gives for
+the same mistake, the option named as the keyword argument (``tension_ref=`` for
+``--tension-ref``); per-row problems are statuses in the result, never exceptions.
 """
 
 from __future__ import annotations
@@ -99,11 +100,28 @@ class Robot:
         payload_kg: float = 0.0,
         wrench: Optional[_ArrayLike] = None,
     ) -> FkSolution:
-        """Forward kinematics (``cdpr fk``) for ``m`` unstrained lengths, m.
+        """Forward kinematics (``cdpr fk``) for ``(m,)`` unstrained lengths (m), or for every
+        row of ``(N, m)`` lengths (in parallel, without the GIL; the results gain a leading
+        ``N`` axis and a row that cannot be solved has status ``"error"``).
 
         A sagging ``cable`` model lets the platform settle under the cables' end forces and
-        the load. ``guess``: initial pose (default: below the centroid of the anchors).
+        the load. ``guess``: initial pose ``(6,)`` (default: below the centroid of the
+        anchors), or ``(N, 6)`` one per row.
         """
+    def cspa_dataset(
+        self,
+        samples: int = 8000,
+        seed: int = 1,
+        box: Optional[Sequence[Tuple[float, float]]] = None,
+        tension: str = "qpa",
+        tension_ref: Union[str, _ArrayLike, None] = None,
+        shard: Optional[Tuple[int, int]] = None,
+    ) -> dict[str, Any]:
+        """The CSPA data set (``cdpr dataset cspa``): ``pose`` ``(K, 6)``,
+        ``sag_correction_m`` ``(K, m)``, ``dropped``, ``draws``. ``box``: six ``(lo, hi)``
+        ranges (m, rad). ``shard=(i, n)``: only shard ``i`` of ``n`` of the draws."""
+    def __reduce__(self) -> Tuple[Any, Tuple[str, str]]:
+        """Pickles as its TOML (for Dask workers and multiprocessing)."""
     def sag(
         self,
         horizontal_m: _ArrayLike,
@@ -128,6 +146,7 @@ class Robot:
         payload_kg: float = 0.0,
         wrench: Optional[_ArrayLike] = None,
         wrench_box: Optional[_ArrayLike] = None,
+        shard: Optional[Tuple[int, int]] = None,
     ) -> WorkspaceResult:
         """Workspace grid (``cdpr workspace``).
 
@@ -139,6 +158,8 @@ class Robot:
         IK; ``tension``: ``dsa`` | ``qpa``, default qpa; the margin is the tension slack, N).
         method: ``hyperplane`` | ``lp``. margin: ``capacity`` | ``tension-distance`` (WFW).
         wrench_box: ``(6,)`` half-widths of a box of extra wrenches, N and N·m (≥ 0).
+        shard: ``(i, n)``, only shard ``i`` of ``n`` of the grid's points (``1 ≤ i ≤ n``,
+        ``cdpr workspace --shard i/n``); ``feasible``/``margin`` are then ``(P,)``.
         """
 
 @final
@@ -183,19 +204,22 @@ class IkSolution:
 
 @final
 class FkSolution:
-    """Forward-kinematics result."""
+    """Forward-kinematics result: for ``(N, m)`` lengths every field has a leading ``N``."""
 
     pose: _FloatArray
-    """``(6,)`` pose, m and rad."""
-    status: str
-    """``converged`` | ``max_iterations`` | ``singular``."""
-    residual: float
-    iterations: int
+    """``(6,)`` or ``(N, 6)`` pose, m and rad (NaN in error rows)."""
+    status: Union[str, _StrArray]
+    """``converged`` | ``max_iterations`` | ``singular`` (``error``: a batch row not solved)."""
+    message: Optional[list[Optional[str]]]
+    """Batch only: why a row's status is ``error``."""
+    residual: Union[float, _FloatArray]
+    iterations: Union[int, npt.NDArray[np.uint64]]
     cable_model: str
     H_n: _FloatArray
-    """``(m,)`` horizontal tension at the platform end, N (empty for straight cables)."""
+    """``(m,)`` or ``(N, m)`` horizontal tension at the platform end, N (no columns for
+    straight cables)."""
     V_n: _FloatArray
-    """``(m,)`` vertical tension at the platform end, N (empty for straight cables)."""
+    """Vertical tension at the platform end, N."""
     tension_n: _FloatArray
     chord_m: _FloatArray
     sag_correction_m: _FloatArray
@@ -256,6 +280,16 @@ def sag(
     model: ``straight`` | ``elastic`` | ``catenary`` | ``elastic-catenary``.
     """
 
+def icspa_dataset(
+    samples: int = 20_000, seed: int = 1, shard: Optional[Tuple[int, int]] = None
+) -> dict[str, Any]:
+    """The ICSPA data set (``cdpr dataset icspa``): ``(K,)`` arrays ``chord_m``,
+    ``vertical_m``, ``horizontal_m``, ``tension_n``, ``diameter_m``, ``sag_correction_m``,
+    and ``dropped``, ``draws``. ``shard=(i, n)``: only shard ``i`` of ``n`` of the draws."""
+
+def shard_range(rows: int, i: int, n: int) -> Tuple[int, int]:
+    """Rows ``(start, stop)`` of shard ``i`` of ``n`` (``1 ≤ i ≤ n``) among ``rows``."""
+
 @final
 class Surrogate:
     """A sag surrogate file (``cdpr train``, ``models/*.json``: ICSPA, icspa-scaled, CSPA) or a
@@ -295,6 +329,12 @@ class WorkspaceResult:
     """Capacity margin or tension distance (N; WCW: normalised), negative outside."""
     points: _FloatArray
     """``(P, 6)`` grid poses in C order of ``feasible``."""
+    shard: Optional[Tuple[int, int]]
+    """``(i, n)`` for a shard of the grid, else None."""
+    first_point: int
+    """Grid index of ``points[0]``."""
+    grid_points: int
+    """Points of the whole grid."""
     axes: list[_FloatArray]
     """The three axis value arrays."""
     criterion: str

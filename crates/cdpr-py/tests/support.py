@@ -6,6 +6,8 @@ from __future__ import annotations
 import os
 import re
 import subprocess
+import threading
+import time
 from pathlib import Path
 
 import pytest
@@ -49,3 +51,29 @@ def as_python(cli_message: str) -> str:
     msg = re.sub(r"--([a-z0-9-]+) " + _VALUES + r"(?=[: )]|$)",
                  lambda m: f"{m[1].replace('-', '_')}='{m[2]}'", cli_message)
     return re.sub(r"--([a-z0-9-]+)", lambda m: m[1].replace("-", "_") + "=", msg)
+
+
+def assert_releases_the_gil(call) -> None:
+    """`call()` runs without the GIL: this thread keeps running Python meanwhile (skipped
+    when the call is too quick to observe)."""
+    done, started, elapsed = threading.Event(), threading.Event(), []
+
+    def work():
+        started.set()
+        t0 = time.perf_counter()
+        call()
+        elapsed.append(time.perf_counter() - t0)
+        done.set()
+
+    t = threading.Thread(target=work)
+    t.start()
+    started.wait()
+    time.sleep(0.01)  # let the worker enter the call
+    ticks = 0
+    while not done.is_set():
+        ticks += 1
+    t.join()
+    if elapsed[0] < 0.05:
+        pytest.skip("call too fast on this machine to observe")
+    # with the GIL held the loop could not run at all while the call computes
+    assert ticks > 1000, (ticks, elapsed)

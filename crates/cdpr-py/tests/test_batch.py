@@ -4,15 +4,13 @@ without the GIL, equal (bit for bit) to one call per row and to the `cdpr` comma
 from __future__ import annotations
 
 import json
-import threading
-import time
 
 import numpy as np
 import pytest
 
 import cdpr
 
-from support import needs_cli, run_cli
+from support import assert_releases_the_gil, needs_cli, run_cli
 
 
 @pytest.fixture(scope="module")
@@ -98,23 +96,7 @@ def test_fk_batch_equals_cli(tho8, cable):
 
 def test_fk_batch_releases_the_gil(tho8):
     lengths = lengths_of(tho8, random_poses(400, seed=4), "elastic-catenary")
-    done, ticks, elapsed = threading.Event(), [0], []
-
-    def work():
-        t0 = time.perf_counter()
-        tho8.fk(lengths, cable="elastic-catenary")
-        elapsed.append(time.perf_counter() - t0)
-        done.set()
-
-    t = threading.Thread(target=work)
-    t.start()
-    time.sleep(0.005)
-    while not done.is_set():
-        ticks[0] += 1
-    t.join()
-    if elapsed[0] < 0.05:
-        pytest.skip("batch too fast on this machine to observe")
-    assert ticks[0] > 1000, (ticks, elapsed)
+    assert_releases_the_gil(lambda: tho8.fk(lengths, cable="elastic-catenary"))
 
 
 @needs_cli

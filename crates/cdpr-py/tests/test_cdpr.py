@@ -11,15 +11,13 @@ import json
 import os
 import subprocess
 import sys
-import threading
-import time
 
 import numpy as np
 import pytest
 
 import cdpr
 
-from support import REPO, as_python, cli_error, needs_cli, run_cli
+from support import REPO, as_python, assert_releases_the_gil, cli_error, needs_cli, run_cli
 
 
 def test_as_python():
@@ -341,29 +339,7 @@ def test_ik_error_messages_equal_cli(tho8):
 def test_ik_releases_the_gil(tho8):
     """A batch runs without the GIL: the main thread keeps running Python meanwhile."""
     poses = circle_poses(80000)
-    done = threading.Event()
-    started = threading.Event()
-    elapsed = []
-
-    def work():
-        started.set()
-        t0 = time.perf_counter()
-        tho8.ik(poses, cable="elastic-catenary")
-        elapsed.append(time.perf_counter() - t0)
-        done.set()
-
-    t = threading.Thread(target=work)
-    t.start()
-    started.wait()
-    time.sleep(0.01)  # let the worker enter the call
-    ticks = 0
-    while not done.is_set():
-        ticks += 1
-    t.join()
-    if elapsed[0] < 0.1:
-        pytest.skip("batch too fast on this machine to observe")
-    # with the GIL held the loop could not run at all while the batch computes
-    assert ticks > 1000, (ticks, elapsed)
+    assert_releases_the_gil(lambda: tho8.ik(poses, cable="elastic-catenary"))
 
 
 # --------------------------------------------------------------------------- fk

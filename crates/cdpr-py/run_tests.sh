@@ -5,8 +5,8 @@
 #
 # Needs python3 (≥ 3.9, with venv) and cargo; fetches maturin, numpy, pytest and
 # dask[distributed] (for the cdpr.dask tests) from PyPI. The venv is reused between runs
-# ($CDPR_PY_VENV, default target/py-venv). The CLI binary target/release/cdpr is built too,
-# so the tests can compare against it.
+# ($CDPR_PY_VENV, default target/py-venv). The CLI binary target/release/cdpr is built too
+# (unless $CDPR_CLI names one), so the tests can compare against it.
 #
 # CDPR_PY_WHEEL=1 (CI): build the wheel with `maturin build` and pip-install it, instead of
 # `maturin develop` (an editable install of the same build).
@@ -25,7 +25,11 @@ fi
 "$venv/bin/python" -m pip install --quiet "maturin>=1.9.4,<2" numpy pytest "dask[distributed]"
 echo "run_tests.sh: venv ready after $(( $(date +%s) - start )) s"
 
-cargo build --release -p cdpr-cli --manifest-path "$root/Cargo.toml"
+# The CLI to compare with: $CDPR_CLI if given (CI: the binary `cargo test --workspace
+# --release` built), else built here.
+if [ -z "${CDPR_CLI:-}" ]; then
+    cargo build --release -p cdpr-cli --manifest-path "$root/Cargo.toml"
+fi
 (
     cd "$root"
     export VIRTUAL_ENV="$venv" PATH="$venv/bin:$PATH"

@@ -31,7 +31,8 @@ pub struct IkArgs {
     #[arg(long, default_value = "decoupled")]
     pub coupling: String,
     /// Only the rows of shard i of n of --poses (1 ≤ i ≤ n): a contiguous block, numbered as in
-    /// the whole file; `cdpr merge` joins the shards' outputs (jsonl, json or csv).
+    /// the whole file (which is read once more to count its rows); `cdpr merge` joins the
+    /// shards' outputs (jsonl, json or csv).
     #[arg(long, value_name = "i/n")]
     pub shard: Option<String>,
 }

@@ -125,6 +125,16 @@ impl<R: Read> CsvRows<R> {
         })
     }
 
+    /// The number of rows the iterator yields (one per record, bad ones included), without
+    /// parsing them: a first pass over the file for `--shard`.
+    pub fn count(mut self) -> usize {
+        let mut n = 0;
+        while self.lines.next_record().is_some() {
+            n += 1;
+        }
+        n
+    }
+
     /// Whether the `k`-th optional column is in the header.
     pub fn has_optional(&self, k: usize) -> bool {
         let required = self.index.len() - self.optional;

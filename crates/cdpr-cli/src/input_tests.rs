@@ -165,3 +165,13 @@ fn the_fuzz_corpus_replays() {
     }
     assert!(n > 0, "empty corpus");
 }
+
+#[test]
+fn count_matches_the_rows_the_iterator_yields() {
+    let mut text = b"x,y,z,rx,ry,rz\n0,0,1,0,0,0\n# c\n\n0,0,\"1\n1,2\n".to_vec();
+    text.extend(std::iter::repeat_n(b'1', MAX_LINE_BYTES + 1));
+    text.extend(b"\n0,0,1,0,0,0");
+    let open = || CsvRows::from_reader(&text[..], "t.csv", &POSE, &[]).unwrap();
+    assert_eq!(open().count(), 5);
+    assert_eq!(open().map(|r| r.values).count(), 5);
+}

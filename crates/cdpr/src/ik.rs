@@ -9,7 +9,10 @@ use std::sync::Arc;
 use nalgebra::Vector3;
 use serde::Serialize;
 
-use crate::cable::{CableModel, CablePlane, CableSolution, CableSolver, CableStatus, TensionBatch};
+use crate::cable::{
+    CableModel, CablePlane, CableSolution, CableSolver, CableStatus, TensionBatch,
+    ZERO_TENSION_REASON,
+};
 use crate::sag::{
     cable_solvers, equilibrium_residual, CoupledSettings, CoupledSolver, CoupledStatus, Coupling,
 };
@@ -343,6 +346,22 @@ impl IkSolver {
                 self.solution.status.name()
             ));
         }
+        // SPEC §7.1 (robots with tension_min_n = 0): a cable at exactly 0 N is fine for
+        // straight and elastic cables (slack, as long as its chord); a sagging one (exact or
+        // surrogate) cannot hang at 0 N, so the pose is infeasible for that reason — said
+        // here once for the decoupled, coupled and surrogate paths alike.
+        if status == IkStatus::Ok {
+            let sagging = self.settings.surrogate.is_some();
+            let zero = (self.solution.tensions_n.iter().zip(&self.solvers))
+                .position(|(&t, s)| t <= 0.0 && (sagging || !s.holds_zero_tension()));
+            if let Some(i) = zero {
+                status = IkStatus::Infeasible;
+                message = Some(format!(
+                    "cable {i}: {} model: {ZERO_TENSION_REASON}",
+                    self.settings.cable_name()
+                ));
+            }
+        }
         let coupled = self.settings.is_coupled();
         let mut residual = self.solution.residual_n;
         if coupled && status == IkStatus::Ok {
@@ -474,8 +493,11 @@ impl IkSolver {
             let sag = self.sag[i];
             let ok = sag.is_finite() && tau.is_finite() && tau > 0.0;
             let c = &mut self.cables[i];
+            // τ = 0 (SPEC §7.1) is already reported as infeasible by `solve_into`.
             c.status = if ok {
                 CableStatus::Converged
+            } else if tau == 0.0 {
+                CableStatus::Infeasible
             } else {
                 CableStatus::InvalidInput
             };

@@ -180,17 +180,25 @@ fn impossible_inputs_give_a_status() {
         (3.0, 1.0, 0.0),
         (3.0, 1.0, f64::NAN),
     ] {
-        assert_eq!(
-            s.solve_tension(x, z, t).status,
-            CableStatus::InvalidInput,
-            "({x}, {z}, {t})"
-        );
+        if t != 0.0 {
+            assert_eq!(
+                s.solve_tension(x, z, t).status,
+                CableStatus::InvalidInput,
+                "({x}, {z}, {t})"
+            );
+        }
         assert_eq!(
             s.solve_length(x, z, t).status,
             CableStatus::InvalidInput,
             "({x}, {z}, {t})"
         );
     }
+    // SPEC §7.1: zero tension is not an invalid input but a sagging cable cannot hang at
+    // it (the length 0 above stays invalid).
+    assert_eq!(
+        s.solve_tension(3.0, 1.0, 0.0).status,
+        CableStatus::Infeasible
+    );
     // A tension below the weight of the cable hanging up to the platform.
     let up = s.solve_tension(0.0, 10.0, 0.5 * w * 10.0);
     assert_eq!(up.status, CableStatus::Infeasible);

@@ -125,6 +125,12 @@ impl CableModel {
     }
 }
 
+/// Why a sagging cable's given-tension solve at `τ = 0` is infeasible (SPEC §7.1), for
+/// messages: robots whose model sets `tension_min_n = 0` get tension distributions with
+/// cables at exactly 0 N, which straight and elastic cables carry but sagging ones cannot.
+pub const ZERO_TENSION_REASON: &str =
+    "0 N at the platform end: a sagging cable cannot hang at zero tension (sagging models need tension_min_n > 0)";
+
 /// Physical parameters of one cable for the sag models.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CableParams {
@@ -347,6 +353,14 @@ impl CableSolver {
         }
     }
 
+    /// Whether this cable can carry `τ = 0` at the platform end (SPEC §7.1): a massless
+    /// cable can (slack, as long as its chord); a heavy cable cannot hang at 0 N (its
+    /// given-tension solve at 0 N is [`CableStatus::Infeasible`], for
+    /// [`ZERO_TENSION_REASON`]).
+    pub fn holds_zero_tension(&self) -> bool {
+        self.model.effective(&self.params).0 == 0.0
+    }
+
     /// Replaces the settings.
     pub fn with_settings(mut self, settings: CableSettings) -> CableSolver {
         self.settings = settings;
@@ -360,11 +374,16 @@ impl CableSolver {
         trda::finalize(self, trda::forward(self, h_n, v_n, length_m))
     }
 
-    /// Inverse for a given platform-end tension `τ` (N, > 0) and end point `(x_m ≥ 0, z_m)`:
+    /// Inverse for a given platform-end tension `τ` (N, ≥ 0) and end point `(x_m ≥ 0, z_m)`:
     /// `H, V, L0`. Massless models: closed form along the chord. Heavy models: TRDA on
     /// thesis eq. 4.38 (plus Irvine's elastic terms), cold-started from the parabolic
     /// approximation (or from the exact inextensible catenary for very slack cables);
-    /// vertical cables (`x_m = 0`) in closed form.
+    /// vertical cables (`x_m = 0`) in closed form. The taut root (the shorter `L0`); see
+    /// [`CableSolver::solve_tension_branch`] for the slack one.
+    ///
+    /// `τ = 0` (SPEC §7.1): a massless cable is slack with a length, `L0 = L_s`, `H = V = 0`
+    /// ([`CableStatus::Converged`]); a heavy one is [`CableStatus::Infeasible`]
+    /// ([`ZERO_TENSION_REASON`], [`CableSolver::holds_zero_tension`]).
     pub fn solve_tension(&self, x_m: f64, z_m: f64, tension_n: f64) -> CableSolution {
         trda::finalize(
             self,

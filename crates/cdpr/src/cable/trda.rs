@@ -418,6 +418,9 @@ pub(crate) fn solve_tension(
     start: Start,
 ) -> CableSolution {
     let model = solver.model;
+    if tau == 0.0 && solver.params.is_valid() && valid_end(x, z) {
+        return zero_tension(solver, x, z);
+    }
     if !valid_tension_input(solver, x, z, tau) {
         return CableSolution::invalid(model, CableStatus::InvalidInput);
     }
@@ -631,6 +634,20 @@ impl TensionBatch {
                 None => solver.solve_tension(x, z, tau),
             };
         }
+    }
+}
+
+/// Given tension `τ = 0` (SPEC §7.1, robots with `tension_min_n = 0`): a massless cable is
+/// at the edge of slack — straight, exactly as long as its chord, carrying nothing — which
+/// is a solution ([`CableStatus::Converged`], `H = V = 0`, `L0 = L_s`); a heavy cable cannot
+/// hang at 0 N at the platform end ([`CableStatus::Infeasible`], see
+/// [`super::ZERO_TENSION_REASON`]).
+fn zero_tension(solver: &CableSolver, x: f64, z: f64) -> CableSolution {
+    let (w, c) = solver.model.effective(&solver.params);
+    if w == 0.0 {
+        straight::solve_tension(solver.model, x, z, 0.0, c)
+    } else {
+        infeasible(solver, x, z)
     }
 }
 

@@ -177,6 +177,15 @@ impl TensionSolver {
                 }
             };
             out.tensions_n.copy_from_slice(tau);
+            if status == TensionStatus::Feasible {
+                // Feasible means within the bounds: the closed forms accept a cable up to
+                // `tol_p` outside (and the simplex may leave round-off there), so clamp. With
+                // `tension_min_n = 0` a cable at −1e-13 N would otherwise reach the cable
+                // models as an invalid negative tension (SPEC §7.1).
+                for (t, (&l, &h)) in out.tensions_n.iter_mut().zip(lo.iter().zip(hi)) {
+                    *t = t.clamp(l, h);
+                }
+            }
             (status, iterations)
         };
         out.status = status;

@@ -44,6 +44,93 @@ pub(crate) fn parabolic_guess(w: f64, c: f64, x: f64, z: f64, tau: f64) -> (f64,
     (h, v, l0)
 }
 
+/// The inextensible catenaries of a given platform-end tension through the anchor, as a
+/// one-parameter family (see [`given_tension`]).
+struct Shapes {
+    w: f64,
+    z: f64,
+    tau: f64,
+    ta: f64,
+    hmax: f64,
+}
+
+impl Shapes {
+    fn new(w: f64, x: f64, z: f64, tau: f64) -> Option<Shapes> {
+        let ta = tau - w * z;
+        (w > 0.0 && ta > 0.0 && x > 0.0).then_some(Shapes {
+            w,
+            z,
+            tau,
+            ta,
+            hmax: tau.min(ta),
+        })
+    }
+
+    /// `(span, H, V, L)` of the shape at path parameter `t ∈ (0, 2)`.
+    fn at(&self, t: f64) -> (f64, f64, f64, f64) {
+        let (h, sv, sva) = if t <= 1.0 {
+            let s = if self.z < 0.0 { -1.0 } else { 1.0 };
+            (self.hmax * t, s, s)
+        } else {
+            (self.hmax * (2.0 - t), 1.0, -1.0)
+        };
+        let v = sv * (self.tau * self.tau - h * h).max(0.0).sqrt();
+        let va = sva * (self.ta * self.ta - h * h).max(0.0).sqrt();
+        let l = (v - va) / self.w;
+        let span = if h == 0.0 {
+            0.0
+        } else {
+            h * integrals(h, v, l, self.w).phi
+        };
+        (span, h, v, l)
+    }
+
+    /// Bisection for `span(t) = x` on `[lo, hi]`, the span increasing (`rising`) or
+    /// decreasing in `t` there. Returns `(H, V, L)`.
+    fn bisect(&self, mut lo: f64, mut hi: f64, x: f64, rising: bool) -> (f64, f64, f64) {
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if (self.at(mid).0 < x) == rising {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let (_, h, v, l) = self.at(0.5 * (lo + hi));
+        (h, v, l)
+    }
+
+    /// Golden-section search for the widest shape on `(1, 2)` (the vertex between the
+    /// ends), stopping early once a span reaches `stop`. Returns the last two points,
+    /// `[(t₁, span₁), (t₂, span₂)]`, `t₁ < t₂`.
+    fn widest(&self, stop: f64) -> [(f64, f64); 2] {
+        let g = 0.5 * (5.0_f64.sqrt() - 1.0);
+        let (mut a, mut b) = (1.0, 2.0);
+        let mut c1 = b - g * (b - a);
+        let mut c2 = a + g * (b - a);
+        let (mut f1, mut f2) = (self.at(c1).0, self.at(c2).0);
+        for _ in 0..60 {
+            if f1 >= stop || f2 >= stop {
+                break;
+            }
+            if f1 > f2 {
+                b = c2;
+                c2 = c1;
+                f2 = f1;
+                c1 = b - g * (b - a);
+                f1 = self.at(c1).0;
+            } else {
+                a = c1;
+                c1 = c2;
+                f1 = f2;
+                c2 = a + g * (b - a);
+                f2 = self.at(c2).0;
+            }
+        }
+        [(c1, f1), (c2, f2)]
+    }
+}
+
 /// The exact inextensible catenary for a given platform-end tension, reduced to one unknown.
 ///
 /// With `T_a = τ − w z > 0` and `H ≤ H_max = min(τ, T_a)`, the path parameter `t ∈ (0, 2)`
@@ -53,75 +140,30 @@ pub(crate) fn parabolic_guess(w: f64, c: f64, x: f64, z: f64, tau: f64) -> (f64,
 /// taut solution is the smallest `t` whose span equals `x`. Returns `(H, V, L)`, or `None`
 /// if no shape reaches `x` (the tension cannot hold the cable over this span).
 pub(crate) fn given_tension(w: f64, x: f64, z: f64, tau: f64) -> Option<(f64, f64, f64)> {
-    let ta = tau - w * z;
-    if !(w > 0.0 && ta > 0.0 && x > 0.0) {
-        return None;
+    let shapes = Shapes::new(w, x, z, tau)?;
+    if shapes.at(1.0).0 >= x {
+        return Some(shapes.bisect(0.0, 1.0, x, true));
     }
-    let hmax = tau.min(ta);
-    let shape = |t: f64| -> (f64, f64, f64, f64) {
-        let (h, sv, sva) = if t <= 1.0 {
-            let s = if z < 0.0 { -1.0 } else { 1.0 };
-            (hmax * t, s, s)
-        } else {
-            (hmax * (2.0 - t), 1.0, -1.0)
-        };
-        let v = sv * (tau * tau - h * h).max(0.0).sqrt();
-        let va = sva * (ta * ta - h * h).max(0.0).sqrt();
-        let l = (v - va) / w;
-        let span = if h == 0.0 {
-            0.0
-        } else {
-            h * integrals(h, v, l, w).phi
-        };
-        (span, h, v, l)
-    };
-    let bisect = |mut lo: f64, mut hi: f64| {
-        for _ in 0..60 {
-            let mid = 0.5 * (lo + hi);
-            if shape(mid).0 < x {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        let (_, h, v, l) = shape(0.5 * (lo + hi));
-        (h, v, l)
-    };
-    if shape(1.0).0 >= x {
-        return Some(bisect(0.0, 1.0));
-    }
-    // Vertex between the ends: golden-section search for the largest span on (1, 2).
-    let g = 0.5 * (5.0_f64.sqrt() - 1.0);
-    let (mut a, mut b) = (1.0, 2.0);
-    let mut c1 = b - g * (b - a);
-    let mut c2 = a + g * (b - a);
-    let (mut f1, mut f2) = (shape(c1).0, shape(c2).0);
-    for _ in 0..60 {
-        if f1 >= x || f2 >= x {
-            break;
-        }
-        if f1 > f2 {
-            b = c2;
-            c2 = c1;
-            f2 = f1;
-            c1 = b - g * (b - a);
-            f1 = shape(c1).0;
-        } else {
-            a = c1;
-            c1 = c2;
-            f1 = f2;
-            c2 = a + g * (b - a);
-            f2 = shape(c2).0;
-        }
-    }
-    let top = if f1 >= x {
-        c1
-    } else if f2 >= x {
-        c2
-    } else {
-        return None;
-    };
-    Some(bisect(1.0, top))
+    // Vertex between the ends: a shape on the rising side that reaches x bounds the root.
+    let top = shapes.widest(x).into_iter().find(|&(_, span)| span >= x)?.0;
+    Some(shapes.bisect(1.0, top, x, true))
+}
+
+/// The slack inextensible catenary for a given platform-end tension: the *largest* `t` of
+/// [`given_tension`]'s family whose span equals `x` — past the widest shape the span falls
+/// to 0 as `H → 0` (the cable hangs in a deep U), so a second, longer cable has the same
+/// platform-end tension. Returns `(H, V, L)`, or `None` if no shape reaches `x`.
+pub(crate) fn given_tension_slack(w: f64, x: f64, z: f64, tau: f64) -> Option<(f64, f64, f64)> {
+    let shapes = Shapes::new(w, x, z, tau)?;
+    let (top, span) =
+        shapes
+            .widest(f64::INFINITY)
+            .into_iter()
+            .fold(
+                (1.0, f64::NEG_INFINITY),
+                |b, p| if p.1 > b.1 { p } else { b },
+            );
+    (span >= x).then(|| shapes.bisect(top, 2.0, x, false))
 }
 
 /// `ln(sinh(u)/u)` for `u > 0`, without overflow.

@@ -27,6 +27,10 @@
 //! trajectory node). All return a [`CableSolution`] carrying every SPEC §1 key and a
 //! [`CableStatus`]: impossible inputs are a status, never a panic or a silently wrong number.
 //!
+//! [`CableSolver::solve_tension_branch`] returns either root of the given-tension problem
+//! (the taut one, or the slack one past the tension minimum) and
+//! [`CableSolver::branch_info`] says which one a solution is ([`branch`]).
+//!
 //! Files: [`plane`] (the cable plane), [`dogleg`] (generic Powell hybrid solver),
 //! [`elastic_catenary`] (Irvine's forward map and Jacobian, `EA = ∞` giving eq. 4.38),
 //! [`catenary`] (parabolic approximation and exact inextensible reductions used as initial
@@ -42,6 +46,7 @@
 //! assert!((back.x_m - 7.0).abs() < 1e-11 && (back.z_m + 3.0).abs() < 1e-11);
 //! ```
 
+pub mod branch;
 pub mod catenary;
 pub mod dogleg;
 pub mod elastic_catenary;
@@ -50,6 +55,7 @@ pub mod sensitivity;
 pub mod straight;
 mod trda;
 
+pub use branch::{BranchInfo, CatenaryBranch};
 pub use dogleg::{DoglegSettings, DoglegSolution, DoglegStatus, DoglegSystem};
 pub use plane::CablePlane;
 pub use sensitivity::CableSensitivity;

@@ -168,7 +168,7 @@ impl DoglegSystem<2> for LengthSystem {
 }
 
 /// All sag quantities of a heavy cable with known `(H, V, L0)` and end point `(x, z)`.
-fn heavy_solution(
+pub(super) fn heavy_solution(
     solver: &CableSolver,
     status: CableStatus,
     st: CableState,
@@ -279,13 +279,13 @@ pub(crate) fn forward(solver: &CableSolver, h: f64, v: f64, l0: f64) -> CableSol
 }
 
 /// Scaled residual of the given-tension equations at a state.
-fn tension_residual(sys: &TensionSystem, st: &CableState) -> f64 {
+pub(super) fn tension_residual(sys: &TensionSystem, st: &CableState) -> f64 {
     sys.eval(&sys.scale(st)).map_or(f64::NAN, |(f, _)| {
         f.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
     })
 }
 
-fn map_status(s: DoglegStatus) -> CableStatus {
+pub(super) fn map_status(s: DoglegStatus) -> CableStatus {
     match s {
         DoglegStatus::Converged => CableStatus::Converged,
         DoglegStatus::MaxIterations => CableStatus::MaxIterations,
@@ -296,7 +296,7 @@ fn map_status(s: DoglegStatus) -> CableStatus {
 }
 
 /// Vertical cable with given tension: `V = ∓τ`, `L0` from the hanging/standing quadratic.
-fn vertical_tension(w: f64, c: f64, z: f64, tau: f64) -> Option<CableState> {
+pub(super) fn vertical_tension(w: f64, c: f64, z: f64, tau: f64) -> Option<CableState> {
     let b = 1.0 + c * tau;
     if z < 0.0 {
         // z = −L0 − c L0 (2τ + w L0)/2
@@ -353,13 +353,13 @@ fn vertical_length(w: f64, c: f64, z: f64, l0: f64) -> Result<CableState, CableS
 }
 
 /// A converged given-tension solution must be the physical one: `H ≥ 0`, `L0 > 0`.
-fn physical(st: &CableState) -> bool {
+pub(super) fn physical(st: &CableState) -> bool {
     st.h_n >= 0.0 && st.length_m > 0.0
 }
 
 /// Newton steps tried before the trust-region solve of a given-tension attempt: from the
 /// parabolic or exact-catenary guess 2–4 steps reach `ftol`.
-const NEWTON_STEPS: usize = 8;
+pub(super) const NEWTON_STEPS: usize = 8;
 
 /// How a given-tension solve is started.
 #[derive(Debug, Clone, Copy)]
@@ -374,7 +374,7 @@ pub(crate) enum Start<'a> {
 }
 
 /// Inputs a given-tension solve accepts (else [`CableStatus::InvalidInput`]).
-fn valid_tension_input(solver: &CableSolver, x: f64, z: f64, tau: f64) -> bool {
+pub(super) fn valid_tension_input(solver: &CableSolver, x: f64, z: f64, tau: f64) -> bool {
     solver.params.is_valid() && valid_end(x, z) && tau.is_finite() && tau > 0.0
 }
 
@@ -396,7 +396,7 @@ fn moderate_sag(sys: &TensionSystem) -> bool {
 
 /// The solution at a converged, physical state `st` of `sys` (the last evaluation's
 /// integrals reused).
-fn converged(
+pub(super) fn converged(
     solver: &CableSolver,
     sys: &TensionSystem,
     st: CableState,
@@ -651,7 +651,7 @@ fn zero_tension(solver: &CableSolver, x: f64, z: f64) -> CableSolution {
     }
 }
 
-fn infeasible(solver: &CableSolver, x: f64, z: f64) -> CableSolution {
+pub(super) fn infeasible(solver: &CableSolver, x: f64, z: f64) -> CableSolution {
     let mut s = CableSolution::invalid(solver.model, CableStatus::Infeasible);
     s.x_m = x;
     s.z_m = z;

@@ -266,3 +266,232 @@ fn ik_bad_coupling_exits_2() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--coupling"));
 }
+
+fn sag_json(extra: &[&str]) -> serde_json::Value {
+    let mut args = vec!["sag", "--diameter-m", "0.005", "--format", "json"];
+    args.extend_from_slice(extra);
+    json(&cdpr(&args))
+}
+
+fn num(v: &serde_json::Value, k: &str) -> f64 {
+    v[k].as_f64().unwrap_or_else(|| panic!("{k}: {v}"))
+}
+
+#[test]
+fn sag_branches_and_the_given_length_direction() {
+    let end = ["--horizontal-m", "6", "--vertical-m", "-2"];
+    let taut = sag_json(&[&end[..], &["--tension-n", "40"]].concat());
+    let slack = sag_json(&[&end[..], &["--tension-n", "40", "--branch", "slack"]].concat());
+    assert_eq!(taut["branch"], "taut");
+    assert_eq!(slack["branch"], "slack");
+    assert_eq!(taut["other_branch_exists"], true);
+    assert_eq!(slack["other_branch_exists"], true);
+    assert!(num(&slack, "length_m") > num(&taut, "length_m") + 0.01);
+    for v in [&taut, &slack] {
+        assert!((num(v, "tension_n") - 40.0).abs() < 1e-9);
+    }
+    // The other direction: each length gives back its forces and its branch.
+    for v in [&taut, &slack] {
+        let l = v["length_m"].to_string();
+        let back = sag_json(&[&end[..], &["--length-m", &l]].concat());
+        assert_eq!(back["status"], "ok");
+        assert_eq!(back["branch"], v["branch"]);
+        for k in ["H_n", "V_n", "tension_n", "tension_anchor_n"] {
+            let (a, b) = (num(&back, k), num(v, k));
+            assert!((a - b).abs() <= 1e-8 * b.abs().max(1.0), "{k}: {a} vs {b}");
+        }
+    }
+    // Massless cables have one root.
+    let s = sag_json(&[&end[..], &["--tension-n", "40", "--model", "straight"]].concat());
+    assert_eq!(
+        (&s["branch"], &s["other_branch_exists"]),
+        (&"taut".into(), &false.into())
+    );
+    let s = sag_json(
+        &[
+            &end[..],
+            &[
+                "--tension-n",
+                "40",
+                "--model",
+                "straight",
+                "--branch",
+                "slack",
+            ],
+        ]
+        .concat(),
+    );
+    assert_eq!(s["status"], "infeasible");
+    assert!(s["message"].as_str().unwrap().contains("no slack branch"));
+    assert!(s["length_m"].is_null() && s["branch"].is_null());
+}
+
+#[test]
+fn sag_rows_that_are_not_ok_carry_no_numbers() {
+    let p = temp_file(
+        "not-ok.csv",
+        "horizontal_m,vertical_m,tension_n\n10,0,0.5\n4,-2,0\n4,-2,150\n",
+    );
+    let o = cdpr(&[
+        "sag",
+        "--input",
+        p.to_str().unwrap(),
+        "--diameter-m",
+        "0.005",
+    ]);
+    let text = String::from_utf8(o.stdout.clone()).unwrap();
+    let rows: Vec<serde_json::Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(rows[0]["status"], "infeasible");
+    assert_eq!(rows[1]["status"], "infeasible");
+    assert!(rows[1]["message"]
+        .as_str()
+        .unwrap()
+        .contains("sagging models need tension_min_n > 0"));
+    for r in &rows[..2] {
+        for k in [
+            "H_n",
+            "V_n",
+            "chord_m",
+            "length_m",
+            "arc_length_m",
+            "sag_correction_m",
+            "elongation_m",
+            "max_deflection_m",
+            "tension_n",
+            "tension_anchor_n",
+            "branch",
+            "other_branch_exists",
+        ] {
+            assert!(r[k].is_null(), "{k}: {r}");
+        }
+        assert!(r["horizontal_m"].is_number() && r["vertical_m"].is_number());
+    }
+    assert_eq!(rows[2]["status"], "ok");
+    // CSV: empty fields.
+    let o = cdpr(&[
+        "sag",
+        "--input",
+        p.to_str().unwrap(),
+        "--diameter-m",
+        "0.005",
+        "--format",
+        "csv",
+    ]);
+    let text = String::from_utf8(o.stdout).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert!(header.contains(&"branch") && header.contains(&"other_branch_exists"));
+    let first: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let at = |k: &str| first[header.iter().position(|h| *h == k).unwrap()];
+    assert_eq!((at("length_m"), at("H_n"), at("branch")), ("", "", ""));
+}
+
+#[test]
+fn sag_length_column_and_header_checks() {
+    let p = temp_file(
+        "lengths.csv",
+        "horizontal_m,vertical_m,length_m\n4,-2,4.5\n4,-2,4.0\n",
+    );
+    let o = cdpr(&[
+        "sag",
+        "--input",
+        p.to_str().unwrap(),
+        "--diameter-m",
+        "0.005",
+    ]);
+    let rows: Vec<serde_json::Value> = String::from_utf8(o.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(rows[0]["status"], "ok");
+    assert_eq!(rows[0]["length_m"], 4.5);
+    // An inextensible cable shorter than its chord (√20 m) cannot reach.
+    assert_eq!(rows[1]["status"], "infeasible");
+    let both = temp_file(
+        "both.csv",
+        "horizontal_m,vertical_m,tension_n,length_m\n4,-2,100,4.5\n",
+    );
+    let neither = temp_file("neither.csv", "horizontal_m,vertical_m\n4,-2\n");
+    for (f, extra) in [(&both, None), (&neither, None), (&p, Some("slack"))] {
+        let mut args = vec![
+            "sag",
+            "--input",
+            f.to_str().unwrap(),
+            "--diameter-m",
+            "0.005",
+        ];
+        if let Some(b) = extra {
+            args.extend(["--branch", b]);
+        }
+        let o = cdpr(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(String::from_utf8_lossy(&o.stderr).contains(f.to_str().unwrap()));
+    }
+}
+
+#[test]
+fn sag_elastic_models_without_stiffness_exit_2() {
+    let base = [
+        "sag",
+        "--horizontal-m",
+        "4",
+        "--vertical-m",
+        "-2",
+        "--tension-n",
+        "150",
+    ];
+    for model in ["elastic-catenary", "elastic"] {
+        let o = cdpr(
+            &[
+                &base[..],
+                &["--linear-density-kg-per-m", "0.1", "--model", model],
+            ]
+            .concat(),
+        );
+        assert_eq!(o.status.code(), Some(2), "{model}");
+        assert!(String::from_utf8_lossy(&o.stderr).contains("no axial stiffness"));
+    }
+    // A stiffness makes it fine; the inextensible models do not need one.
+    for extra in [
+        &[
+            "--linear-density-kg-per-m",
+            "0.1",
+            "--model",
+            "elastic-catenary",
+            "--axial-stiffness-n",
+            "1e6",
+        ][..],
+        &["--linear-density-kg-per-m", "0.1", "--model", "catenary"][..],
+    ] {
+        let o = cdpr(&[&base[..], extra].concat());
+        assert_eq!(o.status.code(), Some(0), "{extra:?}");
+    }
+    // A robot whose cables have a density but no modulus.
+    let toml = String::from_utf8(cdpr(&["show", "planar4"]).stdout)
+        .unwrap()
+        .replace("material = \"steel\"", "linear_density_kg_per_m = 0.01");
+    let robot = temp_file("no-modulus.toml", &toml);
+    let o = cdpr(
+        &[
+            &base[..],
+            &[
+                "--robot",
+                robot.to_str().unwrap(),
+                "--model",
+                "elastic-catenary",
+            ],
+        ]
+        .concat(),
+    );
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(String::from_utf8_lossy(&o.stderr).contains("Young's modulus"));
+}

@@ -45,8 +45,8 @@ fn tension_settings() -> Vec<TensionSettings> {
 
 #[test]
 fn cable_models_at_zero_tension() {
-    let (x, z) = (3.0, -2.5);
-    let chord = (x * x + z * z as f64).sqrt();
+    let (x, z): (f64, f64) = (3.0, -2.5);
+    let chord = (x * x + z * z).sqrt();
     let params = CableParams::steel(0.004, 9.81);
     let mut batch = TensionBatch::default();
     for model in CableModel::ALL {

@@ -222,7 +222,7 @@ fn slack_by_length(
     let (x, z, tau) = (sys.x_m, sys.z_m, sys.tension_n);
     let excess = |l0: f64| {
         let s = solver.solve_length(x, z, l0);
-        s.status.is_converged().then(|| (s.tension_n - tau, s))
+        s.status.is_converged().then_some((s.tension_n - tau, s))
     };
     let mut a = taut.length_m * (1.0 + 1e-6);
     if excess(a)?.0 >= 0.0 {

@@ -82,26 +82,15 @@ impl IkSettings {
     }
 }
 
-/// Per-pose outcome.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum IkStatus {
-    /// Tensions within bounds, cable lengths computed.
-    Ok,
-    /// No tension distribution within bounds (or the cable model cannot hold the pose).
-    Infeasible,
-    /// The pose (or row) is invalid.
-    Error,
-}
-
-impl IkStatus {
-    /// `ok`, `infeasible`, `error` (the JSON value).
-    pub fn name(self) -> &'static str {
-        match self {
-            IkStatus::Ok => "ok",
-            IkStatus::Infeasible => "infeasible",
-            IkStatus::Error => "error",
-        }
+crate::named_enum! {
+    /// Per-pose outcome.
+    pub enum IkStatus: "status", success = Ok {
+        /// Tensions within bounds, cable lengths computed.
+        Ok = "ok",
+        /// No tension distribution within bounds (or the cable model cannot hold the pose).
+        Infeasible = "infeasible",
+        /// The pose (or row) is invalid.
+        Error = "error",
     }
 }
 
@@ -314,8 +303,8 @@ impl IkSolver {
             return fail(report, format!("pose: {e}"));
         }
         self.planes.clear();
-        let up = CablePlane::up(&robot.gravity_m_s2);
-        for (i, c) in robot.cables.iter().enumerate() {
+        let up = CablePlane::up(robot.gravity_m_s2());
+        for (i, c) in robot.cables().iter().enumerate() {
             match up
                 .and_then(|up| CablePlane::with_up(&c.anchor_m, &self.ik.platform_point_m[i], &up))
             {
@@ -396,7 +385,7 @@ impl IkSolver {
                         format!(
                             "CSPA model has {} cables, robot `{}` has {}",
                             m.cable_count(),
-                            robot.name,
+                            robot.name(),
                             robot.cable_count()
                         ),
                     );

@@ -5,7 +5,6 @@ pub mod cable;
 pub mod control;
 pub mod dynamics;
 pub mod error;
-pub mod experiment;
 pub mod ik;
 pub mod kinematics;
 pub mod model;
@@ -16,6 +15,7 @@ pub mod stream;
 pub mod surrogate;
 pub mod tension;
 pub mod trajectory;
+pub mod vocab;
 pub mod workspace;
 
 pub use error::{ModelError, PoseError, TrajectoryError};

@@ -21,41 +21,23 @@
 //! the wanted branch, and, for the slack root, a bracketing search along `L0` on the
 //! given-length solve (`τ(L0) − τ` changes sign once past the taut root).
 
-use serde::Serialize;
-
 use super::catenary;
 use super::dogleg;
 use super::elastic_catenary::end_point_jacobian;
 use super::trda::{self, TensionSystem};
 use super::{CableSolution, CableSolver, CableState, CableStatus};
 
-/// Which root of the given-tension problem (module docs). Serialises as its name.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum CatenaryBranch {
-    /// The shorter cable, on the falling side of `τ(L0)`.
-    Taut,
-    /// The longer cable, on the rising side of `τ(L0)` (past the tension minimum).
-    Slack,
+crate::named_enum! {
+    /// Which root of the given-tension problem (module docs). Serialises as its name.
+    pub enum CatenaryBranch: "catenary branch" {
+        /// The shorter cable, on the falling side of `τ(L0)`.
+        Taut = "taut",
+        /// The longer cable, on the rising side of `τ(L0)` (past the tension minimum).
+        Slack = "slack",
+    }
 }
 
 impl CatenaryBranch {
-    /// Both branches.
-    pub const ALL: [CatenaryBranch; 2] = [CatenaryBranch::Taut, CatenaryBranch::Slack];
-
-    /// `taut` or `slack`.
-    pub fn name(self) -> &'static str {
-        match self {
-            CatenaryBranch::Taut => "taut",
-            CatenaryBranch::Slack => "slack",
-        }
-    }
-
-    /// Parses `taut` or `slack`.
-    pub fn from_name(s: &str) -> Option<CatenaryBranch> {
-        CatenaryBranch::ALL.into_iter().find(|b| b.name() == s)
-    }
-
     /// The other branch.
     pub fn other(self) -> CatenaryBranch {
         match self {

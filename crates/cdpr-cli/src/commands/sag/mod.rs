@@ -111,7 +111,7 @@ fn positive(flag: &str, v: f64) -> Result<f64, CliError> {
 }
 
 fn material(a: &SagArgs) -> Result<Material, CliError> {
-    Material::from_name(&a.material).ok_or_else(|| {
+    a.material.parse::<Material>().ok().ok_or_else(|| {
         usage(format!(
             "--material: unknown material `{}` (expected steel or dyneema)",
             a.material
@@ -141,18 +141,19 @@ fn source(a: &SagArgs, model: CableModel, has_diameter_column: bool) -> Result<S
     let g = positive("--gravity-m-s2", a.gravity_m_s2)?;
     if let Some(r) = &a.robot {
         let robot = cdpr::model::load_robot(r)?;
-        let c = robot.cables.get(a.cable_index).ok_or_else(|| {
+        let c = robot.cables().get(a.cable_index).ok_or_else(|| {
             usage(format!(
                 "--cable-index: robot {} has {} cables, got index {}",
-                robot.name,
+                robot.name(),
                 robot.cable_count(),
                 a.cable_index
             ))
         })?;
-        let params = CableParams::from_properties(&c.props, &robot.gravity_m_s2);
+        let params = CableParams::from_properties(&c.props, robot.gravity_m_s2());
         let whose = format!(
             "cable {} of robot {} (no Young's modulus)",
-            a.cable_index, robot.name
+            a.cable_index,
+            robot.name()
         );
         needs_stiffness(model, &params, &whose)?;
         return Ok(Source::Fixed(params));
@@ -226,18 +227,16 @@ fn solve(
 
 /// Runs `cdpr sag`.
 pub fn run(a: &SagArgs) -> Result<(), CliError> {
-    let model = CableModel::from_name(&a.model).ok_or_else(|| {
+    let model = a.model.parse::<CableModel>().ok().ok_or_else(|| {
         usage(format!(
             "--model: unknown cable model `{}` (expected straight, elastic, catenary or elastic-catenary)",
             a.model
         ))
     })?;
-    let branch = CatenaryBranch::from_name(&a.branch).ok_or_else(|| {
-        usage(format!(
-            "--branch: unknown branch `{}` (expected taut or slack)",
-            a.branch
-        ))
-    })?;
+    let branch = a
+        .branch
+        .parse::<CatenaryBranch>()
+        .map_err(|e| usage(format!("--branch: {e}")))?;
     let Some(path) = &a.input else {
         let x = a.horizontal_m.unwrap_or(f64::NAN);
         let z = a.vertical_m.unwrap_or(f64::NAN);

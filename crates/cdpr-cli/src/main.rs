@@ -32,6 +32,8 @@ enum Command {
     Robots,
     /// Print a robot model as TOML (loads back to the same robot).
     Show(commands::show::ShowArgs),
+    /// Convert a model from another tool (CASPR) to a robot TOML.
+    Import(commands::import::ImportArgs),
     /// Inverse kinematics: cable lengths, tensions and sag for poses.
     Ik(commands::ik::IkArgs),
     /// Forward kinematics: the pose for given cable lengths.
@@ -64,6 +66,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Robots => commands::robots::run(),
         Command::Show(a) => commands::show::run(&a),
+        Command::Import(a) => commands::import::run(&a),
         Command::Ik(a) => commands::ik::run(&a),
         Command::Fk(a) => commands::fk::run(&a),
         Command::Tension(a) => commands::tension::run(&a),

@@ -5,6 +5,7 @@ pub mod eval;
 pub mod experiment;
 pub mod fk;
 pub mod ik;
+pub mod import;
 pub mod path;
 pub mod predict;
 pub mod robots;

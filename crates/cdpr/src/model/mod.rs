@@ -2,6 +2,7 @@
 //! [`Robot`] every algorithm takes. See SPEC §2.
 
 mod builtin;
+pub mod import;
 mod material;
 pub(crate) mod motion;
 mod robot;

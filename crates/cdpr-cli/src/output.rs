@@ -141,13 +141,22 @@ pub fn render<R: Report>(
 /// A float for CSV: the shortest representation that round-trips (scientific notation for
 /// very small or large magnitudes); empty for NaN.
 pub fn num(v: f64) -> String {
-    if v.is_nan() {
-        String::new()
+    let mut b = Vec::new();
+    write_num(&mut b, v);
+    String::from_utf8(b).expect("numbers are ASCII")
+}
+
+/// Appends [`num`]'s text of `v` to `buf` (no `String` per number).
+pub fn write_num(buf: &mut Vec<u8>, v: f64) {
+    use std::io::Write;
+    // Writing into a Vec cannot fail.
+    let _ = if v.is_nan() {
+        Ok(())
     } else if v != 0.0 && (v.abs() < 1e-5 || v.abs() >= 1e15) {
-        format!("{v:e}")
+        write!(buf, "{v:e}")
     } else {
-        format!("{v}")
-    }
+        write!(buf, "{v}")
+    };
 }
 
 /// Serialises NaN as JSON `null` (serde_json does that already); kept for symmetry.

@@ -311,6 +311,7 @@ pub fn run(a: &SagArgs) -> Result<(), CliError> {
                     buf.extend_from_slice(if index == 0 { b"[\n" } else { b",\n" });
                     report.write_json(buf);
                 }
+                Format::Csv => report.write_csv(index, buf),
                 _ => buf.extend_from_slice(render(format, false, &report, index)?.as_bytes()),
             }
             Ok(())

@@ -6,7 +6,7 @@ use serde::Serialize;
 use cdpr::cable::{CableModel, CableSolution, CableSolver, CableStatus, ZERO_TENSION_REASON};
 use cdpr::ik::CableReport;
 
-use crate::output::{num, Report};
+use crate::output::{num, write_num, Report};
 
 /// One cable's result: inputs, status, `H_n`, `V_n`, the SPEC §1 keys, the solver's
 /// iterations, and which root it is (`branch`, `other_branch_exists`). A row whose status is
@@ -195,6 +195,40 @@ impl SagReport {
     }
 }
 
+impl SagReport {
+    /// Appends this row's CSV line (the header first for row 0): the text of
+    /// [`Report::csv_header`] and [`Report::csv_rows`], without a `String` per field.
+    pub(super) fn write_csv(&self, row: usize, buf: &mut Vec<u8>) {
+        if row == 0 {
+            buf.extend_from_slice(self.csv_header().join(",").as_bytes());
+            buf.push(b'\n');
+        }
+        buf.extend_from_slice(itoa::Buffer::new().format(row).as_bytes());
+        for text in [self.status, self.model] {
+            buf.push(b',');
+            buf.extend_from_slice(text.as_bytes());
+        }
+        let numbers = [self.horizontal_m, self.vertical_m];
+        for v in numbers.into_iter().chain(self.solved()) {
+            buf.push(b',');
+            write_num(buf, v);
+        }
+        buf.push(b',');
+        buf.extend_from_slice(itoa::Buffer::new().format(self.iterations).as_bytes());
+        buf.push(b',');
+        buf.extend_from_slice(self.branch.unwrap_or("").as_bytes());
+        buf.extend_from_slice(match self.other_branch_exists {
+            Some(true) => b",true,",
+            Some(false) => b",false,",
+            None => b",,",
+        });
+        if let Some(m) = &self.message {
+            buf.extend_from_slice(m.replace(',', ";").as_bytes());
+        }
+        buf.push(b'\n');
+    }
+}
+
 impl Report for SagReport {
     fn csv_header(&self) -> Vec<String> {
         let head = [
@@ -273,7 +307,7 @@ mod tests {
     use cdpr::cable::{CableParams, CatenaryBranch};
 
     #[test]
-    fn write_json_matches_serde_json() {
+    fn write_json_and_csv_match_the_generic_writers() {
         let p = CableParams::steel(0.005, 9.81);
         let mut reports = vec![SagReport::error(
             CableModel::Catenary,
@@ -306,13 +340,17 @@ mod tests {
         }
         assert!(reports.iter().any(|r| r.branch == Some("slack")));
         assert!(reports.iter().any(|r| r.status == "infeasible"));
-        for r in &reports {
+        for (row, r) in reports.iter().enumerate() {
             let mut b = Vec::new();
             r.write_json(&mut b);
             assert_eq!(
                 String::from_utf8(b).unwrap(),
                 serde_json::to_string(r).unwrap()
             );
+            let mut b = Vec::new();
+            r.write_csv(row, &mut b);
+            let text = crate::output::render(crate::args::Format::Csv, false, r, row).unwrap();
+            assert_eq!(String::from_utf8(b).unwrap(), text);
         }
     }
 }

@@ -8,7 +8,7 @@
 //! every tension method and cable model, decoupled and coupled.
 
 use cdpr::cable::{CableModel, CableParams, CableSolver, CableStatus, TensionBatch};
-use cdpr::ik::{IkSettings, IkSolver, IkStatus};
+use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
 use cdpr::sag::Coupling;
 use cdpr::tension::{TensionMethod, TensionReference, TensionSettings, TensionStatus};
 use cdpr::{Pose, Robot, RobotSpec};
@@ -100,13 +100,13 @@ fn check_robot(robot: &Robot, poses: &[Pose]) -> (usize, usize) {
                 if coupling == Coupling::Coupled && !cable.is_heavy() {
                     continue;
                 }
-                let settings = IkSettings {
+                let settings = PipelineSettings {
                     tension: tension.clone(),
                     cable,
                     coupling,
-                    ..IkSettings::default()
+                    ..PipelineSettings::default()
                 };
-                let mut ik = IkSolver::new(robot, settings);
+                let mut ik = Pipeline::new(robot, settings);
                 for pose in poses {
                     let r = ik.solve(robot, &pose.to_array());
                     let what = format!(
@@ -189,29 +189,29 @@ fn hand_made_robot_with_zero_minimum_tension() {
     assert!(zero > 40, "{zero} poses with a cable at 0 N");
     assert!(ok > 200, "{ok} ok poses");
     // The pose: dsa + straight was `infeasible` with `invalid_input`.
-    let settings = IkSettings {
+    let settings = PipelineSettings {
         tension: TensionSettings {
             method: TensionMethod::Dsa,
             reference: TensionReference::Min,
         },
-        ..IkSettings::default()
+        ..PipelineSettings::default()
     };
-    let r = IkSolver::new(&robot, settings).solve(&robot, &[0.3, 0.2, 1.2, 0.0, 0.0, 0.0]);
+    let r = Pipeline::new(&robot, settings).solve(&robot, &[0.3, 0.2, 1.2, 0.0, 0.0, 0.0]);
     assert_eq!(r.status, IkStatus::Ok, "{:?}", r.message);
     assert!(r.cables.iter().any(|c| c.tension_n == 0.0));
     // A surrogate is a sagging model too.
     let icspa = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/icspa.json");
     let surrogate = cdpr::surrogate::SagPredictor::load(icspa).unwrap();
-    let settings = IkSettings {
+    let settings = PipelineSettings {
         tension: TensionSettings {
             method: TensionMethod::Dsa,
             reference: TensionReference::Min,
         },
         cable: CableModel::Catenary,
         surrogate: Some(std::sync::Arc::new(surrogate)),
-        ..IkSettings::default()
+        ..PipelineSettings::default()
     };
-    let r = IkSolver::new(&robot, settings).solve(&robot, &[0.3, 0.2, 1.2, 0.0, 0.0, 0.0]);
+    let r = Pipeline::new(&robot, settings).solve(&robot, &[0.3, 0.2, 1.2, 0.0, 0.0, 0.0]);
     assert_eq!(r.status, IkStatus::Infeasible);
     let msg = r.message.unwrap();
     assert!(msg.starts_with("cable 6: icspa model: "), "{msg}");

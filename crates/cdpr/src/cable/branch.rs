@@ -181,7 +181,7 @@ impl CableSolver {
 fn polish(solver: &CableSolver, sys: &TensionSystem, start: CableState) -> Option<CableSolution> {
     let settings = &solver.settings.dogleg;
     let y0 = sys.scale(&start);
-    let sol = dogleg::newton(sys, y0, settings, trda::NEWTON_STEPS)
+    let sol = dogleg::newton(sys, y0, settings, settings.newton_steps)
         .filter(|s| trda::physical(&sys.unscale(&s.x)))
         .unwrap_or_else(|| dogleg::solve(sys, y0, settings));
     let st = sys.unscale(&sol.x);

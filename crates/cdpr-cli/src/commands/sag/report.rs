@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 use cdpr::cable::{CableModel, CableSolution, CableSolver, CableStatus, ZERO_TENSION_REASON};
-use cdpr::ik::CableReport;
+use cdpr::pipeline::CableReport;
 
 use crate::output::{num, write_num, Report};
 

@@ -3,6 +3,19 @@
 //! non-finite floats as `null`, strings escaped by serde_json itself when they need it),
 //! without the serializer machinery or a `String` per row.
 
+/// The JSON keys (each with its leading comma) of a cable's numbers, in the order of
+/// `cdpr::pipeline::CableReport::FIELDS` (tested).
+pub const CABLE_KEYS: [&[u8]; 8] = [
+    b",\"chord_m\":",
+    b",\"length_m\":",
+    b",\"arc_length_m\":",
+    b",\"sag_correction_m\":",
+    b",\"elongation_m\":",
+    b",\"max_deflection_m\":",
+    b",\"tension_n\":",
+    b",\"tension_anchor_n\":",
+];
+
 /// Appends `v` as serde_json writes an `f64`.
 #[inline]
 pub fn f64(buf: &mut Vec<u8>, v: f64) {
@@ -92,6 +105,16 @@ pub fn str(buf: &mut Vec<u8>, s: &str) {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn cable_keys_are_the_report_fields() {
+        for (k, f) in super::CABLE_KEYS
+            .iter()
+            .zip(cdpr::pipeline::CableReport::FIELDS)
+        {
+            assert_eq!(*k, format!(",\"{f}\":").as_bytes());
+        }
+    }
+
     #[test]
     fn same_bytes_as_serde_json() {
         let floats = [

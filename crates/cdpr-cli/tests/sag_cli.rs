@@ -10,6 +10,20 @@ fn cdpr(args: &[&str]) -> Output {
         .expect("run cdpr")
 }
 
+/// The numbers of a `sag` row after its inputs.
+const KEYS: [&str; 10] = [
+    "H_n",
+    "V_n",
+    "chord_m",
+    "length_m",
+    "arc_length_m",
+    "sag_correction_m",
+    "elongation_m",
+    "max_deflection_m",
+    "tension_n",
+    "tension_anchor_n",
+];
+
 fn json(o: &Output) -> serde_json::Value {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     serde_json::from_slice(&o.stdout).unwrap()
@@ -42,18 +56,7 @@ fn sag_one_cable_has_every_key() {
         "json",
     ]));
     assert_eq!(v["status"], "ok");
-    for k in [
-        "H_n",
-        "V_n",
-        "chord_m",
-        "length_m",
-        "arc_length_m",
-        "sag_correction_m",
-        "elongation_m",
-        "max_deflection_m",
-        "tension_n",
-        "tension_anchor_n",
-    ] {
+    for k in KEYS {
         assert!(v[k].is_number(), "{k}: {v}");
     }
     let h = v["H_n"].as_f64().unwrap();
@@ -267,6 +270,28 @@ fn ik_bad_coupling_exits_2() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("--coupling"));
 }
 
+/// `cdpr sag --input FILE --diameter-m 0.005 EXTRA…`.
+fn sag_file(path: &std::path::Path, extra: &[&str]) -> Output {
+    let mut args = vec![
+        "sag",
+        "--input",
+        path.to_str().unwrap(),
+        "--diameter-m",
+        "0.005",
+    ];
+    args.extend_from_slice(extra);
+    cdpr(&args)
+}
+
+/// The JSON lines of an output.
+fn json_lines(o: &Output) -> Vec<serde_json::Value> {
+    String::from_utf8(o.stdout.clone())
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect()
+}
+
 fn sag_json(extra: &[&str]) -> serde_json::Value {
     let mut args = vec!["sag", "--diameter-m", "0.005", "--format", "json"];
     args.extend_from_slice(extra);
@@ -332,18 +357,7 @@ fn sag_rows_that_are_not_ok_carry_no_numbers() {
         "not-ok.csv",
         "horizontal_m,vertical_m,tension_n\n10,0,0.5\n4,-2,0\n4,-2,150\n",
     );
-    let o = cdpr(&[
-        "sag",
-        "--input",
-        p.to_str().unwrap(),
-        "--diameter-m",
-        "0.005",
-    ]);
-    let text = String::from_utf8(o.stdout.clone()).unwrap();
-    let rows: Vec<serde_json::Value> = text
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
+    let rows = json_lines(&sag_file(&p, &[]));
     assert_eq!(rows[0]["status"], "infeasible");
     assert_eq!(rows[1]["status"], "infeasible");
     assert!(rows[1]["message"]
@@ -351,36 +365,15 @@ fn sag_rows_that_are_not_ok_carry_no_numbers() {
         .unwrap()
         .contains("sagging models need tension_min_n > 0"));
     for r in &rows[..2] {
-        for k in [
-            "H_n",
-            "V_n",
-            "chord_m",
-            "length_m",
-            "arc_length_m",
-            "sag_correction_m",
-            "elongation_m",
-            "max_deflection_m",
-            "tension_n",
-            "tension_anchor_n",
-            "branch",
-            "other_branch_exists",
-        ] {
+        let solved = KEYS.iter().chain(&["branch", "other_branch_exists"]);
+        for k in solved {
             assert!(r[k].is_null(), "{k}: {r}");
         }
         assert!(r["horizontal_m"].is_number() && r["vertical_m"].is_number());
     }
     assert_eq!(rows[2]["status"], "ok");
     // CSV: empty fields.
-    let o = cdpr(&[
-        "sag",
-        "--input",
-        p.to_str().unwrap(),
-        "--diameter-m",
-        "0.005",
-        "--format",
-        "csv",
-    ]);
-    let text = String::from_utf8(o.stdout).unwrap();
+    let text = String::from_utf8(sag_file(&p, &["--format", "csv"]).stdout).unwrap();
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert!(header.contains(&"branch") && header.contains(&"other_branch_exists"));
@@ -395,18 +388,7 @@ fn sag_length_column_and_header_checks() {
         "lengths.csv",
         "horizontal_m,vertical_m,length_m\n4,-2,4.5\n4,-2,4.0\n",
     );
-    let o = cdpr(&[
-        "sag",
-        "--input",
-        p.to_str().unwrap(),
-        "--diameter-m",
-        "0.005",
-    ]);
-    let rows: Vec<serde_json::Value> = String::from_utf8(o.stdout)
-        .unwrap()
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
+    let rows = json_lines(&sag_file(&p, &[]));
     assert_eq!(rows[0]["status"], "ok");
     assert_eq!(rows[0]["length_m"], 4.5);
     // An inextensible cable shorter than its chord (√20 m) cannot reach.
@@ -416,19 +398,10 @@ fn sag_length_column_and_header_checks() {
         "horizontal_m,vertical_m,tension_n,length_m\n4,-2,100,4.5\n",
     );
     let neither = temp_file("neither.csv", "horizontal_m,vertical_m\n4,-2\n");
-    for (f, extra) in [(&both, None), (&neither, None), (&p, Some("slack"))] {
-        let mut args = vec![
-            "sag",
-            "--input",
-            f.to_str().unwrap(),
-            "--diameter-m",
-            "0.005",
-        ];
-        if let Some(b) = extra {
-            args.extend(["--branch", b]);
-        }
-        let o = cdpr(&args);
-        assert_eq!(o.status.code(), Some(2), "{args:?}");
+    let slack: &[&str] = &["--branch", "slack"];
+    for (f, extra) in [(&both, &[][..]), (&neither, &[]), (&p, slack)] {
+        let o = sag_file(f, extra);
+        assert_eq!(o.status.code(), Some(2), "{f:?} {extra:?}");
         assert!(String::from_utf8_lossy(&o.stderr).contains(f.to_str().unwrap()));
     }
 }

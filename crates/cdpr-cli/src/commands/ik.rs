@@ -211,20 +211,7 @@ pub fn write_json(r: &IkReport, buf: &mut Vec<u8>) {
             b"{\"index\":"
         });
         int_json(buf, c.index);
-        keyed_f64s(
-            buf,
-            [
-                b",\"chord_m\":",
-                b",\"length_m\":",
-                b",\"arc_length_m\":",
-                b",\"sag_correction_m\":",
-                b",\"elongation_m\":",
-                b",\"max_deflection_m\":",
-                b",\"tension_n\":",
-                b",\"tension_anchor_n\":",
-            ],
-            c.values(),
-        );
+        keyed_f64s(buf, crate::json::CABLE_KEYS, c.values());
         buf.push(b'}');
     }
     buf.extend_from_slice(b"]}");

@@ -164,22 +164,9 @@ impl SagReport {
             [b",\"horizontal_m\":", b",\"vertical_m\":"],
             [self.horizontal_m, self.vertical_m],
         );
-        keyed_f64s(
-            buf,
-            [
-                b",\"H_n\":",
-                b",\"V_n\":",
-                b",\"chord_m\":",
-                b",\"length_m\":",
-                b",\"arc_length_m\":",
-                b",\"sag_correction_m\":",
-                b",\"elongation_m\":",
-                b",\"max_deflection_m\":",
-                b",\"tension_n\":",
-                b",\"tension_anchor_n\":",
-            ],
-            self.solved(),
-        );
+        let [h, v, cable @ ..] = self.solved();
+        keyed_f64s(buf, [b",\"H_n\":", b",\"V_n\":"], [h, v]);
+        keyed_f64s(buf, crate::json::CABLE_KEYS, cable);
         buf.extend_from_slice(b",\"iterations\":");
         int_json(buf, self.iterations);
         buf.extend_from_slice(b",\"branch\":");
@@ -282,19 +269,8 @@ impl Report for SagReport {
             };
             s.push_str(&format!("  branch {b} ({other})\n"));
         }
-        let rows = [
-            "H_n",
-            "V_n",
-            "chord_m",
-            "length_m",
-            "arc_length_m",
-            "sag_correction_m",
-            "elongation_m",
-            "max_deflection_m",
-            "tension_n",
-            "tension_anchor_n",
-        ];
-        for (k, v) in rows.into_iter().zip(self.solved()) {
+        let rows = ["H_n", "V_n"].into_iter().chain(CableReport::FIELDS);
+        for (k, v) in rows.zip(self.solved()) {
             s.push_str(&format!("  {k:<18} {v:.12}\n"));
         }
         s

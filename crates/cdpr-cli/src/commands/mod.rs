@@ -6,6 +6,7 @@ pub mod experiment;
 pub mod fk;
 pub mod ik;
 pub mod import;
+pub mod merge;
 pub mod path;
 pub mod predict;
 pub mod robots;

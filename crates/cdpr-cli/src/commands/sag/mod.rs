@@ -9,7 +9,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use cdpr::cable::{CableModel, CableParams, CableSolver, CatenaryBranch};
-use cdpr::Material;
+use cdpr::request::{self, opt, SagCable, SagCableOptions};
 
 use crate::args::Format;
 use crate::error::{usage, CliError};
@@ -88,7 +88,7 @@ pub struct SagArgs {
 /// How the cable parameters are found.
 enum Source {
     Fixed(CableParams),
-    ByDiameter(Material, f64),
+    PerRow(SagCable),
 }
 
 /// What is given besides the end point.
@@ -100,96 +100,43 @@ enum Given {
     Length,
 }
 
-fn positive(flag: &str, v: f64) -> Result<f64, CliError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        Err(usage(format!(
-            "{flag}: must be a finite positive number, got {v}"
-        )))
-    }
-}
-
-fn material(a: &SagArgs) -> Result<Material, CliError> {
-    a.material.parse::<Material>().ok().ok_or_else(|| {
-        usage(format!(
-            "--material: unknown material `{}` (expected steel or dyneema)",
-            a.material
-        ))
-    })
-}
-
-/// An elastic model needs a stiffness: without one it would silently compute zero stretch.
-fn needs_stiffness(model: CableModel, params: &CableParams, whose: &str) -> Result<(), CliError> {
-    if model.is_elastic() && params.axial_stiffness_n.is_none() {
-        return Err(usage(format!(
-            "--model {}: {whose} has no axial stiffness, so the stretch would be zero; give \
-             --axial-stiffness-n EA, --youngs-modulus-pa E with --diameter-m, or --diameter-m \
-             with a --material (or use --model {})",
-            model.name(),
-            if model.is_heavy() {
-                "catenary"
-            } else {
-                "straight"
-            }
-        )));
-    }
-    Ok(())
-}
-
 fn source(a: &SagArgs, model: CableModel, has_diameter_column: bool) -> Result<Source, CliError> {
-    let g = positive("--gravity-m-s2", a.gravity_m_s2)?;
     if let Some(r) = &a.robot {
+        request::positive(opt::GRAVITY_M_S2, a.gravity_m_s2)?;
         let robot = cdpr::model::load_robot(r)?;
-        let c = robot.cables().get(a.cable_index).ok_or_else(|| {
-            usage(format!(
-                "--cable-index: robot {} has {} cables, got index {}",
-                robot.name(),
-                robot.cable_count(),
-                a.cable_index
-            ))
-        })?;
+        let c = request::robot_cable(&robot, a.cable_index)?;
         let params = CableParams::from_properties(&c.props, robot.gravity_m_s2());
         let whose = format!(
             "cable {} of robot {} (no Young's modulus)",
             a.cable_index,
             robot.name()
         );
-        needs_stiffness(model, &params, &whose)?;
+        request::stiffness_for(model, &params, &whose)?;
         return Ok(Source::Fixed(params));
     }
-    if a.diameter_m.is_some() || a.linear_density_kg_per_m.is_some() {
-        let d = a
-            .diameter_m
-            .map(|d| positive("--diameter-m", d))
-            .transpose()?;
-        let mat = material(a)?;
-        let rho = match (a.linear_density_kg_per_m, d) {
-            (Some(rho), _) => positive("--linear-density-kg-per-m", rho)?,
-            (None, Some(d)) => mat.linear_density_kg_per_m(d),
-            (None, None) => return Err(usage("give --diameter-m or --linear-density-kg-per-m")),
-        };
-        let area = d.map(|d| std::f64::consts::PI * d * d / 4.0);
-        let ea = match (a.axial_stiffness_n, a.youngs_modulus_pa, area) {
-            (Some(ea), _, _) => Some(positive("--axial-stiffness-n", ea)?),
-            (None, Some(e), Some(area)) => Some(positive("--youngs-modulus-pa", e)? * area),
-            // A diameter with a material: the material's modulus.
-            (None, None, Some(area)) if a.linear_density_kg_per_m.is_none() => {
-                Some(mat.youngs_modulus_pa() * area)
+    let options = SagCableOptions {
+        diameter_m: a.diameter_m,
+        material: &a.material,
+        linear_density_kg_per_m: a.linear_density_kg_per_m,
+        youngs_modulus_pa: a.youngs_modulus_pa,
+        axial_stiffness_n: a.axial_stiffness_n,
+        gravity_m_s2: a.gravity_m_s2,
+    };
+    match options.resolve(has_diameter_column)? {
+        Some(c) => match c.fixed() {
+            Some(params) => {
+                let whose = "a cable given by --linear-density-kg-per-m";
+                request::stiffness_for(model, &params, whose)?;
+                Ok(Source::Fixed(params))
             }
-            _ => None,
-        };
-        let params = CableParams::new(rho * g, ea);
-        needs_stiffness(model, &params, "a cable given by --linear-density-kg-per-m")?;
-        return Ok(Source::Fixed(params));
+            // Per-row diameters take the material's modulus: always a stiffness.
+            None => Ok(Source::PerRow(c)),
+        },
+        None => Err(usage(
+            "give the cable: --robot R [--cable-index i], --diameter-m D [--material M], \
+             --linear-density-kg-per-m P, or a diameter_m column in --input",
+        )),
     }
-    if has_diameter_column {
-        return Ok(Source::ByDiameter(material(a)?, g));
-    }
-    Err(usage(
-        "give the cable: --robot R [--cable-index i], --diameter-m D [--material M], \
-         --linear-density-kg-per-m P, or a diameter_m column in --input",
-    ))
 }
 
 /// One cable: end point `(x, z)` and the tension or length `q`.
@@ -227,12 +174,7 @@ fn solve(
 
 /// Runs `cdpr sag`.
 pub fn run(a: &SagArgs) -> Result<(), CliError> {
-    let model = a.model.parse::<CableModel>().ok().ok_or_else(|| {
-        usage(format!(
-            "--model: unknown cable model `{}` (expected straight, elastic, catenary or elastic-catenary)",
-            a.model
-        ))
-    })?;
+    let model = request::sag_model(&a.model)?;
     let branch = a
         .branch
         .parse::<CatenaryBranch>()
@@ -287,14 +229,9 @@ pub fn run(a: &SagArgs) -> Result<(), CliError> {
             let report = match &row.values {
                 Err(m) => SagReport::error(model, m.clone()),
                 Ok(v) => {
-                    let params = match (&src, v[4]) {
-                        (Source::ByDiameter(mat, g), d) if d.is_finite() && d > 0.0 => {
-                            Ok(CableParams::of_material(*mat, d, *g))
-                        }
-                        (Source::ByDiameter(..), d) => {
-                            Err(format!("column `diameter_m`: must be positive, got {d}"))
-                        }
-                        (Source::Fixed(p), _) => Ok(*p),
+                    let params = match &src {
+                        Source::PerRow(c) => c.params(v[4]),
+                        Source::Fixed(p) => Ok(*p),
                     };
                     match params {
                         Ok(p) => solve(model, p, v[0], v[1], v[column], given),

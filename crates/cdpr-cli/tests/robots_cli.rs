@@ -199,11 +199,13 @@ fn pipeline_cases() -> Vec<(String, Vec<[f64; 6]>)> {
         [0.4, -0.3, 1.2, 0.02, -0.01, 0.03],
         [-0.5, 0.5, 0.8, 0.0, 0.0, 0.05],
     ];
-    // IPAnema 1 as imported (force_min 0) and with --tension-min-n 10.
-    let raised = temp_file(
-        "ipanema1-10.toml",
-        &stdout(&import("ipanema1", "IPAnema_1", &["--tension-min-n", "10"])),
-    );
+    // IPAnema 1 as imported (force_min 0) and with --tension-min-n 10 (written once: the
+    // tests run in parallel).
+    static RAISED: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    let raised = RAISED.get_or_init(|| {
+        let text = stdout(&import("ipanema1", "IPAnema_1", &["--tension-min-n", "10"]));
+        temp_file("ipanema1-10.toml", &text)
+    });
     vec![
         (example("cogiro"), cogiro),
         (example("ipanema1"), ipanema.clone()),

@@ -47,6 +47,13 @@ pub trait SagModel: Debug + Send + Sync {
     /// A fresh scratch for [`SagModel::solve`].
     fn scratch(&self) -> SagScratch;
 
+    /// Whether cable `i` can carry `τ = 0` at the platform end (SPEC §7.1): a massless cable
+    /// can (slack, as long as its chord); a sagging one cannot hang at 0 N
+    /// ([`super::ZERO_TENSION_REASON`]). Default `false`, the sagging case (surrogates).
+    fn holds_zero_tension(&self, _cable: usize) -> bool {
+        false
+    }
+
     /// Fills `out[i]` with cable `i`'s solution for `inputs`. With `warm`, `out` holds the
     /// previous pose's solutions and a model may start from them (faster along a
     /// trajectory; the result is the same to round-off). Returns `Some(in_domain)` for a
@@ -135,6 +142,12 @@ impl SagModel for ExactSag {
 
     fn scratch(&self) -> SagScratch {
         Box::new(ExactScratch::default())
+    }
+
+    fn holds_zero_tension(&self, cable: usize) -> bool {
+        self.solvers
+            .get(cable)
+            .is_some_and(|s| s.holds_zero_tension())
     }
 
     fn solve(

@@ -168,7 +168,7 @@ impl DoglegSystem<2> for LengthSystem {
 }
 
 /// All sag quantities of a heavy cable with known `(H, V, L0)` and end point `(x, z)`.
-fn heavy_solution(
+pub(super) fn heavy_solution(
     solver: &CableSolver,
     status: CableStatus,
     st: CableState,
@@ -287,13 +287,13 @@ pub(crate) fn forward(solver: &CableSolver, h: f64, v: f64, l0: f64) -> CableSol
 }
 
 /// Scaled residual of the given-tension equations at a state.
-fn tension_residual(sys: &TensionSystem, st: &CableState) -> f64 {
+pub(super) fn tension_residual(sys: &TensionSystem, st: &CableState) -> f64 {
     sys.eval(&sys.scale(st)).map_or(f64::NAN, |(f, _)| {
         f.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
     })
 }
 
-fn map_status(s: DoglegStatus) -> CableStatus {
+pub(super) fn map_status(s: DoglegStatus) -> CableStatus {
     match s {
         DoglegStatus::Converged => CableStatus::Converged,
         DoglegStatus::MaxIterations => CableStatus::MaxIterations,
@@ -304,7 +304,7 @@ fn map_status(s: DoglegStatus) -> CableStatus {
 }
 
 /// Vertical cable with given tension: `V = ∓τ`, `L0` from the hanging/standing quadratic.
-fn vertical_tension(w: f64, c: f64, z: f64, tau: f64) -> Option<CableState> {
+pub(super) fn vertical_tension(w: f64, c: f64, z: f64, tau: f64) -> Option<CableState> {
     let b = 1.0 + c * tau;
     if z < 0.0 {
         // z = −L0 − c L0 (2τ + w L0)/2
@@ -361,7 +361,7 @@ fn vertical_length(w: f64, c: f64, z: f64, l0: f64) -> Result<CableState, CableS
 }
 
 /// A converged given-tension solution must be the physical one: `H ≥ 0`, `L0 > 0`.
-fn physical(st: &CableState) -> bool {
+pub(super) fn physical(st: &CableState) -> bool {
     st.h_n >= 0.0 && st.length_m > 0.0
 }
 
@@ -378,7 +378,7 @@ pub(crate) enum Start<'a> {
 }
 
 /// Inputs a given-tension solve accepts (else [`CableStatus::InvalidInput`]).
-fn valid_tension_input(solver: &CableSolver, x: f64, z: f64, tau: f64) -> bool {
+pub(super) fn valid_tension_input(solver: &CableSolver, x: f64, z: f64, tau: f64) -> bool {
     solver.params.is_valid() && valid_end(x, z) && tau.is_finite() && tau > 0.0
 }
 
@@ -400,7 +400,7 @@ fn moderate_sag(sys: &TensionSystem) -> bool {
 
 /// The solution at a converged, physical state `st` of `sys` (the last evaluation's
 /// integrals reused).
-fn converged(
+pub(super) fn converged(
     solver: &CableSolver,
     sys: &TensionSystem,
     st: CableState,
@@ -422,6 +422,9 @@ pub(crate) fn solve_tension(
     start: Start,
 ) -> CableSolution {
     let model = solver.model;
+    if tau == 0.0 && solver.params.is_valid() && valid_end(x, z) {
+        return zero_tension(solver, x, z);
+    }
     if !valid_tension_input(solver, x, z, tau) {
         return CableSolution::invalid(model, CableStatus::InvalidInput);
     }
@@ -642,7 +645,21 @@ impl TensionBatch {
     }
 }
 
-fn infeasible(solver: &CableSolver, x: f64, z: f64) -> CableSolution {
+/// Given tension `τ = 0` (SPEC §7.1, robots with `tension_min_n = 0`): a massless cable is
+/// at the edge of slack — straight, exactly as long as its chord, carrying nothing — which
+/// is a solution ([`CableStatus::Converged`], `H = V = 0`, `L0 = L_s`); a heavy cable cannot
+/// hang at 0 N at the platform end ([`CableStatus::Infeasible`], see
+/// [`super::ZERO_TENSION_REASON`]).
+fn zero_tension(solver: &CableSolver, x: f64, z: f64) -> CableSolution {
+    let (w, c) = solver.model.effective(&solver.params);
+    if w == 0.0 {
+        straight::solve_tension(solver.model, x, z, 0.0, c)
+    } else {
+        infeasible(solver, x, z)
+    }
+}
+
+pub(super) fn infeasible(solver: &CableSolver, x: f64, z: f64) -> CableSolution {
     let mut s = CableSolution::invalid(solver.model, CableStatus::Infeasible);
     s.x_m = x;
     s.z_m = z;

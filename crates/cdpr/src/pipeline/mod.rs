@@ -22,7 +22,7 @@ use nalgebra::{Vector3, Vector6};
 
 use crate::cable::{
     CableModel, CableParams, CablePlane, CableSolution, CableStatus, ExactSag, SagInputs, SagModel,
-    SagScratch,
+    SagScratch, ZERO_TENSION_REASON,
 };
 use crate::sag::{
     equilibrium_residual, CoupledProblem, CoupledSettings, CoupledSolver, CoupledStatus, Coupling,
@@ -218,6 +218,12 @@ impl Pipeline {
             }
         };
         let (mut status, mut message) = self.solve_tension();
+        if status == IkStatus::Ok {
+            if let Some(msg) = self.zero_tension() {
+                status = IkStatus::Infeasible;
+                message = Some(msg);
+            }
+        }
         let coupled = self.settings.is_coupled();
         let mut residual = self.solution.residual_n;
         if coupled {
@@ -341,6 +347,24 @@ impl Pipeline {
                 Some(format!("tension distribution: {}", self.solution.status)),
             )
         }
+    }
+
+    /// SPEC §7.1 (robots with `tension_min_n = 0`): a cable at exactly 0 N is fine for
+    /// straight and elastic cables (slack, as long as its chord); a sagging one (exact or
+    /// surrogate) cannot hang at 0 N. The message of the row for the first such cable, said
+    /// once here for the decoupled, coupled and surrogate paths alike.
+    fn zero_tension(&self) -> Option<String> {
+        let model: &dyn SagModel = match &self.settings.surrogate {
+            Some(s) => s.as_ref(),
+            None => &self.exact,
+        };
+        let tensions = &self.solution.tensions_n;
+        let i =
+            (0..tensions.len()).find(|&i| tensions[i] <= 0.0 && !model.holds_zero_tension(i))?;
+        Some(format!(
+            "cable {i}: {} model: {ZERO_TENSION_REASON}",
+            model.name()
+        ))
     }
 
     /// The coupled solve from the straight solution; `None` when it converged, else the

@@ -34,7 +34,7 @@ pub use ik::{
     IkOptions,
 };
 pub use numbers::{array, check_finite, parse_array, parse_list, positive};
-pub use sag::{material, robot_cable, sag_model, SagCable, SagCableOptions};
+pub use sag::{material, robot_cable, sag_model, stiffness_for, SagCable, SagCableOptions};
 pub use shard::shard;
 pub use workspace::{
     criterion_name, margin_name, method_name, workspace_cable_name, workspace_tension_name,

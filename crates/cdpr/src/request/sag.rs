@@ -45,6 +45,41 @@ pub fn robot_cable(robot: &Robot, index: usize) -> Result<&Cable, RequestError> 
     })
 }
 
+/// An elastic `model` needs a stiffness: a cable without one (`params.axial_stiffness_n`
+/// absent; `whose` names it in the message) would silently get zero stretch, so it is an
+/// error instead (issue #15: say so rather than compute an elastic model without elasticity).
+pub fn stiffness_for(
+    model: CableModel,
+    params: &CableParams,
+    whose: &str,
+) -> Result<(), RequestError> {
+    if !model.is_elastic() || params.axial_stiffness_n.is_some() {
+        return Ok(());
+    }
+    let instead = if model.is_heavy() {
+        "catenary"
+    } else {
+        "straight"
+    };
+    Err(RequestError::about(opt::MODEL)
+        .opt_value(opt::MODEL, model.name())
+        .text(format!(
+            ": {whose} has no axial stiffness, so the stretch would be zero; give "
+        ))
+        .opt(opt::AXIAL_STIFFNESS_N)
+        .text(", ")
+        .opt(opt::YOUNGS_MODULUS_PA)
+        .text(" with ")
+        .opt(opt::DIAMETER_M)
+        .text(", or ")
+        .opt(opt::DIAMETER_M)
+        .text(" with a ")
+        .opt(opt::MATERIAL)
+        .text(" (or use ")
+        .opt_value(opt::MODEL, instead)
+        .text(")"))
+}
+
 /// The cable options of `cdpr sag` / `cdpr.sag` (without a robot), as given.
 #[derive(Debug, Clone, Copy)]
 pub struct SagCableOptions<'a> {

@@ -88,8 +88,11 @@ impl SagModel for SagPredictor {
             let tau = inputs.tensions_n[i];
             let sag = s.sag[i];
             let ok = sag.is_finite() && tau.is_finite() && tau > 0.0;
+            // τ = 0 (SPEC §7.1): a sagging cable cannot hang at 0 N (the pipeline says so).
             c.status = if ok {
                 CableStatus::Converged
+            } else if tau == 0.0 {
+                CableStatus::Infeasible
             } else {
                 CableStatus::InvalidInput
             };

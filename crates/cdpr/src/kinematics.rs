@@ -4,6 +4,7 @@
 //! `[u_i ; (R b_i) × u_i]` restricted to the motion pattern's rows, and `J = −Aᵀ`.
 
 mod forward;
+pub mod pulley;
 
 pub use forward::{default_guess, forward_kinematics, FkSettings, FkSolution, FkStatus};
 

@@ -46,12 +46,14 @@ pub mod catenary;
 pub mod dogleg;
 pub mod elastic_catenary;
 pub mod plane;
+pub mod pulley;
 pub mod sensitivity;
 pub mod straight;
 mod trda;
 
 pub use dogleg::{DoglegSettings, DoglegSolution, DoglegStatus, DoglegSystem};
 pub use plane::CablePlane;
+pub use pulley::{PulleyCable, PulleySolution};
 pub use sensitivity::CableSensitivity;
 pub use trda::{LengthSystem, TensionBatch, TensionSystem};
 

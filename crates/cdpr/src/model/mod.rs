@@ -4,6 +4,7 @@
 mod builtin;
 mod material;
 pub(crate) mod motion;
+mod pulley;
 mod robot;
 mod spec;
 mod validate;
@@ -12,6 +13,7 @@ mod winch;
 pub use builtin::{builtin, builtin_names, load_robot};
 pub use material::Material;
 pub use motion::Motion;
+pub use pulley::Pulley;
 pub use robot::{Cable, CableProperties, Platform, Robot};
-pub use spec::{CableDefaultsSpec, CableSpec, PlatformSpec, RobotSpec, WinchSpec};
+pub use spec::{CableDefaultsSpec, CableSpec, PlatformSpec, PulleySpec, RobotSpec, WinchSpec};
 pub use winch::Winch;

@@ -2,7 +2,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::{Material, Motion, RobotSpec, Winch};
+use super::{Material, Motion, Pulley, RobotSpec, Winch};
 use crate::ModelError;
 
 /// Resolved physical properties of one cable.
@@ -48,6 +48,9 @@ pub struct Cable {
     pub attachment_m: Vector3<f64>,
     /// Physical properties.
     pub props: CableProperties,
+    /// The guide pulley at the anchor, if any (SPEC §7.3; `anchor_m` is then its entry
+    /// point `A`).
+    pub pulley: Option<Pulley>,
 }
 
 /// The rigid moving platform.
@@ -114,6 +117,11 @@ impl Robot {
     /// Per-cable minimum tensions, N.
     pub fn tension_min_n(&self) -> Vec<f64> {
         self.cables.iter().map(|c| c.props.tension_min_n).collect()
+    }
+
+    /// Whether some cable runs over a guide pulley.
+    pub fn has_pulleys(&self) -> bool {
+        self.cables.iter().any(|c| c.pulley.is_some())
     }
 
     /// Per-cable maximum tensions, N.

@@ -109,6 +109,21 @@ pub struct CableDefaultsSpec {
     /// Maximum tension, N.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tension_max_n: Option<f64>,
+    /// A guiding pulley at every anchor (SPEC §7.3); a cable's own `pulley` replaces it whole.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pulley: Option<PulleySpec>,
+}
+
+/// `pulley = { radius_m, axis }`: a swivelling guide pulley at the anchor (SPEC §7.3). With a
+/// pulley, `anchor_m` is the entry point `A`, on the swivel axis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PulleySpec {
+    /// Pulley radius `r` (to the cable's centre line), m (> 0).
+    pub radius_m: f64,
+    /// Direction `e` in which the cable runs along the swivel axis *into* the pulley (from
+    /// the winch), in B; any non-zero length (normalised on loading).
+    pub axis: [f64; 3],
 }
 
 /// One `[[cables]]` entry.
@@ -137,6 +152,9 @@ pub struct CableSpec {
     /// Override of `[cable].tension_max_n`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tension_max_n: Option<f64>,
+    /// Override of `[cable].pulley` (SPEC §7.3).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pulley: Option<PulleySpec>,
 }
 
 impl CableSpec {
@@ -149,6 +167,7 @@ impl CableSpec {
             youngs_modulus_pa: self.youngs_modulus_pa,
             tension_min_n: self.tension_min_n,
             tension_max_n: self.tension_max_n,
+            pulley: self.pulley,
         }
     }
 }
@@ -165,6 +184,7 @@ impl CableDefaultsSpec {
             youngs_modulus_pa: over.youngs_modulus_pa.or(self.youngs_modulus_pa),
             tension_min_n: over.tension_min_n.or(self.tension_min_n),
             tension_max_n: over.tension_max_n.or(self.tension_max_n),
+            pulley: over.pulley.or(self.pulley),
         }
     }
 }

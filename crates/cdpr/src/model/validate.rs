@@ -3,7 +3,8 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::{
-    Cable, CableDefaultsSpec, CableProperties, Material, Motion, Platform, Robot, RobotSpec,
+    Cable, CableDefaultsSpec, CableProperties, Material, Motion, Platform, Pulley, PulleySpec,
+    Robot, RobotSpec,
 };
 use crate::ModelError;
 
@@ -83,11 +84,17 @@ pub(super) fn validate(spec: RobotSpec, file: &str) -> Result<Robot, ModelError>
                 "coincides with the anchor (a zero-length cable at the home pose)",
             ));
         }
-        let props = resolve_props(&cx, i, &spec.cable.merged(&c.overrides()))?;
+        let merged = spec.cable.merged(&c.overrides());
+        let props = resolve_props(&cx, i, &merged)?;
+        let pulley = match &merged.pulley {
+            None => None,
+            Some(p) => Some(resolve_pulley(&cx, i, p, &anchor, &attachment)?),
+        };
         cables.push(Cable {
             anchor_m: anchor,
             attachment_m: attachment,
             props,
+            pulley,
         });
     }
     let winch = match &spec.winch {
@@ -129,6 +136,34 @@ fn validate_platform(cx: &Ctx, spec: &RobotSpec) -> Result<Platform, ModelError>
         com_m: Vector3::from(p.com_m),
         inertia_kg_m2: inertia,
     })
+}
+
+/// A cable's pulley: radius > 0, a non-zero finite axis, and the platform point at the home
+/// pose outside the pulley (the cable must be able to leave it towards the platform).
+fn resolve_pulley(
+    cx: &Ctx,
+    i: usize,
+    p: &PulleySpec,
+    anchor: &Vector3<f64>,
+    attachment: &Vector3<f64>,
+) -> Result<Pulley, ModelError> {
+    let field = |k: &str| format!("cables[{i}].pulley.{k}");
+    cx.positive(&field("radius_m"), p.radius_m)?;
+    cx.finite(&field("axis"), &p.axis)?;
+    let pulley = Pulley::new(p.radius_m, Vector3::from(p.axis))
+        .ok_or_else(|| cx.err(field("axis"), "must be a non-zero direction"))?;
+    let d = pulley.centre_distance(anchor, attachment);
+    if d <= p.radius_m {
+        return Err(cx.err(
+            format!("cables[{i}].pulley"),
+            format!(
+                "cable {i}: the platform point at the home pose is inside the pulley (distance \
+                 {d} m from its centre, radius {} m)",
+                p.radius_m
+            ),
+        ));
+    }
+    Ok(pulley)
 }
 
 fn resolve_props(cx: &Ctx, i: usize, s: &CableDefaultsSpec) -> Result<CableProperties, ModelError> {

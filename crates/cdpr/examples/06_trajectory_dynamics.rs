@@ -73,13 +73,13 @@ fn main() {
     let mut id =
         InverseDynamics::new(&robot, InverseDynamicsSettings::default()).expect("valid settings");
     let report = id.solve(&robot, &fine, &mut StraightLength);
-    let winch = robot.winch;
+    let winch = robot.winch();
     let mut states = vec![WinchState::at_rest(0.0); robot.cable_count()];
     let (mut worst, mut peak_torque) = (0.0f64, 0.0f64);
     for node in &report.nodes {
         for (i, s) in states.iter_mut().enumerate() {
             let tau = node.tensions_n[i];
-            let out = s.step(&winch, &node.winch_reference(i), tau, tau, period);
+            let out = s.step(winch, &node.winch_reference(i), tau, tau, period);
             worst = worst.max(winch.paid_out_m(out.error_rad.abs()));
             peak_torque = peak_torque.max(out.torque_n_m.abs());
         }

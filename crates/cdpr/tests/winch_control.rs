@@ -239,7 +239,7 @@ fn winches_track_the_inverse_dynamics_references_of_a_circle() {
         .unwrap()
         .solve(&robot, &traj, &mut StraightLength);
     assert_eq!(report.failed_nodes, 0);
-    let w = robot.winch;
+    let w = robot.winch();
     let mut winches = [WinchState::at_rest(0.0); 8];
     let mut worst: f64 = 0.0;
     let mut travel: f64 = 0.0;
@@ -247,7 +247,7 @@ fn winches_track_the_inverse_dynamics_references_of_a_circle() {
         for (i, s) in winches.iter_mut().enumerate() {
             let r = node.winch_reference(i);
             // The plant sees the planned tension (ideal cable); e is measured before the step.
-            let out = s.step(&w, &r, node.tensions_n[i], node.tensions_n[i], period);
+            let out = s.step(w, &r, node.tensions_n[i], node.tensions_n[i], period);
             worst = worst.max(w.paid_out_m(out.error_rad.abs()));
             travel = travel.max(w.paid_out_m(r.angle_rad.abs()));
         }

@@ -153,7 +153,7 @@ fn positive(flag: &str, v: f64) -> Result<f64, CliError> {
 }
 
 fn material(a: &SagArgs) -> Result<Material, CliError> {
-    Material::from_name(&a.material).ok_or_else(|| {
+    a.material.parse::<Material>().ok().ok_or_else(|| {
         usage(format!(
             "--material: unknown material `{}` (expected steel or dyneema)",
             a.material
@@ -165,17 +165,17 @@ fn source(a: &SagArgs, has_diameter_column: bool) -> Result<Source, CliError> {
     let g = positive("--gravity-m-s2", a.gravity_m_s2)?;
     if let Some(r) = &a.robot {
         let robot = cdpr::model::load_robot(r)?;
-        let c = robot.cables.get(a.cable_index).ok_or_else(|| {
+        let c = robot.cables().get(a.cable_index).ok_or_else(|| {
             usage(format!(
                 "--cable-index: robot {} has {} cables, got index {}",
-                robot.name,
+                robot.name(),
                 robot.cable_count(),
                 a.cable_index
             ))
         })?;
         return Ok(Source::Fixed(CableParams::from_properties(
             &c.props,
-            &robot.gravity_m_s2,
+            robot.gravity_m_s2(),
         )));
     }
     if a.diameter_m.is_some() || a.linear_density_kg_per_m.is_some() {
@@ -217,7 +217,7 @@ fn solve(model: CableModel, params: CableParams, x: f64, z: f64, t: f64) -> SagR
 
 /// Runs `cdpr sag`.
 pub fn run(a: &SagArgs) -> Result<(), CliError> {
-    let model = CableModel::from_name(&a.model).ok_or_else(|| {
+    let model = a.model.parse::<CableModel>().ok().ok_or_else(|| {
         usage(format!(
             "--model: unknown cable model `{}` (expected straight, elastic, catenary or elastic-catenary)",
             a.model

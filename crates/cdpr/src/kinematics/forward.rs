@@ -7,25 +7,15 @@ use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use super::Pose;
 use crate::{PoseError, Robot};
 
-/// Outcome of a forward-kinematics solve.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FkStatus {
-    /// Residual below the tolerance.
-    Converged,
-    /// Iteration limit reached; the pose is the best found.
-    MaxIterations,
-    /// The Jacobian lost rank (the lengths do not determine the pose here).
-    Singular,
-}
-
-impl FkStatus {
-    /// `converged`, `max_iterations`, `singular`.
-    pub fn name(self) -> &'static str {
-        match self {
-            FkStatus::Converged => "converged",
-            FkStatus::MaxIterations => "max_iterations",
-            FkStatus::Singular => "singular",
-        }
+crate::named_enum! {
+    /// Outcome of a forward-kinematics solve.
+    pub enum FkStatus: "forward kinematics status", success = Converged {
+        /// Residual below the tolerance.
+        Converged = "converged",
+        /// Iteration limit reached; the pose is the best found.
+        MaxIterations = "max_iterations",
+        /// The Jacobian lost rank (the lengths do not determine the pose here).
+        Singular = "singular",
     }
 }
 
@@ -66,27 +56,27 @@ pub struct FkSolution {
 pub fn default_guess(robot: &Robot, lengths_m: &[f64]) -> Pose {
     let m = robot.cable_count() as f64;
     let mut c = robot
-        .cables
+        .cables()
         .iter()
         .map(|c| c.anchor_m)
         .sum::<Vector3<f64>>()
         / m;
     let zmin = robot
-        .cables
+        .cables()
         .iter()
         .map(|c| c.anchor_m.z)
         .fold(f64::INFINITY, f64::min);
     let zmax = robot
-        .cables
+        .cables()
         .iter()
         .map(|c| c.anchor_m.z)
         .fold(f64::NEG_INFINITY, f64::max);
-    if zmax - zmin < 1e-9 && robot.motion.rows().contains(&2) {
+    if zmax - zmin < 1e-9 && robot.motion().rows().contains(&2) {
         let mean_len = lengths_m.iter().sum::<f64>() / m;
         c.z -= 0.7 * mean_len;
     }
     let mut a = [c.x, c.y, c.z, 0.0, 0.0, 0.0];
-    let rows = robot.motion.rows();
+    let rows = robot.motion().rows();
     for (k, v) in a.iter_mut().enumerate() {
         if !rows.contains(&k) {
             *v = 0.0;
@@ -118,8 +108,8 @@ fn residuals(
         skew(Vector3::z()) * rot,
     ];
     let p = Vector3::new(q[0], q[1], q[2]);
-    let rows = robot.motion.rows();
-    for (i, c) in robot.cables.iter().enumerate() {
+    let rows = robot.motion().rows();
+    for (i, c) in robot.cables().iter().enumerate() {
         let l = c.anchor_m - p - rot * c.attachment_m;
         let len = l.norm().max(1e-300);
         let u = l / len;
@@ -164,7 +154,7 @@ pub fn forward_kinematics(
         }
         None => default_guess(robot, lengths_m),
     };
-    let rows = robot.motion.rows();
+    let rows = robot.motion().rows();
     let n = rows.len();
     let mut q = start.to_array();
     let mut r = DVector::zeros(m);

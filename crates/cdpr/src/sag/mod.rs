@@ -14,44 +14,28 @@ use nalgebra::{Vector3, Vector6};
 use crate::cable::{CableModel, CableParams, CableSolver};
 use crate::Robot;
 
-/// How the cable model and the tension distribution are combined (`--coupling`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Coupling {
-    /// The thesis: straight IK → tension method on the straight `A` → per-cable model with
-    /// `τ_i` as the platform-end tension. Leaves an equilibrium residual (the catenary end
-    /// forces are not along `u_i`).
-    Decoupled,
-    /// Catenary shapes and platform equilibrium together: `A_cat(τ) τ + w = 0`, redundancy
-    /// resolved by the tension method's objective (see [`CoupledSolver`]).
-    Coupled,
-}
-
-impl Coupling {
-    /// `decoupled`, `coupled`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Coupling::Decoupled => "decoupled",
-            Coupling::Coupled => "coupled",
-        }
-    }
-
-    /// Parses `decoupled` / `coupled`.
-    pub fn from_name(s: &str) -> Option<Coupling> {
-        [Coupling::Decoupled, Coupling::Coupled]
-            .into_iter()
-            .find(|c| c.name() == s)
+crate::named_enum! {
+    /// How the cable model and the tension distribution are combined (`--coupling`).
+    pub enum Coupling: "coupling" {
+        /// The thesis: straight IK → tension method on the straight `A` → per-cable model with
+        /// `τ_i` as the platform-end tension. Leaves an equilibrium residual (the catenary end
+        /// forces are not along `u_i`).
+        Decoupled = "decoupled",
+        /// Catenary shapes and platform equilibrium together: `A_cat(τ) τ + w = 0`, redundancy
+        /// resolved by the tension method's objective (see [`CoupledSolver`]).
+        Coupled = "coupled",
     }
 }
 
 /// One [`CableSolver`] per cable of `robot` with `model`.
 pub fn cable_solvers(robot: &Robot, model: CableModel) -> Vec<CableSolver> {
     robot
-        .cables
+        .cables()
         .iter()
         .map(|c| {
             CableSolver::new(
                 model,
-                CableParams::from_properties(&c.props, &robot.gravity_m_s2),
+                CableParams::from_properties(&c.props, robot.gravity_m_s2()),
             )
         })
         .collect()
@@ -75,7 +59,7 @@ pub fn equilibrium_residual(
         }
     }
     robot
-        .motion
+        .motion()
         .rows()
         .iter()
         .map(|&k| total[k] * total[k])

@@ -43,10 +43,10 @@ fn err(default: &str, one: &str) -> String {
 fn per_cable_and_default_pulleys() {
     let r = robot("", "pulley = { radius_m = 0.05, axis = [0.0, 0.0, -2.0] }").unwrap();
     assert!(r.has_pulleys());
-    let p = r.cables[0].pulley.unwrap();
+    let p = r.cables()[0].pulley.unwrap();
     assert_eq!(p.radius_m, 0.05);
     assert_eq!(p.axis, Vector3::new(0.0, 0.0, -1.0));
-    assert!(r.cables[1].pulley.is_none() && r.cables[2].pulley.is_none());
+    assert!(r.cables()[1].pulley.is_none() && r.cables()[2].pulley.is_none());
 
     // A default for every cable; a cable's own pulley replaces it whole.
     let r = robot(
@@ -54,9 +54,9 @@ fn per_cable_and_default_pulleys() {
         "pulley = { radius_m = 0.08, axis = [1.0, 0.0, 0.0] }",
     )
     .unwrap();
-    assert_eq!(r.cables[0].pulley.unwrap().radius_m, 0.08);
-    assert_eq!(r.cables[0].pulley.unwrap().axis, Vector3::x());
-    for c in &r.cables[1..] {
+    assert_eq!(r.cables()[0].pulley.unwrap().radius_m, 0.08);
+    assert_eq!(r.cables()[0].pulley.unwrap().axis, Vector3::x());
+    for c in &r.cables()[1..] {
         assert_eq!(c.pulley.unwrap().radius_m, 0.04);
     }
     let plain = robot("", "").unwrap();

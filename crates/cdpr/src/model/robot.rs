@@ -146,13 +146,13 @@ impl Robot {
         self.cables.iter().map(|c| c.props.tension_min_n).collect()
     }
 
-    /// Whether some cable runs over a guide pulley.
-    pub fn has_pulleys(&self) -> bool {
-        self.cables.iter().any(|c| c.pulley.is_some())
-    }
-
     /// Per-cable maximum tensions, N.
     pub fn tension_max_n(&self) -> Vec<f64> {
         self.cables.iter().map(|c| c.props.tension_max_n).collect()
+    }
+
+    /// Whether some cable runs over a guide pulley.
+    pub fn has_pulleys(&self) -> bool {
+        self.cables.iter().any(|c| c.pulley.is_some())
     }
 }

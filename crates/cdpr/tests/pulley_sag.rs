@@ -387,3 +387,77 @@ fn inside_pulley_and_bad_inputs_are_statuses() {
     let s = solve_length(&cable, &Vector3::new(3.0, 0.0, -1.0), 3.1, None);
     assert_eq!(s.status, cdpr::cable::CableStatus::Infeasible);
 }
+
+/// The pull on the platform of a solution, in B.
+fn pull(s: &PulleySolution) -> Vector3<f64> {
+    s.plane.force_on_platform(s.span.h_n, s.span.v_n)
+}
+
+#[test]
+fn sensitivities_match_central_differences() {
+    use cdpr::cable::pulley::sensitivity;
+    let mut rng = Rng::new(55);
+    let mut worst = [0.0_f64; 4];
+    let mut n = 0;
+    for k in 0..80 {
+        let mut case = random_case(&mut rng, k % 2 == 0);
+        if k % 5 == 4 {
+            case.solver.model = CableModel::Elastic;
+        }
+        if pulley_geometry(&case.pulley, &case.entry, &case.point).is_err() {
+            continue;
+        }
+        let cable = case.cable();
+        let s = solve_tension(&cable, &case.point, case.tension, None);
+        let Some(sens) = sensitivity(&cable, &case.point, &s) else {
+            panic!("no sensitivity for {:?}", case.solver.model);
+        };
+        n += 1;
+        let scale = case.tension;
+        // Central differences with one Richardson step: the stiffness of a taut cable
+        // changes fast with the end point, so plain O(h²) differences are not enough.
+        let rich = |f: &dyn Fn(f64) -> Vector3<f64>, h: f64| {
+            let d1 = (f(h) - f(-h)) / (2.0 * h);
+            let d2 = (f(h / 2.0) - f(-h / 2.0)) / h;
+            (d2 * 4.0 - d1) / 3.0
+        };
+        for j in 0..3 {
+            let mut d = Vector3::zeros();
+            d[j] = 1.0;
+            let at = |t: f64| {
+                pull(&solve_length(
+                    &cable,
+                    &(case.point + d * t),
+                    s.length_m,
+                    Some(&s),
+                ))
+            };
+            let fd = rich(&at, 2e-6);
+            let col = sens.d_force_d_point.column(j).into_owned();
+            // Relative to the stiffness scale (EA/L can reach 1e6 N/m).
+            let stiff = sens.d_force_d_point.norm().max(1.0);
+            worst[0] = worst[0].max((fd - col).norm() / stiff);
+        }
+        let at = |t: f64| pull(&solve_length(&cable, &case.point, s.length_m + t, Some(&s)));
+        let fd = rich(&at, 2e-7 * s.length_m);
+        worst[1] = worst[1].max((fd - sens.d_force_d_length).norm() / sens.d_force_d_length.norm());
+        // Large enough that the change of L0 stands out of the solves' 1e-13 tolerance.
+        let ht = 1e-4 * scale;
+        let at = |t: f64| {
+            let st = solve_tension(&cable, &case.point, case.tension + t, Some(&s));
+            let f = pull(&st);
+            Vector3::new(f.x, f.y, f.z)
+        };
+        let fd = rich(&at, ht);
+        worst[2] = worst[2].max((fd - sens.d_force_d_tension).norm());
+        let len = |t: f64| {
+            let st = solve_tension(&cable, &case.point, case.tension + t, Some(&s));
+            Vector3::new(st.length_m, 0.0, 0.0)
+        };
+        let fd = rich(&len, ht).x;
+        worst[3] = worst[3]
+            .max((fd - sens.d_length_d_tension).abs() / sens.d_length_d_tension.abs().max(1e-12));
+    }
+    assert!(n > 50);
+    assert!(worst.iter().all(|w| *w < 1e-5), "{worst:?}");
+}

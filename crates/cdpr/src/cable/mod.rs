@@ -53,7 +53,7 @@ mod trda;
 
 pub use dogleg::{DoglegSettings, DoglegSolution, DoglegStatus, DoglegSystem};
 pub use plane::CablePlane;
-pub use pulley::{PulleyCable, PulleySolution};
+pub use pulley::{PulleyCable, PulleySensitivity, PulleySolution};
 pub use sensitivity::CableSensitivity;
 pub use trda::{LengthSystem, TensionBatch, TensionSystem};
 

@@ -674,6 +674,138 @@ impl SpanSystem {
     }
 }
 
+/// First-order sensitivities of a cable over its pulley at a solution, for robot-level Newton
+/// methods (forward kinematics, coupled inverse kinematics, stiffness). `f` is the pull on
+/// the platform ([`CablePlane::force_on_platform`] of the span), `L0` the whole unstrained
+/// length from the entry point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PulleySensitivity {
+    /// `∂f/∂M` at a fixed whole unstrained length, N/m (minus the cable's translational
+    /// stiffness at the platform point, the tangent point and the swivel moving with it).
+    pub d_force_d_point: Matrix3<f64>,
+    /// `∂f/∂L0` at a fixed platform point, N/m.
+    pub d_force_d_length: Vector3<f64>,
+    /// `∂f/∂τ` at a fixed platform point along the given-tension solutions (`τ` the
+    /// platform-end tension), 1.
+    pub d_force_d_tension: Vector3<f64>,
+    /// `∂L0/∂τ` at a fixed platform point along the given-tension solutions, m/N.
+    pub d_length_d_tension: f64,
+}
+
+/// Sensitivities at `sol`, a converged solution of `cable` at `point_m` (module docs: the
+/// implicit function theorem on the span system, in its 4 × 4 form whatever the axis, so
+/// that `ψ` follows a sideways move of `M`). `None` for an inextensible massless cable (no
+/// force law), an unconverged solution or a singular system.
+pub fn sensitivity(
+    cable: &PulleyCable,
+    point_m: &Vector3<f64>,
+    sol: &PulleySolution,
+) -> Option<PulleySensitivity> {
+    if !sol.status.is_converged() {
+        return None;
+    }
+    let solver = cable.solver;
+    let (w, c) = solver.model.effective(&solver.params);
+    let g = pulley_geometry(cable.pulley, &cable.entry_m, point_m).ok()?;
+    if w == 0.0 {
+        return massless_sensitivity(cable, point_m, &g, sol, c);
+    }
+    let mut sys = SpanSystem::new(cable, point_m, &g, Given::Length(sol.length_m), w, c);
+    sys.psi_fixed = None;
+    sys.force_scale = sol.unknowns[2];
+    let x = sol.unknowns;
+    let (_, jac) = sys.full(&sys.scale(&x))?;
+    let lu = jac.lu();
+    let (t0, ls) = (sys.force_scale, sys.length_scale);
+    // ∂x/∂p = S ∂y/∂p, ∂y/∂p = −J⁻¹ ∂F/∂p.
+    let unscale = |dy: Vector4<f64>| Vector4::new(dy[0], dy[1], dy[2] * t0, dy[3] * ls);
+    let (_, _, t) = sys.start_of(&x);
+    let (u, du) = sys.swivel(x[0]);
+    let (sp, cp) = x[1].sin_cos();
+    let ta = x[2];
+    // f = −(τ_a t + w L0s ẑ): its Jacobian in the unscaled unknowns.
+    let df = [-(du * sp) * ta, -(u * cp + sys.e * sp) * ta, -t, -sys.z * w];
+    let df_dx = |dx: &Vector4<f64>| df[0] * dx[0] + df[1] * dx[1] + df[2] * dx[2] + df[3] * dx[3];
+    let mut d_force_d_point = Matrix3::zeros();
+    for k in 0..3 {
+        // ∂F/∂M_k: the position rows, −e_k/L_s.
+        let mut rhs = Vector4::zeros();
+        rhs[k] = 1.0 / ls;
+        let dx = unscale(lu.solve(&rhs)?);
+        d_force_d_point.set_column(k, &df_dx(&dx));
+    }
+    // ∂F/∂L0: the closure row, −1/L_s.
+    let dx_dl = unscale(lu.solve(&Vector4::new(0.0, 0.0, 0.0, 1.0 / ls))?);
+    let d_force_d_length = df_dx(&dx_dl);
+    // Given tension: the same position rows with the closure T/τ − 1, ∂/∂τ = −1/τ.
+    let mut tsys = sys;
+    let tau = sol.span.tension_n;
+    tsys.given = Given::Tension(tau);
+    tsys.force_scale = tau;
+    let (_, tjac) = tsys.full(&tsys.scale(&x))?;
+    let dy = tjac.lu().solve(&Vector4::new(0.0, 0.0, 0.0, 1.0 / tau))?;
+    let dx_dt = Vector4::new(dy[0], dy[1], dy[2] * tau, dy[3] * ls);
+    let s = 1.0 / (1.0 + c * ta);
+    let beta = std::f64::consts::PI - x[1];
+    let dl_dx = Vector4::new(0.0, -sys.r * s, -sys.r * beta * c * s * s, 1.0);
+    let out = PulleySensitivity {
+        d_force_d_point,
+        d_force_d_length,
+        d_force_d_tension: df_dx(&dx_dt),
+        d_length_d_tension: dl_dx.dot(&dx_dt),
+    };
+    let finite = out.d_force_d_point.iter().all(|v| v.is_finite())
+        && out.d_force_d_length.iter().all(|v| v.is_finite())
+        && out.d_force_d_tension.iter().all(|v| v.is_finite())
+        && out.d_length_d_tension.is_finite();
+    finite.then_some(out)
+}
+
+/// [`sensitivity`] of a massless cable: `f = τ u`, `τ = (L/L0 − 1)/c` (elastic; slack: 0),
+/// `∂L/∂M = −uᵀ`, and `u` turns by `−(I − uuᵀ)/|M − C|` in the pulley plane (the tangent
+/// point slides along `u`) and by `−(1 − r(1 + cos φ)/|l⊥|)/|M − C|` normal to it (the
+/// swivel turns with `M` and carries `C` along).
+fn massless_sensitivity(
+    cable: &PulleyCable,
+    point: &Vector3<f64>,
+    g: &PulleyGeometry,
+    sol: &PulleySolution,
+    c: f64,
+) -> Option<PulleySensitivity> {
+    let u = g.direction;
+    let d_force_d_tension = u;
+    let d_length_d_tension = -c * sol.length_m / (1.0 + c * sol.span.tension_n);
+    if c == 0.0 {
+        return None;
+    }
+    if sol.status == CableStatus::Slack {
+        return Some(PulleySensitivity {
+            d_force_d_point: Matrix3::zeros(),
+            d_force_d_length: Vector3::zeros(),
+            d_force_d_tension,
+            d_length_d_tension,
+        });
+    }
+    let (radial, _) = cable.pulley.axis_coordinates(&cable.entry_m, point);
+    let n = g.swivel.cross(&cable.pulley.axis);
+    let out_of_plane = if radial > 0.0 {
+        1.0 - cable.pulley.radius_m * (1.0 + g.phi_rad.cos()) / radial
+    } else {
+        1.0
+    };
+    let uu = u * u.transpose();
+    let nn = n * n.transpose();
+    let du = -((Matrix3::identity() - uu - nn) + nn * out_of_plane) / g.span_m;
+    let l0 = sol.length_m;
+    let tau = sol.span.tension_n;
+    Some(PulleySensitivity {
+        d_force_d_point: -uu / (c * l0) + du * tau,
+        d_force_d_length: -u * (g.length_m() / (c * l0 * l0)),
+        d_force_d_tension,
+        d_length_d_tension,
+    })
+}
+
 /// The general-axis 4 × 4 system.
 struct General<'a>(&'a SpanSystem);
 

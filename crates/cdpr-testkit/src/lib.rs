@@ -215,6 +215,43 @@ pub fn feasible_poses(robot: &Robot, rng: &mut Rng, n: usize, tries: usize) -> V
     out
 }
 
+/// How [`with_random_pulleys`] orients the swivel axes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PulleyAxes {
+    /// Vertical swivel axes (`axis = (0, 0, ±1)`, random sign), as on most frames.
+    Vertical,
+    /// Axes tilted up to 60° from the vertical in a random direction (random sign).
+    Tilted,
+}
+
+/// `spec` with a guide pulley at every anchor (SPEC §7.3): radius 2–15 cm, axes as asked.
+/// The anchors become the pulleys' entry points, so the robot keeps its geometry up to the
+/// pulleys. Panics only if the result is not a valid robot (a home platform point inside a
+/// pulley: not with these radii and the generators' platforms).
+pub fn with_random_pulleys(spec: &RobotSpec, rng: &mut Rng, axes: PulleyAxes) -> RobotSpec {
+    let mut out = spec.clone();
+    for c in &mut out.cables {
+        let sign = if rng.chance(0.5) { 1.0 } else { -1.0 };
+        let axis = match axes {
+            PulleyAxes::Vertical => [0.0, 0.0, sign],
+            PulleyAxes::Tilted => {
+                let tilt = rng.range(0.0, 60f64.to_radians());
+                let az = rng.range(0.0, std::f64::consts::TAU);
+                [
+                    tilt.sin() * az.cos(),
+                    tilt.sin() * az.sin(),
+                    sign * tilt.cos(),
+                ]
+            }
+        };
+        c.pulley = Some(cdpr::model::PulleySpec {
+            radius_m: rng.range(0.02, 0.15),
+            axis,
+        });
+    }
+    out
+}
+
 /// The bounding box of the anchors, `(lo, hi)`.
 pub fn anchor_box(robot: &Robot) -> ([f64; 3], [f64; 3]) {
     let mut lo = [f64::INFINITY; 3];

@@ -77,6 +77,13 @@ pub enum PoseError {
         /// Cable index.
         cable: usize,
     },
+    /// A platform point inside its cable's guide pulley (no cable can leave the pulley
+    /// towards it).
+    #[error("cable {cable}: the platform point is inside its pulley")]
+    InsidePulley {
+        /// Cable index.
+        cable: usize,
+    },
 }
 
 /// A trajectory (path, time scaling or sampling) that cannot be planned.

@@ -9,6 +9,7 @@ use std::sync::Arc;
 use nalgebra::Vector3;
 use serde::Serialize;
 
+use crate::cable::pulley::{self, PulleyCable, PulleySolution};
 use crate::cable::{CableModel, CablePlane, CableSolution, CableSolver, CableStatus, TensionBatch};
 use crate::sag::{
     cable_solvers, equilibrium_residual, CoupledSettings, CoupledSolver, CoupledStatus, Coupling,
@@ -44,7 +45,8 @@ pub struct IkSettings {
     /// `length_m = arc_length_m = chord + sag` (the surrogates learn the inextensible
     /// catenary), `elongation_m = 0`, `max_deflection_m` and `tension_anchor_n` = NaN (a
     /// surrogate does not know them), and the equilibrium residual is that of the straight
-    /// cable forces `τ_i u_i` (the surrogate gives no end-force direction).
+    /// cable forces `τ_i u_i` (the surrogate gives no end-force direction). Over a pulley the
+    /// prediction is for the straight free span and the straight wrap `r β` is added.
     pub surrogate: Option<Arc<SagPredictor>>,
 }
 
@@ -91,12 +93,15 @@ crate::named_enum! {
     }
 }
 
-/// One cable's joint command and sag quantities (SPEC §1 table; also the JSON keys).
+/// One cable's joint command and sag quantities (SPEC §1 table; also the JSON keys). Over a
+/// guide pulley (SPEC §7.3) `chord_m` is the free span from the tangent point, `length_m` the
+/// whole unstrained length from the entry point, `arc_length_m = chord_m + wrap_m +
+/// sag_correction_m` the whole strained length, and `wrap_m` the arc on the pulley.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct CableReport {
     /// Cable index.
     pub index: usize,
-    /// Straight distance anchor → platform point, m.
+    /// Straight distance anchor (or tangent point) → platform point, m.
     pub chord_m: f64,
     /// Unstrained length the winch pays out, m.
     pub length_m: f64,
@@ -112,6 +117,11 @@ pub struct CableReport {
     pub tension_n: f64,
     /// Tension at the anchor end, N.
     pub tension_anchor_n: f64,
+    /// Arc wrapped on the cable's pulley `r β`, m: present for every cable of a robot with
+    /// pulleys (0 for a cable without one), absent otherwise (so output without pulleys is
+    /// unchanged).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wrap_m: Option<f64>,
 }
 
 impl CableReport {
@@ -168,6 +178,10 @@ pub struct IkReport {
     pub in_domain: Option<bool>,
     /// One entry per cable (empty on `error`).
     pub cables: Vec<CableReport>,
+    /// The robot has guide pulleys: the cables carry `wrap_m` (and CSV has its column). Set
+    /// by the solver; a report made with [`IkReport::error`] must be told.
+    #[serde(skip)]
+    pub pulleys: bool,
 }
 
 impl IkReport {
@@ -184,6 +198,7 @@ impl IkReport {
             iterations: 0,
             in_domain: None,
             cables: Vec::new(),
+            pulleys: false,
         }
     }
 }
@@ -215,6 +230,10 @@ pub struct IkSolver {
     coupled: CoupledSolver,
     scratch: anfis::Scratch,
     sag: Vec<f64>,
+    /// Per cable over a pulley: the last solution (warm starts).
+    pulleys: Vec<Option<PulleySolution>>,
+    /// Per cable: the arc on its pulley at this pose, m.
+    wrap: Vec<f64>,
 }
 
 impl IkSolver {
@@ -241,6 +260,8 @@ impl IkSolver {
             forces: vec![Vector3::zeros(); m],
             scratch: settings_scratch(&settings_surrogate),
             sag: vec![0.0; m],
+            pulleys: vec![None; m],
+            wrap: vec![0.0; m],
         }
     }
 
@@ -288,6 +309,7 @@ impl IkSolver {
         report.iterations = 0;
         report.equilibrium_residual = f64::NAN;
         report.cables.clear();
+        report.pulleys = robot.has_pulleys();
         let fail = |report: &mut IkReport, msg: String| {
             report.status = IkStatus::Error;
             report.message = Some(msg);
@@ -301,14 +323,16 @@ impl IkSolver {
         }
         self.planes.clear();
         let up = CablePlane::up(robot.gravity_m_s2());
-        for (i, c) in robot.cables().iter().enumerate() {
-            match up
-                .and_then(|up| CablePlane::with_up(&c.anchor_m, &self.ik.platform_point_m[i], &up))
-            {
+        for i in 0..robot.cable_count() {
+            // The free span's plane: from the anchor, or from the straight tangent point on
+            // the cable's pulley.
+            let start = &self.ik.span_start_m[i];
+            match up.and_then(|up| CablePlane::with_up(start, &self.ik.platform_point_m[i], &up)) {
                 Some(p) => self.planes.push(p),
                 None => return fail(report, format!("pose: cable {i} has no cable plane")),
             }
         }
+        self.wrap.copy_from_slice(&self.ik.wrap_m);
         let w6 = external_wrench(robot, &self.ik.rotation, &self.settings.load);
         reduce_wrench(robot, &w6, &mut self.wrench);
         let problem = TensionProblem {
@@ -348,6 +372,12 @@ impl IkSolver {
                 &mut self.cables,
             );
             residual = out.residual_n;
+            for i in 0..robot.cable_count() {
+                if let Some(p) = self.coupled.pulley_solution(i) {
+                    self.planes[i] = p.plane;
+                    self.wrap[i] = p.wrap_m;
+                }
+            }
             if out.status != CoupledStatus::Converged {
                 status = IkStatus::Infeasible;
                 message = Some(format!(
@@ -373,6 +403,8 @@ impl IkSolver {
                 }
             }
             report.in_domain = Some(self.predict_sag(robot, &pose, &surrogate));
+        } else if robot.has_pulleys() {
+            self.solve_over_pulleys(robot, up.unwrap_or_else(Vector3::z));
         } else {
             self.ends.clear();
             self.ends.extend(
@@ -415,7 +447,12 @@ impl IkSolver {
             .cables
             .extend(self.cables.iter().enumerate().map(|(i, c)| CableReport {
                 index: i,
-                chord_m: self.ik.chord_m[i],
+                // Over a pulley: the span actually solved (a sagging span starts where its
+                // tangent meets the pulley's, not at the straight tangent point).
+                chord_m: match robot.cables()[i].pulley {
+                    Some(_) if c.status.is_converged() => c.chord_m,
+                    _ => self.ik.chord_m[i],
+                },
                 length_m: c.length_m,
                 arc_length_m: c.arc_length_m,
                 sag_correction_m: c.sag_correction_m,
@@ -423,11 +460,47 @@ impl IkSolver {
                 max_deflection_m: c.max_deflection_m,
                 tension_n: self.solution.tensions_n[i],
                 tension_anchor_n: c.tension_anchor_n,
+                wrap_m: report.pulleys.then_some(self.wrap[i]),
             }));
         report.status = status;
         report.message = message;
         report.equilibrium_residual = residual;
         report.iterations = self.solution.iterations;
+    }
+
+    /// Decoupled per-cable solves on a robot with pulleys: a cable over a pulley by
+    /// [`pulley::solve_tension`] (its free span's plane replaces the straight one), the others
+    /// as without pulleys.
+    fn solve_over_pulleys(&mut self, robot: &Robot, up: Vector3<f64>) {
+        for (i, c) in robot.cables().iter().enumerate() {
+            let tau = self.solution.tensions_n[i];
+            let Some(p) = &c.pulley else {
+                let (x, z) = (self.planes[i].x_m, self.planes[i].z_m);
+                let prev = &self.cables[i];
+                self.cables[i] = if self.settings.warm_start && prev.status.is_converged() {
+                    self.solvers[i].solve_tension_warm(x, z, tau, &prev.state())
+                } else {
+                    self.solvers[i].solve_tension(x, z, tau)
+                };
+                continue;
+            };
+            let cable = PulleyCable {
+                solver: &self.solvers[i],
+                pulley: p,
+                entry_m: c.anchor_m,
+                up,
+            };
+            let warm = self.pulleys[i]
+                .as_ref()
+                .filter(|_| self.settings.warm_start);
+            let s = pulley::solve_tension(&cable, &self.ik.platform_point_m[i], tau, warm);
+            if s.status.is_converged() {
+                self.planes[i] = s.plane;
+                self.wrap[i] = s.wrap_m;
+            }
+            self.cables[i] = s.cable();
+            self.pulleys[i] = Some(s);
+        }
     }
 
     /// Fills `self.cables` from the surrogate (see [`IkSettings::surrogate`]); returns
@@ -474,8 +547,9 @@ impl IkSolver {
             c.x_m = plane.x_m;
             c.z_m = plane.z_m;
             c.chord_m = chord;
-            c.length_m = chord + sag;
-            c.arc_length_m = chord + sag;
+            // Over a pulley the straight wrap adds (0 without one: the same bits).
+            c.length_m = chord + sag + self.ik.wrap_m[i];
+            c.arc_length_m = c.length_m;
             c.sag_correction_m = sag;
             c.elongation_m = 0.0;
             c.max_deflection_m = f64::NAN;

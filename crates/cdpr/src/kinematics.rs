@@ -2,6 +2,11 @@
 //!
 //! `l_i = a_i − r − R b_i`, `L_s,i = |l_i|`, `u_i = l_i / L_s,i`, column i of `A` is
 //! `[u_i ; (R b_i) × u_i]` restricted to the motion pattern's rows, and `J = −Aᵀ`.
+//!
+//! A cable over a guide pulley ([`pulley`], SPEC §7.3) starts its free span at the tangent
+//! point `C_i` instead of `a_i`: `l_i = C_i − M_i`, `L_s,i = |l_i|` is the free span, and the
+//! wrapped arc `r β` adds to the length, `L_i = r β + L_s,i`; `J = −Aᵀ` is still the exact
+//! derivative of `L_i`.
 
 mod forward;
 pub mod pulley;
@@ -81,12 +86,18 @@ pub struct StraightIk {
     pub rb: Vec<Vector3<f64>>,
     /// Platform points `M_i = r + R b_i` in B, m.
     pub platform_point_m: Vec<Vector3<f64>>,
-    /// Cable vectors `l_i = a_i − M_i`, m.
+    /// Cable vectors `l_i = a_i − M_i` (over a pulley: `C_i − M_i`), m.
     pub l: Vec<Vector3<f64>>,
-    /// Chord lengths `L_s,i`, m.
+    /// Chord lengths `L_s,i` (over a pulley: the free span `|C_i − M_i|`), m.
     pub chord_m: Vec<f64>,
-    /// Unit vectors `u_i` (platform → anchor).
+    /// Unit vectors `u_i` (platform → anchor, or → tangent point).
     pub u: Vec<Vector3<f64>>,
+    /// Where the straight free span starts: the anchor `a_i`, or the tangent point `C_i` on
+    /// the cable's pulley, m.
+    pub span_start_m: Vec<Vector3<f64>>,
+    /// Wrapped arc `r β` on the cable's pulley (0 without one), m: the straight cable's
+    /// length is `chord_m + wrap_m`.
+    pub wrap_m: Vec<f64>,
     /// Structure matrix `A`, `n × m` (rows of the motion pattern).
     pub structure: DMatrix<f64>,
     /// The rotation of the last pose.
@@ -103,13 +114,16 @@ impl StraightIk {
             l: vec![Vector3::zeros(); m],
             chord_m: vec![0.0; m],
             u: vec![Vector3::zeros(); m],
+            span_start_m: robot.cables().iter().map(|c| c.anchor_m).collect(),
+            wrap_m: vec![0.0; m],
             structure: DMatrix::zeros(robot.dof(), m),
             rotation: Rotation3::identity(),
         }
     }
 
-    /// Computes `l_i`, `L_s,i`, `u_i` and `A` at `pose`. Does not check the motion pattern
-    /// (see [`Pose::check_for`]). A zero-length cable is an error.
+    /// Computes `l_i`, `L_s,i`, `u_i` and `A` at `pose` (over pulleys: from the tangent
+    /// points). Does not check the motion pattern (see [`Pose::check_for`]). A zero-length
+    /// cable, or a platform point inside its pulley, is an error.
     pub fn compute(&mut self, robot: &Robot, pose: &Pose) -> Result<(), PoseError> {
         let rot = pose.rotation();
         self.rotation = rot;
@@ -117,8 +131,19 @@ impl StraightIk {
         for (i, cable) in robot.cables().iter().enumerate() {
             let rb = rot * cable.attachment_m;
             let point = pose.position_m + rb;
-            let l = cable.anchor_m - point;
-            let len = l.norm();
+            let (l, len) = match &cable.pulley {
+                None => {
+                    let l = cable.anchor_m - point;
+                    (l, l.norm())
+                }
+                Some(p) => {
+                    let g = pulley::pulley_geometry(p, &cable.anchor_m, &point)
+                        .map_err(|_| PoseError::InsidePulley { cable: i })?;
+                    self.span_start_m[i] = g.tangent_point_m;
+                    self.wrap_m[i] = g.wrap_m;
+                    (g.direction * g.span_m, g.span_m)
+                }
+            };
             if len <= 1e-12 * (1.0 + cable.anchor_m.norm()) {
                 return Err(PoseError::ZeroLengthCable { cable: i });
             }

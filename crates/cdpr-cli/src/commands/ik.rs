@@ -154,7 +154,8 @@ pub fn run(a: &IkArgs) -> Result<(), CliError> {
             match &row.values {
                 Ok(v) => solver.solve_into(&robot, v, report),
                 Err(msg) => {
-                    *report = IkReport::error(row_pose(row), solver.settings(), msg.clone())
+                    *report = IkReport::error(row_pose(row), solver.settings(), msg.clone());
+                    report.pulleys = robot.has_pulleys();
                 }
             }
             match format {
@@ -225,6 +226,10 @@ pub fn write_json(r: &IkReport, buf: &mut Vec<u8>) {
             ],
             c.values(),
         );
+        if let Some(w) = c.wrap_m {
+            buf.extend_from_slice(b",\"wrap_m\":");
+            num_json(buf, w);
+        }
         buf.push(b'}');
     }
     buf.extend_from_slice(b"]}");
@@ -237,6 +242,7 @@ impl Report for IkReport {
             .chain(POSE_COLUMNS)
             .chain(["status", "cable"])
             .chain(CableReport::FIELDS)
+            .chain(self.pulleys.then_some("wrap_m"))
             .chain(["equilibrium_residual", "message"])
             .map(String::from)
             .collect()
@@ -253,7 +259,8 @@ impl Report for IkReport {
         let msg = self.message.as_deref().unwrap_or("").replace(',', ";");
         if self.cables.is_empty() {
             let mut v = head(String::new());
-            v.extend(std::iter::repeat_n(String::new(), 8));
+            let blank = CableReport::FIELDS.len() + usize::from(self.pulleys);
+            v.extend(std::iter::repeat_n(String::new(), blank));
             v.push(num(self.equilibrium_residual));
             v.push(msg);
             return vec![v];
@@ -263,6 +270,9 @@ impl Report for IkReport {
             .map(|c| {
                 let mut v = head(c.index.to_string());
                 v.extend(c.values().map(num));
+                if self.pulleys {
+                    v.push(c.wrap_m.map_or(String::new(), num));
+                }
                 v.push(num(self.equilibrium_residual));
                 v.push(msg.clone());
                 v
@@ -288,12 +298,17 @@ impl Report for IkReport {
         }
         if !self.cables.is_empty() {
             s.push_str(&format!(
-                "{:>5} {:>12} {:>12} {:>12} {:>12} {:>12} {:>12}\n",
+                "{:>5} {:>12} {:>12} {:>12} {:>12} {:>12} {:>12}",
                 "cable", "chord_m", "length_m", "sag_mm", "stretch_mm", "tension_n", "anchor_n"
             ));
+            s.push_str(if self.pulleys {
+                "      wrap_mm\n"
+            } else {
+                "\n"
+            });
             for c in &self.cables {
                 s.push_str(&format!(
-                    "{:>5} {:>12.6} {:>12.6} {:>12.4} {:>12.4} {:>12.3} {:>12.3}\n",
+                    "{:>5} {:>12.6} {:>12.6} {:>12.4} {:>12.4} {:>12.3} {:>12.3}",
                     c.index,
                     c.chord_m,
                     c.length_m,
@@ -302,6 +317,10 @@ impl Report for IkReport {
                     c.tension_n,
                     c.tension_anchor_n
                 ));
+                match c.wrap_m {
+                    Some(w) => s.push_str(&format!(" {:>12.4}\n", w * 1e3)),
+                    None => s.push('\n'),
+                }
             }
         }
         s

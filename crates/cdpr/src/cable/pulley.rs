@@ -762,9 +762,7 @@ pub fn sensitivity(
 }
 
 /// [`sensitivity`] of a massless cable: `f = τ u`, `τ = (L/L0 − 1)/c` (elastic; slack: 0),
-/// `∂L/∂M = −uᵀ`, and `u` turns by `−(I − uuᵀ)/|M − C|` in the pulley plane (the tangent
-/// point slides along `u`) and by `−(1 − r(1 + cos φ)/|l⊥|)/|M − C|` normal to it (the
-/// swivel turns with `M` and carries `C` along).
+/// `∂L/∂M = −uᵀ`, and `∂u/∂M` from [`PulleyGeometry::direction_jacobian`].
 fn massless_sensitivity(
     cable: &PulleyCable,
     point: &Vector3<f64>,
@@ -786,16 +784,8 @@ fn massless_sensitivity(
             d_length_d_tension,
         });
     }
-    let (radial, _) = cable.pulley.axis_coordinates(&cable.entry_m, point);
-    let n = g.swivel.cross(&cable.pulley.axis);
-    let out_of_plane = if radial > 0.0 {
-        1.0 - cable.pulley.radius_m * (1.0 + g.phi_rad.cos()) / radial
-    } else {
-        1.0
-    };
     let uu = u * u.transpose();
-    let nn = n * n.transpose();
-    let du = -((Matrix3::identity() - uu - nn) + nn * out_of_plane) / g.span_m;
+    let du = g.direction_jacobian(cable.pulley, &cable.entry_m, point);
     let l0 = sol.length_m;
     let tau = sol.span.tension_n;
     Some(PulleySensitivity {

@@ -1,6 +1,7 @@
 //! Forward kinematics with straight cables: the pose whose chord lengths equal the given
 //! lengths, by Levenberg–Marquardt on the length residuals `|l_i(x)| − L_i` over the motion
-//! pattern's pose components, with the analytic Jacobian.
+//! pattern's pose components, with the analytic Jacobian. A cable over a pulley has the
+//! length `r β + |M_i − C_i|` ([`super::pulley`]), whose gradient is again `−u_i`.
 
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
@@ -110,9 +111,22 @@ fn residuals(
     let p = Vector3::new(q[0], q[1], q[2]);
     let rows = robot.motion().rows();
     for (i, c) in robot.cables().iter().enumerate() {
-        let l = c.anchor_m - p - rot * c.attachment_m;
-        let len = l.norm().max(1e-300);
-        let u = l / len;
+        let (len, u) = match &c.pulley {
+            None => {
+                let l = c.anchor_m - p - rot * c.attachment_m;
+                let len = l.norm().max(1e-300);
+                (len, l / len)
+            }
+            // Over a pulley: L = rβ + |M − C|, ∂L/∂M = −u (kinematics::pulley). A point
+            // inside the pulley has no length: the step is rejected.
+            Some(pulley) => {
+                let point = p + rot * c.attachment_m;
+                match super::pulley::pulley_geometry(pulley, &c.anchor_m, &point) {
+                    Ok(g) => (g.length_m(), g.direction),
+                    Err(_) => (f64::NAN, Vector3::from_element(f64::NAN)),
+                }
+            }
+        };
         r[i] = len - lengths[i];
         for (col, &k) in rows.iter().enumerate() {
             jac[(i, col)] = if k < 3 {

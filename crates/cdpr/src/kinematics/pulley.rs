@@ -32,7 +32,7 @@
 //! function of `e`), so the result is deterministic. Beyond `A` (`l·e > 0`) the cable runs
 //! straight on: `β = 0`, `C = A`, `u = −e`.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use crate::model::Pulley;
 
@@ -81,6 +81,31 @@ impl PulleyGeometry {
     /// The straight cable's length from the entry point, `L = r β + √(d² − r²)`, m.
     pub fn length_m(&self) -> f64 {
         self.wrap_m + self.span_m
+    }
+
+    /// `∂u/∂M` (3 × 3): as the platform point `M` moves, `u` turns by `−(I − uuᵀ)/|M − C|` in
+    /// the pulley plane (the tangent point slides along `u`, which does not turn the line)
+    /// and by `−κ/|M − C|` normal to it, `κ = 1 − r (1 + cos φ)/|l⊥|` (the swivel turns by
+    /// `δM_⊥/|l⊥|` and carries `C`, which sits `r (1 + cos φ)` from the axis, along).
+    /// Gives the second derivative of the length: `L̈ = −u·M̈ − Ṁ·(∂u/∂M) Ṁ`.
+    pub fn direction_jacobian(
+        &self,
+        pulley: &Pulley,
+        entry_m: &Vector3<f64>,
+        point_m: &Vector3<f64>,
+    ) -> Matrix3<f64> {
+        let (radial, _) = pulley.axis_coordinates(entry_m, point_m);
+        let n = self.swivel.cross(&pulley.axis);
+        let kappa = if radial > 0.0 {
+            1.0 - pulley.radius_m * (1.0 + self.phi_rad.cos()) / radial
+        } else {
+            1.0
+        };
+        let (uu, nn) = (
+            self.direction * self.direction.transpose(),
+            n * n.transpose(),
+        );
+        -((Matrix3::identity() - uu - nn) + nn * kappa) / self.span_m
     }
 }
 

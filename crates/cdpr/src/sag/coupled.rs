@@ -12,11 +12,17 @@
 //! `τ*`. It is found by iterating `τ ← T(τ)` from the straight-cable solution, accelerated by
 //! Anderson mixing ([`super::anderson`]); it stops when both the equilibrium residual
 //! `‖A_cat(τ) τ + w‖` and the fixed-point change `‖T(τ) − τ‖∞` are below tolerance.
+//!
+//! A cable over a guide pulley is still a function of its own tension alone: its catenary
+//! leaves the pulley's tangent point, which moves with `τ_i`
+//! ([`crate::cable::pulley::solve_tension`]); its column of `A_cat` is the pull direction at
+//! the platform end of that span.
 
 use nalgebra::{DMatrix, DVector, Vector3, Vector6};
 
 use super::anderson::Anderson;
 use super::equilibrium_residual;
+use crate::cable::pulley::{self, PulleyCable, PulleySolution};
 use crate::cable::{CablePlane, CableSolution, CableSolver, CableState};
 use crate::tension::{TensionProblem, TensionSolution, TensionSolver, TensionStatus};
 use crate::{Robot, StraightIk};
@@ -81,6 +87,7 @@ pub struct CoupledSolver {
     next: TensionSolution,
     anderson: Anderson,
     forces: Vec<Vector3<f64>>,
+    pulleys: Vec<Option<PulleySolution>>,
 }
 
 impl CoupledSolver {
@@ -93,7 +100,14 @@ impl CoupledSolver {
             next: TensionSolution::new(m),
             anderson: Anderson::new(settings.anderson_depth),
             forces: vec![Vector3::zeros(); m],
+            pulleys: vec![None; m],
         }
+    }
+
+    /// The last solve's solution of cable `i` over its pulley (`None` for a cable without
+    /// one, or before it was solved).
+    pub fn pulley_solution(&self, i: usize) -> Option<&PulleySolution> {
+        self.pulleys.get(i).and_then(|p| p.as_ref())
     }
 
     /// Solves the coupled problem at the pose of `ik` (already computed). `solution` holds the
@@ -130,24 +144,44 @@ impl CoupledSolver {
         let (tmin, tmax) = bounds;
         let mut tau = DVector::from_column_slice(&solution.tensions_n);
         let mut warm: Option<Vec<CableState>> = None;
+        let up = CablePlane::up(robot.gravity_m_s2()).unwrap_or_else(Vector3::z);
+        self.pulleys.iter_mut().for_each(|p| *p = None);
         for it in 0..self.settings.max_iterations {
             outcome.iterations = it;
             // Catenaries at the current tensions → A_cat(τ).
             for i in 0..m {
-                let (x, z) = (planes[i].x_m, planes[i].z_m);
-                let sol = match &warm {
-                    Some(s) => solvers[i].solve_tension_warm(x, z, tau[i], &s[i]),
-                    None => solvers[i].solve_tension(x, z, tau[i]),
+                let (sol, plane) = match &robot.cables()[i].pulley {
+                    None => {
+                        let (x, z) = (planes[i].x_m, planes[i].z_m);
+                        let sol = match &warm {
+                            Some(s) => solvers[i].solve_tension_warm(x, z, tau[i], &s[i]),
+                            None => solvers[i].solve_tension(x, z, tau[i]),
+                        };
+                        (sol, planes[i])
+                    }
+                    Some(p) => {
+                        let cable = PulleyCable {
+                            solver: &solvers[i],
+                            pulley: p,
+                            entry_m: robot.cables()[i].anchor_m,
+                            up,
+                        };
+                        let point = &ik.platform_point_m[i];
+                        let s =
+                            pulley::solve_tension(&cable, point, tau[i], self.pulleys[i].as_ref());
+                        self.pulleys[i] = Some(s);
+                        (s.cable(), s.plane)
+                    }
                 };
                 if !sol.status.is_converged() {
                     outcome.status = CoupledStatus::CableFailure;
                     return outcome;
                 }
-                let Some(d) = planes[i].pull_direction(sol.h_n, sol.v_n) else {
+                let Some(d) = plane.pull_direction(sol.h_n, sol.v_n) else {
                     outcome.status = CoupledStatus::CableFailure;
                     return outcome;
                 };
-                self.forces[i] = planes[i].force_on_platform(sol.h_n, sol.v_n);
+                self.forces[i] = plane.force_on_platform(sol.h_n, sol.v_n);
                 let mom = ik.rb[i].cross(&d);
                 let col = [d.x, d.y, d.z, mom.x, mom.y, mom.z];
                 for (r, &k) in rows.iter().enumerate() {

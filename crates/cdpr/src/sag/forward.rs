@@ -23,6 +23,7 @@ use std::ops::AddAssign;
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector3, Vector6};
 
 use super::cable_solvers;
+use crate::cable::pulley::{self, PulleyCable, PulleySolution};
 use crate::cable::{CableModel, CablePlane, CableSolution, CableSolver, CableState, CableStatus};
 use crate::kinematics::{forward_kinematics, FkSettings, FkStatus};
 use crate::statics::{external_wrench, Load};
@@ -77,10 +78,15 @@ struct Evaluator<'a> {
     solvers: Vec<CableSolver>,
     ik: StraightIk,
     warm: Vec<Option<CableState>>,
+    /// Cables over pulleys: the solutions at the last accepted pose (warm starts).
+    pulley_warm: Vec<Option<PulleySolution>>,
+    /// Cables over pulleys: the solutions of the last evaluation.
+    pulleys: Vec<Option<PulleySolution>>,
 }
 
 impl Evaluator<'_> {
-    /// `R(q)` and the cables, or `None` if some cable has no solution at this pose.
+    /// `R(q)` and the cables, or `None` if some cable has no solution at this pose (the
+    /// solutions of cables over pulleys are left in `self.pulleys`).
     fn eval(&mut self, q: &[f64; 6]) -> Option<(DVector<f64>, Vec<CableSolution>)> {
         let pose = Pose::from_slice(q).ok()?;
         self.ik.compute(self.robot, &pose).ok()?;
@@ -88,16 +94,29 @@ impl Evaluator<'_> {
         let mut total = w6;
         let mut cables = Vec::with_capacity(self.lengths.len());
         for (i, c) in self.robot.cables().iter().enumerate() {
-            let plane = CablePlane::new(
-                &c.anchor_m,
-                &self.ik.platform_point_m[i],
-                self.robot.gravity_m_s2(),
-            )?;
-            let sol = match &self.warm[i] {
-                Some(s) => {
-                    self.solvers[i].solve_length_warm(plane.x_m, plane.z_m, self.lengths[i], s)
+            let point = &self.ik.platform_point_m[i];
+            let (sol, plane) = match &c.pulley {
+                None => {
+                    let plane = CablePlane::new(&c.anchor_m, point, self.robot.gravity_m_s2())?;
+                    let (x, z, l) = (plane.x_m, plane.z_m, self.lengths[i]);
+                    let sol = match &self.warm[i] {
+                        Some(s) => self.solvers[i].solve_length_warm(x, z, l, s),
+                        None => self.solvers[i].solve_length(x, z, l),
+                    };
+                    (sol, plane)
                 }
-                None => self.solvers[i].solve_length(plane.x_m, plane.z_m, self.lengths[i]),
+                Some(p) => {
+                    let cable = PulleyCable {
+                        solver: &self.solvers[i],
+                        pulley: p,
+                        entry_m: c.anchor_m,
+                        up: CablePlane::up(self.robot.gravity_m_s2())?,
+                    };
+                    let warm = self.pulley_warm[i].as_ref();
+                    let s = pulley::solve_length(&cable, point, self.lengths[i], warm);
+                    self.pulleys[i] = Some(s);
+                    (s.cable(), s.plane)
+                }
             };
             let f: Vector3<f64> = match sol.status {
                 CableStatus::Converged => plane.force_on_platform(sol.h_n, sol.v_n),
@@ -147,6 +166,8 @@ pub fn sagging_fk(
         solvers: cable_solvers(robot, model),
         ik: StraightIk::new(robot),
         warm: vec![None; robot.cable_count()],
+        pulley_warm: vec![None; robot.cable_count()],
+        pulleys: vec![None; robot.cable_count()],
     };
     // Start: the given pose, else the straight-cable pose of the lengths. A heavy cable spans
     // less than its length, so when some cable cannot reach at the start (an inextensible
@@ -171,6 +192,7 @@ pub fn sagging_fk(
     let Some((mut r, mut cables)) = first else {
         return Ok(failed(start, robot));
     };
+    let mut pulleys = ev.pulleys.clone();
     let w_scale = external_wrench(robot, &start.rotation(), load)
         .norm()
         .max(1.0);
@@ -188,7 +210,9 @@ pub fn sagging_fk(
             .iter()
             .map(|c| c.status.is_converged().then(|| c.state()))
             .collect();
-        let jac = analytic_jacobian(&ev, &q, rows, &cables).or_else(|| jacobian(&mut ev, &q, rows));
+        ev.pulley_warm.clone_from(&pulleys);
+        let jac = analytic_jacobian(&ev, &q, rows, &cables, &pulleys)
+            .or_else(|| jacobian(&mut ev, &q, rows));
         let Some(jac) = jac else {
             status = FkStatus::Singular;
             break;
@@ -219,6 +243,7 @@ pub fn sagging_fk(
                     q = trial;
                     r = rt;
                     cables = ct;
+                    pulleys.clone_from(&ev.pulleys);
                     accepted = true;
                     break;
                 }
@@ -262,6 +287,7 @@ fn analytic_jacobian(
     q: &[f64; 6],
     rows: &[usize],
     cables: &[CableSolution],
+    pulleys: &[Option<PulleySolution>],
 ) -> Option<DMatrix<f64>> {
     let robot = ev.robot;
     let pose = Pose::from_slice(q).ok()?;
@@ -273,26 +299,54 @@ fn analytic_jacobian(
     for (i, c) in robot.cables().iter().enumerate() {
         let sol = cables.get(i)?;
         let rb = rot * c.attachment_m;
-        let k = match sol.status {
-            CableStatus::Slack => Matrix3::zeros(),
-            CableStatus::Converged => {
-                let plane =
-                    CablePlane::new(&c.anchor_m, &(pose.position_m + rb), robot.gravity_m_s2())?;
-                if plane.x_m <= 1e-9 * plane.chord_m() {
-                    return None;
-                }
-                let s = ev.solvers[i].sensitivity(sol)?.d_force_d_end;
-                let (x, z) = (plane.x_hat, plane.z_hat);
-                let turn = (Matrix3::identity() - z * z.transpose() - x * x.transpose())
-                    * (sol.h_n / plane.x_m);
-                // f = −(H x̂ + V ẑ): ∂f/∂p = −[x̂ ∂H/∂p + H ∂x̂/∂p + ẑ ∂V/∂p].
-                -(x * (s[(0, 0)] * x + s[(0, 1)] * z).transpose()
-                    + z * (s[(1, 0)] * x + s[(1, 1)] * z).transpose()
-                    + turn)
+        let over_pulley = match (&c.pulley, pulleys.get(i).copied().flatten()) {
+            (Some(p), Some(ps)) => {
+                let cable = PulleyCable {
+                    solver: &ev.solvers[i],
+                    pulley: p,
+                    entry_m: c.anchor_m,
+                    up: CablePlane::up(robot.gravity_m_s2())?,
+                };
+                let point = pose.position_m + rb;
+                let f = ps.plane.force_on_platform(ps.span.h_n, ps.span.v_n);
+                let k = match ps.status {
+                    CableStatus::Slack => Matrix3::zeros(),
+                    _ => pulley::sensitivity(&cable, &point, &ps)?.d_force_d_point,
+                };
+                Some((k, f))
             }
-            _ => return None,
+            (Some(_), None) => return None,
+            _ => None,
         };
-        let f = plane_force(robot, c, &pose, &rb, sol)?;
+        let k = match (over_pulley, sol.status) {
+            (Some((k, _)), _) => k,
+            (None, status) => match status {
+                CableStatus::Slack => Matrix3::zeros(),
+                CableStatus::Converged => {
+                    let plane = CablePlane::new(
+                        &c.anchor_m,
+                        &(pose.position_m + rb),
+                        robot.gravity_m_s2(),
+                    )?;
+                    if plane.x_m <= 1e-9 * plane.chord_m() {
+                        return None;
+                    }
+                    let s = ev.solvers[i].sensitivity(sol)?.d_force_d_end;
+                    let (x, z) = (plane.x_hat, plane.z_hat);
+                    let turn = (Matrix3::identity() - z * z.transpose() - x * x.transpose())
+                        * (sol.h_n / plane.x_m);
+                    // f = −(H x̂ + V ẑ): ∂f/∂p = −[x̂ ∂H/∂p + H ∂x̂/∂p + ẑ ∂V/∂p].
+                    -(x * (s[(0, 0)] * x + s[(0, 1)] * z).transpose()
+                        + z * (s[(1, 0)] * x + s[(1, 1)] * z).transpose()
+                        + turn)
+                }
+                _ => return None,
+            },
+        };
+        let f = match over_pulley {
+            Some((_, f)) => f,
+            None => plane_force(robot, c, &pose, &rb, sol)?,
+        };
         let rbx = rb.cross_matrix();
         // Position columns: ∂p/∂r = I.
         full.fixed_view_mut::<3, 3>(0, 0).add_assign(&k);

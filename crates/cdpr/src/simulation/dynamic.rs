@@ -6,6 +6,7 @@ use super::{
     empty_report, pose_error, CommandModel, NodeStatus, SimulationNode, SimulationReport,
     SimulationSettings,
 };
+use crate::cable::pulley::{self, PulleyCable, PulleySolution};
 use crate::cable::{CableModel, CablePlane, CableSolver, CableState, CableStatus};
 use crate::control::{WinchReference, WinchState};
 use crate::dynamics::{PlatformState, RigidBody};
@@ -17,10 +18,12 @@ use crate::trajectory::{TimedPath, Trajectory};
 use crate::{Pose, Robot};
 
 /// Quasi-static elastic-catenary cables acting on the platform: for given unstrained lengths
-/// and a platform state, each cable's `(H, V)` from its length and end point.
+/// and a platform state, each cable's `(H, V)` from its length and end point (over a guide
+/// pulley: its whole length over the pulley, [`pulley::solve_length`]).
 struct CablePlant {
     solvers: Vec<CableSolver>,
     warm: Vec<Option<CableState>>,
+    pulley_warm: Vec<Option<PulleySolution>>,
     tension_n: Vec<f64>,
     tension_anchor_n: Vec<f64>,
 }
@@ -31,6 +34,7 @@ impl CablePlant {
         CablePlant {
             solvers: cable_solvers(robot, CableModel::ElasticCatenary),
             warm: vec![None; m],
+            pulley_warm: vec![None; m],
             tension_n: vec![0.0; m],
             tension_anchor_n: vec![0.0; m],
         }
@@ -50,10 +54,30 @@ impl CablePlant {
         for (i, c) in robot.cables().iter().enumerate() {
             let rb = rot * c.attachment_m;
             let point = state.position_m + rb;
-            let plane = CablePlane::new(&c.anchor_m, &point, robot.gravity_m_s2())?;
-            let sol = match &self.warm[i] {
-                Some(w) => self.solvers[i].solve_length_warm(plane.x_m, plane.z_m, lengths_m[i], w),
-                None => self.solvers[i].solve_length(plane.x_m, plane.z_m, lengths_m[i]),
+            let (sol, plane) = match &c.pulley {
+                None => {
+                    let plane = CablePlane::new(&c.anchor_m, &point, robot.gravity_m_s2())?;
+                    let (x, z, l) = (plane.x_m, plane.z_m, lengths_m[i]);
+                    let sol = match &self.warm[i] {
+                        Some(w) => self.solvers[i].solve_length_warm(x, z, l, w),
+                        None => self.solvers[i].solve_length(x, z, l),
+                    };
+                    (sol, plane)
+                }
+                Some(p) => {
+                    let cable = PulleyCable {
+                        solver: &self.solvers[i],
+                        pulley: p,
+                        entry_m: c.anchor_m,
+                        up: CablePlane::up(robot.gravity_m_s2())?,
+                    };
+                    let warm = self.pulley_warm[i].as_ref();
+                    let s = pulley::solve_length(&cable, &point, lengths_m[i], warm);
+                    if s.status.is_converged() {
+                        self.pulley_warm[i] = Some(s);
+                    }
+                    (s.cable(), s.plane)
+                }
             };
             let f: Vector3<f64> = match sol.status {
                 CableStatus::Converged => {

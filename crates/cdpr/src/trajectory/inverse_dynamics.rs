@@ -20,14 +20,20 @@
 //! # Cable speed and acceleration
 //! With `p_i = r + R b_i`, `ṗ = ṙ + ω × R b_i`, `p̈ = r̈ + ω̇ × R b_i + ω × (ω × R b_i)`:
 //! `l̇_i = −u_i · ṗ` (= `(J v)_i`, `J = −Aᵀ`) and `l̈_i = (|ṗ|² − (u_i·ṗ)²)/L_s,i − u_i · p̈`.
+//! Over a guide pulley (SPEC §7.3) `u_i` points to the tangent point, `l̇_i = −u_i · ṗ` is
+//! still exact for the whole length `r β + L_s,i`, and `l̈_i = −u_i · p̈ − ṗ · (∂u_i/∂p) ṗ`
+//! ([`crate::kinematics::pulley::PulleyGeometry::direction_jacobian`]); the chord is the
+//! free span and the length models add the wrap.
 
 use nalgebra::{Vector3, Vector6};
 
+use crate::cable::pulley::{self, PulleyCable, PulleySolution};
 use crate::cable::{CableModel, CablePlane, CableSolution, CableSolver};
 use crate::control::WinchReference;
 use crate::dynamics::RigidBody;
 use crate::ik::IkStatus;
-use crate::model::{CableProperties, Winch};
+use crate::kinematics::pulley::pulley_geometry;
+use crate::model::{CableProperties, Pulley, Winch};
 use crate::sag::cable_solvers;
 use crate::statics::{external_wrench, reduce_wrench, Load};
 use crate::tension::{
@@ -41,12 +47,17 @@ use crate::{Robot, StraightIk, TrajectoryError};
 pub struct CableGeometry<'a> {
     /// Cable index.
     pub index: usize,
-    /// Anchor `a_i` in B, m.
+    /// Anchor `a_i` in B (with a pulley: its entry point), m.
     pub anchor_m: Vector3<f64>,
     /// Platform point `M_i = r + R b_i` in B, m.
     pub platform_point_m: Vector3<f64>,
-    /// Chord `L_s,i = |a_i − M_i|`, m.
+    /// Chord `L_s,i = |a_i − M_i|` (with a pulley: the straight free span from the tangent
+    /// point), m.
     pub chord_m: f64,
+    /// The cable's guide pulley, if any.
+    pub pulley: Option<&'a Pulley>,
+    /// Straight wrap `r β` on the pulley (0 without one), m.
+    pub wrap_m: f64,
     /// Unit vector `u_i` from the platform towards the anchor.
     pub unit: Vector3<f64>,
     /// The cable's physical properties.
@@ -76,7 +87,8 @@ impl CableLengthModel for StraightLength {
         "straight"
     }
     fn unstrained_length_m(&mut self, g: &CableGeometry, _tension_n: f64) -> Option<f64> {
-        Some(g.chord_m)
+        // + 0 without a pulley: the same bits.
+        Some(g.chord_m + g.wrap_m)
     }
 }
 
@@ -89,9 +101,10 @@ impl CableLengthModel for ElasticLength {
         "elastic"
     }
     fn unstrained_length_m(&mut self, g: &CableGeometry, tension_n: f64) -> Option<f64> {
+        let length = g.chord_m + g.wrap_m;
         Some(match g.props.axial_stiffness_n() {
-            Some(ea) => g.chord_m / (1.0 + tension_n / ea),
-            None => g.chord_m,
+            Some(ea) => length / (1.0 + tension_n / ea),
+            None => length,
         })
     }
 }
@@ -106,6 +119,7 @@ pub struct SagLength {
     model: CableModel,
     solvers: Vec<CableSolver>,
     last: Vec<Option<CableSolution>>,
+    pulleys: Vec<Option<PulleySolution>>,
 }
 
 impl SagLength {
@@ -115,6 +129,7 @@ impl SagLength {
             model,
             solvers: cable_solvers(robot, model),
             last: vec![None; robot.cable_count()],
+            pulleys: vec![None; robot.cable_count()],
         }
     }
 
@@ -131,6 +146,25 @@ impl CableLengthModel for SagLength {
 
     fn unstrained_length_m(&mut self, g: &CableGeometry, tension_n: f64) -> Option<f64> {
         let i = g.index;
+        if let Some(p) = g.pulley {
+            // Over the pulley (the whole cable; warm from the previous sample).
+            let cable = PulleyCable {
+                solver: self.solvers.get(i)?,
+                pulley: p,
+                entry_m: g.anchor_m,
+                up: CablePlane::up(&g.gravity_m_s2)?,
+            };
+            let s = pulley::solve_tension(
+                &cable,
+                &g.platform_point_m,
+                tension_n,
+                self.pulleys[i].as_ref(),
+            );
+            let ok = s.status.is_converged();
+            self.pulleys[i] = ok.then_some(s);
+            self.last[i] = ok.then(|| s.cable());
+            return ok.then_some(s.length_m);
+        }
         let plane = CablePlane::new(&g.anchor_m, &g.platform_point_m, &g.gravity_m_s2)?;
         let solver = self.solvers.get(i)?;
         let sol = match self.last[i] {
@@ -399,7 +433,20 @@ impl InverseDynamics {
             let along = u.dot(&pd);
             node.chord_m[i] = chord;
             node.chord_speed_m_s[i] = -along;
-            node.chord_accel_m_s2[i] = (pd.norm_squared() - along * along) / chord - u.dot(&pdd);
+            let cable = &robot.cables()[i];
+            node.chord_accel_m_s2[i] = match &cable.pulley {
+                None => (pd.norm_squared() - along * along) / chord - u.dot(&pdd),
+                Some(p) => {
+                    let point = &self.ik.platform_point_m[i];
+                    match pulley_geometry(p, &cable.anchor_m, point) {
+                        Ok(g) => {
+                            let du = g.direction_jacobian(p, &cable.anchor_m, point);
+                            -u.dot(&pdd) - pd.dot(&(du * pd))
+                        }
+                        Err(_) => f64::NAN,
+                    }
+                }
+            };
             node.motor_speed_rad_s[i] = -k * along;
             node.motor_accel_rad_s2[i] = k * node.chord_accel_m_s2[i];
             let geometry = CableGeometry {
@@ -407,6 +454,8 @@ impl InverseDynamics {
                 anchor_m: robot.cables()[i].anchor_m,
                 platform_point_m: self.ik.platform_point_m[i],
                 chord_m: chord,
+                pulley: robot.cables()[i].pulley.as_ref(),
+                wrap_m: self.ik.wrap_m[i],
                 unit: u,
                 props: &robot.cables()[i].props,
                 gravity_m_s2: *robot.gravity_m_s2(),

@@ -134,8 +134,14 @@ impl SagState {
         (tmin, tmax): (&[f64], &[f64]),
     ) -> PointResult {
         self.planes.clear();
-        for (i, c) in robot.cables().iter().enumerate() {
-            match CablePlane::new(&c.anchor_m, &ik.platform_point_m[i], robot.gravity_m_s2()) {
+        for i in 0..robot.cable_count() {
+            // From the anchor, or the straight tangent point on the cable's pulley (the
+            // coupled solve moves it with the tension).
+            match CablePlane::new(
+                &ik.span_start_m[i],
+                &ik.platform_point_m[i],
+                robot.gravity_m_s2(),
+            ) {
                 Some(p) => self.planes.push(p),
                 None => {
                     return PointResult {

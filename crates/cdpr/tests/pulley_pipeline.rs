@@ -304,10 +304,10 @@ fn trajectory_cable_speeds_and_accelerations_over_pulleys() {
                 .iter()
                 .map(|s| straight_lengths(&robot, &mut ik, &s.pose))
                 .collect();
-            for i in 0..robot.cable_count() {
-                assert!((report.nodes[1].length_m[i] - l[1][i]).abs() < 1e-12);
-                let v = (l[2][i] - l[0][i]) / (2.0 * h);
-                let a = (l[2][i] - 2.0 * l[1][i] + l[0][i]) / (h * h);
+            for (i, ((lm, l0), lp)) in l[0].iter().zip(&l[1]).zip(&l[2]).enumerate() {
+                assert!((node.length_m[i] - l0).abs() < 1e-12);
+                let v = (lp - lm) / (2.0 * h);
+                let a = (lp - 2.0 * l0 + lm) / (h * h);
                 worst_v = worst_v.max((node.chord_speed_m_s[i] - v).abs());
                 worst_a = worst_a.max((node.chord_accel_m_s2[i] - a).abs());
             }

@@ -7,6 +7,7 @@
 mod accuracy;
 mod circles;
 mod data;
+mod pulleys;
 pub mod sensitivity;
 mod sensitivity_report;
 mod workspace;
@@ -40,6 +41,9 @@ cdpr::named_enum! {
         /// Sensitivity study: which factor (cable, payload, tensions, frame size) drives sag and
         /// position error.
         Sensitivity = "sensitivity",
+        /// Guiding pulleys: position error when the controller ignores the pulleys, models
+        /// them without sag, or models both (large16 and tho8 with pulleys).
+        Pulleys = "pulleys",
     }
 }
 
@@ -95,10 +99,11 @@ pub fn run(
         Scenario::Accuracy => accuracy::accuracy(models.icspa.clone(), progress),
         Scenario::Workspace => workspace::workspace(progress),
         Scenario::Sensitivity => sensitivity_report::sensitivity(progress),
+        Scenario::Pulleys => pulleys::pulleys(progress),
     }?;
     let uses_models = !matches!(
         scenario,
-        Scenario::Accuracy | Scenario::Workspace | Scenario::Sensitivity
+        Scenario::Accuracy | Scenario::Workspace | Scenario::Sensitivity | Scenario::Pulleys
     );
     if !models.missing.is_empty() && uses_models {
         section.text.push_str(&format!(

@@ -31,7 +31,8 @@
 //! [`elastic_catenary`] (Irvine's forward map and Jacobian, `EA = ∞` giving eq. 4.38),
 //! [`catenary`] (parabolic approximation and exact inextensible reductions used as initial
 //! guesses and feasibility certificates), [`straight`] (massless models), `trda` (the
-//! solve strategies), [`sensitivity`].
+//! solve strategies), [`sensitivity`], [`pulley`] (a cable over a swivelling guide pulley:
+//! the free span's start and the wrap, for every model, given tension or given length).
 //!
 //! ```
 //! use cdpr::cable::{CableModel, CableParams, CableSolver};

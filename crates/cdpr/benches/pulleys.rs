@@ -1,0 +1,74 @@
+//! Guide pulleys (issue 16): decoupled sag IK per pose with pulleys against the same robot
+//! without them (target: at most 2× the time), on large16 (vertical swivel axes) and tho8
+//! (axes tilted 45°: the general-axis solve), catenary and elastic catenary, `qpa`.
+
+use std::hint::black_box;
+
+use cdpr::cable::CableModel;
+use cdpr::ik::{IkSettings, IkSolver};
+use cdpr::model::builtin;
+use cdpr::sag::Coupling;
+use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
+use cdpr::Robot;
+use criterion::{criterion_group, criterion_main, Criterion};
+
+const LARGE: &str = include_str!("../../../examples/robots/large16-pulleys.toml");
+const SMALL: &str = include_str!("../../../examples/robots/tho8-pulleys.toml");
+
+/// 64 poses on a circle with a small wobble (as in the `sag` bench).
+fn poses(radius: f64, z: f64) -> Vec<[f64; 6]> {
+    (0..64)
+        .map(|k| {
+            let a = 2.0 * std::f64::consts::PI * k as f64 / 64.0;
+            [
+                radius * a.cos(),
+                radius * a.sin(),
+                z + 0.1 * (3.0 * a).sin(),
+                0.02 * a.sin(),
+                0.02 * a.cos(),
+                0.03 * (2.0 * a).sin(),
+            ]
+        })
+        .collect()
+}
+
+fn bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("pulley_sag_ik_per_pose");
+    let cases = [
+        ("large16", LARGE, 2.5, 2.0),
+        ("tho8", SMALL, 1.0, 1.0),
+    ];
+    for (name, text, radius, z) in cases {
+        let plain = builtin(name).unwrap();
+        let pulleys = Robot::from_toml(text, name).unwrap();
+        let ps = poses(radius, z);
+        for cable in [CableModel::Catenary, CableModel::ElasticCatenary] {
+            for (label, robot) in [("plain", &plain), ("pulleys", &pulleys)] {
+                let settings = IkSettings {
+                    tension: TensionSettings {
+                        method: TensionMethod::Qpa,
+                        reference: TensionReference::Min,
+                    },
+                    cable,
+                    coupling: Coupling::Decoupled,
+                    ..IkSettings::default()
+                };
+                let mut solver = IkSolver::new(robot, settings);
+                let mut report = solver.solve(robot, &ps[0]);
+                assert_eq!(report.status, cdpr::ik::IkStatus::Ok);
+                let mut k = 0;
+                g.bench_function(format!("{name}/{}/{label}", cable.name()), |b| {
+                    b.iter(|| {
+                        k = (k + 1) % ps.len();
+                        solver.solve_into(robot, black_box(&ps[k]), &mut report);
+                        black_box(&report);
+                    })
+                });
+            }
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -20,8 +20,8 @@ use nalgebra::Vector3;
 
 use crate::{Figure, Section, Series, Table};
 use cdpr::cable::CableModel;
-use cdpr::ik::{IkSettings, IkSolver, IkStatus};
 use cdpr::kinematics::FkStatus;
+use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
 use cdpr::sag::{sagging_fk, Coupling, SagFkSettings};
 use cdpr::simulation::pose_error;
 use cdpr::statics::Load;
@@ -114,14 +114,14 @@ fn run_controller(
     poses: &[Pose],
     progress: &mut dyn FnMut(),
 ) -> Run {
-    let settings = IkSettings {
+    let settings = PipelineSettings {
         tension: TensionSettings::default(),
         cable: c.cable,
         coupling: c.coupling,
         warm_start: true,
-        ..IkSettings::default()
+        ..PipelineSettings::default()
     };
-    let mut ik = IkSolver::new(model, settings);
+    let mut ik = Pipeline::new(model, settings);
     let fk = SagFkSettings::default();
     let mut out = Run {
         error_m: Vec::with_capacity(poses.len()),
@@ -233,7 +233,9 @@ pub(crate) fn pulleys(progress: &mut dyn FnMut(f64)) -> Result<Section, ModelErr
             max_wrap * 1e3,
             max_diff * 1e3
         ));
-        let x: Vec<f64> = (0..nodes).map(|k| 360.0 * k as f64 / nodes as f64).collect();
+        let x: Vec<f64> = (0..nodes)
+            .map(|k| 360.0 * k as f64 / nodes as f64)
+            .collect();
         let mut series = Vec::new();
         let mut node_table = Table::new(format!("pulleys-{}", plant.name()));
         node_table.num("node", (0..nodes).map(|k| k as f64).collect());
@@ -318,7 +320,9 @@ pub(crate) fn pulleys(progress: &mut dyn FnMut(f64)) -> Result<Section, ModelErr
     Ok(Section {
         heatmaps: Vec::new(),
         name: "pulleys".into(),
-        title: "Pulleys — position error when the controller ignores or models the pulleys and the sag".into(),
+        title:
+            "Pulleys — position error when the controller ignores or models the pulleys and the sag"
+                .into(),
         text,
         tables,
         figures,

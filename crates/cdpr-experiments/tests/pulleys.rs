@@ -18,14 +18,21 @@ fn pulleys_scenario_compares_the_controllers() {
     };
     assert_eq!(t.rows(), 10);
     let get = |r: &str, c: &str| {
-        let k = (0..t.rows()).find(|&k| robot[k] == r && ctl[k] == c).unwrap();
+        let k = (0..t.rows())
+            .find(|&k| robot[k] == r && ctl[k] == c)
+            .unwrap();
         (max[k], failed[k])
     };
     for r in ["large16-pulleys", "tho8-pulleys"] {
         let (full, f) = get(r, "pulleys+sag");
         assert_eq!(f, 0.0);
         assert!(full < 1e-4, "{r}: full model leaves {full} mm");
-        for c in ["neither", "sag-only", "pulleys-only", "pulleys+elastic-trda"] {
+        for c in [
+            "neither",
+            "sag-only",
+            "pulleys-only",
+            "pulleys+elastic-trda",
+        ] {
             let (e, f) = get(r, c);
             assert_eq!(f, 0.0, "{r} {c}");
             assert!(e > 10.0 * full, "{r} {c}: {e} mm vs {full} mm");

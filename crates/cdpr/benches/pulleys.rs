@@ -5,8 +5,8 @@
 use std::hint::black_box;
 
 use cdpr::cable::CableModel;
-use cdpr::ik::{IkSettings, IkSolver};
 use cdpr::model::builtin;
+use cdpr::pipeline::{Pipeline, PipelineSettings};
 use cdpr::sag::Coupling;
 use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
 use cdpr::Robot;
@@ -34,28 +34,25 @@ fn poses(radius: f64, z: f64) -> Vec<[f64; 6]> {
 
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("pulley_sag_ik_per_pose");
-    let cases = [
-        ("large16", LARGE, 2.5, 2.0),
-        ("tho8", SMALL, 1.0, 1.0),
-    ];
+    let cases = [("large16", LARGE, 2.5, 2.0), ("tho8", SMALL, 1.0, 1.0)];
     for (name, text, radius, z) in cases {
         let plain = builtin(name).unwrap();
         let pulleys = Robot::from_toml(text, name).unwrap();
         let ps = poses(radius, z);
         for cable in [CableModel::Catenary, CableModel::ElasticCatenary] {
             for (label, robot) in [("plain", &plain), ("pulleys", &pulleys)] {
-                let settings = IkSettings {
+                let settings = PipelineSettings {
                     tension: TensionSettings {
                         method: TensionMethod::Qpa,
                         reference: TensionReference::Min,
                     },
                     cable,
                     coupling: Coupling::Decoupled,
-                    ..IkSettings::default()
+                    ..PipelineSettings::default()
                 };
-                let mut solver = IkSolver::new(robot, settings);
+                let mut solver = Pipeline::new(robot, settings);
                 let mut report = solver.solve(robot, &ps[0]);
-                assert_eq!(report.status, cdpr::ik::IkStatus::Ok);
+                assert_eq!(report.status, cdpr::pipeline::IkStatus::Ok);
                 let mut k = 0;
                 g.bench_function(format!("{name}/{}/{label}", cable.name()), |b| {
                     b.iter(|| {

@@ -7,9 +7,9 @@
 //! limit of a vanishing pulley.
 
 use cdpr::cable::CableModel;
-use cdpr::ik::{IkSettings, IkSolver, IkStatus};
 use cdpr::kinematics::pulley::pulley_geometry;
 use cdpr::kinematics::{forward_kinematics, FkSettings, FkStatus};
+use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
 use cdpr::sag::{sagging_fk, Coupling, SagFkSettings};
 use cdpr::statics::Load;
 use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
@@ -56,15 +56,15 @@ fn cases(seed: u64, robots: usize, poses: usize) -> Vec<(Robot, Vec<Pose>)> {
     out
 }
 
-fn ik_settings(cable: CableModel, coupling: Coupling) -> IkSettings {
-    IkSettings {
+fn ik_settings(cable: CableModel, coupling: Coupling) -> PipelineSettings {
+    PipelineSettings {
         tension: TensionSettings {
             method: TensionMethod::Qpa,
             reference: TensionReference::Mid,
         },
         cable,
         coupling,
-        ..IkSettings::default()
+        ..PipelineSettings::default()
     }
 }
 
@@ -91,7 +91,7 @@ fn straight_lengths_and_exact_jacobian_over_pulleys() {
     let mut ik_solver_checked = 0;
     for (robot, poses) in cases(1, 16, 3) {
         let mut ik = StraightIk::new(&robot);
-        let mut solver = IkSolver::new(
+        let mut solver = Pipeline::new(
             &robot,
             ik_settings(CableModel::Straight, Coupling::Decoupled),
         );
@@ -164,7 +164,7 @@ fn coupled_ik_over_pulleys_is_in_equilibrium_and_sagging_fk_inverts_it() {
     let mut n = 0;
     let fk_settings = SagFkSettings::default();
     for (robot, poses) in cases(3, 10, 3) {
-        let mut solver = IkSolver::new(
+        let mut solver = Pipeline::new(
             &robot,
             ik_settings(CableModel::ElasticCatenary, Coupling::Coupled),
         );
@@ -226,9 +226,9 @@ fn a_vanishing_pulley_is_the_anchor() {
                 (CableModel::Catenary, Coupling::Decoupled),
                 (CableModel::ElasticCatenary, Coupling::Coupled),
             ] {
-                let a = IkSolver::new(&plain, ik_settings(cable, coupling))
+                let a = Pipeline::new(&plain, ik_settings(cable, coupling))
                     .solve(&plain, &pose.to_array());
-                let b = IkSolver::new(&tiny, ik_settings(cable, coupling))
+                let b = Pipeline::new(&tiny, ik_settings(cable, coupling))
                     .solve(&tiny, &pose.to_array());
                 assert_eq!(a.status, b.status);
                 if a.status != IkStatus::Ok {
@@ -270,8 +270,7 @@ fn builtin_with_pulleys(name: &str, tilted: bool) -> Robot {
 #[test]
 fn trajectory_cable_speeds_and_accelerations_over_pulleys() {
     use cdpr::trajectory::{
-        InverseDynamics, InverseDynamicsSettings, Path, StraightLength, TimedPath, Trajectory,
-        TrajectorySettings,
+        InverseDynamics, InverseDynamicsSettings, Path, TimedPath, Trajectory, TrajectorySettings,
     };
     for tilted in [false, true] {
         let robot = builtin_with_pulleys("tho8", tilted);
@@ -298,7 +297,7 @@ fn trajectory_cable_speeds_and_accelerations_over_pulleys() {
                 length_m: timed.length_m(),
                 closed: false,
             };
-            let report = id.solve(&robot, &traj, &mut StraightLength);
+            let report = id.solve(&robot, &traj);
             let node = &report.nodes[1];
             let l: Vec<Vec<f64>> = samples
                 .iter()

@@ -48,6 +48,7 @@ pub mod dogleg;
 pub mod elastic_catenary;
 pub mod plane;
 pub mod pulley;
+mod sag_model;
 pub mod sensitivity;
 pub mod straight;
 mod trda;
@@ -55,6 +56,7 @@ mod trda;
 pub use dogleg::{DoglegSettings, DoglegSolution, DoglegStatus, DoglegSystem};
 pub use plane::CablePlane;
 pub use pulley::{PulleyCable, PulleySensitivity, PulleySolution};
+pub use sag_model::{cable_solvers, ExactSag, SagInputs, SagModel, SagScratch};
 pub use sensitivity::CableSensitivity;
 pub use trda::{LengthSystem, TensionBatch, TensionSystem};
 

@@ -98,6 +98,8 @@ pub struct StraightIk {
     /// Wrapped arc `r β` on the cable's pulley (0 without one), m: the straight cable's
     /// length is `chord_m + wrap_m`.
     pub wrap_m: Vec<f64>,
+    /// The straight geometry over each cable's pulley (`None` without one).
+    pub pulley_geometry: Vec<Option<pulley::PulleyGeometry>>,
     /// Structure matrix `A`, `n × m` (rows of the motion pattern).
     pub structure: DMatrix<f64>,
     /// The rotation of the last pose.
@@ -116,6 +118,7 @@ impl StraightIk {
             u: vec![Vector3::zeros(); m],
             span_start_m: robot.cables().iter().map(|c| c.anchor_m).collect(),
             wrap_m: vec![0.0; m],
+            pulley_geometry: vec![None; m],
             structure: DMatrix::zeros(robot.dof(), m),
             rotation: Rotation3::identity(),
         }
@@ -141,6 +144,7 @@ impl StraightIk {
                         .map_err(|_| PoseError::InsidePulley { cable: i })?;
                     self.span_start_m[i] = g.tangent_point_m;
                     self.wrap_m[i] = g.wrap_m;
+                    self.pulley_geometry[i] = Some(g);
                     (g.direction * g.span_m, g.span_m)
                 }
             };

@@ -184,7 +184,7 @@ fn heavy_solution(
 
 /// [`heavy_solution`] from the integrals at `st`.
 #[allow(clippy::too_many_arguments)]
-fn heavy_solution_from(
+pub(crate) fn heavy_solution_from(
     solver: &CableSolver,
     status: CableStatus,
     st: CableState,

@@ -152,15 +152,22 @@ pub fn pulley_geometry(
         return Err(PulleyStatus::InsidePulley { distance_m: d });
     }
     let span = ((d - r) * (d + r)).sqrt();
-    let phi = q.atan2(p) + span.atan2(r);
+    // φ = α + γ, α = atan2(q, p), γ = arccos(r/d) = atan2(span, r), by the angle addition
+    // formulas (cos α = p/d, sin α = q/d, cos γ = r/d, sin γ = span/d) and one atan2. With
+    // q ≥ 0, φ ∈ (0, π]: a negative angle is the rounding of φ = π (M on the axis beyond A).
+    let (cos_phi, sin_phi) = ((p * r - q * span) / d2, (q * r + p * span) / d2);
+    let mut phi = sin_phi.atan2(cos_phi);
+    if q >= 0.0 && phi < 0.0 {
+        phi = std::f64::consts::PI;
+    }
     let wrap = (std::f64::consts::PI - phi).max(0.0);
-    let tangent = centre + (swivel * phi.cos() + e * phi.sin()) * r;
+    let tangent = centre + (swivel * cos_phi + e * sin_phi) * r;
     let c_to_m = tangent - point_m;
     let cn = c_to_m.norm();
     let direction = if cn > 0.0 {
         c_to_m / cn
     } else {
-        -(swivel * phi.sin() - e * phi.cos())
+        -(swivel * sin_phi - e * cos_phi)
     };
     Ok(PulleyGeometry {
         swivel,

@@ -385,7 +385,11 @@ impl Pipeline {
                 up,
             };
             let start = self.pulleys[i].as_ref().filter(|_| warm);
-            let s = pulley::solve_tension(&cable, &self.ik.platform_point_m[i], tau, start);
+            let point = &self.ik.platform_point_m[i];
+            let s = match &self.ik.pulley_geometry[i] {
+                Some(g) => pulley::solve_tension_at(&cable, point, g, tau, start),
+                None => pulley::solve_tension(&cable, point, tau, start),
+            };
             if s.status.is_converged() {
                 self.planes[i] = s.plane;
                 self.wrap[i] = s.wrap_m;

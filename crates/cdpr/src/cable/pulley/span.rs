@@ -1,0 +1,542 @@
+//! The sagging free span over a pulley: the system of the module docs ([`super`]) in the
+//! unknowns `(δ, a, b, L0s)` and its solve. The swivel is parametrised without trigonometry
+//! about the straight geometry's `û₀`: `û(δ) = (û₀ + δ n₀)/√(1 + δ²)`, `n₀ = e × û₀`
+//! (`δ = tan(ψ − ψ₀)`: the sag turns the swivel by far less than 90°).
+
+use std::cell::Cell;
+
+use nalgebra::{Matrix3, Matrix4, Vector2, Vector3, Vector4};
+
+use super::{Given, PulleyCable, PulleySolution};
+use crate::cable::dogleg::{self, DoglegStatus, DoglegSystem};
+use crate::cable::elastic_catenary::{self as ec, Integrals};
+use crate::cable::{
+    catenary, trda, CableModel, CableParams, CablePlane, CableSolver, CableState, CableStatus,
+};
+use crate::kinematics::pulley::PulleyGeometry;
+
+/// `P/H²` (finite at `H = 0`, where `P = H² L0 g/(T T_a)` on the branch without a vertex).
+fn p_over_h2(it: &Integrals, h: f64, v: f64, l0: f64, w: f64) -> f64 {
+    let h2 = h * h;
+    if h2 > 0.0 {
+        return it.p / h2;
+    }
+    if w * l0 == 0.0 {
+        return l0 / (it.t * it.t * it.t);
+    }
+    let den = v * it.ta + it.va * it.t;
+    if v * it.va >= 0.0 && den != 0.0 {
+        l0 * (v + it.va) / den / (it.t * it.ta)
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// `β = π − φ` with `φ = atan2(a, −b)` (`sin φ = a/τ_a`, `cos φ = −b/τ_a`), and its
+/// derivatives with respect to `(a, b)`.
+fn wrap_angle(a: f64, b: f64) -> (f64, f64, f64) {
+    let t2 = a * a + b * b;
+    (std::f64::consts::PI - a.atan2(-b), b / t2, -a / t2)
+}
+
+/// Whether converged unknowns are a cable: a non-zero anchor force and a positive length.
+pub(super) fn admissible(x: &Vector4<f64>) -> bool {
+    x[1].hypot(x[2]) > 0.0 && x[3] > 0.0
+}
+
+/// The span system of the module docs in the scaled unknowns
+/// `y = (δ, a/T₀, b/T₀, L0s/L_s)`, residuals `((C + D − M)/L_s, closure)` with the closure
+/// `T/τ − 1` or `(L0s + rβ/(1+cτ_a) − L0)/L_s`.
+#[derive(Debug, Clone)]
+pub(super) struct SpanSystem {
+    pub(super) w: f64,
+    pub(super) c: f64,
+    pub(super) r: f64,
+    entry: Vector3<f64>,
+    point: Vector3<f64>,
+    pub(super) e: Vector3<f64>,
+    pub(super) z: Vector3<f64>,
+    /// The swivel of the straight geometry `û₀` (the exact one for a vertical axis).
+    swivel0: Vector3<f64>,
+    /// `n₀ = e × û₀`, the normal of the straight geometry's pulley plane.
+    normal0: Vector3<f64>,
+    pub(super) given: Given,
+    pub(super) force_scale: f64,
+    pub(super) length_scale: f64,
+    /// Vertical swivel axis: the swivel held at the straight geometry's (`δ = 0`), the
+    /// 3 × 3 system.
+    pub(super) vertical: bool,
+    /// `e·ẑ` (±1 for a vertical axis).
+    s: f64,
+    /// The platform point in the pulley plane of a vertical axis: along `û₀`, along `ẑ`.
+    plane_point: Vector2<f64>,
+    /// The unscaled unknowns of the last evaluation and the catenary's integrals there: the
+    /// converged solution's report reuses them.
+    last: Cell<Option<(Vector4<f64>, Integrals)>>,
+}
+
+impl SpanSystem {
+    pub(super) fn new(
+        cable: &PulleyCable,
+        point: &Vector3<f64>,
+        g: &PulleyGeometry,
+        given: Given,
+        w: f64,
+        c: f64,
+    ) -> SpanSystem {
+        let e = cable.pulley.axis;
+        let z = cable.up;
+        let vertical = e.cross(&z).norm() <= 1e-12;
+        let force_scale = match given {
+            Given::Tension(t) => t,
+            Given::Length(_) => 1.0,
+        };
+        let rel = point - cable.entry_m;
+        SpanSystem {
+            w,
+            c,
+            r: cable.pulley.radius_m,
+            entry: cable.entry_m,
+            point: *point,
+            e,
+            z,
+            swivel0: g.swivel,
+            normal0: e.cross(&g.swivel),
+            given,
+            force_scale,
+            length_scale: g.span_m.max(1e-9 * (1.0 + point.norm())),
+            vertical,
+            s: e.dot(&z),
+            plane_point: Vector2::new(rel.dot(&g.swivel), rel.dot(&z)),
+            last: Cell::new(None),
+        }
+    }
+
+    /// `û(δ)` and `∂û/∂δ = (n₀ − δ û₀)/(1 + δ²)^{3/2}`.
+    pub(super) fn swivel(&self, delta: f64) -> (Vector3<f64>, Vector3<f64>) {
+        let q = 1.0 / (1.0 + delta * delta).sqrt();
+        let (u0, n0) = (self.swivel0, self.normal0);
+        ((u0 + n0 * delta) * q, (n0 - u0 * delta) * (q * q * q))
+    }
+
+    /// The `δ` of a swivel `û` (on the side of `û₀`; 0 when it is not).
+    pub(super) fn delta_of(&self, u: &Vector3<f64>) -> f64 {
+        let c = u.dot(&self.swivel0);
+        if c > 0.0 {
+            u.dot(&self.normal0) / c
+        } else {
+            0.0
+        }
+    }
+
+    /// Swivel, tangent point and anchor-end force `a û + b e` of the unscaled unknowns.
+    pub(super) fn start_of(&self, x: &Vector4<f64>) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+        let u = if self.vertical {
+            self.swivel0
+        } else {
+            self.swivel(x[0]).0
+        };
+        let (a, b) = (x[1], x[2]);
+        let ta = a.hypot(b);
+        let tangent_point = self.entry + (u * (1.0 - b / ta) + self.e * (a / ta)) * self.r;
+        (u, tangent_point, u * a + self.e * b)
+    }
+
+    pub(super) fn unscale(&self, y: &Vector4<f64>) -> Vector4<f64> {
+        let (t0, ls) = (self.force_scale, self.length_scale);
+        Vector4::new(y[0], y[1] * t0, y[2] * t0, y[3] * ls)
+    }
+
+    pub(super) fn scale(&self, x: &Vector4<f64>) -> Vector4<f64> {
+        let (t0, ls) = (self.force_scale, self.length_scale);
+        Vector4::new(x[0], x[1] / t0, x[2] / t0, x[3] / ls)
+    }
+
+    /// The given-length closure `(L0s + rβ/(1 + cτ_a) − L0)/L_s` and its derivatives with
+    /// respect to `(a, b, L0s)` (unscaled).
+    fn length_closure(&self, total: f64, a: f64, b: f64, l0: f64) -> (f64, [f64; 3]) {
+        let ls = self.length_scale;
+        let (beta, db_da, db_db) = wrap_angle(a, b);
+        let ta = a.hypot(b);
+        let s = 1.0 / (1.0 + self.c * ta);
+        let ds = -self.c * s * s / ta;
+        let r = self.r;
+        (
+            (l0 + r * beta * s - total) / ls,
+            [
+                r * (db_da * s + beta * ds * a) / ls,
+                r * (db_db * s + beta * ds * b) / ls,
+                1.0 / ls,
+            ],
+        )
+    }
+
+    /// Vertical axis: residual and Jacobian in `y = (a/T₀, b/T₀, L0s/L_s)`, in the pulley
+    /// plane's coordinates (along `û₀`, along `ẑ`) with the signed `H = a`, `V_a = s b`.
+    fn vertical_eval(&self, y: &Vector3<f64>) -> Option<(Vector3<f64>, Matrix3<f64>)> {
+        let (t0, ls) = (self.force_scale, self.length_scale);
+        let (a, b, l0) = (y[0] * t0, y[1] * t0, y[2] * ls);
+        let ta2 = a * a + b * b;
+        if !(l0 > 0.0 && ta2 > 0.0) {
+            return None;
+        }
+        let (w, c, r, s) = (self.w, self.c, self.r, self.s);
+        let ta = ta2.sqrt();
+        let ta3 = ta2 * ta;
+        let va = s * b;
+        let v = va + w * l0;
+        let it = ec::integrals(a, v, l0, w);
+        // (Even in H: the integrals of the signed H = a are those of |a|.)
+        self.last.set(Some((Vector4::new(0.0, a, b, l0), it)));
+        let (end, j) = ec::end_point_jacobian_from(&it, a, v, l0, c);
+        // C − A = r [(1 − b/τ_a) û + (a/τ_a) e], e = s ẑ.
+        let cx = r * (1.0 - b / ta);
+        let cz = s * r * a / ta;
+        let (dcx_da, dcx_db) = (r * a * b / ta3, -r * a * a / ta3);
+        let (dcz_da, dcz_db) = (s * r * b * b / ta3, -s * r * a * b / ta3);
+        let m = &self.plane_point;
+        let (closure, dclose) = match self.given {
+            Given::Tension(tau) => {
+                let t = it.t;
+                (
+                    t / tau - 1.0,
+                    [a / t / tau, s * v / t / tau, w * v / t / tau],
+                )
+            }
+            Given::Length(total) => self.length_closure(total, a, b, l0),
+        };
+        let f = Vector3::new((cx + end.x - m.x) / ls, (cz + end.y - m.y) / ls, closure);
+        let k = t0 / ls;
+        let jac = Matrix3::new(
+            (dcx_da + j[(0, 0)]) * k,
+            (dcx_db + s * j[(0, 1)]) * k,
+            j[(0, 2)] + w * j[(0, 1)],
+            (dcz_da + j[(1, 0)]) * k,
+            (dcz_db + s * j[(1, 1)]) * k,
+            j[(1, 2)] + w * j[(1, 1)],
+            dclose[0] * t0,
+            dclose[1] * t0,
+            dclose[2] * ls,
+        );
+        Some((f, jac))
+    }
+
+    /// General axis: residual and Jacobian in the full scaled unknowns (also the form the
+    /// sensitivities use, whatever the axis).
+    pub(super) fn full(&self, y: &Vector4<f64>) -> Option<(Vector4<f64>, Matrix4<f64>)> {
+        let x = self.unscale(y);
+        let (delta, a, b, l0) = (x[0], x[1], x[2], x[3]);
+        let ta2 = a * a + b * b;
+        if !(l0 > 0.0 && ta2 > 0.0) {
+            return None;
+        }
+        let (w, c, r, e, z) = (self.w, self.c, self.r, self.e, self.z);
+        let (t0, ls) = (self.force_scale, self.length_scale);
+        let ta = ta2.sqrt();
+        let ta3 = ta2 * ta;
+        let (u, du) = self.swivel(delta);
+        let fa = u * a + e * b;
+        let tangent_point = self.entry + (u * (1.0 - b / ta) + e * (a / ta)) * r;
+        let dc_ddelta = du * (r * (1.0 - b / ta));
+        let dc_da = (u * (a * b) + e * (b * b)) * (r / ta3);
+        let dc_db = -(u * (a * a) + e * (a * b)) * (r / ta3);
+        let va = fa.dot(&z);
+        let fh = fa - z * va;
+        let h = fh.norm();
+        let v = va + w * l0;
+        let it = ec::integrals(h, v, l0, w);
+        self.last.set(Some((x, it)));
+        let k = it.phi + c * l0;
+        let dz = it.z + 0.5 * c * l0 * (v + va);
+        let pos = (tangent_point + fh * k + z * dz - self.point) / ls;
+        // G = ∂D/∂F_a: D_h = k F_h, ∂k/∂F_a = −(P/H²) F_hᵀ − Q ẑᵀ; ∂D_z/∂F_a = −Q F_hᵀ + (P + cL0s) ẑᵀ.
+        let ph2 = p_over_h2(&it, h, v, l0, w);
+        let grad_k = -(fh * ph2) - z * it.q;
+        let grad_dz = z * (it.p + c * l0) - fh * it.q;
+        let horizontal = Matrix3::identity() - z * z.transpose();
+        let g = horizontal * k + fh * grad_k.transpose() + z * grad_dz.transpose();
+        // ∂D/∂L0s at a fixed anchor force (V = V_a + w L0s moves).
+        let dk_dl = 1.0 / it.ta - w * it.q + c;
+        let ddz_dl = va / it.ta + c * va + w * (it.p + c * l0);
+        let d_dl = fh * dk_dl + z * ddz_dl;
+        let cols = [
+            (dc_ddelta + g * du * a) / ls,
+            (dc_da + g * u) * (t0 / ls),
+            (dc_db + g * e) * (t0 / ls),
+            d_dl,
+        ];
+        let (closure, dclose) = match self.given {
+            Given::Tension(tau) => {
+                let grad_t = (fh + z * v) / it.t;
+                (
+                    it.t / tau - 1.0,
+                    [
+                        grad_t.dot(&du) * a / tau,
+                        grad_t.dot(&u) * t0 / tau,
+                        grad_t.dot(&e) * t0 / tau,
+                        w * v / it.t * ls / tau,
+                    ],
+                )
+            }
+            Given::Length(total) => {
+                let (cl, d) = self.length_closure(total, a, b, l0);
+                (cl, [0.0, d[0] * t0, d[1] * t0, d[2] * ls])
+            }
+        };
+        let f = Vector4::new(pos.x, pos.y, pos.z, closure);
+        let mut jac = Matrix4::zeros();
+        for (j, col) in cols.iter().enumerate() {
+            for i in 0..3 {
+                jac[(i, j)] = col[i];
+            }
+            jac[(3, j)] = dclose[j];
+        }
+        Some((f, jac))
+    }
+
+    /// The starting unknowns (unscaled) from a catenary guess `(H, V, L0s)` over the span
+    /// plane `plane`: its anchor-end force turned into the pulley plane on the side of `û₀`.
+    fn start_from(&self, plane: &CablePlane, h: f64, v: f64, l0: f64) -> Vector4<f64> {
+        let fa = plane.x_hat * h + plane.z_hat * (v - self.w * l0);
+        let b = fa.dot(&self.e);
+        if self.vertical {
+            return Vector4::new(0.0, fa.dot(&self.swivel0), b, l0);
+        }
+        let perp = fa - self.e * b;
+        let n = perp.norm();
+        let swivel = if n > 1e-9 * fa.norm() {
+            let s = if perp.dot(&self.swivel0) < 0.0 {
+                -1.0
+            } else {
+                1.0
+            };
+            perp * (s / n)
+        } else {
+            self.swivel0
+        };
+        Vector4::new(self.delta_of(&swivel), fa.dot(&swivel), b, l0)
+    }
+
+    pub(super) fn solve(
+        mut self,
+        cable: &PulleyCable,
+        g: &PulleyGeometry,
+        warm: Option<&PulleySolution>,
+    ) -> PulleySolution {
+        let solver = cable.solver;
+        let Some(plane0) = self.straight_plane(g) else {
+            return PulleySolution::failed(solver, CableStatus::InvalidInput, false);
+        };
+        let mut starts: [Option<Vector4<f64>>; 3] = [None; 3];
+        if let Some(p) = warm.filter(|p| p.status.is_converged() && p.unknowns[3] > 0.0) {
+            let mut x = p.unknowns;
+            // δ is relative to this point's straight swivel.
+            x[0] = if self.vertical {
+                0.0
+            } else {
+                self.delta_of(&p.swivel)
+            };
+            if let Given::Tension(tau) = self.given {
+                let k = tau / p.span.tension_n;
+                x[1] *= k;
+                x[2] *= k;
+            }
+            starts[0] = Some(x);
+        }
+        starts[1] = self.physical_guess(&plane0, g);
+        if let Given::Length(_) = self.given {
+            // Force scale from the best start available.
+            let t = starts
+                .iter()
+                .flatten()
+                .map(|x| x[1].hypot(x[2]))
+                .find(|t| t.is_finite() && *t > 0.0);
+            self.force_scale = t.unwrap_or(self.w * self.length_scale).max(1e-300);
+        }
+        let mut best: Option<(CableStatus, Vector4<f64>, f64, usize)> = None;
+        let mut iterations = 0;
+        for k in 0..3 {
+            if k == 2 {
+                starts[2] = self.exact_guess(&plane0, g);
+            }
+            let Some(x0) = starts[k].filter(|x| x.iter().all(|v| v.is_finite())) else {
+                continue;
+            };
+            let (status, x, res, its) = self.attempt(solver, &x0);
+            iterations += its;
+            if status == CableStatus::Converged {
+                return self.finish(cable, x, CableStatus::Converged, res, iterations);
+            }
+            if res.is_finite() && best.as_ref().is_none_or(|b| res < b.2) {
+                best = Some((status, x, res, iterations));
+            }
+        }
+        match best {
+            Some((status, x, res, its)) => self.finish(cable, x, status, res, its),
+            None => PulleySolution::failed(solver, CableStatus::NotProgressing, false),
+        }
+    }
+
+    /// Newton, then the dogleg, from the unscaled start `x0`.
+    fn attempt(
+        &self,
+        solver: &CableSolver,
+        x0: &Vector4<f64>,
+    ) -> (CableStatus, Vector4<f64>, f64, usize) {
+        let settings = &solver.settings.dogleg;
+        let ok = admissible;
+        let y0 = self.scale(x0);
+        let (sol_status, x, residual, iterations) = if self.vertical {
+            let sys = Vertical(self);
+            let y0 = Vector3::new(y0[1], y0[2], y0[3]);
+            let back = |y: &Vector3<f64>| self.unscale(&Vector4::new(0.0, y[0], y[1], y[2]));
+            let sol = dogleg::newton(&sys, y0, settings, settings.newton_steps)
+                .filter(|s| ok(&back(&s.x)))
+                .unwrap_or_else(|| dogleg::solve(&sys, y0, settings));
+            (sol.status, back(&sol.x), sol.residual, sol.iterations)
+        } else {
+            let sys = General(self);
+            let sol = dogleg::newton(&sys, y0, settings, settings.newton_steps)
+                .filter(|s| ok(&self.unscale(&s.x)))
+                .unwrap_or_else(|| dogleg::solve(&sys, y0, settings));
+            (
+                sol.status,
+                self.unscale(&sol.x),
+                sol.residual,
+                sol.iterations,
+            )
+        };
+        let status = match sol_status {
+            DoglegStatus::Converged if ok(&x) => CableStatus::Converged,
+            DoglegStatus::Converged => CableStatus::Infeasible,
+            DoglegStatus::MaxIterations => CableStatus::MaxIterations,
+            _ => CableStatus::NotProgressing,
+        };
+        (status, x, residual, iterations)
+    }
+
+    /// The straight free span's plane (from the straight tangent point).
+    pub(super) fn straight_plane(&self, g: &PulleyGeometry) -> Option<CablePlane> {
+        CablePlane::with_up(&g.tangent_point_m, &self.point, &self.z)
+    }
+
+    /// The parabolic (given tension) or small-sag (given length) catenary over the straight
+    /// span, turned into the pulley plane.
+    pub(super) fn physical_guess(
+        &self,
+        plane: &CablePlane,
+        g: &PulleyGeometry,
+    ) -> Option<Vector4<f64>> {
+        let (x, z) = (plane.x_m, plane.z_m);
+        let (h, v, l0) = match self.given {
+            Given::Tension(tau) => {
+                if x > 0.0 {
+                    catenary::parabolic_guess(self.w, self.c, x, z, tau)
+                } else {
+                    (0.0, if z < 0.0 { -tau } else { tau }, z.abs())
+                }
+            }
+            Given::Length(total) => {
+                let l0 = total - g.wrap_m;
+                let (h, v) = catenary::length_guess(self.w, self.c, x, z, l0)?;
+                (h, v, l0)
+            }
+        };
+        (l0 > 0.0).then(|| self.start_from(plane, h, v, l0))
+    }
+
+    /// The exact catenary over the straight span (the robust per-cable solvers), turned into
+    /// the pulley plane.
+    fn exact_guess(&self, plane: &CablePlane, g: &PulleyGeometry) -> Option<Vector4<f64>> {
+        let solver = CableSolver::new(
+            CableModel::ElasticCatenary,
+            CableParams::new(self.w, (self.c > 0.0).then(|| 1.0 / self.c)),
+        );
+        let sol = match self.given {
+            Given::Tension(tau) => solver.solve_tension(plane.x_m, plane.z_m, tau),
+            Given::Length(total) => {
+                solver.solve_length(plane.x_m, plane.z_m, (total - g.wrap_m).max(1e-9 * total))
+            }
+        };
+        sol.status
+            .is_converged()
+            .then(|| self.start_from(plane, sol.h_n, sol.v_n, sol.length_m))
+    }
+
+    /// The solution at the unscaled unknowns `x`.
+    pub(super) fn finish(
+        &self,
+        cable: &PulleyCable,
+        x: Vector4<f64>,
+        status: CableStatus,
+        residual: f64,
+        iterations: usize,
+    ) -> PulleySolution {
+        let solver = cable.solver;
+        let (swivel, tangent_point, fa) = self.start_of(&x);
+        let (a, b, l0) = (x[1], x[2], x[3]);
+        let (h, v) = if self.vertical {
+            (a.abs(), self.s * b + self.w * l0)
+        } else {
+            let va = fa.dot(&self.z);
+            ((fa - self.z * va).norm(), va + self.w * l0)
+        };
+        let Some(plane) = CablePlane::with_up(&tangent_point, &self.point, &self.z) else {
+            return PulleySolution::failed(solver, CableStatus::InvalidInput, false);
+        };
+        let key = if self.vertical {
+            Vector4::new(0.0, a, b, l0)
+        } else {
+            x
+        };
+        let it = match self.last.get() {
+            Some((k, it)) if k == key => it,
+            _ => ec::integrals(h, v, l0, self.w),
+        };
+        let state = CableState {
+            h_n: h,
+            v_n: v,
+            length_m: l0,
+        };
+        let (px, pz) = (plane.x_m, plane.z_m);
+        let span =
+            trda::heavy_solution_from(solver, status, state, &it, px, pz, residual, iterations);
+        let (beta, _, _) = wrap_angle(a, b);
+        let wrap = self.r * beta;
+        let wrap_unstrained = wrap / (1.0 + self.c * a.hypot(b));
+        PulleySolution {
+            status,
+            inside_pulley: false,
+            swivel,
+            phi_rad: std::f64::consts::PI - beta,
+            wrap_rad: beta,
+            wrap_m: wrap,
+            wrap_unstrained_m: wrap_unstrained,
+            tangent_point_m: tangent_point,
+            plane,
+            span,
+            length_m: l0 + wrap_unstrained,
+            residual,
+            iterations,
+            unknowns: x,
+        }
+    }
+}
+
+/// The general-axis 4 × 4 system.
+pub(super) struct General<'a>(pub(super) &'a SpanSystem);
+
+impl DoglegSystem<4> for General<'_> {
+    fn eval(&self, y: &Vector4<f64>) -> Option<(Vector4<f64>, Matrix4<f64>)> {
+        self.0.full(y)
+    }
+}
+
+/// The vertical-axis 3 × 3 system in `(a/T₀, b/T₀, L0s/L_s)`.
+pub(super) struct Vertical<'a>(pub(super) &'a SpanSystem);
+
+impl DoglegSystem<3> for Vertical<'_> {
+    fn eval(&self, y: &Vector3<f64>) -> Option<(Vector3<f64>, Matrix3<f64>)> {
+        self.0.vertical_eval(y)
+    }
+}

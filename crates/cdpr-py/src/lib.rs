@@ -6,9 +6,11 @@
 //! Build and install with maturin (see `docs/python.md`); the Python-side tests are in
 //! `tests/test_cdpr.py` (run by `run_tests.sh`).
 
+mod args;
 mod arrays;
+mod dataset;
+mod fk;
 mod ik;
-mod parse;
 mod robot;
 mod sag;
 mod surrogate;
@@ -23,7 +25,8 @@ create_exception!(
     Error,
     PyValueError,
     "Bad input (unknown option, wrong shape, invalid robot file …). A subclass of ValueError; \
-     the message is the one the `cdpr` command line prints for the same mistake."
+     the reason is the one the `cdpr` command line gives for the same mistake, the option named \
+     as the keyword argument (`tension_ref=` for `--tension-ref`)."
 );
 
 /// A `cdpr.Error` with `msg`.
@@ -44,9 +47,11 @@ fn _cdpr(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_function(wrap_pyfunction!(robots, m)?)?;
     m.add_function(wrap_pyfunction!(sag::sag, m)?)?;
+    m.add_function(wrap_pyfunction!(dataset::icspa_dataset, m)?)?;
+    m.add_function(wrap_pyfunction!(dataset::shard_range, m)?)?;
     m.add_class::<robot::Robot>()?;
     m.add_class::<ik::IkSolution>()?;
-    m.add_class::<robot::FkSolution>()?;
+    m.add_class::<fk::FkSolution>()?;
     m.add_class::<sag::SagResult>()?;
     m.add_class::<surrogate::Surrogate>()?;
     m.add_class::<workspace::WorkspaceResult>()?;

@@ -354,3 +354,43 @@ fn quasi_static_accuracy_over_pulleys() {
         assert!(none.summary.max_position_error_m > elastic.summary.max_position_error_m);
     }
 }
+
+#[test]
+fn sagging_workspace_over_pulleys_tends_to_the_straight_one() {
+    use cdpr::workspace::{
+        evaluate_grid, CableChoice, GridAxis, SaggingCables, WfwMargin, WorkspaceGrid,
+        WorkspaceSettings,
+    };
+    let text = include_str!("../../../examples/robots/tho8-pulleys.toml");
+    let text = text.replacen("[cable]\n", "[cable]\nlinear_density_kg_per_m = 1e-9\n", 1);
+    let robot = Robot::from_toml(&text, "tho8-pulleys-weightless.toml").unwrap();
+    let grid = WorkspaceGrid::positions(
+        GridAxis::new(-2.4, 2.4, 6),
+        GridAxis::new(-2.4, 2.4, 6),
+        GridAxis::new(1.0, 2.5, 2),
+        [0.0; 3],
+    );
+    let exact = WorkspaceSettings {
+        wfw_margin: WfwMargin::TensionDistance,
+        ..WorkspaceSettings::default()
+    };
+    let sagging = WorkspaceSettings {
+        cable: CableChoice::Sagging(SaggingCables {
+            model: CableModel::ElasticCatenary,
+            ..SaggingCables::default()
+        }),
+        ..WorkspaceSettings::default()
+    };
+    let a = evaluate_grid(&robot, &exact, &grid, &|_| {}).unwrap();
+    let b = evaluate_grid(&robot, &sagging, &grid, &|_| {}).unwrap();
+    let feasible = a.iter().filter(|r| r.feasible).count();
+    assert!(feasible > 5 && feasible < a.len() - 5, "{feasible} of {}", a.len());
+    for (e, s) in a.iter().zip(&b) {
+        if e.margin.abs() > 1e-6 {
+            assert_eq!(e.feasible, s.feasible);
+        }
+        if s.feasible {
+            assert!(s.margin >= -1e-9 && s.margin <= e.margin + 1e-6);
+        }
+    }
+}

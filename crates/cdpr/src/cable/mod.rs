@@ -35,7 +35,8 @@
 //! [`elastic_catenary`] (Irvine's forward map and Jacobian, `EA = ∞` giving eq. 4.38),
 //! [`catenary`] (parabolic approximation and exact inextensible reductions used as initial
 //! guesses and feasibility certificates), [`straight`] (massless models), `trda` (the
-//! solve strategies), [`sensitivity`].
+//! solve strategies), [`sensitivity`], [`pulley`] (a cable over a swivelling guide pulley:
+//! the free span's start and the wrap, for every model, given tension or given length).
 //!
 //! ```
 //! use cdpr::cable::{CableModel, CableParams, CableSolver};
@@ -51,6 +52,7 @@ pub mod catenary;
 pub mod dogleg;
 pub mod elastic_catenary;
 pub mod plane;
+pub mod pulley;
 mod sag_model;
 pub mod sensitivity;
 pub mod straight;
@@ -59,6 +61,7 @@ mod trda;
 pub use branch::{BranchInfo, CatenaryBranch};
 pub use dogleg::{DoglegSettings, DoglegSolution, DoglegStatus, DoglegSystem};
 pub use plane::CablePlane;
+pub use pulley::{PulleyCable, PulleySensitivity, PulleySolution};
 pub use sag_model::{cable_solvers, ExactSag, SagInputs, SagModel, SagScratch};
 pub use sensitivity::CableSensitivity;
 pub use trda::{LengthSystem, TensionBatch, TensionSystem};

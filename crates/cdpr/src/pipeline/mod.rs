@@ -11,6 +11,14 @@
 //!
 //! A [`Pipeline`] owns every buffer (straight IK, tension solver, cable solutions, the sag
 //! model's scratch), so a batch or a trajectory reuses them; one pipeline per thread.
+//!
+//! **Guide pulleys** (SPEC §7.3). The straight IK starts each free span at its pulley's
+//! tangent point (`A` from the tangent points, chords = free spans). A cable over a pulley is
+//! then solved over it with the exact physics ([`crate::cable::pulley::solve_tension`]: a
+//! sagging span leaves the pulley along the pulley's tangent, so its start moves with the
+//! sag; decoupled and coupled alike), and its force acts along that span. A surrogate
+//! predicts the sag of the straight free span and the straight wrap `r β` is added. Robots
+//! without pulleys take exactly the code paths (and give the bits) they took before.
 
 mod report;
 
@@ -20,6 +28,7 @@ use std::sync::Arc;
 
 use nalgebra::{Vector3, Vector6};
 
+use crate::cable::pulley::{self, PulleyCable, PulleySolution};
 use crate::cable::{
     CableModel, CableParams, CablePlane, CableSolution, CableStatus, ExactSag, SagInputs, SagModel,
     SagScratch, ZERO_TENSION_REASON,
@@ -114,6 +123,12 @@ pub struct Pipeline {
     cables: Vec<CableSolution>,
     forces: Vec<Vector3<f64>>,
     coupled: CoupledSolver,
+    /// Per cable over a pulley: the last solution (warm starts).
+    pulleys: Vec<Option<PulleySolution>>,
+    /// Per cable: the arc on its pulley at this pose, m.
+    wrap: Vec<f64>,
+    /// Per cable: whether it runs over a pulley.
+    over_pulley: Vec<bool>,
 }
 
 impl Pipeline {
@@ -142,6 +157,9 @@ impl Pipeline {
             scratch,
             planes: Vec::with_capacity(m),
             forces: vec![Vector3::zeros(); m],
+            pulleys: vec![None; m],
+            wrap: vec![0.0; m],
+            over_pulley: robot.cables().iter().map(|c| c.pulley.is_some()).collect(),
             settings,
         }
     }
@@ -209,6 +227,7 @@ impl Pipeline {
     /// the success path once `report.cables` has grown to `m`).
     pub fn solve_into(&mut self, robot: &Robot, pose: &[f64], report: &mut IkReport) {
         self.start_report(pose, report);
+        report.pulleys = robot.has_pulleys();
         let (pose, w6) = match self.prepare(robot, pose) {
             Ok(p) => p,
             Err(msg) => {
@@ -240,7 +259,15 @@ impl Pipeline {
                 } else {
                     residual = self.solution.residual_n;
                 }
+                for i in 0..robot.cable_count() {
+                    if let Some(p) = self.coupled.pulley_solution(i) {
+                        self.planes[i] = p.plane;
+                        self.wrap[i] = p.wrap_m;
+                    }
+                }
             }
+        } else if self.settings.surrogate.is_none() && robot.has_pulleys() {
+            self.solve_over_pulleys(robot);
         } else {
             let model: &dyn SagModel = match &self.settings.surrogate {
                 Some(s) => {
@@ -266,6 +293,13 @@ impl Pipeline {
                 &mut self.scratch,
                 &mut self.cables,
             );
+            if robot.has_pulleys() {
+                // A surrogate's sag is for the straight free span; the straight wrap adds.
+                for (c, w) in self.cables.iter_mut().zip(&self.ik.wrap_m) {
+                    c.length_m += w;
+                    c.arc_length_m += w;
+                }
+            }
         }
         for (i, c) in self.cables.iter().enumerate() {
             self.forces[i] = match c.status {
@@ -314,17 +348,61 @@ impl Pipeline {
             .map_err(|e| format!("pose: {e}"))?;
         self.planes.clear();
         let up = CablePlane::up(robot.gravity_m_s2());
-        for (i, c) in robot.cables().iter().enumerate() {
-            let plane = up
-                .and_then(|up| CablePlane::with_up(&c.anchor_m, &self.ik.platform_point_m[i], &up));
+        for i in 0..robot.cable_count() {
+            // The free span's plane: from the anchor, or from the straight tangent point on
+            // the cable's pulley.
+            let start = &self.ik.span_start_m[i];
+            let plane =
+                up.and_then(|up| CablePlane::with_up(start, &self.ik.platform_point_m[i], &up));
             match plane {
                 Some(p) => self.planes.push(p),
                 None => return Err(format!("pose: cable {i} has no cable plane")),
             }
         }
+        self.wrap.copy_from_slice(&self.ik.wrap_m);
         let w6 = external_wrench(robot, &self.ik.rotation, &self.settings.load);
         reduce_wrench(robot, &w6, &mut self.wrench);
         Ok((pose, w6))
+    }
+
+    /// Decoupled per-cable solves on a robot with pulleys, exact physics: a cable over a
+    /// pulley by [`pulley::solve_tension`] (its free span's plane replaces the straight one),
+    /// the others as without pulleys.
+    fn solve_over_pulleys(&mut self, robot: &Robot) {
+        let up = CablePlane::up(robot.gravity_m_s2()).unwrap_or_else(Vector3::z);
+        let warm = self.settings.warm_start;
+        for (i, c) in robot.cables().iter().enumerate() {
+            let tau = self.solution.tensions_n[i];
+            let solver = &self.exact.solvers()[i];
+            let Some(p) = &c.pulley else {
+                let (x, z) = (self.planes[i].x_m, self.planes[i].z_m);
+                let prev = &self.cables[i];
+                self.cables[i] = if warm && prev.status.is_converged() {
+                    solver.solve_tension_warm(x, z, tau, &prev.state())
+                } else {
+                    solver.solve_tension(x, z, tau)
+                };
+                continue;
+            };
+            let cable = PulleyCable {
+                solver,
+                pulley: p,
+                entry_m: c.anchor_m,
+                up,
+            };
+            let start = self.pulleys[i].as_ref().filter(|_| warm);
+            let point = &self.ik.platform_point_m[i];
+            let s = match &self.ik.pulley_geometry[i] {
+                Some(g) => pulley::solve_tension_at(&cable, point, g, tau, start),
+                None => pulley::solve_tension(&cable, point, tau, start),
+            };
+            if s.status.is_converged() {
+                self.planes[i] = s.plane;
+                self.wrap[i] = s.wrap_m;
+            }
+            self.cables[i] = s.cable();
+            self.pulleys[i] = Some(s);
+        }
     }
 
     /// The tension distribution on the straight `A`: the row status and message it gives.
@@ -405,11 +483,18 @@ impl Pipeline {
         message: Option<String>,
         residual: f64,
     ) {
+        let pulleys = report.pulleys;
         report
             .cables
             .extend(self.cables.iter().enumerate().map(|(i, c)| CableReport {
                 index: i,
-                chord_m: self.ik.chord_m[i],
+                // Over a pulley: the span actually solved (a sagging span starts where its
+                // tangent meets the pulley's, not at the straight tangent point).
+                chord_m: if self.over_pulley[i] && c.status.is_converged() {
+                    c.chord_m
+                } else {
+                    self.ik.chord_m[i]
+                },
                 length_m: c.length_m,
                 arc_length_m: c.arc_length_m,
                 sag_correction_m: c.sag_correction_m,
@@ -417,6 +502,7 @@ impl Pipeline {
                 max_deflection_m: c.max_deflection_m,
                 tension_n: self.solution.tensions_n[i],
                 tension_anchor_n: c.tension_anchor_n,
+                wrap_m: pulleys.then_some(self.wrap[i]),
             }));
         report.status = status;
         report.message = message;

@@ -18,12 +18,15 @@ crate::named_enum! {
     }
 }
 
-/// One cable's joint command and sag quantities (SPEC §1 table; also the JSON keys).
+/// One cable's joint command and sag quantities (SPEC §1 table; also the JSON keys). Over a
+/// guide pulley (SPEC §7.3) `chord_m` is the free span from the tangent point, `length_m` the
+/// whole unstrained length from the entry point, `arc_length_m = chord_m + wrap_m +
+/// sag_correction_m` the whole strained length, and `wrap_m` the arc on the pulley.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct CableReport {
     /// Cable index.
     pub index: usize,
-    /// Straight distance anchor → platform point, m.
+    /// Straight distance anchor (or tangent point) → platform point, m.
     pub chord_m: f64,
     /// Unstrained length the winch pays out, m.
     pub length_m: f64,
@@ -39,6 +42,11 @@ pub struct CableReport {
     pub tension_n: f64,
     /// Tension at the anchor end, N.
     pub tension_anchor_n: f64,
+    /// Arc wrapped on the cable's pulley `r β`, m: present for every cable of a robot with
+    /// pulleys (0 for a cable without one), absent otherwise (so output without pulleys is
+    /// unchanged).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wrap_m: Option<f64>,
 }
 
 impl CableReport {
@@ -95,6 +103,10 @@ pub struct IkReport {
     pub in_domain: Option<bool>,
     /// One entry per cable (empty on `error`).
     pub cables: Vec<CableReport>,
+    /// The robot has guide pulleys: the cables carry `wrap_m` (and CSV has its column). Set
+    /// by the pipeline; a report made with [`IkReport::error`] must be told.
+    #[serde(skip)]
+    pub pulleys: bool,
 }
 
 impl IkReport {
@@ -111,6 +123,7 @@ impl IkReport {
             iterations: 0,
             in_domain: None,
             cables: Vec::new(),
+            pulleys: false,
         }
     }
 }

@@ -20,11 +20,16 @@
 //! # Cable speed and acceleration
 //! With `p_i = r + R b_i`, `ṗ = ṙ + ω × R b_i`, `p̈ = r̈ + ω̇ × R b_i + ω × (ω × R b_i)`:
 //! `l̇_i = −u_i · ṗ` (= `(J v)_i`, `J = −Aᵀ`) and `l̈_i = (|ṗ|² − (u_i·ṗ)²)/L_s,i − u_i · p̈`.
+//! Over a guide pulley (SPEC §7.3) `u_i` points to the tangent point, `l̇_i = −u_i · ṗ` is
+//! still exact for the whole length `r β + L_s,i`, and `l̈_i = −u_i · p̈ − ṗ · (∂u_i/∂p) ṗ`
+//! ([`crate::kinematics::pulley::PulleyGeometry::direction_jacobian`]); the chord is the
+//! free span.
 
 use nalgebra::{Vector3, Vector6};
 
 use crate::control::WinchReference;
 use crate::dynamics::RigidBody;
+use crate::kinematics::pulley::pulley_geometry;
 use crate::model::Winch;
 use crate::pipeline::{IkReport, IkStatus, Pipeline, PipelineSettings};
 use crate::sag::Coupling;
@@ -275,7 +280,20 @@ impl InverseDynamics {
             let along = u.dot(&pd);
             node.chord_m[i] = chord;
             node.chord_speed_m_s[i] = -along;
-            node.chord_accel_m_s2[i] = (pd.norm_squared() - along * along) / chord - u.dot(&pdd);
+            let cable = &robot.cables()[i];
+            node.chord_accel_m_s2[i] = match &cable.pulley {
+                None => (pd.norm_squared() - along * along) / chord - u.dot(&pdd),
+                Some(p) => {
+                    let point = &ik.platform_point_m[i];
+                    match pulley_geometry(p, &cable.anchor_m, point) {
+                        Ok(g) => {
+                            let du = g.direction_jacobian(p, &cable.anchor_m, point);
+                            -u.dot(&pdd) - pd.dot(&(du * pd))
+                        }
+                        Err(_) => f64::NAN,
+                    }
+                }
+            };
             node.motor_speed_rad_s[i] = -k * along;
             node.motor_accel_rad_s2[i] = k * node.chord_accel_m_s2[i];
         }

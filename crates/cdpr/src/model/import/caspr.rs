@@ -642,6 +642,7 @@ fn convert(
                 youngs_modulus_pa: None,
                 tension_min_n: Some(c.force_min_n.max(raise)),
                 tension_max_n: Some(c.force_max_n),
+                pulley: None,
             };
             (spec, c.name.clone())
         })
@@ -696,6 +697,7 @@ fn convert(
             youngs_modulus_pa: None,
             tension_min_n: tmin,
             tension_max_n: tmax,
+            pulley: None,
         },
         cables,
         winch: None,

@@ -155,7 +155,7 @@ impl CablePlane {
         } else {
             d[(0, 0)]
         };
-        let lateral = Matrix3::identity() - x * x.transpose() - z * z.transpose();
+        let lateral = Matrix3::identity() - z * z.transpose() - x * x.transpose();
         let df_dm = -(x * dh.transpose() + z * dv.transpose() + lateral * turn);
         let df_dl = -(x * sens.d_force_d_length[0] + z * sens.d_force_d_length[1]);
         (df_dm, df_dl)

@@ -18,11 +18,10 @@
 //! cable longer than its chord is slack (zero force); a straight (rigid) cable model has no
 //! force law, so it is the geometric forward kinematics.
 
-use std::ops::AddAssign;
-
-use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector3, Vector6};
+use nalgebra::{DMatrix, DVector, Vector3, Vector6};
 
 use super::cable_solvers;
+use super::equilibrium::{CablePull, WrenchJacobian};
 use crate::cable::{CableModel, CablePlane, CableSolution, CableSolver, CableState, CableStatus};
 use crate::kinematics::{forward_kinematics, FkSettings, FkStatus};
 use crate::statics::{external_wrench, Load};
@@ -255,8 +254,9 @@ fn failed(start: Pose, robot: &Robot) -> SagFkSolution {
 }
 
 /// Analytic Jacobian `∂R/∂q` (n × n) from the cables' sensitivities at the current pose
-/// (see the module docs); `None` when some cable has none (a vertical or singular cable),
-/// and the caller falls back to central differences.
+/// ([`super::equilibrium`], angle increments along the columns of `E(α)`); `None` when some
+/// cable has none (a vertical or singular cable), and the caller falls back to central
+/// differences.
 fn analytic_jacobian(
     ev: &Evaluator,
     q: &[f64; 6],
@@ -268,73 +268,22 @@ fn analytic_jacobian(
     let rot = pose.rotation();
     // ∂R/∂α_k = [e_k]× R with e_k the columns of E(α) (ω = E α̇).
     let e = euler_rate_matrix(&pose.angles_rad);
-    let cols: [Vector3<f64>; 3] = [e.column(0).into(), e.column(1).into(), e.column(2).into()];
-    let mut full = Matrix6::<f64>::zeros();
+    let mut full =
+        WrenchJacobian::new([e.column(0).into(), e.column(1).into(), e.column(2).into()]);
     for (i, c) in robot.cables.iter().enumerate() {
         let sol = cables.get(i)?;
         let rb = rot * c.attachment_m;
-        let k = match sol.status {
-            CableStatus::Slack => Matrix3::zeros(),
-            CableStatus::Converged => {
-                let plane =
-                    CablePlane::new(&c.anchor_m, &(pose.position_m + rb), &robot.gravity_m_s2)?;
-                if plane.x_m <= 1e-9 * plane.chord_m() {
-                    return None;
-                }
-                let s = ev.solvers[i].sensitivity(sol)?.d_force_d_end;
-                let (x, z) = (plane.x_hat, plane.z_hat);
-                let turn = (Matrix3::identity() - z * z.transpose() - x * x.transpose())
-                    * (sol.h_n / plane.x_m);
-                // f = −(H x̂ + V ẑ): ∂f/∂p = −[x̂ ∂H/∂p + H ∂x̂/∂p + ẑ ∂V/∂p].
-                -(x * (s[(0, 0)] * x + s[(0, 1)] * z).transpose()
-                    + z * (s[(1, 0)] * x + s[(1, 1)] * z).transpose()
-                    + turn)
-            }
-            _ => return None,
-        };
-        let f = plane_force(robot, c, &pose, &rb, sol)?;
-        let rbx = rb.cross_matrix();
-        // Position columns: ∂p/∂r = I.
-        full.fixed_view_mut::<3, 3>(0, 0).add_assign(&k);
-        full.fixed_view_mut::<3, 3>(3, 0).add_assign(&(rbx * k));
-        // Angle columns: ∂p/∂α_j = e_j × R b.
-        for (j, ej) in cols.iter().enumerate() {
-            let dp = ej.cross(&rb);
-            let df = k * dp;
-            let dm = dp.cross(&f) + rb.cross(&df);
-            for r in 0..3 {
-                full[(r, 3 + j)] += df[r];
-                full[(r + 3, 3 + j)] += dm[r];
-            }
+        let plane = CablePlane::new(&c.anchor_m, &(pose.position_m + rb), &robot.gravity_m_s2)?;
+        if sol.status.is_converged() && plane.x_m <= 1e-9 * plane.chord_m() {
+            return None;
         }
+        full.add_cable(&rb, &CablePull::new(&plane, &ev.solvers[i], sol)?);
     }
     // The platform weight's moment (R c) × m g turns with the platform.
-    let fg = robot.platform.mass_kg * robot.gravity_m_s2;
-    let rc = rot * robot.platform.com_m;
-    for (j, ej) in cols.iter().enumerate() {
-        let dm = ej.cross(&rc).cross(&fg);
-        for r in 0..3 {
-            full[(r + 3, 3 + j)] += dm[r];
-        }
-    }
+    full.add_weight(robot, &rot);
     let n = rows.len();
-    let jac = DMatrix::from_fn(n, n, |a, b| full[(rows[a], rows[b])]);
+    let jac = DMatrix::from_fn(n, n, |a, b| full.matrix[(rows[a], rows[b])]);
     jac.iter().all(|x| x.is_finite()).then_some(jac)
-}
-
-/// The force of a solved cable on the platform, in B.
-fn plane_force(
-    robot: &Robot,
-    c: &crate::model::Cable,
-    pose: &Pose,
-    rb: &Vector3<f64>,
-    sol: &CableSolution,
-) -> Option<Vector3<f64>> {
-    if sol.status == CableStatus::Slack {
-        return Some(Vector3::zeros());
-    }
-    let plane = CablePlane::new(&c.anchor_m, &(pose.position_m + rb), &robot.gravity_m_s2)?;
-    Some(plane.force_on_platform(sol.h_n, sol.v_n))
 }
 
 /// Central-difference Jacobian `∂R/∂q` (n × n).

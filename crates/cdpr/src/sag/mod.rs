@@ -4,12 +4,12 @@
 
 pub mod anderson;
 mod coupled;
+pub mod equilibrium;
 mod forward;
 
 pub use coupled::{CoupledOutcome, CoupledSettings, CoupledSolver, CoupledStatus};
+pub use equilibrium::equilibrium_residual;
 pub use forward::{sagging_fk, SagFkSettings, SagFkSolution};
-
-use nalgebra::{Vector3, Vector6};
 
 use crate::cable::{CableModel, CableParams, CableSolver};
 use crate::Robot;
@@ -55,30 +55,4 @@ pub fn cable_solvers(robot: &Robot, model: CableModel) -> Vec<CableSolver> {
             )
         })
         .collect()
-}
-
-/// `‖Σ_i [f_i ; (R b_i) × f_i] + w‖₂` over the motion pattern's rows: the equilibrium residual
-/// left by the cable forces `f_i` (N, in B) applied at the platform points, with `w` the full
-/// six-component external wrench.
-pub fn equilibrium_residual(
-    robot: &Robot,
-    rb: &[Vector3<f64>],
-    forces: &[Vector3<f64>],
-    w6: &Vector6<f64>,
-) -> f64 {
-    let mut total = *w6;
-    for (r, f) in rb.iter().zip(forces) {
-        let m = r.cross(f);
-        for k in 0..3 {
-            total[k] += f[k];
-            total[k + 3] += m[k];
-        }
-    }
-    robot
-        .motion
-        .rows()
-        .iter()
-        .map(|&k| total[k] * total[k])
-        .sum::<f64>()
-        .sqrt()
 }

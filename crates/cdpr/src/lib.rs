@@ -12,6 +12,7 @@ pub mod model;
 pub mod sag;
 pub mod simulation;
 pub mod statics;
+pub mod stiffness;
 pub mod stream;
 pub mod surrogate;
 pub mod tension;

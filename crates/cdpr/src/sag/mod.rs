@@ -1,11 +1,13 @@
-//! Sag-aware robot-level problems (SPEC §3.4, §3.5): the equilibrium a set of catenary end
-//! forces leaves, the coupled inverse kinematics (catenary shapes and platform equilibrium
-//! solved together), and the forward geometrico-static problem with sagging cables.
+//! Sag-aware robot-level problems (SPEC §3.4, §3.5, §7.5): the equilibrium a set of catenary
+//! end forces leaves and its pose Jacobian ([`equilibrium`]), the coupled inverse kinematics
+//! (catenary shapes and platform equilibrium solved together), the forward
+//! geometrico-static problem with sagging cables, and the tangent stiffness ([`stiffness`]).
 
 pub mod anderson;
 mod coupled;
 pub mod equilibrium;
 mod forward;
+pub mod stiffness;
 
 pub use coupled::{CoupledOutcome, CoupledSettings, CoupledSolver, CoupledStatus};
 pub use equilibrium::equilibrium_residual;

@@ -1,0 +1,316 @@
+//! Tangent stiffness of the platform at fixed unstrained cable lengths, its compliance and
+//! its natural frequencies (SPEC §7.5).
+//!
+//! ```text
+//! K = −∂(w_cables + w_load)/∂x    at fixed L0,    x = (δr, δθ),  R' = exp([δθ]×) R
+//! ```
+//!
+//! is minus the pose Jacobian of the equilibrium residual ([`super::equilibrium`]) with the
+//! rotation increments taken as small rotations about the base axes. Rows are the wrench
+//! `[f ; m]` in B about `O_p`, columns the translation (m) and the rotation (rad); `K δx = δw`
+//! is the first-order response of the platform to a small extra wrench `δw` with the winches
+//! locked. Per cable (`K_i = −∂f_i/∂p_i`, [`crate::cable::CablePlane::force_jacobian`]):
+//!
+//! - **in-plane**: the catenary's exact 2-D tangent flexibility `∂(x_m, z_m)/∂(H, V)` at fixed
+//!   `L0` (Irvine's elastic catenary, [`crate::cable::elastic_catenary`]) inverted. For a
+//!   massless elastic cable this is `EA/L0` along the chord and `τ/L` across it; sag makes a
+//!   long cable much softer along its chord than `EA/L0` (Irvine's λ²).
+//! - **out of plane**: the cable plane turns about the vertical through the anchor, `H/x_m`
+//!   (`τ/L` for a straight cable).
+//! - **geometric terms of the rotation**: `−[f_i]×[R b_i]×` (the pull's moment arm turns) and
+//!   the weight's `−[m g]×[R c]×` with an offset centre of mass.
+//!
+//! **Symmetry.** Every per-cable `K_i` is symmetric (the end-point map of a cable derives
+//! from its complementary energy: `∂x_m/∂V = ∂z_m/∂H`), and so are the translational and
+//! coupling blocks of `K`. The rotational block's geometric part `Σ [f]×[p]× = Σ (p fᵀ − (f·p) I)`
+//! has the antisymmetric part `½ [Σ p × f]×`-like: it is symmetric iff the moment about `O_p`
+//! of the cable pulls and the weight vanishes. So `K` is symmetric at an equilibrium under
+//! conservative loads (gravity, an offset COM, a payload, a constant force at `O_p`), and not
+//! when the platform is out of equilibrium (decoupled sag IK) or a constant external moment
+//! (not conservative on SO(3)) is balanced.
+//!
+//! **Natural frequencies.** `K φ = ω² M φ` with the platform's mass matrix at the pose
+//! ([`crate::dynamics::RigidBody::mass_matrix`], centre-of-mass offset included), pattern rows
+//! only. The modes use the symmetric part of `K` (`K` itself when symmetric; the report gives
+//! the asymmetry). An eigenvalue `ω² ≤ 0` is an unstable (divergent) direction: it is
+//! reported as the negative frequency `−√|ω²|/2π`.
+//!
+//! **Smallest translational stiffness.** A force `F d` at `O_p` (unit direction `d`, no
+//! moment, the platform free to rotate) moves `O_p` along `d` by `F dᵀ C_tt d` with
+//! `C = K⁻¹`; the stiffness along `d` is `1/(dᵀ C_tt d)`, the smallest over all `d` is
+//! `1/λ_max(sym C_tt)` (translation rows of the pattern).
+//!
+//! Everything here is allocation-free: fixed 6 × 6 matrices whose top-left `n × n` block holds
+//! the pattern's rows (padded with the identity where a factorisation needs it).
+
+use nalgebra::{Matrix6, Vector3, Vector6};
+
+use super::equilibrium::{CablePull, WrenchJacobian};
+use crate::cable::{CablePlane, CableSolution, CableSolver, CableStatus};
+use crate::model::Motion;
+use crate::{Pose, Robot};
+
+/// Why a stiffness cannot be computed at a pose.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StiffnessIssue {
+    /// A taut cable without a finite stiffness: inextensible and massless (straight cables,
+    /// or an elastic model of a cable with no Young's modulus). The platform is rigid.
+    Rigid {
+        /// The cable.
+        cable: usize,
+    },
+    /// A cable whose solution is not usable (not converged, or singular equations).
+    Cable {
+        /// The cable.
+        cable: usize,
+        /// Its status.
+        status: CableStatus,
+    },
+    /// The pose has no cable plane for this cable (non-finite numbers or a zero chord).
+    Geometry {
+        /// The cable.
+        cable: usize,
+    },
+}
+
+/// `K` (6 × 6, all rows and columns, see the module docs) at `pose` for cables solved there
+/// (`cables[i]` by `solvers[i]`, e.g. by the inverse kinematics: their `L0` are the lengths
+/// held fixed). A converged cable with zero tension (a massless cable at `τ_min = 0`) counts
+/// as slack: it cannot push, so it adds nothing.
+pub fn tangent_stiffness(
+    robot: &Robot,
+    pose: &Pose,
+    solvers: &[CableSolver],
+    cables: &[CableSolution],
+) -> Result<Matrix6<f64>, StiffnessIssue> {
+    let rot = pose.rotation();
+    let mut jac = WrenchJacobian::base_axes();
+    let up = CablePlane::up(&robot.gravity_m_s2);
+    for (i, c) in robot.cables.iter().enumerate() {
+        let rb = rot * c.attachment_m;
+        let point = pose.position_m + rb;
+        let plane = up
+            .and_then(|up| CablePlane::with_up(&c.anchor_m, &point, &up))
+            .ok_or(StiffnessIssue::Geometry { cable: i })?;
+        let sol = &cables[i];
+        let pull = if sol.status == CableStatus::Converged && sol.tension_n == 0.0 {
+            CablePull::slack()
+        } else {
+            match CablePull::new(&plane, &solvers[i], sol) {
+                Some(p) => p,
+                None if sol.status.is_converged() && is_rigid(&solvers[i]) => {
+                    return Err(StiffnessIssue::Rigid { cable: i })
+                }
+                None => {
+                    return Err(StiffnessIssue::Cable {
+                        cable: i,
+                        status: sol.status,
+                    })
+                }
+            }
+        };
+        jac.add_cable(&rb, &pull);
+    }
+    jac.add_weight(robot, &rot);
+    Ok(-jac.matrix)
+}
+
+fn is_rigid(solver: &CableSolver) -> bool {
+    let (w, c) = solver.model.effective(&solver.params);
+    w == 0.0 && c == 0.0
+}
+
+/// An `n × n` block of the pattern's rows and columns, stored top-left in a 6 × 6 matrix
+/// (the rest zero).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PatternMatrix {
+    /// Rows/columns `0..n` hold the block.
+    pub matrix: Matrix6<f64>,
+    /// The pattern's dimension.
+    pub n: usize,
+}
+
+impl PatternMatrix {
+    /// The pattern rows and columns of `m6`.
+    pub fn reduce(motion: Motion, m6: &Matrix6<f64>) -> PatternMatrix {
+        let rows = motion.rows();
+        let mut matrix = Matrix6::zeros();
+        for (a, &ra) in rows.iter().enumerate() {
+            for (b, &rb) in rows.iter().enumerate() {
+                matrix[(a, b)] = m6[(ra, rb)];
+            }
+        }
+        PatternMatrix {
+            matrix,
+            n: rows.len(),
+        }
+    }
+
+    /// `(i, j)` of the block.
+    pub fn get(&self, i: usize, j: usize) -> f64 {
+        self.matrix[(i, j)]
+    }
+
+    /// The block padded with the identity outside it (same inverse, factorisations on the
+    /// block).
+    fn padded(&self) -> Matrix6<f64> {
+        let mut m = self.matrix;
+        for k in self.n..6 {
+            m[(k, k)] = 1.0;
+        }
+        m
+    }
+
+    /// `‖B − Bᵀ‖_F / ‖B‖_F` (0 for a symmetric block, 0 for a zero block).
+    pub fn asymmetry(&self) -> f64 {
+        let a = self.matrix - self.matrix.transpose();
+        let norm = self.matrix.norm();
+        if norm > 0.0 {
+            a.norm() / norm
+        } else {
+            0.0
+        }
+    }
+
+    /// `x` with `B x = b` (first `n` entries of `b`); `None` if `B` is singular.
+    pub fn solve(&self, b: &Vector6<f64>) -> Option<Vector6<f64>> {
+        let mut rhs = *b;
+        for k in self.n..6 {
+            rhs[k] = 0.0;
+        }
+        let x = self.padded().lu().solve(&rhs)?;
+        x.iter().all(|v| v.is_finite()).then_some(x)
+    }
+}
+
+/// What [`analyse`] finds from `K` and `M` on the pattern's rows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StiffnessAnalysis {
+    /// Natural frequencies `√(ω²)/2π`, Hz, ascending (first `n`); an unstable direction
+    /// (`ω² ≤ 0`) as `−√|ω²|/2π`.
+    pub frequencies_hz: [f64; 6],
+    /// Whether every `ω² > 0` (the symmetric part of `K` is positive definite).
+    pub stable: bool,
+    /// Smallest translational stiffness along any direction, N/m (see the module docs); 0
+    /// when `K` is singular or not positive definite.
+    pub min_translational_n_per_m: f64,
+    /// `‖K − Kᵀ‖_F / ‖K‖_F`.
+    pub asymmetry: f64,
+}
+
+/// Natural frequencies, stability and the smallest translational stiffness of the pattern
+/// stiffness `k` and mass matrix `mass` (both `n × n`, `mass` positive definite). `None` if
+/// `mass` is not positive definite or the numbers are not finite.
+pub fn analyse(
+    motion: Motion,
+    k: &PatternMatrix,
+    mass: &PatternMatrix,
+) -> Option<StiffnessAnalysis> {
+    let n = k.n;
+    if !k.matrix.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    // K φ = ω² M φ  ⇔  (L⁻¹ K_s L⁻ᵀ) ψ = ω² ψ with M = L Lᵀ, ψ = Lᵀ φ.
+    let l = mass.padded().cholesky()?.unpack();
+    let ks = (k.matrix + k.matrix.transpose()) * 0.5;
+    let linv = l.solve_lower_triangular(&Matrix6::identity())?;
+    let a = linv * ks * linv.transpose();
+    let mut omega2 = symmetric_eigenvalues(&a, n);
+    omega2[..n].sort_by(f64::total_cmp);
+    let stable = omega2[..n].iter().all(|&w| w > 0.0);
+    let mut frequencies_hz = [0.0; 6];
+    for (f, &w) in frequencies_hz.iter_mut().zip(&omega2[..n]) {
+        *f = w.abs().sqrt().copysign(w) / (2.0 * std::f64::consts::PI);
+    }
+    let nt = motion.rows().iter().filter(|&&r| r < 3).count();
+    let mut min_translational_n_per_m = 0.0;
+    if stable && nt > 0 {
+        if let Some(c) = k.padded().try_inverse() {
+            let mut ctt = Matrix6::zeros();
+            for i in 0..nt {
+                for j in 0..nt {
+                    ctt[(i, j)] = 0.5 * (c[(i, j)] + c[(j, i)]);
+                }
+            }
+            let ev = symmetric_eigenvalues(&ctt, nt);
+            let largest = ev[..nt].iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            if largest > 0.0 && largest.is_finite() {
+                min_translational_n_per_m = 1.0 / largest;
+            }
+        }
+    }
+    Some(StiffnessAnalysis {
+        frequencies_hz,
+        stable,
+        min_translational_n_per_m,
+        asymmetry: k.asymmetry(),
+    })
+}
+
+/// Eigenvalues of the symmetric top-left `n × n` block of `a` (cyclic Jacobi rotations, to
+/// round-off; unsorted), in the first `n` entries.
+pub fn symmetric_eigenvalues(a: &Matrix6<f64>, n: usize) -> [f64; 6] {
+    let mut a = *a;
+    let scale = a.norm();
+    for _sweep in 0..50 {
+        let mut off = 0.0;
+        for p in 0..n {
+            for q in p + 1..n {
+                off += a[(p, q)] * a[(p, q)];
+            }
+        }
+        if off.sqrt() <= 1e-17 * scale || off == 0.0 {
+            break;
+        }
+        for p in 0..n {
+            for q in p + 1..n {
+                let apq = a[(p, q)];
+                if apq == 0.0 {
+                    continue;
+                }
+                // Rotation angle that zeroes a[p][q] (Golub & Van Loan, Alg. 8.4.1).
+                let theta = (a[(q, q)] - a[(p, p)]) / (2.0 * apq);
+                let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
+                let t = if theta == 0.0 { 1.0 } else { t };
+                let c = 1.0 / (t * t + 1.0).sqrt();
+                let s = t * c;
+                for k in 0..n {
+                    let (akp, akq) = (a[(k, p)], a[(k, q)]);
+                    a[(k, p)] = c * akp - s * akq;
+                    a[(k, q)] = s * akp + c * akq;
+                }
+                for k in 0..n {
+                    let (apk, aqk) = (a[(p, k)], a[(q, k)]);
+                    a[(p, k)] = c * apk - s * aqk;
+                    a[(q, k)] = s * apk + c * aqk;
+                }
+            }
+        }
+    }
+    let mut out = [0.0; 6];
+    for (k, o) in out.iter_mut().enumerate().take(n) {
+        *o = a[(k, k)];
+    }
+    out
+}
+
+/// The rotation vector `δθ` with `R₁ = exp([δθ]×) R₀` and the translation `r₁ − r₀`: the
+/// pose difference in the coordinates of `K` (for comparing with `K⁻¹ δw`). The angle comes
+/// from `atan2(|s|, (tr D − 1)/2)` with `s` the axial vector of the skew part of
+/// `D = R₁ R₀ᵀ`, accurate for the tiny rotations of a compliance (the arccosine of the trace
+/// alone loses half the digits near the identity). Valid below π.
+pub fn pose_increment(from: &Pose, to: &Pose) -> Vector6<f64> {
+    let d = (to.rotation() * from.rotation().inverse()).into_inner();
+    let s = 0.5
+        * Vector3::new(
+            d[(2, 1)] - d[(1, 2)],
+            d[(0, 2)] - d[(2, 0)],
+            d[(1, 0)] - d[(0, 1)],
+        );
+    let sin = s.norm();
+    let cos = 0.5 * (d.trace() - 1.0);
+    let angle = sin.atan2(cos);
+    let theta = if sin > 0.0 { s * (angle / sin) } else { s };
+    let dr = to.position_m - from.position_m;
+    Vector6::new(dr.x, dr.y, dr.z, theta.x, theta.y, theta.z)
+}

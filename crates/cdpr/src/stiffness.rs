@@ -55,35 +55,22 @@ impl Default for StiffnessSettings {
     }
 }
 
-/// Per-pose outcome (the JSON value of `status`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum StiffnessStatus {
-    /// Stiffness computed and positive definite (stable equilibrium).
-    Ok,
-    /// The inverse kinematics found no tensions within bounds (or the cable model cannot
-    /// hold the pose): no lengths to hold fixed.
-    Infeasible,
-    /// Computed, but `K` is not positive definite: the platform is unstable (a frequency
-    /// `≤ 0` shows the direction).
-    Unstable,
-    /// A taut inextensible massless cable: no finite stiffness (use an elastic or sagging
-    /// cable model).
-    Rigid,
-    /// The pose (or row) is invalid, or a cable solution has no derivative.
-    Error,
-}
-
-impl StiffnessStatus {
-    /// `ok`, `infeasible`, `unstable`, `rigid`, `error`.
-    pub fn name(self) -> &'static str {
-        match self {
-            StiffnessStatus::Ok => "ok",
-            StiffnessStatus::Infeasible => "infeasible",
-            StiffnessStatus::Unstable => "unstable",
-            StiffnessStatus::Rigid => "rigid",
-            StiffnessStatus::Error => "error",
-        }
+crate::named_enum! {
+    /// Per-pose outcome (the JSON value of `status`).
+    pub enum StiffnessStatus: "status", success = Ok {
+        /// Stiffness computed and positive definite (stable equilibrium).
+        Ok = "ok",
+        /// The inverse kinematics found no tensions within bounds (or the cable model cannot
+        /// hold the pose): no lengths to hold fixed.
+        Infeasible = "infeasible",
+        /// Computed, but `K` is not positive definite: the platform is unstable (a frequency
+        /// `≤ 0` shows the direction).
+        Unstable = "unstable",
+        /// A taut inextensible massless cable: no finite stiffness (use an elastic or sagging
+        /// cable model).
+        Rigid = "rigid",
+        /// The pose (or row) is invalid, or a cable solution has no derivative.
+        Error = "error",
     }
 }
 
@@ -239,7 +226,7 @@ impl StiffnessSolver {
                     format!("pose: cable {cable} has no cable plane"),
                 ),
             })?;
-        let motion = robot.motion;
+        let motion = robot.motion();
         Ok(PoseStiffness {
             stiffness: PatternMatrix::reduce(motion, &k6),
             mass: PatternMatrix::reduce(motion, &self.body.mass_matrix(&pose.rotation())),
@@ -282,7 +269,7 @@ impl StiffnessSolver {
         report
             .stiffness_matrix
             .extend((0..n).map(|i| (0..n).map(|j| k.get(i, j)).collect()));
-        let Some(an) = analyse(robot.motion, k, &ps.mass) else {
+        let Some(an) = analyse(robot.motion(), k, &ps.mass) else {
             report.status = StiffnessStatus::Error;
             report.message = Some("stiffness or mass matrix not finite".into());
             return;
@@ -294,7 +281,7 @@ impl StiffnessSolver {
         report.asymmetry = an.asymmetry;
         if let Some(w) = &self.settings.wrench {
             let mut dw = Vector6::zeros();
-            for (r, &row) in robot.motion.rows().iter().enumerate() {
+            for (r, &row) in robot.motion().rows().iter().enumerate() {
                 dw[r] = w[row];
             }
             report.compliance_displacement = k.solve(&dw).map(|x| x.as_slice()[..n].to_vec());

@@ -57,7 +57,7 @@ fn fk_compliance(
     k: &DMatrix<f64>,
     target: f64,
 ) -> DMatrix<f64> {
-    let rows = robot.motion.rows();
+    let rows = robot.motion().rows();
     let n = rows.len();
     let mut c = DMatrix::zeros(n, n);
     for a in 0..n {
@@ -74,7 +74,7 @@ fn fk_compliance(
                 &SagFkSettings::default(),
             )
             .unwrap();
-            assert_eq!(s.status, FkStatus::Converged, "{} {:?}", robot.name, pose);
+            assert_eq!(s.status, FkStatus::Converged, "{} {:?}", robot.name(), pose);
             pose_increment(pose, &s.pose)
         };
         let central = |e: f64| (displaced(e) - displaced(-e)) / (2.0 * e);
@@ -95,7 +95,7 @@ fn matches_central_differences_of_the_residual_on_builtin_robots() {
             for coupling in [Coupling::Coupled, Coupling::Decoupled] {
                 let s = settings(model, coupling, Load::default());
                 let case = solve(&robot, &s, &pose)
-                    .unwrap_or_else(|| panic!("{} {:?} {}", robot.name, pose, model.name()));
+                    .unwrap_or_else(|| panic!("{} {:?} {}", robot.name(), pose, model.name()));
                 let k = k_matrix(&case.report);
                 let h = fd_step(model, &case);
                 let fd = fd_stiffness(&robot, model, &case.lengths, &s.ik.load, &pose, h);
@@ -103,7 +103,7 @@ fn matches_central_differences_of_the_residual_on_builtin_robots() {
                 assert!(
                     e < 1e-6,
                     "{} {:?} {} {}: ‖K − K_fd‖/‖K_fd‖ = {e:.2e}\nK = {k:.4e}\nfd = {fd:.4e}",
-                    robot.name,
+                    robot.name(),
                     pose.to_array(),
                     model.name(),
                     coupling.name()
@@ -149,7 +149,7 @@ fn inverse_is_the_sagging_fk_displacement_under_small_wrenches_on_builtin_robots
                 assert!(
                     e < 1e-5,
                     "{} {:?} {}: ‖C_fk − K⁻¹‖/‖K⁻¹‖ = {e:.2e}",
-                    robot.name,
+                    robot.name(),
                     pose.to_array(),
                     model.name()
                 );

@@ -132,7 +132,7 @@ fn antisymmetric_part_is_the_moment_of_the_cables_and_the_weight() {
 fn elastic_closed_form(robot: &Robot, p: &Pose, tensions: &[f64], lengths: &[f64]) -> DMatrix<f64> {
     let rot = p.rotation();
     let mut k = Matrix6::zeros();
-    for (i, c) in robot.cables.iter().enumerate() {
+    for (i, c) in robot.cables().iter().enumerate() {
         let pb = rot * c.attachment_m;
         let l = c.anchor_m - (p.position_m + pb);
         let (len, u) = (l.norm(), l.normalize());
@@ -153,11 +153,11 @@ fn elastic_closed_form(robot: &Robot, p: &Pose, tensions: &[f64], lengths: &[f64
             v += b;
         }
     }
-    let fg = robot.platform.mass_kg * robot.gravity_m_s2;
-    let g = -fg.cross_matrix() * (rot * robot.platform.com_m).cross_matrix();
+    let fg = robot.platform().mass_kg * robot.gravity_m_s2();
+    let g = -fg.cross_matrix() * (rot * robot.platform().com_m).cross_matrix();
     let mut v = k.fixed_view_mut::<3, 3>(3, 3);
     v += g;
-    let rows = robot.motion.rows();
+    let rows = robot.motion().rows();
     DMatrix::from_fn(rows.len(), rows.len(), |a, b| k[(rows[a], rows[b])])
 }
 
@@ -218,7 +218,7 @@ fn massless_elastic_cables_match_the_closed_form() {
         assert!(
             rel(&got, &want) < 1e-10,
             "{} {:?}: {:.2e}",
-            robot.name,
+            robot.name(),
             p,
             rel(&got, &want)
         );
@@ -319,7 +319,7 @@ fn natural_frequencies_solve_the_generalised_eigenproblem() {
         let k = k_matrix(&r);
         let n = k.nrows();
         let m6 = RigidBody::for_robot(&robot, &load).mass_matrix(&p.rotation());
-        let rows = robot.motion.rows();
+        let rows = robot.motion().rows();
         let m = DMatrix::from_fn(n, n, |a, b| m6[(rows[a], rows[b])]);
         // Reference: nalgebra's symmetric eigensolver on L⁻¹ K Lᵀ⁻¹ (M = L Lᵀ).
         let l = m.clone().cholesky().unwrap().l();
@@ -341,7 +341,7 @@ fn natural_frequencies_solve_the_generalised_eigenproblem() {
             let sv = (&k - &m * omega2).singular_values();
             assert!(sv.min() < 1e-8 * sv.max(), "{}", sv.min() / sv.max());
         }
-        eprintln!("{} {v:?}: {got:.4?} Hz", robot.name);
+        eprintln!("{} {v:?}: {got:.4?} Hz", robot.name());
     }
     // A point mass (camera4, 3T): ω² = eigenvalues of K / m.
     let robot = builtin("camera4").unwrap();
@@ -408,7 +408,7 @@ fn compliance_solves_k_dx_equals_dw_and_min_stiffness_is_the_worst_direction() {
         s.wrench = Some(dw);
         let r = solve(&robot, &s, &pose(v)).unwrap().report;
         let k = k_matrix(&r);
-        let rows = robot.motion.rows();
+        let rows = robot.motion().rows();
         let want = nalgebra::DVector::from_iterator(rows.len(), rows.iter().map(|&i| dw[i]));
         let dx = nalgebra::DVector::from_vec(r.compliance_displacement.clone().unwrap());
         assert!((&k * &dx - &want).norm() < 1e-10 * want.norm());

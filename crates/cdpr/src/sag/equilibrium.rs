@@ -127,8 +127,8 @@ impl WrenchJacobian {
 
     /// Adds the turn of the platform weight's moment `(R c) × m g` (`rotation` = `R`).
     pub fn add_weight(&mut self, robot: &Robot, rotation: &Rotation3<f64>) {
-        let fg = robot.platform.mass_kg * robot.gravity_m_s2;
-        let rc = rotation * robot.platform.com_m;
+        let fg = robot.platform().mass_kg * robot.gravity_m_s2();
+        let rc = rotation * robot.platform().com_m;
         for (j, ej) in self.axes.iter().enumerate() {
             let dm = ej.cross(&rc).cross(&fg);
             for r in 0..3 {
@@ -156,7 +156,7 @@ pub fn equilibrium_residual(
         }
     }
     robot
-        .motion
+        .motion()
         .rows()
         .iter()
         .map(|&k| total[k] * total[k])

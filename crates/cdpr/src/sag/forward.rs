@@ -86,11 +86,11 @@ impl Evaluator<'_> {
         let w6: Vector6<f64> = external_wrench(self.robot, &self.ik.rotation, self.load);
         let mut total = w6;
         let mut cables = Vec::with_capacity(self.lengths.len());
-        for (i, c) in self.robot.cables.iter().enumerate() {
+        for (i, c) in self.robot.cables().iter().enumerate() {
             let plane = CablePlane::new(
                 &c.anchor_m,
                 &self.ik.platform_point_m[i],
-                &self.robot.gravity_m_s2,
+                self.robot.gravity_m_s2(),
             )?;
             let sol = match &self.warm[i] {
                 Some(s) => {
@@ -110,7 +110,7 @@ impl Evaluator<'_> {
             }
             cables.push(sol);
         }
-        let rows = self.robot.motion.rows();
+        let rows = self.robot.motion().rows();
         Some((
             DVector::from_iterator(rows.len(), rows.iter().map(|&k| total[k])),
             cables,
@@ -138,7 +138,7 @@ pub fn sagging_fk(
             cables: Vec::new(),
         });
     }
-    let rows = robot.motion.rows();
+    let rows = robot.motion().rows();
     let mut ev = Evaluator {
         robot,
         load,
@@ -270,10 +270,10 @@ fn analytic_jacobian(
     let e = euler_rate_matrix(&pose.angles_rad);
     let mut full =
         WrenchJacobian::new([e.column(0).into(), e.column(1).into(), e.column(2).into()]);
-    for (i, c) in robot.cables.iter().enumerate() {
+    for (i, c) in robot.cables().iter().enumerate() {
         let sol = cables.get(i)?;
         let rb = rot * c.attachment_m;
-        let plane = CablePlane::new(&c.anchor_m, &(pose.position_m + rb), &robot.gravity_m_s2)?;
+        let plane = CablePlane::new(&c.anchor_m, &(pose.position_m + rb), robot.gravity_m_s2())?;
         if sol.status.is_converged() && plane.x_m <= 1e-9 * plane.chord_m() {
             return None;
         }

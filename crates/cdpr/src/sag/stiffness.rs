@@ -85,8 +85,8 @@ pub fn tangent_stiffness(
 ) -> Result<Matrix6<f64>, StiffnessIssue> {
     let rot = pose.rotation();
     let mut jac = WrenchJacobian::base_axes();
-    let up = CablePlane::up(&robot.gravity_m_s2);
-    for (i, c) in robot.cables.iter().enumerate() {
+    let up = CablePlane::up(robot.gravity_m_s2());
+    for (i, c) in robot.cables().iter().enumerate() {
         let rb = rot * c.attachment_m;
         let point = pose.position_m + rb;
         let plane = up

@@ -121,9 +121,9 @@ pub fn residual(
 ) -> Vector6<f64> {
     let solvers = cable_solvers(robot, model);
     let mut total = external_wrench(robot, rot, load);
-    for (i, c) in robot.cables.iter().enumerate() {
+    for (i, c) in robot.cables().iter().enumerate() {
         let rb = rot * c.attachment_m;
-        let plane = CablePlane::new(&c.anchor_m, &(r + rb), &robot.gravity_m_s2).unwrap();
+        let plane = CablePlane::new(&c.anchor_m, &(r + rb), robot.gravity_m_s2()).unwrap();
         let sol = solvers[i].solve_length(plane.x_m, plane.z_m, lengths[i]);
         let f = match sol.status {
             cdpr::cable::CableStatus::Converged => plane.force_on_platform(sol.h_n, sol.v_n),
@@ -170,7 +170,7 @@ pub fn fd_stiffness(
         let col = (central(0.5 * h) * 4.0 - central(h)) / 3.0;
         full.set_column(j, &col);
     }
-    let rows = robot.motion.rows();
+    let rows = robot.motion().rows();
     DMatrix::from_fn(rows.len(), rows.len(), |a, b| full[(rows[a], rows[b])])
 }
 

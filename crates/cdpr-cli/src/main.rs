@@ -50,6 +50,8 @@ enum Command {
     Trajectory(commands::trajectory::TrajectoryArgs),
     /// Accuracy simulation: platform error with and without sag compensation.
     Simulate(commands::simulate::SimulateArgs),
+    /// Stiffness, natural frequencies and compliance of the platform at poses.
+    Stiffness(commands::stiffness::StiffnessArgs),
     /// TRDA ground-truth data sets for the sag surrogates (ICSPA, CSPA).
     Dataset(commands::dataset::DatasetArgs),
     /// Train an ANFIS sag surrogate (icspa, icspa-scaled, cspa) from a data set.
@@ -73,6 +75,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Stream(a) => commands::stream::run(&a),
         Command::Trajectory(a) => commands::trajectory::run(&a),
         Command::Simulate(a) => commands::simulate::run(&a),
+        Command::Stiffness(a) => commands::stiffness::run(&a),
         Command::Dataset(a) => commands::dataset::run(&a),
         Command::Train(a) => commands::train::run(&a),
         Command::Predict(a) => commands::predict::run(&a),

@@ -88,7 +88,7 @@ pub struct StiffnessReport {
     pub tension_method: &'static str,
     /// Cable model name.
     pub cable_model: &'static str,
-    /// `decoupled` or `coupled`.
+    /// `decoupled` or `coupled` (as given; massless cables are always in equilibrium).
     pub coupling: &'static str,
     /// `‖A τ + w‖` the inverse kinematics leaves at the pose, N (≈ 0 coupled or massless).
     pub equilibrium_residual: f64,
@@ -118,7 +118,7 @@ impl StiffnessReport {
             message: Some(message),
             tension_method: settings.ik.tension.method.name(),
             cable_model: settings.ik.cable_name(),
-            coupling: coupling_name(&settings.ik),
+            coupling: settings.ik.coupling.name(),
             equilibrium_residual: f64::NAN,
             stiffness_matrix: Vec::new(),
             length_m: Vec::new(),
@@ -127,14 +127,6 @@ impl StiffnessReport {
             asymmetry: f64::NAN,
             compliance_displacement: None,
         }
-    }
-}
-
-fn coupling_name(ik: &IkSettings) -> &'static str {
-    if ik.is_coupled() {
-        Coupling::Coupled.name()
-    } else {
-        Coupling::Decoupled.name()
     }
 }
 

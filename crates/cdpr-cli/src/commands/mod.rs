@@ -11,6 +11,7 @@ pub mod robots;
 pub mod sag;
 pub mod show;
 pub mod simulate;
+pub mod stiffness;
 pub mod stream;
 pub mod surrogate_io;
 pub mod tension;

@@ -1,5 +1,6 @@
-//! `cdpr workspace ROBOT --criterion wcw|wfw (--grid … [--orientation …] | --position …
-//! --orientation-grid …) --out FILE.csv [--plot FILE.png|FILE.svg]`.
+//! `cdpr workspace ROBOT --criterion wcw|wfw|stiffness (--grid … [--orientation …] |
+//! --position … --orientation-grid …) [--min-stiffness-n-per-m K] --out FILE.csv
+//! [--plot FILE.png|FILE.svg]`.
 
 use std::fs::File;
 use std::io::{BufWriter, IsTerminal, Write};
@@ -13,7 +14,7 @@ use cdpr::statics::Load;
 use cdpr::tension::{TensionMethod, TensionSettings};
 use cdpr::workspace::{
     evaluate_grid, CableChoice, Criterion, GridAxis, GridSummary, Method, PointResult,
-    SaggingCables, WfwMargin, WorkspaceGrid, WorkspaceSettings, WrenchSet,
+    SaggingCables, StiffnessLimit, WfwMargin, WorkspaceGrid, WorkspaceSettings, WrenchSet,
 };
 
 use crate::args::parse_array;
@@ -30,6 +31,10 @@ pub enum CriterionArg {
     Wcw,
     /// Wrench-feasible workspace (gravity, payload, --wrench, --wrench-box).
     Wfw,
+    /// Smallest translational stiffness along any direction ≥ --min-stiffness-n-per-m, with
+    /// the winches locked at the lengths the coupled sag IK computes (gravity, payload,
+    /// --wrench).
+    Stiffness,
 }
 
 /// How the criterion is decided.
@@ -55,6 +60,8 @@ pub enum MarginArg {
 pub enum CableArg {
     /// Massless straight cables (exact facets or LPs).
     Straight,
+    /// Massless elastic cables (stiffness criterion only).
+    Elastic,
     /// Heavy inextensible cables: feasibility through the coupled sag model.
     Catenary,
     /// Heavy elastic cables (Irvine): feasibility through the coupled sag model.
@@ -111,12 +118,17 @@ pub struct WorkspaceArgs {
         requires = "position"
     )]
     pub orientation_grid: Option<String>,
-    /// Cable model. Sagging models (catenary, elastic-catenary) decide WFW with the coupled
-    /// sag IK (a point is feasible iff it converges within the tension bounds for every
-    /// required wrench; margin: the coupled solution's tension slack, N) and also run the
-    /// straight criterion on the same grid for comparison (CSV column feasible_straight).
-    #[arg(long, value_enum, default_value = "straight")]
-    pub cable: CableArg,
+    /// Cable model (default straight; elastic-catenary for --criterion stiffness). Sagging
+    /// models (catenary, elastic-catenary) decide WFW with the coupled sag IK (a point is
+    /// feasible iff it converges within the tension bounds for every required wrench;
+    /// margin: the coupled solution's tension slack, N) and also run the straight criterion
+    /// on the same grid for comparison (CSV column feasible_straight).
+    #[arg(long, value_enum)]
+    pub cable: Option<CableArg>,
+    /// Stiffness limit of --criterion stiffness, N/m (margin: the smallest translational
+    /// stiffness minus this).
+    #[arg(long, value_name = "K")]
+    pub min_stiffness_n_per_m: Option<f64>,
     /// Tension method of the coupled sag model (sagging cables only; default qpa).
     #[arg(long, value_enum)]
     pub tension: Option<TensionArg>,
@@ -213,8 +225,32 @@ impl WorkspaceArgs {
     }
 
     fn settings(&self) -> Result<WorkspaceSettings, CliError> {
-        let model = match self.cable {
+        let stiffness = self.criterion == CriterionArg::Stiffness;
+        if stiffness != self.min_stiffness_n_per_m.is_some() {
+            return Err(usage(
+                "--criterion stiffness and --min-stiffness-n-per-m K go together",
+            ));
+        }
+        let default = if stiffness {
+            CableArg::ElasticCatenary
+        } else {
+            CableArg::Straight
+        };
+        let model = match self.cable.unwrap_or(default) {
+            CableArg::Straight if stiffness => {
+                return Err(usage(
+                    "--cable straight: massless inextensible cables are rigid (no finite \
+                     stiffness); --criterion stiffness needs elastic, catenary or elastic-catenary",
+                ))
+            }
+            CableArg::Elastic if !stiffness => {
+                return Err(usage(
+                    "--cable elastic applies to --criterion stiffness only (WFW with massless \
+                     cables: --cable straight)",
+                ))
+            }
             CableArg::Straight => None,
+            CableArg::Elastic => Some(CableModel::Elastic),
             CableArg::Catenary => Some(CableModel::Catenary),
             CableArg::ElasticCatenary => Some(CableModel::ElasticCatenary),
         };
@@ -235,9 +271,11 @@ impl WorkspaceArgs {
                     ));
                 }
                 if self.margin.is_some() {
-                    return Err(usage(
-                        "--margin: with sagging cables the margin is the coupled solution's tension slack",
-                    ));
+                    return Err(usage(if stiffness {
+                        "--margin: the stiffness criterion's margin is the smallest translational stiffness minus the limit"
+                    } else {
+                        "--margin: with sagging cables the margin is the coupled solution's tension slack"
+                    }));
                 }
                 let method = match self.tension.unwrap_or(TensionArg::Qpa) {
                     TensionArg::Dsa => TensionMethod::Dsa,
@@ -281,6 +319,21 @@ impl WorkspaceArgs {
                     return Err(usage("--margin applies to --criterion wfw only"));
                 }
                 Criterion::Wcw
+            }
+            CriterionArg::Stiffness => {
+                if self.wrench_box.is_some() {
+                    return Err(usage("--wrench-box applies to --criterion wfw only"));
+                }
+                let limit = self.min_stiffness_n_per_m.unwrap_or(0.0);
+                if !(limit.is_finite() && limit >= 0.0) {
+                    return Err(usage(format!(
+                        "--min-stiffness-n-per-m: must be a finite number ≥ 0, got {limit}"
+                    )));
+                }
+                Criterion::Stiffness(StiffnessLimit {
+                    min_n_per_m: limit,
+                    load: crate::args::load_from(self.payload_kg, self.wrench.as_deref())?,
+                })
             }
             CriterionArg::Wfw => {
                 if !self.payload_kg.is_finite() || self.payload_kg < 0.0 {
@@ -359,7 +412,8 @@ pub fn run(a: &WorkspaceArgs) -> Result<(), CliError> {
     })
     .map_err(|e| usage(format!("workspace: {e}")))?;
     // With sagging cables: the straight criterion on the same grid, for the comparison.
-    let straight = if settings.cable.is_sagging() {
+    let straight = if settings.cable.is_sagging() && matches!(settings.criterion, Criterion::Wfw(_))
+    {
         let s = WorkspaceSettings {
             cable: CableChoice::Straight,
             ..settings.clone()
@@ -460,10 +514,17 @@ fn print_summary(
     let mut out = std::io::stdout().lock();
     let margin = match settings.criterion {
         Criterion::Wcw => format!("{} (normalised)", settings.margin_name()),
-        Criterion::Wfw(_) => format!("{}, {}", settings.margin_name(), settings.margin_unit()),
+        Criterion::Wfw(_) | Criterion::Stiffness(_) => {
+            format!("{}, {}", settings.margin_name(), settings.margin_unit())
+        }
     };
-    let method = match &settings.cable {
-        CableChoice::Sagging(s) => format!("coupled sag IK ({})", s.tension.method.name()),
+    let method = match (&settings.cable, &settings.criterion) {
+        (CableChoice::Sagging(s), Criterion::Stiffness(l)) => format!(
+            "coupled sag IK ({}) + tangent stiffness ≥ {} N/m",
+            s.tension.method.name(),
+            l.min_n_per_m
+        ),
+        (CableChoice::Sagging(s), _) => format!("coupled sag IK ({})", s.tension.method.name()),
         _ => settings.method.name().to_string(),
     };
     writeln!(

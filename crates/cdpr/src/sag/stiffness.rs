@@ -222,29 +222,40 @@ pub fn analyse(
     for (f, &w) in frequencies_hz.iter_mut().zip(&omega2[..n]) {
         *f = w.abs().sqrt().copysign(w) / (2.0 * std::f64::consts::PI);
     }
-    let nt = motion.rows().iter().filter(|&&r| r < 3).count();
-    let mut min_translational_n_per_m = 0.0;
-    if stable && nt > 0 {
-        if let Some(c) = k.padded().try_inverse() {
-            let mut ctt = Matrix6::zeros();
-            for i in 0..nt {
-                for j in 0..nt {
-                    ctt[(i, j)] = 0.5 * (c[(i, j)] + c[(j, i)]);
-                }
-            }
-            let ev = symmetric_eigenvalues(&ctt, nt);
-            let largest = ev[..nt].iter().copied().fold(f64::NEG_INFINITY, f64::max);
-            if largest > 0.0 && largest.is_finite() {
-                min_translational_n_per_m = 1.0 / largest;
-            }
-        }
-    }
+    let min_translational_n_per_m = if stable {
+        min_translational_stiffness(motion, k).unwrap_or(0.0)
+    } else {
+        0.0
+    };
     Some(StiffnessAnalysis {
         frequencies_hz,
         stable,
         min_translational_n_per_m,
         asymmetry: k.asymmetry(),
     })
+}
+
+/// The smallest translational stiffness along any direction, `1/λ_max(sym C_tt)` with
+/// `C = K⁻¹` (see the module docs), N/m: `None` when the symmetric part of `K` is not positive
+/// definite (an unstable equilibrium has no stiffness) or `K` is singular, or the pattern has
+/// no translation. Cheaper than [`analyse`] (no mass matrix, no eigenvalues of `K`).
+pub fn min_translational_stiffness(motion: Motion, k: &PatternMatrix) -> Option<f64> {
+    let nt = motion.rows().iter().filter(|&&r| r < 3).count();
+    if nt == 0 {
+        return None;
+    }
+    let padded = k.padded();
+    ((padded + padded.transpose()) * 0.5).cholesky()?;
+    let c = padded.try_inverse()?;
+    let mut ctt = Matrix6::zeros();
+    for i in 0..nt {
+        for j in 0..nt {
+            ctt[(i, j)] = 0.5 * (c[(i, j)] + c[(j, i)]);
+        }
+    }
+    let ev = symmetric_eigenvalues(&ctt, nt);
+    let largest = ev[..nt].iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    (largest > 0.0 && largest.is_finite()).then(|| 1.0 / largest)
 }
 
 /// Eigenvalues of the symmetric top-left `n × n` block of `a` (cyclic Jacobi rotations, to

@@ -15,10 +15,17 @@
 //!   bounds (N, `max t` s.t. the set is feasible with `τ_min + t ≤ τ ≤ τ_max − t`). Both are
 //!   negative outside the workspace.
 //!
+//! - **Stiffness** ([`Criterion::Stiffness`], SPEC §7.5): the inverse kinematics holds the
+//!   pose and the smallest translational stiffness along any direction, winches locked, is at
+//!   least a limit (N/m). Margin: that stiffness minus the limit, N/m. Needs elastic or
+//!   sagging cables ([`CableChoice::Sagging`] with `elastic`, `catenary` or
+//!   `elastic-catenary`; coupled sag IK); see [`stiffness`].
+//!
 //! Cables ([`CableChoice`]): straight (the default; everything above) or sagging
-//! ([`CableChoice::Sagging`], WFW only): a pose is feasible iff the coupled sag IK converges
-//! within the tension bounds for every required wrench (box vertices: approximate for
-//! sagging cables), margin = the coupled solution's tension slack; see [`sagging`].
+//! ([`CableChoice::Sagging`], WFW and stiffness only): a pose is feasible iff the coupled sag
+//! IK converges within the tension bounds for every required wrench (box vertices:
+//! approximate for sagging cables), margin = the coupled solution's tension slack; see
+//! [`sagging`].
 //!
 //! Grids: [`WorkspaceGrid`] and [`evaluate_grid`] (parallel, progress through a callback).
 //! Per-pose: [`WorkspaceEvaluator`] (owns every buffer; allocation-free per pose with the
@@ -28,6 +35,7 @@ mod grid;
 pub mod hyperplane;
 pub mod lp;
 pub mod sagging;
+pub mod stiffness;
 pub mod vertices;
 
 pub use grid::{evaluate_grid, GridAxis, GridSummary, WorkspaceGrid};
@@ -39,6 +47,7 @@ use crate::{Pose, Robot, StraightIk};
 use hyperplane::HyperplaneShifting;
 use sagging::SagState;
 pub use sagging::SaggingCables;
+use stiffness::StiffnessState;
 use vertices::{ClosureLp, VertexMethod};
 
 /// Largest number of `(n−1)`-subsets the hyperplane method enumerates per pose (2·10⁶:
@@ -143,6 +152,15 @@ crate::named_enum! {
     }
 }
 
+/// The stiffness criterion's limit and load.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StiffnessLimit {
+    /// Smallest translational stiffness a pose must have along every direction, N/m (≥ 0).
+    pub min_n_per_m: f64,
+    /// Payload and extra wrench the lengths are computed for (default: gravity alone).
+    pub load: Load,
+}
+
 /// A workspace criterion.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Criterion {
@@ -150,14 +168,17 @@ pub enum Criterion {
     Wcw,
     /// Wrench-feasible workspace for a wrench set.
     Wfw(WrenchSet),
+    /// Smallest translational stiffness at least a limit (see [`stiffness`]).
+    Stiffness(StiffnessLimit),
 }
 
 impl Criterion {
-    /// `wcw` or `wfw`.
+    /// `wcw`, `wfw` or `stiffness`.
     pub fn name(&self) -> &'static str {
         match self {
             Criterion::Wcw => "wcw",
             Criterion::Wfw(_) => "wfw",
+            Criterion::Stiffness(_) => "stiffness",
         }
     }
 }
@@ -196,11 +217,12 @@ impl Default for WorkspaceSettings {
 }
 
 impl WorkspaceSettings {
-    /// Unit of the margin: `1` (wcw, normalised) or `N`.
+    /// Unit of the margin: `1` (wcw, normalised), `N` or `N/m` (stiffness).
     pub fn margin_unit(&self) -> &'static str {
         match self.criterion {
             Criterion::Wcw => "1",
             Criterion::Wfw(_) => "N",
+            Criterion::Stiffness(_) => "N/m",
         }
     }
 
@@ -208,6 +230,7 @@ impl WorkspaceSettings {
     pub fn margin_name(&self) -> &'static str {
         match self.criterion {
             Criterion::Wcw => "closure margin",
+            Criterion::Stiffness(_) => "smallest translational stiffness minus the limit",
             Criterion::Wfw(_) if self.cable.is_sagging() => "tension slack of the coupled solution",
             Criterion::Wfw(_) => match self.wfw_margin {
                 WfwMargin::Capacity => "capacity margin",
@@ -228,6 +251,22 @@ pub struct PointResult {
     pub margin: f64,
 }
 
+/// A payload ≥ 0 kg and a finite extra wrench.
+fn check_load(load: &Load) -> Result<(), WorkspaceError> {
+    if !(load.payload_kg.is_finite() && load.payload_kg >= 0.0) {
+        return Err(WorkspaceError::InvalidSettings(format!(
+            "payload must be a finite mass ≥ 0 kg, got {}",
+            load.payload_kg
+        )));
+    }
+    if load.wrench.iter().any(|v| !v.is_finite()) {
+        return Err(WorkspaceError::InvalidSettings(
+            "extra wrench must be finite".into(),
+        ));
+    }
+    Ok(())
+}
+
 /// Evaluates the criterion pose by pose; one per thread.
 pub struct WorkspaceEvaluator {
     settings: WorkspaceSettings,
@@ -238,6 +277,8 @@ pub struct WorkspaceEvaluator {
     closure: ClosureLp,
     /// Built only for sagging cables.
     sag: Option<SagState>,
+    /// Built only for the stiffness criterion.
+    stiffness: Option<StiffnessState>,
     wrench: Vec<f64>,
     half_widths: [f64; 6],
     tmin: Vec<f64>,
@@ -259,18 +300,7 @@ impl WorkspaceEvaluator {
             ));
         }
         if let Criterion::Wfw(wrenches) = &settings.criterion {
-            let load = &wrenches.load;
-            if !(load.payload_kg.is_finite() && load.payload_kg >= 0.0) {
-                return Err(WorkspaceError::InvalidSettings(format!(
-                    "payload must be a finite mass ≥ 0 kg, got {}",
-                    load.payload_kg
-                )));
-            }
-            if load.wrench.iter().any(|v| !v.is_finite()) {
-                return Err(WorkspaceError::InvalidSettings(
-                    "extra wrench must be finite".into(),
-                ));
-            }
+            check_load(&wrenches.load)?;
             if wrenches
                 .half_widths
                 .iter()
@@ -294,7 +324,29 @@ impl WorkspaceEvaluator {
                 ));
             }
         }
+        let stiffness =
+            match (&settings.cable, &settings.criterion) {
+                (CableChoice::Sagging(s), Criterion::Stiffness(limit))
+                    if s.model != crate::cable::CableModel::Straight =>
+                {
+                    if !(limit.min_n_per_m.is_finite() && limit.min_n_per_m >= 0.0) {
+                        return Err(WorkspaceError::InvalidSettings(format!(
+                            "the stiffness limit must be a finite number ≥ 0 N/m, got {}",
+                            limit.min_n_per_m
+                        )));
+                    }
+                    check_load(&limit.load)?;
+                    Some(StiffnessState::new(robot, s, limit))
+                }
+                (_, Criterion::Stiffness(_)) => return Err(WorkspaceError::InvalidSettings(
+                    "the stiffness criterion needs elastic or sagging cables (elastic, catenary \
+                     or elastic-catenary): straight cables are rigid"
+                        .into(),
+                )),
+                _ => None,
+            };
         let sag = match (&settings.cable, &settings.criterion) {
+            (_, Criterion::Stiffness(_)) => None,
             (CableChoice::Straight, _) => None,
             (CableChoice::Sagging(_), Criterion::Wcw) => {
                 return Err(WorkspaceError::InvalidSettings(
@@ -307,7 +359,7 @@ impl WorkspaceEvaluator {
             (CableChoice::Sagging(s), Criterion::Wfw(_)) => Some(SagState::new(robot, s)),
         };
         let facets = match settings.method {
-            _ if sag.is_some() => None,
+            _ if sag.is_some() || stiffness.is_some() => None,
             Method::HyperplaneShifting => {
                 let subsets = binomial(m, n - 1);
                 if subsets > MAX_FACET_SUBSETS {
@@ -327,6 +379,7 @@ impl WorkspaceEvaluator {
             vertices: VertexMethod::new(n, m),
             closure: ClosureLp::new(n, m),
             sag,
+            stiffness,
             wrench: vec![0.0; n],
             half_widths,
             tmin: robot.tension_min_n(),
@@ -367,6 +420,13 @@ impl WorkspaceEvaluator {
         }
         let a = &self.ik.structure;
         match (&self.settings.criterion, self.settings.method) {
+            (Criterion::Stiffness(_), _) => match &mut self.stiffness {
+                Some(st) => st.evaluate(robot, pose),
+                None => PointResult {
+                    feasible: false,
+                    margin: f64::NAN,
+                },
+            },
             (Criterion::Wcw, method) => {
                 let margin = match method {
                     Method::HyperplaneShifting => {

@@ -212,7 +212,7 @@ fn massless_elastic_cables_match_the_closed_form() {
         let want = elastic_closed_form(robot, p, &tensions, &r.length_m);
         let got = k_matrix(&r);
         // Cables at τ = 0 (τ_min = 0) are slack in K but would add EA/L0 u uᵀ here.
-        if tensions.iter().any(|&t| t == 0.0) {
+        if tensions.contains(&0.0) {
             continue;
         }
         assert!(
@@ -365,7 +365,7 @@ fn natural_frequencies_solve_the_generalised_eigenproblem() {
 }
 
 #[test]
-fn jacobi_eigenvalues_match_nalgebra() {
+fn tridiagonal_ql_eigenvalues_match_nalgebra() {
     let mut rng = Rng::new(3);
     for n in 1..=6 {
         for _ in 0..20 {

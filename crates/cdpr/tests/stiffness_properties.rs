@@ -540,3 +540,64 @@ fn statuses_rigid_unstable_infeasible_error() {
     let cou = StiffnessSolver::new(&tho8, s).solve(&tho8, &at);
     assert!(cou.equilibrium_residual < 1e-8 && cou.coupling == "coupled");
 }
+
+#[test]
+fn workspace_criterion_is_the_reports_smallest_stiffness() {
+    use cdpr::workspace::{
+        CableChoice, Criterion, SaggingCables, StiffnessLimit, WorkspaceEvaluator,
+        WorkspaceSettings,
+    };
+    let robot = builtin("large16").unwrap();
+    let limit = StiffnessLimit {
+        min_n_per_m: 5e4,
+        load: Load {
+            payload_kg: 20.0,
+            wrench: [0.0; 6],
+        },
+    };
+    let straight = WorkspaceSettings {
+        criterion: Criterion::Stiffness(limit),
+        ..WorkspaceSettings::default()
+    };
+    assert!(WorkspaceEvaluator::new(&robot, straight.clone()).is_err());
+    // Limits between the stiffness at the centre and at the edges of each model.
+    for (model, min) in [
+        (CableModel::Elastic, 3e5),
+        (CableModel::ElasticCatenary, 5e4),
+    ] {
+        let limit = StiffnessLimit {
+            min_n_per_m: min,
+            ..limit
+        };
+        let s = WorkspaceSettings {
+            criterion: Criterion::Stiffness(limit),
+            cable: CableChoice::Sagging(SaggingCables {
+                model,
+                ..SaggingCables::default()
+            }),
+            ..straight.clone()
+        };
+        let mut e = WorkspaceEvaluator::new(&robot, s).unwrap();
+        let mut seen = [false; 2];
+        for v in [
+            [0.0, 0.0, 2.0, 0.0, 0.0, 0.0],
+            [5.0, 4.0, 6.0, 0.0, 0.0, 0.0],
+            [-6.0, 1.0, 3.0, 0.0, 0.0, 0.0],
+            [7.9, 7.9, 7.9, 0.0, 0.0, 0.0],
+        ] {
+            let p = pose(v);
+            let got = e.evaluate(&robot, &p);
+            let sset = settings(model, Coupling::Coupled, limit.load);
+            let r = StiffnessSolver::new(&robot, sset).solve(&robot, &v);
+            if r.status == StiffnessStatus::Ok {
+                let k = r.min_translational_stiffness_n_per_m;
+                assert_eq!(got.margin, k - min, "{v:?}");
+                assert_eq!(got.feasible, k >= min);
+                seen[got.feasible as usize] = true;
+            } else {
+                assert!(!got.feasible && got.margin == f64::NEG_INFINITY, "{v:?}");
+            }
+        }
+        assert_eq!(seen, [true, true], "{}", model.name());
+    }
+}

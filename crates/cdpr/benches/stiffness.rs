@@ -10,12 +10,13 @@
 
 use std::hint::black_box;
 
+use cdpr::cable::cable_solvers;
 use cdpr::cable::{CableModel, CableSolution};
 use cdpr::dynamics::RigidBody;
-use cdpr::ik::{IkSettings, IkSolver};
 use cdpr::model::builtin;
+use cdpr::pipeline::{Pipeline, PipelineSettings};
 use cdpr::sag::stiffness::{analyse, tangent_stiffness, PatternMatrix};
-use cdpr::sag::{cable_solvers, Coupling};
+use cdpr::sag::Coupling;
 use cdpr::statics::Load;
 use cdpr::stiffness::{StiffnessSettings, StiffnessSolver};
 use cdpr::Pose;
@@ -43,13 +44,13 @@ fn bench_stiffness(c: &mut Criterion) {
     for (name, radius, z) in [("tho8", 1.0, 1.0), ("large16", 2.5, 2.0)] {
         let robot = builtin(name).unwrap();
         let settings = StiffnessSettings::default();
-        let ik_settings = IkSettings {
+        let ik_settings = PipelineSettings {
             cable: CableModel::ElasticCatenary,
             coupling: Coupling::Coupled,
-            ..IkSettings::default()
+            ..PipelineSettings::default()
         };
-        assert_eq!(settings.ik, ik_settings);
-        let mut ik = IkSolver::new(&robot, ik_settings);
+        assert_eq!(settings.pipeline, ik_settings);
+        let mut ik = Pipeline::new(&robot, ik_settings);
         let solved: Vec<(Pose, Vec<CableSolution>)> = poses(radius, z)
             .iter()
             .map(|p| {

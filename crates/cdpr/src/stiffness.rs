@@ -22,11 +22,13 @@
 use nalgebra::Vector6;
 use serde::Serialize;
 
+use crate::cable::cable_solvers;
 use crate::cable::{CableModel, CableSolver};
 use crate::dynamics::RigidBody;
-use crate::ik::{IkReport, IkSettings, IkSolver, IkStatus};
+use crate::pipeline::{IkReport, IkStatus, Pipeline, PipelineSettings};
 use crate::sag::stiffness::{analyse, tangent_stiffness, PatternMatrix, StiffnessIssue};
-use crate::sag::{cable_solvers, Coupling};
+use crate::sag::Coupling;
+use crate::tension::TensionMethod;
 use crate::{Pose, Robot};
 
 /// Settings of a [`StiffnessSolver`].
@@ -35,7 +37,7 @@ pub struct StiffnessSettings {
     /// The inverse kinematics that gives the lengths held fixed: tension method and
     /// reference, cable model, coupling, payload (its `load.wrench` is added to gravity for
     /// the equilibrium; use [`StiffnessSettings::wrench`] for the perturbation).
-    pub ik: IkSettings,
+    pub pipeline: PipelineSettings,
     /// `δw = [fx, fy, fz, mx, my, mz]` at `O_p` in B, N and N·m, for the compliance
     /// displacement `δx = K⁻¹ δw` (rows outside the motion pattern ignored). Default `None`.
     pub wrench: Option<[f64; 6]>,
@@ -45,10 +47,10 @@ impl Default for StiffnessSettings {
     /// QPA with `τ_ref = τ_min`, elastic-catenary cables, coupled, gravity alone, no `δw`.
     fn default() -> Self {
         StiffnessSettings {
-            ik: IkSettings {
+            pipeline: PipelineSettings {
                 cable: CableModel::ElasticCatenary,
                 coupling: Coupling::Coupled,
-                ..IkSettings::default()
+                ..PipelineSettings::default()
             },
             wrench: None,
         }
@@ -84,12 +86,12 @@ pub struct StiffnessReport {
     /// Why the status is not `ok`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub message: Option<String>,
-    /// `dsa`, `qpa`, `cf`, `icf`.
-    pub tension_method: &'static str,
+    /// The tension method (serialised as `dsa`, `qpa`, `cf`, `icf`).
+    pub tension_method: TensionMethod,
     /// Cable model name.
     pub cable_model: &'static str,
     /// `decoupled` or `coupled` (as given; massless cables are always in equilibrium).
-    pub coupling: &'static str,
+    pub coupling: Coupling,
     /// `‖A τ + w‖` the inverse kinematics leaves at the pose, N (≈ 0 coupled or massless).
     pub equilibrium_residual: f64,
     /// `K`, `n × n` rows in motion-pattern order (x, y, z, rx, ry, rz): N/m, N/rad (force
@@ -116,9 +118,9 @@ impl StiffnessReport {
             pose,
             status: StiffnessStatus::Error,
             message: Some(message),
-            tension_method: settings.ik.tension.method.name(),
-            cable_model: settings.ik.cable_name(),
-            coupling: settings.ik.coupling.name(),
+            tension_method: settings.pipeline.tension.method,
+            cable_model: settings.pipeline.cable_name(),
+            coupling: settings.pipeline.effective_coupling(),
             equilibrium_residual: f64::NAN,
             stiffness_matrix: Vec::new(),
             length_m: Vec::new(),
@@ -142,7 +144,7 @@ pub struct PoseStiffness {
 /// Reusable stiffness pipeline for one robot; one per thread.
 pub struct StiffnessSolver {
     settings: StiffnessSettings,
-    ik: IkSolver,
+    ik: Pipeline,
     ik_report: IkReport,
     solvers: Vec<CableSolver>,
     body: RigidBody,
@@ -151,11 +153,11 @@ pub struct StiffnessSolver {
 impl StiffnessSolver {
     /// A solver for `robot`.
     pub fn new(robot: &Robot, settings: StiffnessSettings) -> StiffnessSolver {
-        let ik = IkSolver::new(robot, settings.ik.clone());
-        let ik_report = IkReport::error([f64::NAN; 6], &settings.ik, String::new());
+        let ik = Pipeline::new(robot, settings.pipeline.clone());
+        let ik_report = IkReport::error([f64::NAN; 6], &settings.pipeline, String::new());
         StiffnessSolver {
-            solvers: cable_solvers(robot, settings.ik.cable),
-            body: RigidBody::for_robot(robot, &settings.ik.load),
+            solvers: cable_solvers(robot, settings.pipeline.cable),
+            body: RigidBody::for_robot(robot, &settings.pipeline.load),
             settings,
             ik,
             ik_report,
@@ -206,7 +208,7 @@ impl StiffnessSolver {
                         "cable {cable} is inextensible and massless under the {} model: no finite \
                          stiffness (use --cable elastic, catenary or elastic-catenary with a \
                          Young's modulus)",
-                        self.settings.ik.cable.name()
+                        self.settings.pipeline.cable.name()
                     ),
                 ),
                 StiffnessIssue::Cable { cable, status } => (

@@ -98,7 +98,7 @@ fn matches_central_differences_of_the_residual_on_builtin_robots() {
                     .unwrap_or_else(|| panic!("{} {:?} {}", robot.name(), pose, model.name()));
                 let k = k_matrix(&case.report);
                 let h = fd_step(model, &case);
-                let fd = fd_stiffness(&robot, model, &case.lengths, &s.ik.load, &pose, h);
+                let fd = fd_stiffness(&robot, model, &case.lengths, &s.pipeline.load, &pose, h);
                 let e = rel(&k, &fd);
                 assert!(
                     e < 1e-6,
@@ -190,7 +190,7 @@ fn random_robots_match_both_references() {
                     continue;
                 }
                 let (k, lengths, rep) = (k_matrix(&case.report), &case.lengths, &case.report);
-                let fd = fd_stiffness(&robot, model, lengths, &s.ik.load, &pose, 1e-7);
+                let fd = fd_stiffness(&robot, model, lengths, &s.pipeline.load, &pose, 1e-7);
                 let e = rel(&k, &fd);
                 assert!(
                     e < 1e-6,
@@ -201,7 +201,8 @@ fn random_robots_match_both_references() {
                 worst_fd = worst_fd.max(e);
                 if rep.status == cdpr::stiffness::StiffnessStatus::Ok {
                     let c = k.clone().try_inverse().unwrap();
-                    let c_fk = fk_compliance(&robot, model, lengths, &s.ik.load, &pose, &k, 2e-6);
+                    let c_fk =
+                        fk_compliance(&robot, model, lengths, &s.pipeline.load, &pose, &k, 2e-6);
                     let e = rel(&c_fk, &c);
                     assert!(
                         e < 1e-5,

@@ -203,7 +203,7 @@ fn massless_elastic_cables_match_the_closed_form() {
         let mut solver = StiffnessSolver::new(robot, s);
         let r = solver.solve(robot, &p.to_array());
         let ik = solver.ik_report();
-        if ik.status != cdpr::ik::IkStatus::Ok {
+        if ik.status != cdpr::pipeline::IkStatus::Ok {
             // The random robots' poses are feasible for qpa with τ_ref = mid, a few not for
             // the massless elastic model's (here: τ_ref = min) solution.
             continue;
@@ -535,10 +535,10 @@ fn statuses_rigid_unstable_infeasible_error() {
         Load::default(),
     );
     let dec = StiffnessSolver::new(&tho8, s.clone()).solve(&tho8, &at);
-    assert!(dec.equilibrium_residual > 1e-3 && dec.coupling == "decoupled");
-    s.ik.coupling = Coupling::Coupled;
+    assert!(dec.equilibrium_residual > 1e-3 && dec.coupling == Coupling::Decoupled);
+    s.pipeline.coupling = Coupling::Coupled;
     let cou = StiffnessSolver::new(&tho8, s).solve(&tho8, &at);
-    assert!(cou.equilibrium_residual < 1e-8 && cou.coupling == "coupled");
+    assert!(cou.equilibrium_residual < 1e-8 && cou.coupling == Coupling::Coupled);
 }
 
 #[test]

@@ -4,7 +4,7 @@
 use clap::Args;
 
 use cdpr::cable::CableModel;
-use cdpr::ik::IkSettings;
+use cdpr::pipeline::PipelineSettings;
 use cdpr::sag::CoupledSettings;
 use cdpr::stiffness::{StiffnessReport, StiffnessSettings, StiffnessSolver};
 
@@ -60,7 +60,7 @@ impl StiffnessArgs {
             None => None,
         };
         Ok(StiffnessSettings {
-            ik: IkSettings {
+            pipeline: PipelineSettings {
                 tension: self.tension.settings(m)?,
                 cable,
                 coupling: parse_coupling(&self.coupling)?,

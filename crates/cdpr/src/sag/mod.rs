@@ -9,12 +9,9 @@ pub mod equilibrium;
 mod forward;
 pub mod stiffness;
 
-pub use coupled::{CoupledOutcome, CoupledSettings, CoupledSolver, CoupledStatus};
+pub use coupled::{CoupledOutcome, CoupledProblem, CoupledSettings, CoupledSolver, CoupledStatus};
 pub use equilibrium::equilibrium_residual;
 pub use forward::{sagging_fk, SagFkSettings, SagFkSolution};
-
-use crate::cable::{CableModel, CableParams, CableSolver};
-use crate::Robot;
 
 crate::named_enum! {
     /// How the cable model and the tension distribution are combined (`--coupling`).
@@ -27,18 +24,4 @@ crate::named_enum! {
         /// resolved by the tension method's objective (see [`CoupledSolver`]).
         Coupled = "coupled",
     }
-}
-
-/// One [`CableSolver`] per cable of `robot` with `model`.
-pub fn cable_solvers(robot: &Robot, model: CableModel) -> Vec<CableSolver> {
-    robot
-        .cables()
-        .iter()
-        .map(|c| {
-            CableSolver::new(
-                model,
-                CableParams::from_properties(&c.props, robot.gravity_m_s2()),
-            )
-        })
-        .collect()
 }

@@ -9,15 +9,16 @@
 //! (no lengths to hold) and `−limit` where the equilibrium is unstable.
 
 use super::{PointResult, SaggingCables, StiffnessLimit};
+use crate::cable::cable_solvers;
 use crate::cable::CableSolver;
-use crate::ik::{IkReport, IkSettings, IkSolver, IkStatus};
+use crate::pipeline::{IkReport, IkStatus, Pipeline, PipelineSettings};
 use crate::sag::stiffness::{min_translational_stiffness, tangent_stiffness, PatternMatrix};
-use crate::sag::{cable_solvers, Coupling};
+use crate::sag::Coupling;
 use crate::{Pose, Robot};
 
 /// Per-thread state of the stiffness criterion.
 pub(super) struct StiffnessState {
-    ik: IkSolver,
+    ik: Pipeline,
     report: IkReport,
     solvers: Vec<CableSolver>,
     limit_n_per_m: f64,
@@ -25,17 +26,17 @@ pub(super) struct StiffnessState {
 
 impl StiffnessState {
     pub(super) fn new(robot: &Robot, cables: &SaggingCables, limit: &StiffnessLimit) -> Self {
-        let settings = IkSettings {
+        let settings = PipelineSettings {
             tension: cables.tension.clone(),
             cable: cables.model,
             coupling: Coupling::Coupled,
             coupled: cables.coupled,
             load: limit.load,
-            ..IkSettings::default()
+            ..PipelineSettings::default()
         };
         StiffnessState {
             report: IkReport::error([f64::NAN; 6], &settings, String::new()),
-            ik: IkSolver::new(robot, settings),
+            ik: Pipeline::new(robot, settings),
             solvers: cable_solvers(robot, cables.model),
             limit_n_per_m: limit.min_n_per_m,
         }

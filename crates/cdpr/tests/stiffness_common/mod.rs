@@ -3,9 +3,10 @@
 
 #![allow(dead_code)]
 
+use cdpr::cable::cable_solvers;
 use cdpr::cable::{CableModel, CablePlane};
-use cdpr::ik::{IkSettings, IkStatus};
-use cdpr::sag::{cable_solvers, CoupledSettings, Coupling};
+use cdpr::pipeline::{IkStatus, PipelineSettings};
+use cdpr::sag::{CoupledSettings, Coupling};
 use cdpr::statics::{external_wrench, Load};
 use cdpr::stiffness::{StiffnessReport, StiffnessSettings, StiffnessSolver};
 use cdpr::tension::TensionSettings;
@@ -15,7 +16,7 @@ use nalgebra::{DMatrix, Matrix6, Rotation3, Vector3, Vector6};
 /// Stiffness settings: QPA (τ_ref = τ_min), `cable`, `coupling`, `load`, no δw.
 pub fn settings(cable: CableModel, coupling: Coupling, load: Load) -> StiffnessSettings {
     StiffnessSettings {
-        ik: IkSettings {
+        pipeline: PipelineSettings {
             tension: TensionSettings::default(),
             cable,
             coupling,
@@ -48,7 +49,7 @@ pub fn solve(robot: &Robot, s: &StiffnessSettings, pose: &Pose) -> Option<Case> 
     if ik.status != IkStatus::Ok || report.stiffness_matrix.is_empty() {
         return None;
     }
-    let min = |f: fn(&cdpr::ik::CableReport) -> f64| {
+    let min = |f: fn(&cdpr::pipeline::CableReport) -> f64| {
         ik.cables.iter().map(f).fold(f64::INFINITY, f64::min)
     };
     Some(Case {

@@ -9,6 +9,7 @@ mod circles;
 mod data;
 pub mod sensitivity;
 mod sensitivity_report;
+mod stiffness;
 mod workspace;
 
 use std::path::Path;
@@ -40,6 +41,9 @@ cdpr::named_enum! {
         /// Sensitivity study: which factor (cable, payload, tensions, frame size) drives sag and
         /// position error.
         Sensitivity = "sensitivity",
+        /// tho8 and large16, x–y slices: stiffness and lowest natural frequency, straight
+        /// elastic vs sagging cables, deflection under the thesis's 800 N load (SPEC §7.5).
+        Stiffness = "stiffness",
     }
 }
 
@@ -95,10 +99,11 @@ pub fn run(
         Scenario::Accuracy => accuracy::accuracy(models.icspa.clone(), progress),
         Scenario::Workspace => workspace::workspace(progress),
         Scenario::Sensitivity => sensitivity_report::sensitivity(progress),
+        Scenario::Stiffness => stiffness::stiffness(progress),
     }?;
     let uses_models = !matches!(
         scenario,
-        Scenario::Accuracy | Scenario::Workspace | Scenario::Sensitivity
+        Scenario::Accuracy | Scenario::Workspace | Scenario::Sensitivity | Scenario::Stiffness
     );
     if !models.missing.is_empty() && uses_models {
         section.text.push_str(&format!(

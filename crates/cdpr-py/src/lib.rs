@@ -11,6 +11,7 @@ mod ik;
 mod parse;
 mod robot;
 mod sag;
+mod stiffness;
 mod surrogate;
 mod workspace;
 
@@ -50,5 +51,6 @@ fn _cdpr(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<sag::SagResult>()?;
     m.add_class::<surrogate::Surrogate>()?;
     m.add_class::<workspace::WorkspaceResult>()?;
+    stiffness::register(m)?;
     Ok(())
 }

@@ -21,7 +21,7 @@ pub struct Robot {
 }
 
 /// `tension_ref`: `"min"`, `"mid"`, `"v0,v1,…"` or a sequence/array of `m` tensions (N).
-fn reference_arg(ob: &Bound<'_, PyAny>) -> PyResult<RefArg> {
+pub(crate) fn reference_arg(ob: &Bound<'_, PyAny>) -> PyResult<RefArg> {
     if ob.cast::<PyString>().is_ok() {
         return Ok(RefArg::Text(ob.extract()?));
     }

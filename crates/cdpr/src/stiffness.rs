@@ -174,6 +174,12 @@ impl StiffnessSolver {
         &self.ik_report
     }
 
+    /// The pipeline (its cable solutions, tension solution and straight kinematics of the
+    /// last pose).
+    pub fn pipeline(&self) -> &Pipeline {
+        &self.ik
+    }
+
     /// Runs the inverse kinematics at `pose` (six numbers) and computes `K` and `M` there:
     /// the matrix part of [`StiffnessSolver::solve`], allocation-free. `Err` carries the
     /// status and message.
@@ -245,24 +251,27 @@ impl StiffnessSolver {
         report.equilibrium_residual = ik.equilibrium_residual;
         report.length_m.clear();
         report.length_m.extend(ik.cables.iter().map(|c| c.length_m));
-        report.stiffness_matrix.clear();
+        let mut compliance = report.compliance_displacement.take().unwrap_or_default();
         report.natural_frequencies_hz.clear();
         report.min_translational_stiffness_n_per_m = f64::NAN;
         report.asymmetry = f64::NAN;
-        report.compliance_displacement = None;
         report.message = None;
         let ps = match raw {
             Ok(ps) => ps,
             Err((status, message)) => {
+                report.stiffness_matrix.clear();
                 report.status = status;
                 report.message = Some(message);
                 return;
             }
         };
         let (k, n) = (&ps.stiffness, ps.stiffness.n);
-        report
-            .stiffness_matrix
-            .extend((0..n).map(|i| (0..n).map(|j| k.get(i, j)).collect()));
+        // Rows reused from the previous pose (no allocation once they exist).
+        report.stiffness_matrix.resize_with(n, Vec::new);
+        for (i, row) in report.stiffness_matrix.iter_mut().enumerate() {
+            row.clear();
+            row.extend((0..n).map(|j| k.get(i, j)));
+        }
         let Some(an) = analyse(robot.motion(), k, &ps.mass) else {
             report.status = StiffnessStatus::Error;
             report.message = Some("stiffness or mass matrix not finite".into());
@@ -278,7 +287,11 @@ impl StiffnessSolver {
             for (r, &row) in robot.motion().rows().iter().enumerate() {
                 dw[r] = w[row];
             }
-            report.compliance_displacement = k.solve(&dw).map(|x| x.as_slice()[..n].to_vec());
+            if let Some(x) = k.solve(&dw) {
+                compliance.clear();
+                compliance.extend_from_slice(&x.as_slice()[..n]);
+                report.compliance_displacement = Some(compliance);
+            }
         }
         if an.stable {
             report.status = StiffnessStatus::Ok;

@@ -16,11 +16,13 @@ from ._cdpr import (
     IkSolution,
     Robot,
     SagResult,
+    StiffnessResult,
     Surrogate,
     WorkspaceResult,
     __version__,
     robots,
     sag,
+    stiffness,
 )
 
 __all__ = [
@@ -29,9 +31,11 @@ __all__ = [
     "IkSolution",
     "Robot",
     "SagResult",
+    "StiffnessResult",
     "Surrogate",
     "WorkspaceResult",
     "__version__",
     "robots",
     "sag",
+    "stiffness",
 ]

@@ -308,3 +308,43 @@ class WorkspaceResult:
     """Box measure over the varying axes (m³ for an x, y, z grid)."""
     feasible_measure: float
     """``fraction × box_measure``."""
+
+def stiffness(
+    robot: Robot,
+    poses: _ArrayLike,
+    tension: str = "qpa",
+    tension_ref: Union[str, _ArrayLike, None] = None,
+    cable: str = "elastic-catenary",
+    coupling: str = "coupled",
+    payload_kg: float = 0.0,
+    wrench: Optional[_ArrayLike] = None,
+) -> StiffnessResult:
+    """Stiffness, natural frequencies and compliance at ``(N, 6)`` or ``(6,)`` poses
+    (``cdpr stiffness``, SPEC §7.5). The unstrained lengths held fixed are those the inverse
+    kinematics computes with ``tension``, ``cable``, ``coupling`` and ``payload_kg``;
+    ``wrench`` is the small extra wrench whose displacement ``K⁻¹ δw`` is returned (not part
+    of that load). ``cable="straight"`` raises :class:`Error` (rigid cables)."""
+
+@final
+class StiffnessResult:
+    """Per-pose stiffness; ``n`` is the motion pattern's dimension."""
+
+    status: _StrArray
+    """``(N,)`` ``ok``, ``infeasible``, ``unstable``, ``rigid`` or ``error``."""
+    message: list[Optional[str]]
+    pose: _FloatArray
+    stiffness_matrix: _FloatArray
+    """``(N, n, n)`` ``K`` in pattern order: N/m, N/rad, N, N·m/rad (NaN unless ok)."""
+    length_m: _FloatArray
+    """``(N, m)`` unstrained lengths held fixed, m."""
+    natural_frequencies_hz: _FloatArray
+    """``(N, n)`` ascending, Hz (negative: unstable direction)."""
+    min_translational_stiffness_n_per_m: _FloatArray
+    asymmetry: _FloatArray
+    equilibrium_residual: _FloatArray
+    compliance_displacement: Optional[_FloatArray]
+    """``(N, n)`` ``K⁻¹ δw`` (m, rad); None without ``wrench``."""
+    tension_method: str
+    cable_model: str
+    coupling: str
+    def __len__(self) -> int: ...

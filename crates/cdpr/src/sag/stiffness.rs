@@ -22,12 +22,14 @@
 //!
 //! **Symmetry.** Every per-cable `K_i` is symmetric (the end-point map of a cable derives
 //! from its complementary energy: `∂x_m/∂V = ∂z_m/∂H`), and so are the translational and
-//! coupling blocks of `K`. The rotational block's geometric part `Σ [f]×[p]× = Σ (p fᵀ − (f·p) I)`
-//! has the antisymmetric part `½ [Σ p × f]×`-like: it is symmetric iff the moment about `O_p`
-//! of the cable pulls and the weight vanishes. So `K` is symmetric at an equilibrium under
-//! conservative loads (gravity, an offset COM, a payload, a constant force at `O_p`), and not
-//! when the platform is out of equilibrium (decoupled sag IK) or a constant external moment
-//! (not conservative on SO(3)) is balanced.
+//! coupling blocks of `K`. The rotational block's geometric part
+//! `−Σ [f_i]×[p_i]× − [m g]×[R c]×` (`p_i = R b_i`; `[a]×[b]× = b aᵀ − (a·b) I`) has the
+//! antisymmetric part `½ [M]×`, with `M = Σ p_i × f_i + (R c) × m g` the moment about `O_p` of
+//! the cable pulls and the weight, so exactly `K − Kᵀ = [[0, 0], [0, [M]×]]`. At an
+//! equilibrium `M = −m_ext`: `K` is symmetric under conservative loads (gravity, an offset
+//! COM, a payload, a constant force at `O_p`) and `K − Kᵀ = −[m_ext]×` when a constant
+//! external moment (not conservative on SO(3)) is balanced; off equilibrium (decoupled sag
+//! IK) `M` is whatever moment the IK leaves.
 //!
 //! **Natural frequencies.** `K φ = ω² M φ` with the platform's mass matrix at the pose
 //! ([`crate::dynamics::RigidBody::mass_matrix`], centre-of-mass offset included), pattern rows

@@ -279,7 +279,9 @@ pub fn symmetric_eigenvalues(a: &Matrix6<f64>, n: usize) -> [f64; 6] {
 }
 
 /// Householder reduction of the symmetric `z` (lower triangle used) to a tridiagonal matrix
-/// with diagonal `d` and sub-diagonal `e[1..n]`.
+/// with diagonal `d` and sub-diagonal `e[1..n]`. (Index loops: each step reads and writes
+/// two rows and a column of `z` at once, as the textbook algorithm does.)
+#[allow(clippy::needless_range_loop)]
 fn tridiagonalise(z: &mut [[f64; 6]; 6], n: usize, d: &mut [f64; 6], e: &mut [f64; 6]) {
     for i in (1..n).rev() {
         let l = i - 1;

@@ -11,7 +11,7 @@
 //! platform end pointing away from the anchor is `t = (H x̂ + V ẑ)/τ`, and `−t` replaces the
 //! straight-cable `u_i` in the structure matrix (SPEC §3.4: `A_cat(τ)`).
 
-use nalgebra::{Matrix3, Vector2, Vector3};
+use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 
 use super::CableSensitivity;
 
@@ -146,7 +146,15 @@ impl CablePlane {
         h_n: f64,
         sens: &CableSensitivity,
     ) -> (Matrix3<f64>, Vector3<f64>) {
-        let d = &sens.d_force_d_end;
+        let (x, z) = (self.x_hat, self.z_hat);
+        let df_dm = self.force_point_jacobian(h_n, &sens.d_force_d_end);
+        let df_dl = -(x * sens.d_force_d_length[0] + z * sens.d_force_d_length[1]);
+        (df_dm, df_dl)
+    }
+
+    /// The first half of [`CablePlane::force_jacobian`], `∂f/∂M` from `D = ∂(H,V)/∂(x_m, z_m)`
+    /// alone ([`crate::cable::CableSolver::d_force_d_end`]), N/m.
+    pub fn force_point_jacobian(&self, h_n: f64, d: &Matrix2<f64>) -> Matrix3<f64> {
         let (x, z) = (self.x_hat, self.z_hat);
         let dh = x * d[(0, 0)] + z * d[(0, 1)];
         let dv = x * d[(1, 0)] + z * d[(1, 1)];
@@ -156,9 +164,7 @@ impl CablePlane {
             d[(0, 0)]
         };
         let lateral = Matrix3::identity() - z * z.transpose() - x * x.transpose();
-        let df_dm = -(x * dh.transpose() + z * dv.transpose() + lateral * turn);
-        let df_dl = -(x * sens.d_force_d_length[0] + z * sens.d_force_d_length[1]);
-        (df_dm, df_dl)
+        -(x * dh.transpose() + z * dv.transpose() + lateral * turn)
     }
 
     /// Unit direction of the pull on the platform, `−(H x̂ + V ẑ)/τ`: the sagging cable's

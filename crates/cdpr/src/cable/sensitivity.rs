@@ -12,7 +12,7 @@
 //! force change per metre of paid-out cable, and how the pull direction turns with the
 //! tension in the coupled inverse kinematics (SPEC §3.4).
 
-use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
+use nalgebra::{Matrix2, Matrix2x3, Matrix3, Vector2, Vector3};
 
 use super::elastic_catenary::end_point_jacobian;
 use super::{CableSolution, CableSolver, CableStatus};
@@ -34,21 +34,8 @@ impl CableSolver {
     /// massless cable, whose force does not depend on its end point; or a folded vertical
     /// cable).
     pub fn sensitivity(&self, sol: &CableSolution) -> Option<CableSensitivity> {
-        if sol.status != CableStatus::Converged {
-            return None;
-        }
-        let (w, c) = self.model.effective(&self.params);
-        let (_, e) = end_point_jacobian(sol.h_n, sol.v_n, sol.length_m, w, c);
-        if !e.iter().all(|x| x.is_finite()) {
-            return None;
-        }
-        let ehv = Matrix2::new(e[(0, 0)], e[(0, 1)], e[(1, 0)], e[(1, 1)]);
+        let (e, inv) = self.end_inverse(sol)?;
         let el = Vector2::new(e[(0, 2)], e[(1, 2)]);
-        let det = ehv.determinant();
-        if det.is_nan() || det.abs() <= 1e-12 * ehv.norm_squared() {
-            return None;
-        }
-        let inv = ehv.try_inverse()?;
         let tau = sol.tension_n;
         if tau <= 0.0 {
             return None;
@@ -74,5 +61,33 @@ impl CableSolver {
             && out.d_force_d_length.iter().all(|x| x.is_finite())
             && out.d_state_d_tension.iter().all(|x| x.is_finite());
         finite.then_some(out)
+    }
+
+    /// [`CableSensitivity::d_force_d_end`] alone, `∂(H, V)/∂(x_m, z_m)` at fixed `L0` (the
+    /// in-plane stiffness a pose Jacobian needs), for about half the cost of
+    /// [`CableSolver::sensitivity`]: the same value, `None` under the same conditions except
+    /// the given-tension part's.
+    pub fn d_force_d_end(&self, sol: &CableSolution) -> Option<Matrix2<f64>> {
+        let (_, inv) = self.end_inverse(sol)?;
+        (sol.tension_n > 0.0 && inv.iter().all(|x| x.is_finite())).then_some(inv)
+    }
+
+    /// The end-point Jacobian `E` (2 × 3) of a converged solution and `E_HV⁻¹`; `None` if not
+    /// converged, not finite or `E_HV` singular.
+    fn end_inverse(&self, sol: &CableSolution) -> Option<(Matrix2x3<f64>, Matrix2<f64>)> {
+        if sol.status != CableStatus::Converged {
+            return None;
+        }
+        let (w, c) = self.model.effective(&self.params);
+        let (_, e) = end_point_jacobian(sol.h_n, sol.v_n, sol.length_m, w, c);
+        if !e.iter().all(|x| x.is_finite()) {
+            return None;
+        }
+        let ehv = Matrix2::new(e[(0, 0)], e[(0, 1)], e[(1, 0)], e[(1, 1)]);
+        let det = ehv.determinant();
+        if det.is_nan() || det.abs() <= 1e-12 * ehv.norm_squared() {
+            return None;
+        }
+        Some((e, ehv.try_inverse()?))
     }
 }

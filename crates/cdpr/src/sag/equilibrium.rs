@@ -20,7 +20,7 @@
 //! Euler-rate matrix `E(α)` for increments of the roll-pitch-yaw angles (`ω = E α̇`, the
 //! forward problem's Newton). Then `δp_i = δr + δθ × R b_i` and, with the cable's in-plane
 //! sensitivity and the out-of-plane turn of its plane
-//! ([`crate::cable::CablePlane::force_jacobian`]: `K_i = ∂f_i/∂p_i`),
+//! ([`crate::cable::CablePlane::force_point_jacobian`]: `K_i = ∂f_i/∂p_i`),
 //!
 //! ```text
 //! ∂F/∂r   = Σ K_i                    ∂F/∂s_j = Σ K_i (e_j × R b_i)
@@ -69,11 +69,10 @@ impl CablePull {
         match solution.status {
             CableStatus::Slack => Some(CablePull::slack()),
             CableStatus::Converged => {
-                let sens = solver.sensitivity(solution)?;
-                let (d_force_d_point, _) = plane.force_jacobian(solution.h_n, &sens);
+                let d = solver.d_force_d_end(solution)?;
                 Some(CablePull {
                     force_n: plane.force_on_platform(solution.h_n, solution.v_n),
-                    d_force_d_point,
+                    d_force_d_point: plane.force_point_jacobian(solution.h_n, &d),
                 })
             }
             _ => None,

@@ -225,7 +225,7 @@ pub fn analyse(
         *f = w.abs().sqrt().copysign(w) / (2.0 * std::f64::consts::PI);
     }
     let min_translational_n_per_m = if stable {
-        min_translational_stiffness(motion, k).unwrap_or(0.0)
+        translational_stiffness(motion, &k.padded()).unwrap_or(0.0)
     } else {
         0.0
     };
@@ -242,19 +242,27 @@ pub fn analyse(
 /// definite (an unstable equilibrium has no stiffness) or `K` is singular, or the pattern has
 /// no translation. Cheaper than [`analyse`] (no mass matrix, no eigenvalues of `K`).
 pub fn min_translational_stiffness(motion: Motion, k: &PatternMatrix) -> Option<f64> {
+    let padded = k.padded();
+    ((padded + padded.transpose()) * 0.5).cholesky()?;
+    translational_stiffness(motion, &padded)
+}
+
+/// `1/λ_max(sym C_tt)` of a padded `K` known to be stable: `C_tt` column by column from one
+/// LU factorisation.
+fn translational_stiffness(motion: Motion, padded: &Matrix6<f64>) -> Option<f64> {
     let nt = motion.rows().iter().filter(|&&r| r < 3).count();
     if nt == 0 {
         return None;
     }
-    let padded = k.padded();
-    ((padded + padded.transpose()) * 0.5).cholesky()?;
-    let c = padded.try_inverse()?;
-    let mut ctt = Matrix6::zeros();
-    for i in 0..nt {
-        for j in 0..nt {
-            ctt[(i, j)] = 0.5 * (c[(i, j)] + c[(j, i)]);
+    let lu = padded.lu();
+    let mut c = Matrix6::zeros();
+    for j in 0..nt {
+        let col = lu.solve(&Vector6::ith(j, 1.0))?;
+        for i in 0..nt {
+            c[(i, j)] = col[i];
         }
     }
+    let ctt = (c + c.transpose()) * 0.5;
     let ev = symmetric_eigenvalues(&ctt, nt);
     let largest = ev[..nt].iter().copied().fold(f64::NEG_INFINITY, f64::max);
     (largest > 0.0 && largest.is_finite()).then(|| 1.0 / largest)

@@ -104,33 +104,25 @@ pub fn stiffness(
     wrench: Option<FloatsLike<'_>>,
 ) -> PyResult<StiffnessResult> {
     let robot = &robot.inner;
+    let tension = request::tension_method(tension).map_err(req)?;
     let reference = match tension_ref {
-        None => RefArg::Text("min".into()),
-        Some(ob) => reference_arg(ob)?,
+        None => TextOrNumbers::Text("min".into()),
+        Some(ob) => TextOrNumbers::extract(ob)?,
     };
-    let tension =
-        parse::tension_settings(tension, reference, robot.cable_count()).map_err(error)?;
-    let model =
-        match parse::cable_model(cable).map_err(error)? {
-            CableModel::Straight => return Err(error(
-                "--cable straight: massless inextensible cables are rigid (no finite stiffness); \
-                 use elastic, catenary or elastic-catenary",
-            )),
-            m => m,
-        };
-    let settings = StiffnessSettings {
-        pipeline: PipelineSettings {
+    let wrench = optional_flat(wrench, opt::WRENCH)?;
+    let settings = StiffnessOptions {
+        ik: IkOptions {
             tension,
-            cable: model,
-            coupling: parse::coupling(coupling).map_err(error)?,
-            coupled: CoupledSettings::default(),
-            load: parse::load(payload_kg, None).map_err(error)?,
-            warm_start: false,
-            surrogate: None,
+            tension_ref: reference.arg(),
+            cable,
+            coupling,
+            payload_kg,
+            wrench: wrench.as_deref().map(Arg::Numbers),
         },
-        wrench: optional6(wrench, "--wrench")?.map(|w| [w[0], w[1], w[2], w[3], w[4], w[5]]),
-    };
-    let (flat, n_poses) = crate::arrays::table(&poses, 6, "poses")?;
+    }
+    .settings(robot)
+    .map_err(req)?;
+    let (flat, n_poses) = crate::arrays::table(&poses, 6, crate::args::POSES)?;
     let reports = py.detach(|| solve_all(robot, &settings, &flat));
     let (n, m) = (robot.dof(), robot.cable_count());
     let mut k = Vec::with_capacity(n_poses * n * n);

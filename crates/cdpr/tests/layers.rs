@@ -16,6 +16,7 @@ const LAYERS: &[(&str, u32)] = &[
     ("error", 1),
     ("model", 1),
     ("vocab", 1),
+    ("shard", 1),
     ("kinematics", 2),
     ("statics", 2),
     ("dynamics", 2),
@@ -31,6 +32,8 @@ const LAYERS: &[(&str, u32)] = &[
     ("stiffness", 7),
     ("simulation", 8),
     ("stream", 8),
+    // the front ends' option parser: turns requests into the settings of layers 6–7
+    ("request", 8),
 ];
 
 fn src_dir() -> PathBuf {

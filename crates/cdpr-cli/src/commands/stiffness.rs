@@ -3,15 +3,12 @@
 
 use clap::Args;
 
-use cdpr::cable::CableModel;
-use cdpr::pipeline::PipelineSettings;
-use cdpr::sag::CoupledSettings;
+use cdpr::request::StiffnessOptions;
 use cdpr::stiffness::{StiffnessReport, StiffnessSettings, StiffnessSolver};
 
-use super::ik::parse_coupling;
 use super::{pose_rows, row_pose, POSE_COLUMNS};
-use crate::args::{load_from, parse_array, PoseArgs, TensionFlags};
-use crate::error::{usage, CliError};
+use crate::args::{PoseArgs, TensionFlags};
+use crate::error::CliError;
 use crate::output::{num, pose_text, render, Emitter, Report};
 
 /// Arguments of `cdpr stiffness`.
@@ -39,45 +36,18 @@ pub struct StiffnessArgs {
 }
 
 impl StiffnessArgs {
-    fn settings(&self, m: usize) -> Result<StiffnessSettings, CliError> {
-        let cable = match self.cable.parse::<CableModel>() {
-            Ok(CableModel::Straight) => {
-                return Err(usage(
-                    "--cable straight: massless inextensible cables are rigid (no finite \
-                     stiffness); use elastic, catenary or elastic-catenary",
-                ))
-            }
-            Ok(m) => m,
-            Err(_) => {
-                return Err(usage(format!(
-                    "--cable: unknown cable model `{}` (expected elastic, catenary or elastic-catenary)",
-                    self.cable
-                )))
-            }
+    fn settings(&self, robot: &cdpr::Robot) -> Result<StiffnessSettings, CliError> {
+        let options = StiffnessOptions {
+            ik: self.tension.options(&self.cable, &self.coupling),
         };
-        let wrench = match self.tension.wrench.as_deref() {
-            Some(s) => Some(parse_array::<6>(s, "--wrench")?),
-            None => None,
-        };
-        Ok(StiffnessSettings {
-            pipeline: PipelineSettings {
-                tension: self.tension.settings(m)?,
-                cable,
-                coupling: parse_coupling(&self.coupling)?,
-                coupled: CoupledSettings::default(),
-                load: load_from(self.tension.payload_kg, None)?,
-                warm_start: false,
-                surrogate: None,
-            },
-            wrench,
-        })
+        Ok(options.settings(robot)?)
     }
 }
 
 /// Runs the stiffness analysis on every pose, streaming.
 pub fn run(a: &StiffnessArgs) -> Result<(), CliError> {
     let robot = cdpr::model::load_robot(&a.robot)?;
-    let settings = a.settings(robot.cable_count())?;
+    let settings = a.settings(&robot)?;
     let rows = pose_rows(a.poses.pose.as_deref(), a.poses.poses.as_deref())?;
     let (format, single) = (a.poses.format(), a.poses.poses.is_none());
     let mut out = Emitter::new(format, single);

@@ -20,8 +20,10 @@ from ._cdpr import (
     Surrogate,
     WorkspaceResult,
     __version__,
+    icspa_dataset,
     robots,
     sag,
+    shard_range,
     stiffness,
 )
 
@@ -35,7 +37,12 @@ __all__ = [
     "Surrogate",
     "WorkspaceResult",
     "__version__",
+    "icspa_dataset",
     "robots",
     "sag",
+    "shard_range",
     "stiffness",
 ]
+
+# `cdpr.dask` (scale-out on a Dask cluster) is imported on demand: it needs the optional
+# dependency dask.distributed (`pip install 'dask[distributed]'`).

@@ -27,7 +27,8 @@
 //! approximate for sagging cables), margin = the coupled solution's tension slack; see
 //! [`sagging`].
 //!
-//! Grids: [`WorkspaceGrid`] and [`evaluate_grid`] (parallel, progress through a callback).
+//! Grids: [`WorkspaceGrid`] and [`evaluate_grid`] (parallel, progress through a callback;
+//! [`evaluate_grid_points`] for a range of the points, e.g. a shard).
 //! Per-pose: [`WorkspaceEvaluator`] (owns every buffer; allocation-free per pose with the
 //! hyperplane method).
 
@@ -38,7 +39,7 @@ pub mod sagging;
 pub mod stiffness;
 pub mod vertices;
 
-pub use grid::{evaluate_grid, GridAxis, GridSummary, WorkspaceGrid};
+pub use grid::{evaluate_grid, evaluate_grid_points, GridAxis, GridSummary, WorkspaceGrid};
 
 use thiserror::Error;
 

@@ -10,6 +10,7 @@ mod data;
 mod pulleys;
 pub mod sensitivity;
 mod sensitivity_report;
+mod stiffness;
 mod workspace;
 
 use std::path::Path;
@@ -44,6 +45,9 @@ cdpr::named_enum! {
         /// Guiding pulleys: position error when the controller ignores the pulleys, models
         /// them without sag, or models both (large16 and tho8 with pulleys).
         Pulleys = "pulleys",
+        /// tho8 and large16, x–y slices: stiffness and lowest natural frequency, straight
+        /// elastic vs sagging cables, deflection under the thesis's 800 N load (SPEC §7.5).
+        Stiffness = "stiffness",
     }
 }
 
@@ -100,10 +104,15 @@ pub fn run(
         Scenario::Workspace => workspace::workspace(progress),
         Scenario::Sensitivity => sensitivity_report::sensitivity(progress),
         Scenario::Pulleys => pulleys::pulleys(progress),
+        Scenario::Stiffness => stiffness::stiffness(progress),
     }?;
     let uses_models = !matches!(
         scenario,
-        Scenario::Accuracy | Scenario::Workspace | Scenario::Sensitivity | Scenario::Pulleys
+        Scenario::Accuracy
+            | Scenario::Workspace
+            | Scenario::Sensitivity
+            | Scenario::Pulleys
+            | Scenario::Stiffness
     );
     if !models.missing.is_empty() && uses_models {
         section.text.push_str(&format!(

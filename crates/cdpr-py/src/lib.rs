@@ -13,6 +13,7 @@ mod fk;
 mod ik;
 mod robot;
 mod sag;
+mod stiffness;
 mod surrogate;
 mod workspace;
 
@@ -55,5 +56,6 @@ fn _cdpr(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<sag::SagResult>()?;
     m.add_class::<surrogate::Surrogate>()?;
     m.add_class::<workspace::WorkspaceResult>()?;
+    stiffness::register(m)?;
     Ok(())
 }

@@ -263,9 +263,14 @@ impl Robot {
     /// `shard=(i, n)` evaluates only shard `i` of `n` of the grid's points (`1 ≤ i ≤ n`, a
     /// contiguous block in grid order, as `cdpr workspace --shard i/n`): its results are bit
     /// for bit those of the same points of the whole grid (`cdpr.dask.workspace` joins them).
+    ///
+    /// `criterion="stiffness"` with `min_stiffness_n_per_m=K` (and `cable="elastic"`,
+    /// `"catenary"` or `"elastic-catenary"`): the smallest translational stiffness ≥ K (SPEC
+    /// §7.5; margin: that stiffness minus K, N/m).
     #[pyo3(signature = (criterion = "wfw", grid = None, orientation = None, position = None,
                         orientation_grid = None, cable = "straight", tension = None, method = "hyperplane",
-                        margin = None, payload_kg = 0.0, wrench = None, wrench_box = None, shard = None))]
+                        margin = None, payload_kg = 0.0, wrench = None, wrench_box = None, shard = None,
+                        min_stiffness_n_per_m = None))]
     #[allow(clippy::too_many_arguments)]
     fn workspace(
         &self,
@@ -283,6 +288,7 @@ impl Robot {
         wrench: Option<FloatsLike<'_>>,
         wrench_box: Option<FloatsLike<'_>>,
         shard: Option<(usize, usize)>,
+        min_stiffness_n_per_m: Option<f64>,
     ) -> PyResult<workspace::WorkspaceResult> {
         let args = workspace::Args {
             criterion,
@@ -299,6 +305,7 @@ impl Robot {
             payload_kg,
             wrench: optional_flat(wrench, opt::WRENCH)?,
             wrench_box: optional_flat(wrench_box, opt::WRENCH_BOX)?,
+            min_stiffness_n_per_m,
             shard: crate::args::shard(shard)?,
         };
         workspace::run(py, &self.inner, &args)

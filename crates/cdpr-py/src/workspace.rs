@@ -29,6 +29,7 @@ pub struct Args<'a> {
     pub payload_kg: f64,
     pub wrench: Option<Vec<f64>>,
     pub wrench_box: Option<Vec<f64>>,
+    pub min_stiffness_n_per_m: Option<f64>,
     pub shard: Option<Shard>,
 }
 
@@ -108,6 +109,7 @@ impl Args<'_> {
             payload_kg: self.payload_kg,
             wrench: self.wrench.as_deref().map(Arg::Numbers),
             wrench_box: self.wrench_box.as_deref().map(Arg::Numbers),
+            min_stiffness_n_per_m: self.min_stiffness_n_per_m,
         };
         options.settings().map_err(req)
     }

@@ -13,6 +13,7 @@ pub mod sag;
 pub mod shard;
 pub mod simulation;
 pub mod statics;
+pub mod stiffness;
 pub mod stream;
 pub mod surrogate;
 pub mod tension;

@@ -29,6 +29,7 @@ const LAYERS: &[(&str, u32)] = &[
     ("workspace", 7),
     ("surrogate", 7),
     ("calibration", 7),
+    ("stiffness", 7),
     ("simulation", 8),
     ("stream", 8),
     // the front ends' option parser: turns requests into the settings of layers 6–7

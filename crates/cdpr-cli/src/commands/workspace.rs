@@ -1,5 +1,6 @@
-//! `cdpr workspace ROBOT --criterion wcw|wfw (--grid … [--orientation …] | --position …
-//! --orientation-grid …) --out FILE.csv [--plot FILE.png|FILE.svg]`.
+//! `cdpr workspace ROBOT --criterion wcw|wfw|stiffness (--grid … [--orientation …] |
+//! --position … --orientation-grid …) [--min-stiffness-n-per-m K] --out FILE.csv
+//! [--plot FILE.png|FILE.svg]`.
 
 use std::fs::File;
 use std::io::{BufWriter, IsTerminal, Write};
@@ -32,6 +33,10 @@ pub enum CriterionArg {
     Wcw,
     /// Wrench-feasible workspace (gravity, payload, --wrench, --wrench-box).
     Wfw,
+    /// Smallest translational stiffness along any direction ≥ --min-stiffness-n-per-m, with
+    /// the winches locked at the lengths the coupled sag IK computes (gravity, payload,
+    /// --wrench).
+    Stiffness,
 }
 
 /// How the criterion is decided.
@@ -57,6 +62,8 @@ pub enum MarginArg {
 pub enum CableArg {
     /// Massless straight cables (exact facets or LPs).
     Straight,
+    /// Massless elastic cables (stiffness criterion only).
+    Elastic,
     /// Heavy inextensible cables: feasibility through the coupled sag model.
     Catenary,
     /// Heavy elastic cables (Irvine): feasibility through the coupled sag model.
@@ -77,7 +84,7 @@ pub enum TensionArg {
 pub struct WorkspaceArgs {
     /// A built-in robot name or a path to a robot .toml file.
     pub robot: String,
-    /// wcw | wfw.
+    /// wcw | wfw | stiffness.
     #[arg(long, value_enum)]
     pub criterion: CriterionArg,
     /// Position grid x0:x1:nx,y0:y1:ny,z0:z1:nz (m; endpoints included).
@@ -113,12 +120,17 @@ pub struct WorkspaceArgs {
         requires = "position"
     )]
     pub orientation_grid: Option<String>,
-    /// Cable model. Sagging models (catenary, elastic-catenary) decide WFW with the coupled
-    /// sag IK (a point is feasible iff it converges within the tension bounds for every
-    /// required wrench; margin: the coupled solution's tension slack, N) and also run the
-    /// straight criterion on the same grid for comparison (CSV column feasible_straight).
-    #[arg(long, value_enum, default_value = "straight")]
-    pub cable: CableArg,
+    /// Cable model (default straight; elastic-catenary for --criterion stiffness). Sagging
+    /// models (catenary, elastic-catenary) decide WFW with the coupled sag IK (a point is
+    /// feasible iff it converges within the tension bounds for every required wrench;
+    /// margin: the coupled solution's tension slack, N) and also run the straight criterion
+    /// on the same grid for comparison (CSV column feasible_straight).
+    #[arg(long, value_enum)]
+    pub cable: Option<CableArg>,
+    /// Stiffness limit of --criterion stiffness, N/m (margin: the smallest translational
+    /// stiffness minus this).
+    #[arg(long, value_name = "K")]
+    pub min_stiffness_n_per_m: Option<f64>,
     /// Tension method of the coupled sag model (sagging cables only; default qpa).
     #[arg(long, value_enum)]
     pub tension: Option<TensionArg>,
@@ -223,9 +235,14 @@ impl WorkspaceArgs {
             criterion: match self.criterion {
                 CriterionArg::Wcw => CriterionKind::Wcw,
                 CriterionArg::Wfw => CriterionKind::Wfw,
+                CriterionArg::Stiffness => CriterionKind::Stiffness,
             },
-            cable: match self.cable {
+            cable: match self.cable.unwrap_or(match self.criterion {
+                CriterionArg::Stiffness => CableArg::ElasticCatenary,
+                _ => CableArg::Straight,
+            }) {
                 CableArg::Straight => None,
+                CableArg::Elastic => Some(CableModel::Elastic),
                 CableArg::Catenary => Some(CableModel::Catenary),
                 CableArg::ElasticCatenary => Some(CableModel::ElasticCatenary),
             },
@@ -244,6 +261,7 @@ impl WorkspaceArgs {
             payload_kg: self.payload_kg,
             wrench: self.wrench.as_deref().map(Arg::Text),
             wrench_box: self.wrench_box.as_deref().map(Arg::Text),
+            min_stiffness_n_per_m: self.min_stiffness_n_per_m,
         };
         Ok(options.settings()?)
     }
@@ -289,7 +307,8 @@ pub fn run(a: &WorkspaceArgs) -> Result<(), CliError> {
     })
     .map_err(|e| usage(format!("workspace: {e}")))?;
     // With sagging cables: the straight criterion on the same grid, for the comparison.
-    let straight = if settings.cable.is_sagging() {
+    let straight = if settings.cable.is_sagging() && matches!(settings.criterion, Criterion::Wfw(_))
+    {
         let s = WorkspaceSettings {
             cable: CableChoice::Straight,
             ..settings.clone()
@@ -408,10 +427,17 @@ fn print_summary(
     let mut out = std::io::stdout().lock();
     let margin = match settings.criterion {
         Criterion::Wcw => format!("{} (normalised)", settings.margin_name()),
-        Criterion::Wfw(_) => format!("{}, {}", settings.margin_name(), settings.margin_unit()),
+        Criterion::Wfw(_) | Criterion::Stiffness(_) => {
+            format!("{}, {}", settings.margin_name(), settings.margin_unit())
+        }
     };
-    let method = match &settings.cable {
-        CableChoice::Sagging(s) => format!("coupled sag IK ({})", s.tension.method.name()),
+    let method = match (&settings.cable, &settings.criterion) {
+        (CableChoice::Sagging(s), Criterion::Stiffness(l)) => format!(
+            "coupled sag IK ({}) + tangent stiffness ≥ {} N/m",
+            s.tension.method.name(),
+            l.min_n_per_m
+        ),
+        (CableChoice::Sagging(s), _) => format!("coupled sag IK ({})", s.tension.method.name()),
         _ => settings.method.name().to_string(),
     };
     writeln!(

@@ -16,6 +16,7 @@ from ._cdpr import (
     IkSolution,
     Robot,
     SagResult,
+    StiffnessResult,
     Surrogate,
     WorkspaceResult,
     __version__,
@@ -23,6 +24,7 @@ from ._cdpr import (
     robots,
     sag,
     shard_range,
+    stiffness,
 )
 
 __all__ = [
@@ -31,6 +33,7 @@ __all__ = [
     "IkSolution",
     "Robot",
     "SagResult",
+    "StiffnessResult",
     "Surrogate",
     "WorkspaceResult",
     "__version__",
@@ -38,6 +41,7 @@ __all__ = [
     "robots",
     "sag",
     "shard_range",
+    "stiffness",
 ]
 
 # `cdpr.dask` (scale-out on a Dask cluster) is imported on demand: it needs the optional

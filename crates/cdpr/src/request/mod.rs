@@ -26,6 +26,7 @@ mod ik;
 mod numbers;
 mod sag;
 mod shard;
+mod stiffness;
 mod workspace;
 
 pub use dataset::{pose_box, pose_range, samples};
@@ -36,6 +37,7 @@ pub use ik::{
 pub use numbers::{array, check_finite, parse_array, parse_list, positive};
 pub use sag::{material, robot_cable, sag_model, stiffness_for, SagCable, SagCableOptions};
 pub use shard::shard;
+pub use stiffness::StiffnessOptions;
 pub use workspace::{
     criterion_name, margin_name, method_name, workspace_cable_name, workspace_tension_name,
     CriterionKind, WorkspaceOptions,
@@ -147,6 +149,8 @@ pub mod opt {
     pub const MARGIN: Opt = Opt::new("margin");
     /// `--wrench-box` / `wrench_box=` (workspace).
     pub const WRENCH_BOX: Opt = Opt::new("wrench_box");
+    /// `--min-stiffness-n-per-m` / `min_stiffness_n_per_m=` (workspace, stiffness criterion).
+    pub const MIN_STIFFNESS_N_PER_M: Opt = Opt::new("min_stiffness_n_per_m");
     /// `--grid` / `grid=` (workspace).
     pub const GRID: Opt = Opt::new("grid");
     /// `--orientation` / `orientation=` (workspace).

@@ -1,11 +1,12 @@
 //! The options of a workspace grid (`cdpr workspace`, `Robot.workspace`): criterion, cable
-//! model, method, margin and wrench set, checked together.
+//! model, method, margin, wrench set and stiffness limit, checked together.
 
 use super::{opt, Arg, RequestError};
 use crate::cable::CableModel;
 use crate::tension::{TensionMethod, TensionSettings};
 use crate::workspace::{
-    CableChoice, Criterion, Method, SaggingCables, WfwMargin, WorkspaceSettings, WrenchSet,
+    CableChoice, Criterion, Method, SaggingCables, StiffnessLimit, WfwMargin, WorkspaceSettings,
+    WrenchSet,
 };
 
 /// `criterion`, before its wrench set is known.
@@ -15,6 +16,8 @@ pub enum CriterionKind {
     Wcw,
     /// Wrench-feasible workspace.
     Wfw,
+    /// Smallest translational stiffness at least a limit (SPEC §7.5).
+    Stiffness,
 }
 
 fn unknown(option: super::Opt, s: &str, expected: &str) -> RequestError {
@@ -22,25 +25,28 @@ fn unknown(option: super::Opt, s: &str, expected: &str) -> RequestError {
     RequestError::new(option, format!("unknown value `{s}` (expected {expected})"))
 }
 
-/// `criterion`: `wcw` or `wfw`.
+/// `criterion`: `wcw`, `wfw` or `stiffness`.
 pub fn criterion_name(s: &str) -> Result<CriterionKind, RequestError> {
     match s {
         "wcw" => Ok(CriterionKind::Wcw),
         "wfw" => Ok(CriterionKind::Wfw),
-        _ => Err(unknown(opt::CRITERION, s, "wcw or wfw")),
+        "stiffness" => Ok(CriterionKind::Stiffness),
+        _ => Err(unknown(opt::CRITERION, s, "wcw, wfw or stiffness")),
     }
 }
 
-/// `cable` of a workspace: `straight` (`None`), `catenary` or `elastic-catenary`.
+/// `cable` of a workspace: `straight` (`None`), `elastic` (stiffness criterion only),
+/// `catenary` or `elastic-catenary`.
 pub fn workspace_cable_name(s: &str) -> Result<Option<CableModel>, RequestError> {
     match s {
         "straight" => Ok(None),
+        "elastic" => Ok(Some(CableModel::Elastic)),
         "catenary" => Ok(Some(CableModel::Catenary)),
         "elastic-catenary" => Ok(Some(CableModel::ElasticCatenary)),
         _ => Err(RequestError::new(
             opt::CABLE,
             format!(
-                "unknown cable model `{}` (expected straight, catenary or elastic-catenary)",
+                "unknown cable model `{}` (expected straight, elastic, catenary or elastic-catenary)",
                 crate::error::clip(s)
             ),
         )),
@@ -79,7 +85,8 @@ pub fn margin_name(s: &str) -> Result<WfwMargin, RequestError> {
 pub struct WorkspaceOptions<'a> {
     /// WCW or WFW.
     pub criterion: CriterionKind,
-    /// `None`: straight cables; a heavy model: WFW through the coupled sag IK.
+    /// `None`: straight cables; a heavy model: WFW through the coupled sag IK; the stiffness
+    /// criterion needs `elastic`, `catenary` or `elastic-catenary`.
     pub cable: Option<CableModel>,
     /// Tension method of the coupled sag IK (sagging cables only; default QPA).
     pub tension: Option<TensionMethod>,
@@ -93,11 +100,40 @@ pub struct WorkspaceOptions<'a> {
     pub wrench: Option<Arg<'a>>,
     /// Half-widths of a box of wrenches around it, ≥ 0 (WFW).
     pub wrench_box: Option<Arg<'a>>,
+    /// The stiffness criterion's limit, N/m (required with it, refused otherwise).
+    pub min_stiffness_n_per_m: Option<f64>,
 }
 
 impl WorkspaceOptions<'_> {
     /// The settings, or why the options do not go together.
     pub fn settings(&self) -> Result<WorkspaceSettings, RequestError> {
+        let stiffness = self.criterion == CriterionKind::Stiffness;
+        if stiffness != self.min_stiffness_n_per_m.is_some() {
+            return Err(RequestError::about(opt::MIN_STIFFNESS_N_PER_M)
+                .opt_value(opt::CRITERION, "stiffness")
+                .text(" and ")
+                .opt(opt::MIN_STIFFNESS_N_PER_M)
+                .text(" go together"));
+        }
+        match self.cable {
+            None if stiffness => {
+                return Err(RequestError::about(opt::CABLE)
+                    .opt_value(opt::CABLE, "straight")
+                    .text(": massless inextensible cables are rigid (no finite stiffness); ")
+                    .opt_value(opt::CRITERION, "stiffness")
+                    .text(" needs elastic, catenary or elastic-catenary"))
+            }
+            Some(CableModel::Elastic) if !stiffness => {
+                return Err(RequestError::about(opt::CABLE)
+                    .opt_value(opt::CABLE, "elastic")
+                    .text(" applies to ")
+                    .opt_value(opt::CRITERION, "stiffness")
+                    .text(" only (WFW with massless cables: ")
+                    .opt_value(opt::CABLE, "straight")
+                    .text(")"))
+            }
+            _ => {}
+        }
         let cable = match self.cable {
             None => {
                 if self.tension.is_some() {
@@ -120,7 +156,11 @@ impl WorkspaceOptions<'_> {
                 if self.margin.is_some() {
                     return Err(RequestError::new(
                         opt::MARGIN,
-                        "with sagging cables the margin is the coupled solution's tension slack",
+                        if stiffness {
+                            "the stiffness criterion's margin is the smallest translational stiffness minus the limit"
+                        } else {
+                            "with sagging cables the margin is the coupled solution's tension slack"
+                        },
                     ));
                 }
                 CableChoice::Sagging(SaggingCables {
@@ -167,6 +207,26 @@ impl WorkspaceOptions<'_> {
                 }
                 Criterion::Wcw
             }
+            CriterionKind::Stiffness => {
+                if self.wrench_box.is_some() {
+                    return Err(RequestError::about(opt::WRENCH_BOX)
+                        .opt(opt::WRENCH_BOX)
+                        .text(" applies to ")
+                        .opt_value(opt::CRITERION, "wfw")
+                        .text(" only"));
+                }
+                let limit = self.min_stiffness_n_per_m.unwrap_or(0.0);
+                if !(limit.is_finite() && limit >= 0.0) {
+                    return Err(RequestError::new(
+                        opt::MIN_STIFFNESS_N_PER_M,
+                        format!("must be a finite number ≥ 0, got {limit}"),
+                    ));
+                }
+                Criterion::Stiffness(StiffnessLimit {
+                    min_n_per_m: limit,
+                    load: super::load(self.payload_kg, self.wrench)?,
+                })
+            }
             CriterionKind::Wfw => {
                 let load = super::load(self.payload_kg, self.wrench)?;
                 let half_widths = match self.wrench_box {
@@ -207,6 +267,7 @@ mod tests {
             payload_kg: 0.0,
             wrench: None,
             wrench_box: None,
+            min_stiffness_n_per_m: None,
         }
     }
 
@@ -229,6 +290,49 @@ mod tests {
         .settings()
         .unwrap();
         assert!(s.cable.is_sagging());
+    }
+
+    #[test]
+    fn stiffness_criterion() {
+        let o = WorkspaceOptions {
+            criterion: CriterionKind::Stiffness,
+            cable: Some(CableModel::Elastic),
+            min_stiffness_n_per_m: Some(1e5),
+            payload_kg: 5.0,
+            ..options()
+        };
+        let s = o.settings().unwrap();
+        match s.criterion {
+            Criterion::Stiffness(l) => assert_eq!((l.min_n_per_m, l.load.payload_kg), (1e5, 5.0)),
+            c => panic!("{c:?}"),
+        }
+        let msg = |o: WorkspaceOptions<'_>, f| o.settings().unwrap_err().message(f);
+        assert_eq!(
+            msg(WorkspaceOptions { cable: None, ..o }, Frontend::Cli),
+            "--cable straight: massless inextensible cables are rigid (no finite stiffness); \
+             --criterion stiffness needs elastic, catenary or elastic-catenary"
+        );
+        assert_eq!(
+            msg(
+                WorkspaceOptions {
+                    min_stiffness_n_per_m: None,
+                    ..o
+                },
+                Frontend::Python
+            ),
+            "criterion='stiffness' and min_stiffness_n_per_m= go together"
+        );
+        assert_eq!(
+            msg(
+                WorkspaceOptions {
+                    criterion: CriterionKind::Wfw,
+                    min_stiffness_n_per_m: None,
+                    ..o
+                },
+                Frontend::Cli
+            ),
+            "--cable elastic applies to --criterion stiffness only (WFW with massless cables: --cable straight)"
+        );
     }
 
     #[test]

@@ -18,10 +18,9 @@
 //! cable longer than its chord is slack (zero force); a straight (rigid) cable model has no
 //! force law, so it is the geometric forward kinematics.
 
-use std::ops::AddAssign;
+use nalgebra::{DMatrix, DVector, Vector3, Vector6};
 
-use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector3, Vector6};
-
+use super::equilibrium::{CablePull, WrenchJacobian};
 use crate::cable::cable_solvers;
 use crate::cable::pulley::{self, PulleyCable, PulleySolution};
 use crate::cable::{CableModel, CablePlane, CableSolution, CableSolver, CableState, CableStatus};
@@ -280,8 +279,9 @@ fn failed(start: Pose, robot: &Robot) -> SagFkSolution {
 }
 
 /// Analytic Jacobian `∂R/∂q` (n × n) from the cables' sensitivities at the current pose
-/// (see the module docs); `None` when some cable has none (a vertical or singular cable),
-/// and the caller falls back to central differences.
+/// ([`super::equilibrium`], angle increments along the columns of `E(α)`); `None` when some
+/// cable has none (a vertical or singular cable), and the caller falls back to central
+/// differences.
 fn analytic_jacobian(
     ev: &Evaluator,
     q: &[f64; 6],
@@ -294,12 +294,12 @@ fn analytic_jacobian(
     let rot = pose.rotation();
     // ∂R/∂α_k = [e_k]× R with e_k the columns of E(α) (ω = E α̇).
     let e = euler_rate_matrix(&pose.angles_rad);
-    let cols: [Vector3<f64>; 3] = [e.column(0).into(), e.column(1).into(), e.column(2).into()];
-    let mut full = Matrix6::<f64>::zeros();
+    let mut full =
+        WrenchJacobian::new([e.column(0).into(), e.column(1).into(), e.column(2).into()]);
     for (i, c) in robot.cables().iter().enumerate() {
         let sol = cables.get(i)?;
         let rb = rot * c.attachment_m;
-        let over_pulley = match (&c.pulley, pulleys.get(i).copied().flatten()) {
+        let pull = match (&c.pulley, pulleys.get(i).copied().flatten()) {
             (Some(p), Some(ps)) => {
                 let cable = PulleyCable {
                     solver: &ev.solvers[i],
@@ -308,87 +308,31 @@ fn analytic_jacobian(
                     up: CablePlane::up(robot.gravity_m_s2())?,
                 };
                 let point = pose.position_m + rb;
-                let f = ps.plane.force_on_platform(ps.span.h_n, ps.span.v_n);
-                let k = match ps.status {
-                    CableStatus::Slack => Matrix3::zeros(),
-                    _ => pulley::sensitivity(&cable, &point, &ps)?.d_force_d_point,
-                };
-                Some((k, f))
+                match ps.status {
+                    CableStatus::Slack => CablePull::slack(),
+                    _ => CablePull {
+                        force_n: ps.plane.force_on_platform(ps.span.h_n, ps.span.v_n),
+                        d_force_d_point: pulley::sensitivity(&cable, &point, &ps)?.d_force_d_point,
+                    },
+                }
             }
             (Some(_), None) => return None,
-            _ => None,
-        };
-        let k = match (over_pulley, sol.status) {
-            (Some((k, _)), _) => k,
-            (None, status) => match status {
-                CableStatus::Slack => Matrix3::zeros(),
-                CableStatus::Converged => {
-                    let plane = CablePlane::new(
-                        &c.anchor_m,
-                        &(pose.position_m + rb),
-                        robot.gravity_m_s2(),
-                    )?;
-                    if plane.x_m <= 1e-9 * plane.chord_m() {
-                        return None;
-                    }
-                    let s = ev.solvers[i].sensitivity(sol)?.d_force_d_end;
-                    let (x, z) = (plane.x_hat, plane.z_hat);
-                    let turn = (Matrix3::identity() - z * z.transpose() - x * x.transpose())
-                        * (sol.h_n / plane.x_m);
-                    // f = −(H x̂ + V ẑ): ∂f/∂p = −[x̂ ∂H/∂p + H ∂x̂/∂p + ẑ ∂V/∂p].
-                    -(x * (s[(0, 0)] * x + s[(0, 1)] * z).transpose()
-                        + z * (s[(1, 0)] * x + s[(1, 1)] * z).transpose()
-                        + turn)
+            _ => {
+                let plane =
+                    CablePlane::new(&c.anchor_m, &(pose.position_m + rb), robot.gravity_m_s2())?;
+                if sol.status.is_converged() && plane.x_m <= 1e-9 * plane.chord_m() {
+                    return None;
                 }
-                _ => return None,
-            },
-        };
-        let f = match over_pulley {
-            Some((_, f)) => f,
-            None => plane_force(robot, c, &pose, &rb, sol)?,
-        };
-        let rbx = rb.cross_matrix();
-        // Position columns: ∂p/∂r = I.
-        full.fixed_view_mut::<3, 3>(0, 0).add_assign(&k);
-        full.fixed_view_mut::<3, 3>(3, 0).add_assign(&(rbx * k));
-        // Angle columns: ∂p/∂α_j = e_j × R b.
-        for (j, ej) in cols.iter().enumerate() {
-            let dp = ej.cross(&rb);
-            let df = k * dp;
-            let dm = dp.cross(&f) + rb.cross(&df);
-            for r in 0..3 {
-                full[(r, 3 + j)] += df[r];
-                full[(r + 3, 3 + j)] += dm[r];
+                CablePull::new(&plane, &ev.solvers[i], sol)?
             }
-        }
+        };
+        full.add_cable(&rb, &pull);
     }
     // The platform weight's moment (R c) × m g turns with the platform.
-    let fg = robot.platform().mass_kg * robot.gravity_m_s2();
-    let rc = rot * robot.platform().com_m;
-    for (j, ej) in cols.iter().enumerate() {
-        let dm = ej.cross(&rc).cross(&fg);
-        for r in 0..3 {
-            full[(r + 3, 3 + j)] += dm[r];
-        }
-    }
+    full.add_weight(robot, &rot);
     let n = rows.len();
-    let jac = DMatrix::from_fn(n, n, |a, b| full[(rows[a], rows[b])]);
+    let jac = DMatrix::from_fn(n, n, |a, b| full.matrix[(rows[a], rows[b])]);
     jac.iter().all(|x| x.is_finite()).then_some(jac)
-}
-
-/// The force of a solved cable on the platform, in B.
-fn plane_force(
-    robot: &Robot,
-    c: &crate::model::Cable,
-    pose: &Pose,
-    rb: &Vector3<f64>,
-    sol: &CableSolution,
-) -> Option<Vector3<f64>> {
-    if sol.status == CableStatus::Slack {
-        return Some(Vector3::zeros());
-    }
-    let plane = CablePlane::new(&c.anchor_m, &(pose.position_m + rb), robot.gravity_m_s2())?;
-    Some(plane.force_on_platform(sol.h_n, sol.v_n))
 }
 
 /// Central-difference Jacobian `∂R/∂q` (n × n).

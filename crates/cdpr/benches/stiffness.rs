@@ -66,14 +66,17 @@ fn bench_stiffness(c: &mut Criterion) {
             b.iter(|| {
                 k = (k + 1) % solved.len();
                 let (pose, cables) = &solved[k];
-                black_box(tangent_stiffness(&robot, black_box(pose), &solvers, cables).unwrap())
+                black_box(
+                    tangent_stiffness(&robot, black_box(pose), &solvers, cables, |_| None).unwrap(),
+                )
             })
         });
         g.bench_function(format!("{name}/with_modes"), |b| {
             b.iter(|| {
                 k = (k + 1) % solved.len();
                 let (pose, cables) = &solved[k];
-                let k6 = tangent_stiffness(&robot, black_box(pose), &solvers, cables).unwrap();
+                let k6 =
+                    tangent_stiffness(&robot, black_box(pose), &solvers, cables, |_| None).unwrap();
                 let kr = PatternMatrix::reduce(robot.motion(), &k6);
                 let mr = PatternMatrix::reduce(robot.motion(), &body.mass_matrix(&pose.rotation()));
                 black_box(analyse(robot.motion(), &kr, &mr).unwrap())

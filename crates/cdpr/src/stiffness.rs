@@ -206,26 +206,32 @@ impl StiffnessSolver {
             }
         }
         let pose = Pose::from_slice(pose).map_err(|e| (StiffnessStatus::Error, e.to_string()))?;
-        let k6 = tangent_stiffness(robot, &pose, &self.solvers, self.ik.cable_solutions())
-            .map_err(|issue| match issue {
-                StiffnessIssue::Rigid { cable } => (
-                    StiffnessStatus::Rigid,
-                    format!(
-                        "cable {cable} is inextensible and massless under the {} model: no finite \
+        let k6 = tangent_stiffness(
+            robot,
+            &pose,
+            &self.solvers,
+            self.ik.cable_solutions(),
+            |i| self.ik.pulley_solution(i),
+        )
+        .map_err(|issue| match issue {
+            StiffnessIssue::Rigid { cable } => (
+                StiffnessStatus::Rigid,
+                format!(
+                    "cable {cable} is inextensible and massless under the {} model: no finite \
                          stiffness (use --cable elastic, catenary or elastic-catenary with a \
                          Young's modulus)",
-                        self.settings.pipeline.cable.name()
-                    ),
+                    self.settings.pipeline.cable.name()
                 ),
-                StiffnessIssue::Cable { cable, status } => (
-                    StiffnessStatus::Error,
-                    format!("cable {cable}: no tangent stiffness ({})", status.name()),
-                ),
-                StiffnessIssue::Geometry { cable } => (
-                    StiffnessStatus::Error,
-                    format!("pose: cable {cable} has no cable plane"),
-                ),
-            })?;
+            ),
+            StiffnessIssue::Cable { cable, status } => (
+                StiffnessStatus::Error,
+                format!("cable {cable}: no tangent stiffness ({})", status.name()),
+            ),
+            StiffnessIssue::Geometry { cable } => (
+                StiffnessStatus::Error,
+                format!("pose: cable {cable} has no cable plane"),
+            ),
+        })?;
         let motion = robot.motion();
         Ok(PoseStiffness {
             stiffness: PatternMatrix::reduce(motion, &k6),

@@ -384,7 +384,11 @@ fn sagging_workspace_over_pulleys_tends_to_the_straight_one() {
     let a = evaluate_grid(&robot, &exact, &grid, &|_| {}).unwrap();
     let b = evaluate_grid(&robot, &sagging, &grid, &|_| {}).unwrap();
     let feasible = a.iter().filter(|r| r.feasible).count();
-    assert!(feasible > 5 && feasible < a.len() - 5, "{feasible} of {}", a.len());
+    assert!(
+        feasible > 5 && feasible < a.len() - 5,
+        "{feasible} of {}",
+        a.len()
+    );
     for (e, s) in a.iter().zip(&b) {
         if e.margin.abs() > 1e-6 {
             assert_eq!(e.feasible, s.feasible);

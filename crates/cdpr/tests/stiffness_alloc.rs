@@ -81,7 +81,7 @@ fn stiffness_kernels_do_not_allocate() {
     let before = allocations();
     let mut sum = 0.0;
     for (pose, cables) in &solved {
-        let k6 = tangent_stiffness(&robot, pose, &solvers, cables).unwrap();
+        let k6 = tangent_stiffness(&robot, pose, &solvers, cables, |_| None).unwrap();
         let k = PatternMatrix::reduce(robot.motion(), &k6);
         let m = PatternMatrix::reduce(robot.motion(), &body.mass_matrix(&pose.rotation()));
         let a = analyse(robot.motion(), &k, &m).unwrap();

@@ -221,3 +221,44 @@ fn random_robots_match_both_references() {
         "random robots: {tested} poses, worst residual-FD {worst_fd:.2e}, worst FK {worst_fk:.2e}"
     );
 }
+
+/// Cables over guide pulleys (SPEC §7.3): `K⁻¹` against the displacement the sagging forward
+/// problem over the pulleys gives under small wrenches (the coupled IK's lengths include the
+/// wrap; the free span starts at the moving tangent point).
+#[test]
+fn pulley_robots_match_the_sagging_fk_displacement() {
+    let robots = [
+        (
+            include_str!("../../../examples/robots/tho8-pulleys.toml"),
+            [0.2, -0.3, 1.1, 0.01, -0.02, 0.03],
+        ),
+        (
+            include_str!("../../../examples/robots/large16-pulleys.toml"),
+            [1.0, 2.0, 3.0, 0.02, 0.0, 0.0],
+        ),
+    ];
+    let mut worst = 0.0f64;
+    for (text, p) in robots {
+        let robot = Robot::from_toml(text, "pulleys.toml").unwrap();
+        assert!(robot.has_pulleys());
+        let pose = Pose::from_slice(&p).unwrap();
+        for model in [CableModel::Elastic, CableModel::ElasticCatenary] {
+            let load = Load::default();
+            let s = settings(model, Coupling::Coupled, load);
+            let case = solve(&robot, &s, &pose)
+                .unwrap_or_else(|| panic!("{} {}", robot.name(), model.name()));
+            let k = k_matrix(&case.report);
+            let c = k.clone().try_inverse().unwrap();
+            let c_fk = fk_compliance(&robot, model, &case.lengths, &load, &pose, &k, 2e-6);
+            let e = rel(&c_fk, &c);
+            assert!(
+                e < 1e-5,
+                "{} {}: ‖C_fk − K⁻¹‖/‖K⁻¹‖ = {e:.2e}\nK⁻¹ = {c:.4e}\nC_fk = {c_fk:.4e}",
+                robot.name(),
+                model.name()
+            );
+            worst = worst.max(e);
+        }
+    }
+    eprintln!("pulley robots, FK displacement: worst relative difference {worst:.2e}");
+}

@@ -189,6 +189,19 @@ impl Pipeline {
         &self.cables
     }
 
+    /// Cable `i`'s solution over its guide pulley at the last pose (exact models; `None` for a
+    /// cable without a pulley, or under a surrogate, which has no pulley physics).
+    pub fn pulley_solution(&self, i: usize) -> Option<&PulleySolution> {
+        if !self.over_pulley.get(i).copied().unwrap_or(false) || self.settings.surrogate.is_some() {
+            return None;
+        }
+        if self.settings.is_coupled() {
+            self.coupled.pulley_solution(i)
+        } else {
+            self.pulleys[i].as_ref()
+        }
+    }
+
     /// A report sized for this pipeline's robot, to pass to [`Pipeline::solve_into`].
     pub fn empty_report(&self) -> IkReport {
         let mut r = IkReport::error([f64::NAN; 6], &self.settings, String::new());

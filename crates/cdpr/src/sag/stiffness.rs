@@ -48,6 +48,7 @@
 use nalgebra::{Matrix6, Vector3, Vector6};
 
 use super::equilibrium::{CablePull, WrenchJacobian};
+use crate::cable::pulley::{self, PulleyCable, PulleySolution};
 use crate::cable::{CablePlane, CableSolution, CableSolver, CableStatus};
 use crate::model::Motion;
 use crate::{Pose, Robot};
@@ -78,12 +79,16 @@ pub enum StiffnessIssue {
 /// `K` (6 × 6, all rows and columns, see the module docs) at `pose` for cables solved there
 /// (`cables[i]` by `solvers[i]`, e.g. by the inverse kinematics: their `L0` are the lengths
 /// held fixed). A converged cable with zero tension (a massless cable at `τ_min = 0`) counts
-/// as slack: it cannot push, so it adds nothing.
-pub fn tangent_stiffness(
+/// as slack: it cannot push, so it adds nothing. A cable over a guide pulley (SPEC §7.3)
+/// takes its pull and its stiffness from `pulley(i)`, its solution over the pulley
+/// ([`pulley::sensitivity`]: the free span's start moves with the swivel and the wrap);
+/// `|_| None` for a robot without pulleys.
+pub fn tangent_stiffness<'a>(
     robot: &Robot,
     pose: &Pose,
     solvers: &[CableSolver],
     cables: &[CableSolution],
+    pulley: impl Fn(usize) -> Option<&'a PulleySolution>,
 ) -> Result<Matrix6<f64>, StiffnessIssue> {
     let rot = pose.rotation();
     let mut jac = WrenchJacobian::base_axes();
@@ -91,24 +96,46 @@ pub fn tangent_stiffness(
     for (i, c) in robot.cables().iter().enumerate() {
         let rb = rot * c.attachment_m;
         let point = pose.position_m + rb;
-        let plane = up
-            .and_then(|up| CablePlane::with_up(&c.anchor_m, &point, &up))
-            .ok_or(StiffnessIssue::Geometry { cable: i })?;
         let sol = &cables[i];
-        let pull = if sol.status == CableStatus::Converged && sol.tension_n == 0.0 {
-            CablePull::slack()
+        let unusable = |status| {
+            if status == CableStatus::Converged && is_rigid(&solvers[i]) {
+                StiffnessIssue::Rigid { cable: i }
+            } else {
+                StiffnessIssue::Cable { cable: i, status }
+            }
+        };
+        let pull = if let Some(p) = &c.pulley {
+            let ps = pulley(i).ok_or(StiffnessIssue::Cable {
+                cable: i,
+                status: sol.status,
+            })?;
+            let up = up.ok_or(StiffnessIssue::Geometry { cable: i })?;
+            let cable = PulleyCable {
+                solver: &solvers[i],
+                pulley: p,
+                entry_m: c.anchor_m,
+                up,
+            };
+            if ps.status == CableStatus::Slack
+                || (ps.status == CableStatus::Converged && ps.span.tension_n == 0.0)
+            {
+                CablePull::slack()
+            } else {
+                let k =
+                    pulley::sensitivity(&cable, &point, ps).ok_or_else(|| unusable(ps.status))?;
+                CablePull {
+                    force_n: ps.plane.force_on_platform(ps.span.h_n, ps.span.v_n),
+                    d_force_d_point: k.d_force_d_point,
+                }
+            }
         } else {
-            match CablePull::new(&plane, &solvers[i], sol) {
-                Some(p) => p,
-                None if sol.status.is_converged() && is_rigid(&solvers[i]) => {
-                    return Err(StiffnessIssue::Rigid { cable: i })
-                }
-                None => {
-                    return Err(StiffnessIssue::Cable {
-                        cable: i,
-                        status: sol.status,
-                    })
-                }
+            let plane = up
+                .and_then(|up| CablePlane::with_up(&c.anchor_m, &point, &up))
+                .ok_or(StiffnessIssue::Geometry { cable: i })?;
+            if sol.status == CableStatus::Converged && sol.tension_n == 0.0 {
+                CablePull::slack()
+            } else {
+                CablePull::new(&plane, &solvers[i], sol).ok_or_else(|| unusable(sol.status))?
             }
         };
         jac.add_cable(&rb, &pull);

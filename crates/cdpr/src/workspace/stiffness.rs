@@ -50,7 +50,10 @@ impl StiffnessState {
         if self.report.status != IkStatus::Ok {
             return None;
         }
-        let k6 = tangent_stiffness(robot, pose, &self.solvers, self.ik.cable_solutions()).ok()?;
+        let k6 = tangent_stiffness(robot, pose, &self.solvers, self.ik.cable_solutions(), |i| {
+            self.ik.pulley_solution(i)
+        })
+        .ok()?;
         let k = PatternMatrix::reduce(robot.motion(), &k6);
         Some(min_translational_stiffness(robot.motion(), &k).unwrap_or(0.0))
     }

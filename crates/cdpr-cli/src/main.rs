@@ -50,6 +50,12 @@ enum Command {
     Trajectory(commands::trajectory::TrajectoryArgs),
     /// Accuracy simulation: platform error with and without sag compensation.
     Simulate(commands::simulate::SimulateArgs),
+    /// A 3D view in the browser (one offline HTML file): frame, platform, cables as their
+    /// computed curves coloured by tension, for a pose, a trajectory file or a path.
+    #[command(
+        override_usage = "cdpr view ROBOT (--pose x,y,z,rx,ry,rz | --trajectory FILE.jsonl | --path line|circle|polyline …) --out FILE.html [OPTIONS]"
+    )]
+    View(commands::view::ViewArgs),
     /// TRDA ground-truth data sets for the sag surrogates (ICSPA, CSPA).
     Dataset(commands::dataset::DatasetArgs),
     /// Train an ANFIS sag surrogate (icspa, icspa-scaled, cspa) from a data set.
@@ -73,6 +79,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Stream(a) => commands::stream::run(&a),
         Command::Trajectory(a) => commands::trajectory::run(&a),
         Command::Simulate(a) => commands::simulate::run(&a),
+        Command::View(a) => commands::view::run(&a),
         Command::Dataset(a) => commands::dataset::run(&a),
         Command::Train(a) => commands::train::run(&a),
         Command::Predict(a) => commands::predict::run(&a),

@@ -16,6 +16,7 @@ pub mod surrogate_io;
 pub mod tension;
 pub mod train;
 pub mod trajectory;
+pub mod view;
 pub mod workspace;
 
 use std::path::Path;

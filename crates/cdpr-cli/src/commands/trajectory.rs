@@ -168,7 +168,7 @@ impl Report for Row<'_> {
 }
 
 /// Inverse dynamics of `traj` with the given cable model and coupling.
-fn solve(
+pub fn solve(
     robot: &Robot,
     traj: &Trajectory,
     settings: InverseDynamicsSettings,

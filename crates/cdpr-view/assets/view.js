@@ -1,0 +1,449 @@
+// cdpr view: draws a `cdpr-view/1` scene (see crates/cdpr-view/src/lib.rs for the format)
+// with three.js, which the page carries as text and loads from a blob URL (no network).
+
+const meta = JSON.parse(document.getElementById('cdpr-scene').textContent);
+const threeText = document.getElementById('three-src').textContent;
+const THREE = await import(URL.createObjectURL(new Blob([threeText], { type: 'text/javascript' })));
+
+// ---- data -------------------------------------------------------------------------------
+function bytes(b64) {
+  const s = atob(b64);
+  const out = new Uint8Array(s.length);
+  for (let i = 0; i < s.length; i++) out[i] = s.charCodeAt(i);
+  return out;
+}
+const f32 = (b64) => new Float32Array(bytes(b64).buffer);
+const A = meta.arrays;
+const N = meta.nodes, M = meta.cables.length, K = meta.curve_points, KI = K - 2;
+const data = {
+  time: A.time_s ? f32(A.time_s) : null,
+  pose: f32(A.pose),
+  end: f32(A.end_m),
+  curve: f32(A.curve),
+  cable: f32(A.cable),
+  cableStatus: bytes(A.cable_status),
+  nodeStatus: bytes(A.node_status),
+};
+const FIELD = Object.fromEntries(meta.cable_fields.map((f, k) => [f, k]));
+const NF = meta.cable_fields.length;
+const messages = new Map(meta.messages);
+const up = new THREE.Vector3(...meta.up);
+const frameMin = new THREE.Vector3(...meta.frame_min_m), frameMax = new THREE.Vector3(...meta.frame_max_m);
+const size = Math.max(frameMin.distanceTo(frameMax), 1e-3);
+const centre = frameMin.clone().add(frameMax).multiplyScalar(0.5);
+
+const cableValue = (node, i, field) => data.cable[NF * (node * M + i) + FIELD[field]];
+const endPoint = (node, i, out) =>
+  out.set(data.end[3 * (node * M + i)], data.end[3 * (node * M + i) + 1], data.end[3 * (node * M + i) + 2]);
+const anchors = meta.cables.map((c) => new THREE.Vector3(...c.anchor_m));
+// Where the drawn chord starts. Pulley hook (issue #16): with `meta.cables[i].pulley` and a
+// per-node `pulley` array, this becomes the tangent point C on the pulley, and
+// `pulleyArc(node, i)` draws the wrapped arc c + r (cos θ û + sin θ e), θ ∈ [φ, π].
+const chordStart = (node, i, out) => out.copy(anchors[i]);
+
+// ---- colours ----------------------------------------------------------------------------
+const RAMP = [[0, 0x2166ac], [0.35, 0x1a9850], [0.7, 0xf4a100], [1, 0xc0002a]];
+const BELOW = new THREE.Color(0x9b59d0), ABOVE = new THREE.Color(0xff00c8), UNSOLVED = new THREE.Color(0x9a9a9a);
+const rampColour = (r, out) => {
+  for (let k = 1; k < RAMP.length; k++) {
+    if (r <= RAMP[k][0] || k === RAMP.length - 1) {
+      const [r0, c0] = RAMP[k - 1], [r1, c1] = RAMP[k];
+      const u = Math.min(1, Math.max(0, (r - r0) / (r1 - r0)));
+      return out.set(c0).lerp(new THREE.Color(c1), u);
+    }
+  }
+  return out;
+};
+// Colour of tension `t` for cable `i`, relative to its bounds.
+function tensionColour(i, t, out) {
+  const c = meta.cables[i];
+  if (!Number.isFinite(t)) return out.copy(UNSOLVED);
+  const span = Math.max(c.tension_max_n - c.tension_min_n, 1e-9);
+  const r = (t - c.tension_min_n) / span;
+  if (r < -1e-6) return out.copy(BELOW);
+  if (r > 1 + 1e-6) return out.copy(ABOVE);
+  return rampColour(r, out);
+}
+
+// ---- three.js scene ---------------------------------------------------------------------
+const container = document.getElementById('view');
+const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+renderer.setPixelRatio(window.devicePixelRatio || 1);
+container.appendChild(renderer.domElement);
+const scene = new THREE.Scene();
+scene.background = new THREE.Color(0xffffff);
+const camera = new THREE.PerspectiveCamera(40, 1, size * 1e-3, size * 100);
+camera.up.copy(up);
+scene.add(new THREE.HemisphereLight(0xffffff, 0x8a8a8a, 2.2));
+const sun = new THREE.DirectionalLight(0xffffff, 1.6);
+sun.position.copy(centre).add(new THREE.Vector3(0.4, -0.6, 1).multiplyScalar(size));
+scene.add(sun);
+
+// Frame: the anchors' bounding box down to the floor, and a floor grid.
+{
+  const ext = frameMax.clone().sub(frameMin).max(new THREE.Vector3(1e-6, 1e-6, 1e-6).multiplyScalar(size));
+  const box = new THREE.LineSegments(
+    new THREE.EdgesGeometry(new THREE.BoxGeometry(ext.x, ext.y, ext.z)),
+    new THREE.LineBasicMaterial({ color: 0x8c8c8c }));
+  box.position.copy(centre);
+  scene.add(box);
+  const span = 1.2 * Math.max(ext.x, ext.y, 1e-3);
+  const grid = new THREE.GridHelper(span, 12, 0xd0d0d0, 0xe6e6e6);
+  grid.rotation.x = Math.PI / 2;
+  grid.position.set(centre.x, centre.y, frameMin.z);
+  scene.add(grid);
+}
+const dot = (radius, colour) => new THREE.Mesh(new THREE.SphereGeometry(radius, 16, 12),
+  new THREE.MeshLambertMaterial({ color: colour }));
+for (const a of anchors) {
+  const s = dot(0.011 * size, 0x303030);
+  s.position.copy(a);
+  scene.add(s);
+}
+
+// Platform: a box over the attachments (in E) with the attachment points.
+const platform = new THREE.Group();
+{
+  const lo = new THREE.Vector3(...meta.platform_min_m), hi = new THREE.Vector3(...meta.platform_max_m);
+  const ext = hi.clone().sub(lo), mid = lo.clone().add(hi).multiplyScalar(0.5);
+  const geo = new THREE.BoxGeometry(ext.x, ext.y, ext.z);
+  const body = new THREE.Mesh(geo, new THREE.MeshLambertMaterial({ color: 0x5b7fb0 }));
+  body.position.copy(mid);
+  const edges = new THREE.LineSegments(new THREE.EdgesGeometry(geo), new THREE.LineBasicMaterial({ color: 0x1f3556 }));
+  edges.position.copy(mid);
+  platform.add(body, edges);
+  for (const c of meta.cables) {
+    const s = dot(0.008 * size, 0xff8c1a);
+    s.position.set(...c.attachment_m);
+    platform.add(s);
+  }
+}
+scene.add(platform);
+
+// Cables: tubes of K rings × R vertices, updated in place.
+const R = 8, tubeRadius = 0.0035 * size;
+const tubes = meta.cables.map(() => {
+  const geo = new THREE.BufferGeometry();
+  geo.setAttribute('position', new THREE.BufferAttribute(new Float32Array(3 * K * R), 3));
+  geo.setAttribute('color', new THREE.BufferAttribute(new Float32Array(3 * K * R), 3));
+  const index = [];
+  for (let k = 0; k + 1 < K; k++) {
+    for (let j = 0; j < R; j++) {
+      const a = k * R + j, b = k * R + (j + 1) % R, c = a + R, d = b + R;
+      index.push(a, c, b, b, c, d);
+    }
+  }
+  geo.setIndex(index);
+  const mesh = new THREE.Mesh(geo, new THREE.MeshBasicMaterial({ vertexColors: true }));
+  mesh.frustumCulled = false;
+  scene.add(mesh);
+  return { mesh, points: Array.from({ length: K }, () => new THREE.Vector3()) };
+});
+
+// Path of the platform origin (trajectories).
+if (N > 1) {
+  const pts = new Float32Array(3 * N);
+  for (let j = 0; j < N; j++) for (let d = 0; d < 3; d++) pts[3 * j + d] = data.pose[6 * j + d];
+  const geo = new THREE.BufferGeometry();
+  geo.setAttribute('position', new THREE.BufferAttribute(pts, 3));
+  scene.add(new THREE.Line(geo, new THREE.LineBasicMaterial({ color: 0x6d6d6d })));
+}
+
+// ---- state and drawing ------------------------------------------------------------------
+const state = { node: 0, exaggeration: 1, playing: false, playTime: 0, dirty: true, frames: 0 };
+const tmp = { a: new THREE.Vector3(), m: new THREE.Vector3(), c: new THREE.Vector3(), n: new THREE.Vector3(),
+  b: new THREE.Vector3(), t: new THREE.Vector3(), q: new THREE.Vector3(), col: new THREE.Color() };
+
+// Drawn point k of cable i at `node` with sag exaggeration s: a + t c + s δ n̂.
+function curvePoints(node, i, s, out) {
+  const a = chordStart(node, i, tmp.a), m = endPoint(node, i, tmp.m);
+  const c = tmp.c.copy(m).sub(a), len = c.length();
+  const n = tmp.n.set(0, 0, 0);
+  if (len > 0) {
+    const ch = tmp.q.copy(c).divideScalar(len);
+    n.copy(up).addScaledVector(ch, -up.dot(ch));
+    const nn = n.length();
+    if (nn < 1e-12) n.set(0, 0, 0); else n.divideScalar(nn);
+  }
+  out[0].copy(a);
+  out[K - 1].copy(m);
+  const base = 2 * KI * (node * M + i);
+  for (let k = 1; k < K - 1; k++) {
+    const t = data.curve[base + 2 * (k - 1)], d = data.curve[base + 2 * (k - 1) + 1];
+    out[k].copy(a).addScaledVector(c, t).addScaledVector(n, s * d);
+  }
+  return out;
+}
+
+function updateTube(i) {
+  const { mesh, points } = tubes[i];
+  const node = state.node;
+  curvePoints(node, i, state.exaggeration, points);
+  const pos = mesh.geometry.attributes.position.array, col = mesh.geometry.attributes.color.array;
+  // Binormal: normal of the cable's plane (chord × vertical), or any normal of the chord.
+  const chord = tmp.c.copy(points[K - 1]).sub(points[0]);
+  const b = tmp.b.copy(chord).cross(up);
+  if (b.lengthSq() < 1e-18 * Math.max(chord.lengthSq(), 1e-30)) b.set(1, 0, 0).cross(chord);
+  if (b.lengthSq() === 0) b.set(0, 1, 0);
+  b.normalize();
+  const H = cableValue(node, i, 'H_n'), V = cableValue(node, i, 'V_n'), L0 = cableValue(node, i, 'length_m');
+  const w = meta.cables[i].weight_per_m_n;
+  const solved = Number.isFinite(H); // numbers are stored only for drawn curves
+  for (let k = 0; k < K; k++) {
+    const prev = points[Math.max(k - 1, 0)], next = points[Math.min(k + 1, K - 1)];
+    const t = tmp.t.copy(next).sub(prev);
+    const nrm = tmp.n.copy(b).cross(t);
+    if (nrm.lengthSq() === 0) nrm.set(0, 0, 1);
+    nrm.normalize();
+    // Tension at unstrained arc coordinate s_k = L0 k/(K−1) from the anchor.
+    const vz = V - w * L0 * (1 - k / (K - 1));
+    const tension = solved ? Math.hypot(H, vz) : NaN;
+    tensionColour(i, tension, tmp.col);
+    for (let j = 0; j < R; j++) {
+      const th = (2 * Math.PI * j) / R, cs = Math.cos(th) * tubeRadius, sn = Math.sin(th) * tubeRadius;
+      const o = 3 * (k * R + j), p = points[k];
+      pos[o] = p.x + cs * nrm.x + sn * b.x;
+      pos[o + 1] = p.y + cs * nrm.y + sn * b.y;
+      pos[o + 2] = p.z + cs * nrm.z + sn * b.z;
+      col[o] = tmp.col.r; col[o + 1] = tmp.col.g; col[o + 2] = tmp.col.b;
+    }
+  }
+  mesh.geometry.attributes.position.needsUpdate = true;
+  mesh.geometry.attributes.color.needsUpdate = true;
+}
+
+function updatePlatform() {
+  const p = data.pose.subarray(6 * state.node, 6 * state.node + 6);
+  platform.position.set(p[0], p[1], p[2]);
+  platform.rotation.set(p[3], p[4], p[5], 'ZYX'); // R = Rz(rz)·Ry(ry)·Rx(rx)
+  platform.visible = p.every(Number.isFinite);
+}
+
+// ---- controls ---------------------------------------------------------------------------
+const $ = (id) => document.getElementById(id);
+$('title').textContent = meta.labels.title || meta.robot;
+$('info').textContent = [meta.robot, meta.motion, meta.cable_model, meta.labels.tension_method,
+  meta.labels.coupling].filter(Boolean).join(' · ') + (meta.labels.source ? '\n' + meta.labels.source : '');
+$('info').style.whiteSpace = 'pre-line';
+
+const exag = $('exag');
+function setExaggeration(s) {
+  state.exaggeration = Math.min(1000, Math.max(1, s));
+  exag.value = String(Math.log10(state.exaggeration));
+  $('exag-label').textContent = '×' + (state.exaggeration < 10 ? state.exaggeration.toFixed(1) : Math.round(state.exaggeration));
+  state.dirty = true;
+}
+exag.addEventListener('input', () => setExaggeration(10 ** Number(exag.value)));
+// Default: the largest deflection drawn at ~2 % of the frame, on a 1-2-5 step, within 1…1000.
+{
+  let worst = 0;
+  for (let j = 0; j < N; j++) for (let i = 0; i < M; i++) {
+    const d = cableValue(j, i, 'max_deflection_m');
+    if (d > worst) worst = d;
+  }
+  let s = 1;
+  if (worst > 0) {
+    const want = (0.02 * size) / worst;
+    for (const step of [1, 2, 5, 10, 20, 50, 100, 200, 500, 1000]) if (step <= want) s = step;
+  }
+  setExaggeration(s);
+}
+
+const timeSlider = $('time');
+const nodeTime = (j) => (data.time ? data.time[j] : j / 30);
+function setNode(j) {
+  state.node = Math.min(N - 1, Math.max(0, Math.round(j)));
+  timeSlider.value = String(state.node);
+  const st = meta.node_status_names[data.nodeStatus[state.node]];
+  const t = data.time ? `, t = ${data.time[state.node].toFixed(3)} s` : '';
+  const msg = messages.get(state.node);
+  $('node').textContent = (N > 1 ? `node ${state.node + 1} / ${N}${t}\n` : '') +
+    `status: ${st}` + (msg ? ` — ${msg}` : '');
+  state.dirty = true;
+}
+if (N > 1) {
+  $('player').hidden = false;
+  timeSlider.max = String(N - 1);
+  timeSlider.addEventListener('input', () => { pause(); setNode(Number(timeSlider.value)); });
+}
+function play() {
+  if (N < 2) return;
+  if (state.node >= N - 1) setNode(0);
+  state.playing = true;
+  state.playTime = nodeTime(state.node);
+  state.last = performance.now();
+  $('play').textContent = '❚❚ pause';
+}
+function pause() {
+  state.playing = false;
+  $('play').textContent = '▶ play';
+}
+$('play').addEventListener('click', () => (state.playing ? pause() : play()));
+function advance(now) {
+  const dt = (now - state.last) / 1000;
+  state.last = now;
+  state.playTime += dt * Number($('speed').value);
+  const end = nodeTime(N - 1);
+  if (state.playTime > end) state.playTime = nodeTime(0) + (state.playTime - end);
+  // Last node whose time is ≤ playTime (binary search; times are non-decreasing).
+  let lo = 0, hi = N - 1;
+  while (lo < hi) {
+    const mid = (lo + hi + 1) >> 1;
+    if (nodeTime(mid) <= state.playTime) lo = mid; else hi = mid - 1;
+  }
+  if (lo !== state.node) setNode(lo);
+}
+
+// Orbit / pan / zoom about a target (z up).
+const orbit = { target: centre.clone(), radius: 1.9 * size, azimuth: -Math.PI / 3, elevation: 0.42 };
+const e1 = new THREE.Vector3(1, 0, 0).addScaledVector(up, -up.x).normalize();
+const e2 = up.clone().cross(e1);
+function placeCamera() {
+  const { radius: r, azimuth: az, elevation: el } = orbit;
+  camera.position.copy(orbit.target)
+    .addScaledVector(e1, r * Math.cos(el) * Math.cos(az))
+    .addScaledVector(e2, r * Math.cos(el) * Math.sin(az))
+    .addScaledVector(up, r * Math.sin(el));
+  camera.lookAt(orbit.target);
+  state.dirty = true;
+}
+const canvas = renderer.domElement;
+let drag = null;
+canvas.addEventListener('pointerdown', (e) => {
+  drag = { x: e.clientX, y: e.clientY, pan: e.shiftKey || e.button === 2 };
+  canvas.setPointerCapture(e.pointerId);
+});
+canvas.addEventListener('pointerup', (e) => { drag = null; canvas.releasePointerCapture(e.pointerId); });
+canvas.addEventListener('contextmenu', (e) => e.preventDefault());
+canvas.addEventListener('pointermove', (e) => {
+  if (!drag) return hover(e);
+  const dx = e.clientX - drag.x, dy = e.clientY - drag.y;
+  drag.x = e.clientX; drag.y = e.clientY;
+  if (drag.pan) {
+    const scale = (2 * orbit.radius * Math.tan((camera.fov * Math.PI) / 360)) / canvas.clientHeight;
+    const right = new THREE.Vector3().setFromMatrixColumn(camera.matrix, 0);
+    const camUp = new THREE.Vector3().setFromMatrixColumn(camera.matrix, 1);
+    orbit.target.addScaledVector(right, -dx * scale).addScaledVector(camUp, dy * scale);
+  } else {
+    orbit.azimuth -= dx * 0.008;
+    orbit.elevation = Math.min(1.55, Math.max(-1.55, orbit.elevation + dy * 0.008));
+  }
+  placeCamera();
+});
+canvas.addEventListener('wheel', (e) => {
+  e.preventDefault();
+  orbit.radius = Math.min(50 * size, Math.max(0.02 * size, orbit.radius * Math.exp(e.deltaY * 0.0012)));
+  placeCamera();
+}, { passive: false });
+
+// Hover: the nearest drawn cable within 10 px of the pointer.
+const tooltip = $('tooltip');
+const project = (p) => {
+  const v = p.clone().project(camera);
+  return [(v.x + 1) * 0.5 * canvas.clientWidth, (1 - v.y) * 0.5 * canvas.clientHeight, v.z];
+};
+function segmentDistance(px, py, a, b) {
+  const dx = b[0] - a[0], dy = b[1] - a[1], l2 = dx * dx + dy * dy;
+  const u = l2 > 0 ? Math.min(1, Math.max(0, ((px - a[0]) * dx + (py - a[1]) * dy) / l2)) : 0;
+  return Math.hypot(px - a[0] - u * dx, py - a[1] - u * dy);
+}
+const fmt = (x, unit, digits) => (Number.isFinite(x) ? `${x.toFixed(digits)} ${unit}` : '—');
+function hover(e) {
+  const r = canvas.getBoundingClientRect();
+  const px = e.clientX - r.left, py = e.clientY - r.top;
+  let best = null;
+  for (let i = 0; i < M; i++) {
+    const pts = tubes[i].points.map(project);
+    for (let k = 0; k + 1 < K; k++) {
+      if (pts[k][2] > 1 || pts[k + 1][2] > 1) continue;
+      const d = segmentDistance(px, py, pts[k], pts[k + 1]);
+      if (d < 10 && (!best || d < best.d)) best = { d, i };
+    }
+  }
+  if (!best) { tooltip.hidden = true; return; }
+  tooltip.textContent = cableText(state.node, best.i);
+  tooltip.hidden = false;
+  tooltip.style.left = `${Math.min(e.clientX + 14, window.innerWidth - tooltip.offsetWidth - 4)}px`;
+  tooltip.style.top = `${Math.min(e.clientY + 14, window.innerHeight - tooltip.offsetHeight - 4)}px`;
+}
+function cableText(node, i) {
+  const c = meta.cables[i], v = (f) => cableValue(node, i, f);
+  const code = data.cableStatus[node * M + i];
+  const status = code === 255 ? 'not solved (no tension)' : meta.cable_status_names[code];
+  const chord = chordStart(node, i, new THREE.Vector3()).distanceTo(endPoint(node, i, new THREE.Vector3()));
+  return [
+    `cable ${i} — ${status}`,
+    `unstrained length  ${fmt(v('length_m'), 'm', 4)}`,
+    `chord              ${fmt(chord, 'm', 4)}`,
+    `sag (arc − chord)  ${fmt(1000 * v('sag_correction_m'), 'mm', 3)}`,
+    `max deflection     ${fmt(1000 * v('max_deflection_m'), 'mm', 2)}`,
+    `tension platform   ${fmt(v('tension_n'), 'N', 1)}`,
+    `tension anchor     ${fmt(v('tension_anchor_n'), 'N', 1)}`,
+    `bounds             ${c.tension_min_n} … ${c.tension_max_n} N`,
+  ].join('\n');
+}
+
+// Legend.
+{
+  const stops = [];
+  for (let k = 0; k <= 10; k++) stops.push(`#${rampColour(k / 10, new THREE.Color()).getHexString()} ${k * 10}%`);
+  const sw = (c, text) => `<div><span class="swatch" style="background:#${c.getHexString()}"></span>${text}</div>`;
+  $('legend').innerHTML =
+    '<b>cable tension</b>, relative to its bounds (anchor end → platform end)' +
+    `<div class="bar" style="background:linear-gradient(to right,${stops.join(',')})"></div>` +
+    '<div class="ends"><span>τ<sub>min</sub></span><span>τ<sub>max</sub></span></div>' +
+    sw(BELOW, 'below τ<sub>min</sub>') + sw(ABOVE, 'above τ<sub>max</sub>') +
+    sw(UNSOLVED, 'no curve (not solved): chord');
+}
+
+// ---- render loop ------------------------------------------------------------------------
+function resize() {
+  const w = container.clientWidth || window.innerWidth, h = container.clientHeight || window.innerHeight;
+  renderer.setSize(w, h);
+  camera.aspect = w / Math.max(h, 1);
+  camera.updateProjectionMatrix();
+  state.dirty = true;
+}
+window.addEventListener('resize', resize);
+resize();
+placeCamera();
+setNode(0);
+let firstFrame = null;
+function frame(now) {
+  if (state.playing) advance(now);
+  if (state.dirty) {
+    for (let i = 0; i < M; i++) updateTube(i);
+    updatePlatform();
+    renderer.render(scene, camera);
+    state.frames++;
+    state.dirty = false;
+    if (!firstFrame) firstFrame = now;
+  }
+  requestAnimationFrame(frame);
+}
+requestAnimationFrame(frame);
+
+// For tests and scripting: state, stepping, and where things are drawn.
+window.cdprView = {
+  meta,
+  get ready() { return state.frames > 0; },
+  get frames() { return state.frames; },
+  get node() { return state.node; },
+  get exaggeration() { return state.exaggeration; },
+  get playing() { return state.playing; },
+  setNode, setExaggeration, play, pause,
+  // Drawn point k of cable i at the current node and exaggeration, world coordinates.
+  cablePoint: (i, k) => tubes[i].points[k].toArray(),
+  // Point k of cable i at `node` and exaggeration s (the drawing formula, for checks).
+  curvePoint: (node, i, k, s) => curvePoints(node, i, s, Array.from({ length: K }, () => new THREE.Vector3()))[k].toArray(),
+  // World position of attachment i (through the platform's transform).
+  attachmentWorld: (i) => platform.children[2 + i].getWorldPosition(new THREE.Vector3()).toArray(),
+  platformCentre: () => platform.children[0].getWorldPosition(new THREE.Vector3()).toArray(),
+  // CSS pixel position in the page of a world point.
+  project: (p) => {
+    const [x, y] = project(new THREE.Vector3(...p));
+    const r = canvas.getBoundingClientRect();
+    return [r.left + x, r.top + y];
+  },
+  cableText,
+};

@@ -1,0 +1,49 @@
+//! A 3D view of a cable robot with its sagging cables, as one self-contained HTML file that
+//! works offline (three.js r170, MIT, vendored in `assets/three/` and embedded in the page).
+//!
+//! [`SceneBuilder`] turns nodes (a pose and the platform-end tensions) into a [`Scene`]:
+//! each cable is solved for its tension with the chosen cable model and its curve sampled
+//! by the library ([`cdpr::cable::CableSolver::sample_curve`]); [`page::html`] writes the
+//! page, [`page::iframe`] embeds it in another page (the experiment report).
+//!
+//! Data format `cdpr-view/1` (the JSON [`SceneMeta`] in the page, arrays base64 of
+//! little-endian `f32`/`u8`, `n` nodes, `m` cables, `K` curve points):
+//!
+//! | array | shape | holds |
+//! |---|---|---|
+//! | `time_s` | n | node times (absent: untimed) |
+//! | `pose` | n × 6 | `x, y, z, rx, ry, rz` (`R = Rz·Ry·Rx`) |
+//! | `end_m` | n × m × 3 | platform points `M_i = r + R b_i` |
+//! | `curve` | n × m × (K − 2) × 2 | interior curve points as chord coordinates `(t, δ)` ([`scene`]) |
+//! | `cable` | n × m × 7 | [`CABLE_FIELDS`]: `L0`, sag, max deflection, `τ`, `τ_a`, `H`, `V` |
+//! | `cable_status` | n × m | cable status code ([`SceneMeta::cable_status_names`]) |
+//! | `node_status` | n | `ok`, `infeasible`, `error` |
+//!
+//! Pulleys (issue #16) are not modelled yet; [`CableMeta::pulley`] and a per-node `pulley`
+//! array are the hook.
+
+#![warn(missing_docs)]
+
+mod encode;
+pub mod page;
+pub mod scene;
+
+pub use encode::{base64, base64_f32};
+pub use scene::{
+    chord_normal, exaggerated, CableMeta, NodeInput, Scene, SceneBuilder, SceneLabels, SceneMeta,
+    SceneSettings, SceneSummary, CABLE_FIELDS, NOT_SOLVED,
+};
+
+/// Why a view cannot be built.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ViewError {
+    /// `curve_points` outside 3..=257.
+    #[error("curve points: expected 3 to 257, got {got}")]
+    CurvePoints {
+        /// The value given.
+        got: usize,
+    },
+    /// The robot's gravity vector is not finite.
+    #[error("the robot's gravity is not finite")]
+    Gravity,
+}

@@ -53,7 +53,8 @@ enum Command {
     /// A 3D view in the browser (one offline HTML file): frame, platform, cables as their
     /// computed curves coloured by tension, for a pose, a trajectory file or a path.
     #[command(
-        override_usage = "cdpr view ROBOT (--pose x,y,z,rx,ry,rz | --trajectory FILE.jsonl | --path line|circle|polyline …) --out FILE.html [OPTIONS]"
+        override_usage = "cdpr view ROBOT (--pose x,y,z,rx,ry,rz | --trajectory FILE.jsonl | --path line|circle|polyline …) --out FILE.html [OPTIONS]",
+        mut_arg("path", |a| a.required(false))
     )]
     View(commands::view::ViewArgs),
     /// TRDA ground-truth data sets for the sag surrogates (ICSPA, CSPA).

@@ -67,7 +67,7 @@ function tensionColour(i, t, out) {
 
 // ---- three.js scene ---------------------------------------------------------------------
 const container = document.getElementById('view');
-const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+const renderer = new THREE.WebGLRenderer({ antialias: true });
 renderer.setPixelRatio(window.devicePixelRatio || 1);
 container.appendChild(renderer.domElement);
 const scene = new THREE.Scene();
@@ -96,7 +96,7 @@ scene.add(sun);
 const dot = (radius, colour) => new THREE.Mesh(new THREE.SphereGeometry(radius, 16, 12),
   new THREE.MeshLambertMaterial({ color: colour }));
 for (const a of anchors) {
-  const s = dot(0.011 * size, 0x303030);
+  const s = dot(0.007 * size, 0x303030);
   s.position.copy(a);
   scene.add(s);
 }
@@ -113,7 +113,7 @@ const platform = new THREE.Group();
   edges.position.copy(mid);
   platform.add(body, edges);
   for (const c of meta.cables) {
-    const s = dot(0.008 * size, 0xff8c1a);
+    const s = dot(0.005 * size, 0xff8c1a);
     s.position.set(...c.attachment_m);
     platform.add(s);
   }
@@ -223,18 +223,18 @@ function updatePlatform() {
 const $ = (id) => document.getElementById(id);
 $('title').textContent = meta.labels.title || meta.robot;
 $('info').textContent = [meta.robot, meta.motion, meta.cable_model, meta.labels.tension_method,
-  meta.labels.coupling].filter(Boolean).join(' · ') + (meta.labels.source ? '\n' + meta.labels.source : '');
-$('info').style.whiteSpace = 'pre-line';
+  meta.labels.coupling].filter(Boolean).join(' · ');
 
 const exag = $('exag');
 function setExaggeration(s) {
   state.exaggeration = Math.min(1000, Math.max(1, s));
   exag.value = String(Math.log10(state.exaggeration));
-  $('exag-label').textContent = '×' + (state.exaggeration < 10 ? state.exaggeration.toFixed(1) : Math.round(state.exaggeration));
+  const e = state.exaggeration;
+  $('exag-label').textContent = '×' + (e < 10 && Math.abs(e - Math.round(e)) > 0.05 ? e.toFixed(1) : Math.round(e));
   state.dirty = true;
 }
 exag.addEventListener('input', () => setExaggeration(10 ** Number(exag.value)));
-// Default: the largest deflection drawn at ~2 % of the frame, on a 1-2-5 step, within 1…1000.
+// Default: the largest deflection drawn at ~5 % of the frame, on a 1-2-5 step, within 1…1000.
 {
   let worst = 0;
   for (let j = 0; j < N; j++) for (let i = 0; i < M; i++) {
@@ -243,7 +243,7 @@ exag.addEventListener('input', () => setExaggeration(10 ** Number(exag.value)));
   }
   let s = 1;
   if (worst > 0) {
-    const want = (0.02 * size) / worst;
+    const want = (0.05 * size) / worst;
     for (const step of [1, 2, 5, 10, 20, 50, 100, 200, 500, 1000]) if (step <= want) s = step;
   }
   setExaggeration(s);
@@ -295,7 +295,7 @@ function advance(now) {
 }
 
 // Orbit / pan / zoom about a target (z up).
-const orbit = { target: centre.clone(), radius: 1.9 * size, azimuth: -Math.PI / 3, elevation: 0.42 };
+const orbit = { target: centre.clone(), radius: 1.45 * size, azimuth: -Math.PI / 3, elevation: 0.42 };
 const e1 = new THREE.Vector3(1, 0, 0).addScaledVector(up, -up.x).normalize();
 const e2 = up.clone().cross(e1);
 function placeCamera() {
@@ -410,7 +410,10 @@ placeCamera();
 setNode(0);
 let firstFrame = null;
 function frame(now) {
-  if (state.playing) advance(now);
+  if (state.playing) {
+    advance(now);
+    state.dirty = true; // while playing, every frame is drawn
+  }
   if (state.dirty) {
     for (let i = 0; i < M; i++) updateTube(i);
     updatePlatform();

@@ -296,15 +296,21 @@ impl<'r> SceneBuilder<'r> {
             .and_then(|p| p.check_for(self.robot).map(|_| p))
             .and_then(|p| self.ik.compute(self.robot, &p));
         let placed = pose.is_ok();
-        if let Err(e) = pose {
-            status = IkStatus::Error;
-            message = Some(format!("pose: {e}"));
-        } else if node.tensions_n.len() != m {
-            status = IkStatus::Error;
-            message = Some(format!(
-                "expected {m} tensions (one per cable), got {}",
-                node.tensions_n.len()
-            ));
+        // An error node keeps the pipeline's own message (e.g. the input row's problem).
+        let check = node.status != IkStatus::Error;
+        match &pose {
+            Err(e) if check => {
+                status = IkStatus::Error;
+                message = Some(format!("pose: {e}"));
+            }
+            Ok(()) if check && node.tensions_n.len() != m => {
+                status = IkStatus::Error;
+                message = Some(format!(
+                    "expected {m} tensions (one per cable), got {}",
+                    node.tensions_n.len()
+                ));
+            }
+            _ => {}
         }
         let node_index = s.node_status.len();
         for i in 0..m {
@@ -342,15 +348,16 @@ impl<'r> SceneBuilder<'r> {
         };
         let sol = plane.map(|p| self.solvers[i].solve_tension(p.x_m, p.z_m, tension));
         let drawn = match (&plane, &sol) {
-            (Some(plane), Some(sol)) => sample(&self.solvers[i], sol, &mut self.samples)
-                .then(|| {
+            (Some(plane), Some(sol)) => {
+                sample(&self.solvers[i], sol, &mut self.samples).then(|| {
                     let (c, n) = (end - anchor, chord_normal(&anchor, end, &self.up));
                     let (c2, samples) = (c.norm_squared(), &self.samples);
                     move |k: usize| {
                         let rel = plane.to_base(&samples[k]) - anchor;
                         (rel.dot(&c) / c2, rel.dot(&n))
                     }
-                }),
+                })
+            }
             _ => None,
         };
         let s = &mut self.scene;

@@ -37,8 +37,8 @@ pub enum Timing {
 #[derive(Debug, Args)]
 pub struct PathArgs {
     /// Path: line | circle | polyline.
-    #[arg(long, value_enum)]
-    pub path: PathKind,
+    #[arg(long, value_enum, required = true)]
+    pub path: Option<PathKind>,
     /// Circle centre x,y,z (m).
     #[arg(long, allow_hyphen_values = true, value_name = "x,y,z")]
     pub center: Option<String>,
@@ -109,7 +109,10 @@ impl PathArgs {
                 None => Ok(()),
             }
         };
-        Ok(match self.path {
+        let kind = self
+            .path
+            .ok_or_else(|| usage("give --path line|circle|polyline"))?;
+        Ok(match kind {
             PathKind::Line => {
                 ignored(
                     &[

@@ -36,8 +36,9 @@ pub struct ViewArgs {
     /// tensions with --cable.
     #[arg(long, value_name = "FILE.jsonl", conflicts_with = "path")]
     pub trajectory: Option<PathBuf>,
+    /// `--path` is optional here (main.rs: `mut_arg`): one of --pose, --trajectory, --path.
     #[command(flatten)]
-    pub path: Option<PathArgs>,
+    pub path: PathArgs,
     #[command(flatten)]
     pub tension: TensionFlags,
     /// Cable model of the drawn curves: straight | elastic | catenary | elastic-catenary.
@@ -155,8 +156,8 @@ fn nodes(
         };
         return Ok((vec![node], labels));
     }
-    if let Some(path) = &a.path {
-        let (_, traj) = path.plan()?;
+    if let Some(kind) = a.path.path {
+        let (_, traj) = a.path.plan()?;
         let settings = InverseDynamicsSettings {
             tension,
             load,
@@ -165,7 +166,7 @@ fn nodes(
         let report = super::trajectory::solve(robot, &traj, settings, model, coupling)?;
         labels.source = format!(
             "{} path, {} nodes, {:.2} s",
-            format!("{:?}", path.path).to_lowercase(),
+            format!("{kind:?}").to_lowercase(),
             report.nodes.len(),
             traj.duration_s
         );
@@ -214,9 +215,8 @@ fn read_jsonl(file: &Path, robot: &Robot) -> Result<(Vec<Node>, Option<String>),
         let at = |what: String| usage(format!("{}: line {}: {what}", file.display(), k + 1));
         let row: Value =
             serde_json::from_str(line).map_err(|e| at(format!("not a JSON object: {e}")))?;
-        let pose = numbers(&row["pose"]).ok_or_else(|| {
-            at("`pose` must be an array of 6 numbers (null for NaN)".to_string())
-        })?;
+        let pose = numbers(&row["pose"])
+            .ok_or_else(|| at("`pose` must be an array of 6 numbers (null for NaN)".to_string()))?;
         let pose: [f64; 6] = pose
             .try_into()
             .map_err(|p: Vec<f64>| at(format!("`pose` has {} numbers, expected 6", p.len())))?;
@@ -226,17 +226,12 @@ fn read_jsonl(file: &Path, robot: &Robot) -> Result<(Vec<Node>, Option<String>),
             _ => None,
         }
         .ok_or_else(|| {
-            at("no tensions: expected a `tension_n` array (cdpr trajectory --format jsonl) \
+            at(
+                "no tensions: expected a `tension_n` array (cdpr trajectory --format jsonl) \
                 or `cables` objects with `tension_n` (cdpr ik --format jsonl)"
-                .to_string())
+                    .to_string(),
+            )
         })?;
-        if tensions.len() != m {
-            return Err(at(format!(
-                "{} tensions, but robot `{}` has {m} cables",
-                tensions.len(),
-                robot.name
-            )));
-        }
         let status = match row["status"].as_str() {
             None => IkStatus::Ok,
             Some(s) => [IkStatus::Ok, IkStatus::Infeasible, IkStatus::Error]
@@ -248,6 +243,19 @@ fn read_jsonl(file: &Path, robot: &Robot) -> Result<(Vec<Node>, Option<String>),
                     ))
                 })?,
         };
+        // A row the pipeline could not solve may carry no tensions (`ik`: `"cables":[]`).
+        let tensions = if tensions.is_empty() && status != IkStatus::Ok {
+            vec![f64::NAN; m]
+        } else {
+            tensions
+        };
+        if tensions.len() != m {
+            return Err(at(format!(
+                "{} tensions, but robot `{}` has {m} cables",
+                tensions.len(),
+                robot.name
+            )));
+        }
         let time_s = match &row["t_s"] {
             Value::Null => None,
             t => Some(number(t).ok_or_else(|| at("`t_s` must be a number".to_string()))?),
@@ -274,10 +282,7 @@ fn read_jsonl(file: &Path, robot: &Robot) -> Result<(Vec<Node>, Option<String>),
             nodes.len()
         )));
     }
-    if let Some(w) = nodes
-        .windows(2)
-        .position(|w| w[1].time_s < w[0].time_s)
-    {
+    if let Some(w) = nodes.windows(2).position(|w| w[1].time_s < w[0].time_s) {
         return Err(usage(format!(
             "--trajectory {}: `t_s` decreases at row {}",
             file.display(),

@@ -1,0 +1,364 @@
+//! `cdpr view` end to end: the page of a pose and of a trajectory carries the library's
+//! catenary points (rebuilt from the stored chord coordinates with the page's exaggeration
+//! formula), the file's times, poses and tensions; `--path` and `--trajectory` of the same
+//! trajectory give the same data; bad input exits with code 2.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use base64::Engine;
+use nalgebra::Vector3;
+use serde_json::Value;
+
+use cdpr::cable::{CableModel, CablePlane};
+use cdpr::ik::{IkSettings, IkSolver};
+use cdpr::sag::cable_solvers;
+use cdpr::{Pose, Robot, StraightIk};
+
+fn cdpr(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_cdpr"))
+        .args(args)
+        .output()
+        .expect("run cdpr")
+}
+
+fn dir() -> PathBuf {
+    let d = std::env::temp_dir().join(format!("cdpr-view-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn path(name: &str) -> String {
+    dir().join(name).to_string_lossy().into_owned()
+}
+
+/// Runs `cdpr view …` and returns the scene JSON of the page it wrote.
+fn view(args: &[&str], out: &str) -> Value {
+    let mut all = vec!["view"];
+    all.extend_from_slice(args);
+    all.extend_from_slice(&["--out", out]);
+    let o = cdpr(&all);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let html = std::fs::read_to_string(out).unwrap();
+    let key = "id=\"cdpr-scene\">";
+    let start = html.find(key).unwrap() + key.len();
+    let end = start + html[start..].find("</script>").unwrap();
+    serde_json::from_str(&html[start..end]).unwrap()
+}
+
+fn bytes(v: &Value) -> Vec<u8> {
+    base64::engine::general_purpose::STANDARD
+        .decode(v.as_str().unwrap())
+        .unwrap()
+}
+
+fn f32s(v: &Value) -> Vec<f64> {
+    bytes(v)
+        .chunks_exact(4)
+        .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]) as f64)
+        .collect()
+}
+
+/// Checks every stored curve point of every node against the library's catenary through
+/// the stored platform point for the stored tension, at exaggeration 1, and the
+/// exaggeration formula `a + t c + s δ n̂` at s = 50 (the chord foot kept, the deviation
+/// ×50). Returns the largest deviation from the chord seen, m.
+fn check_curves(scene: &Value, robot: &Robot, model: CableModel) -> f64 {
+    let (n, m) = (
+        scene["nodes"].as_u64().unwrap() as usize,
+        robot.cable_count(),
+    );
+    let k_pts = scene["curve_points"].as_u64().unwrap() as usize;
+    let a = &scene["arrays"];
+    let (end, curve, cable) = (f32s(&a["end_m"]), f32s(&a["curve"]), f32s(&a["cable"]));
+    assert_eq!(end.len(), n * m * 3);
+    assert_eq!(curve.len(), n * m * (k_pts - 2) * 2);
+    assert_eq!(cable.len(), n * m * 7);
+    let up = Vector3::z();
+    let solvers = cable_solvers(robot, model);
+    let mut worst = 0.0_f64;
+    for j in 0..n {
+        for i in 0..m {
+            let anchor = robot.cables[i].anchor_m;
+            let e = 3 * (j * m + i);
+            let mp = Vector3::new(end[e], end[e + 1], end[e + 2]);
+            let tau = cable[7 * (j * m + i) + 3];
+            // The library, for the stored platform point and tension.
+            let plane = CablePlane::new(&anchor, &mp, &robot.gravity_m_s2).unwrap();
+            let sol = solvers[i].solve_tension(plane.x_m, plane.z_m, tau);
+            assert!(sol.status.is_converged());
+            let lib: Vec<Vector3<f64>> = solvers[i]
+                .curve_points(sol.h_n, sol.v_n, sol.length_m, k_pts)
+                .iter()
+                .map(|p| plane.to_base(p))
+                .collect();
+            let c = mp - anchor;
+            let chat = c.normalize();
+            let nhat = (up - chat * up.dot(&chat)).normalize();
+            for k in 1..k_pts - 1 {
+                let at = 2 * ((k_pts - 2) * (j * m + i) + (k - 1));
+                let (t, delta) = (curve[at], curve[at + 1]);
+                let drawn = |s: f64| anchor + c * t + nhat * (s * delta);
+                let err = (drawn(1.0) - lib[k]).norm();
+                assert!(
+                    err < 4e-6 * (1.0 + c.norm()),
+                    "node {j} cable {i} point {k}: {err:e}"
+                );
+                let foot = anchor + c * ((lib[k] - anchor).dot(&c) / c.norm_squared());
+                let want = foot + (lib[k] - foot) * 50.0;
+                assert!((drawn(50.0) - want).norm() < 50.0 * 4e-6 * (1.0 + c.norm()));
+                worst = worst.max((lib[k] - foot).norm());
+            }
+            // The stored deflection is the library's, and the sampled curve reaches it.
+            let defl = cable[7 * (j * m + i) + 2];
+            assert!((defl - sol.max_deflection_m).abs() <= 1e-6 * defl + 1e-9);
+        }
+    }
+    worst
+}
+
+#[test]
+fn pose_page_holds_the_library_catenary_of_the_ik() {
+    let robot = cdpr::model::load_robot("tho8").unwrap();
+    let pose = [0.3, 0.2, 1.2, 0.0, 0.0, 0.05];
+    let out = path("pose.html");
+    let scene = view(
+        &["tho8", "--pose", "0.3,0.2,1.2,0,0,0.05", "--tension", "qpa"],
+        &out,
+    );
+    assert_eq!(scene["format"], "cdpr-view/1");
+    assert_eq!(scene["nodes"], 1);
+    assert_eq!(scene["cable_model"], "catenary");
+    assert_eq!(scene["labels"]["tension_method"], "qpa");
+    assert!(scene["arrays"]["time_s"].is_null(), "one pose is untimed");
+    assert_eq!(bytes(&scene["arrays"]["node_status"]), vec![0]);
+    // The tensions are the IK's.
+    let mut ik = IkSolver::new(
+        &robot,
+        IkSettings {
+            cable: CableModel::Catenary,
+            ..IkSettings::default()
+        },
+    );
+    ik.solve(&robot, &pose);
+    let cable = f32s(&scene["arrays"]["cable"]);
+    for (i, c) in ik.cable_solutions().iter().enumerate() {
+        assert!((cable[7 * i + 3] - c.tension_n).abs() < 1e-6 * c.tension_n);
+        assert!((cable[7 * i] - c.length_m).abs() < 1e-6 * c.length_m);
+        assert!((cable[7 * i + 4] - c.tension_anchor_n).abs() < 1e-6 * c.tension_anchor_n);
+    }
+    // The platform points are the straight IK's.
+    let mut sk = StraightIk::new(&robot);
+    sk.compute(&robot, &Pose::from_slice(&pose).unwrap())
+        .unwrap();
+    let end = f32s(&scene["arrays"]["end_m"]);
+    for i in 0..8 {
+        for d in 0..3 {
+            assert!((end[3 * i + d] - sk.platform_point_m[i][d]).abs() < 1e-6);
+        }
+    }
+    let worst = check_curves(&scene, &robot, CableModel::Catenary);
+    assert!(worst > 1e-3, "tho8 cables sag by millimetres: {worst}");
+}
+
+#[test]
+fn random_robot_file_pages_hold_the_library_catenary() {
+    let mut rng = cdpr_testkit::Rng::new(22);
+    let mut checked = 0;
+    for k in 0..12 {
+        if checked == 3 {
+            break;
+        }
+        let robot = cdpr_testkit::random_robot(&mut rng, cdpr_testkit::RobotShape::Suspended, 8);
+        let Some(pose) = cdpr_testkit::feasible_poses(&robot, &mut rng, 1, 2000).pop() else {
+            continue;
+        };
+        let file = path(&format!("random{k}.toml"));
+        std::fs::write(&file, robot.to_toml()).unwrap();
+        let p = pose.to_array().map(|x| x.to_string()).join(",");
+        let scene = view(
+            &[
+                &file,
+                "--pose",
+                &p,
+                "--tension-ref",
+                "mid",
+                "--cable",
+                "elastic-catenary",
+            ],
+            &path(&format!("random{k}.html")),
+        );
+        check_curves(&scene, &robot, CableModel::ElasticCatenary);
+        checked += 1;
+    }
+    assert_eq!(checked, 3, "random robots with a feasible pose");
+}
+
+#[test]
+fn trajectory_file_and_path_give_the_same_scene() {
+    let robot = cdpr::model::load_robot("tho8").unwrap();
+    let circle = [
+        "--path", "circle", "--center", "0,0,1", "--radius", "1", "--nodes", "40",
+    ];
+    let jsonl = path("circle.jsonl");
+    let mut args = vec!["trajectory", "tho8"];
+    args.extend_from_slice(&circle);
+    args.extend_from_slice(&["--cable", "catenary", "--format", "jsonl", "--out", &jsonl]);
+    assert!(cdpr(&args).status.success());
+    let from_file = view(&["tho8", "--trajectory", &jsonl], &path("file.html"));
+    let mut args = vec!["tho8"];
+    args.extend_from_slice(&circle);
+    let from_path = view(&args, &path("path.html"));
+    assert_eq!(from_file["nodes"], 40);
+    for key in [
+        "time_s",
+        "pose",
+        "end_m",
+        "curve",
+        "cable",
+        "cable_status",
+        "node_status",
+    ] {
+        assert_eq!(from_file["arrays"][key], from_path["arrays"][key], "{key}");
+    }
+    // Times, poses and tensions are the file's.
+    let rows: Vec<Value> = std::fs::read_to_string(&jsonl)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let (time, pose, cable) = (
+        f32s(&from_file["arrays"]["time_s"]),
+        f32s(&from_file["arrays"]["pose"]),
+        f32s(&from_file["arrays"]["cable"]),
+    );
+    for (j, r) in rows.iter().enumerate() {
+        assert_eq!(time[j], r["t_s"].as_f64().unwrap() as f32 as f64);
+        for q in 0..6 {
+            assert_eq!(
+                pose[6 * j + q],
+                r["pose"][q].as_f64().unwrap() as f32 as f64
+            );
+        }
+        for i in 0..8 {
+            let t = r["tension_n"][i].as_f64().unwrap();
+            assert_eq!(cable[7 * (8 * j + i) + 3], t as f32 as f64);
+        }
+    }
+    check_curves(&from_file, &robot, CableModel::Catenary);
+}
+
+#[test]
+fn ik_jsonl_rows_are_nodes_too() {
+    let poses = path("poses.csv");
+    std::fs::write(
+        &poses,
+        "x,y,z,rx,ry,rz\n0,0,1,0,0,0\n0.5,0,1.2,0,0,0.1\n9,9,9,0,0,0\n0,0,nan,0,0,0\n",
+    )
+    .unwrap();
+    let jsonl = path("ik.jsonl");
+    let o = cdpr(&[
+        "ik", "tho8", "--poses", &poses, "--cable", "catenary", "--format", "jsonl",
+    ]);
+    assert!(o.status.success());
+    std::fs::write(&jsonl, &o.stdout).unwrap();
+    let scene = view(&["tho8", "--trajectory", &jsonl], &path("ik.html"));
+    assert_eq!(scene["nodes"], 4);
+    assert!(scene["arrays"]["time_s"].is_null());
+    assert_eq!(scene["labels"]["tension_method"], "qpa");
+    // The pose above the frame is infeasible, the NaN row an error (no cables in the
+    // row): statuses, their messages kept, nothing dropped.
+    assert_eq!(bytes(&scene["arrays"]["node_status"]), vec![0, 0, 1, 2]);
+    assert_eq!(scene["messages"][0][0], 2);
+    assert_eq!(scene["messages"][1][0], 3);
+    assert!(scene["messages"][1][1]
+        .as_str()
+        .unwrap()
+        .contains("not finite"));
+}
+
+fn fails_with_2(args: &[&str], says: &str) {
+    let o = cdpr(args);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+    assert!(
+        err.contains(says),
+        "{args:?}: `{err}` does not say `{says}`"
+    );
+    assert!(!err.contains("panicked"));
+}
+
+#[test]
+fn bad_input_exits_with_2() {
+    let out = path("bad.html");
+    let bad = |name: &str, text: &str| {
+        let p = path(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    };
+    let t8 = "[1,1,1,1,1,1,1,1]";
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (vec!["nosuchrobot".into(), "--pose".into(), "0,0,1,0,0,0".into()], "nosuchrobot"),
+        (vec!["tho8".into()], "give --pose"),
+        (vec!["tho8".into(), "--pose".into(), "0,0,1".into()], "--pose: expected 6"),
+        (vec!["tho8".into(), "--pose".into(), "0,0,nan,0,0,0".into()], "--pose"),
+        (vec!["tho8".into(), "--pose=0,0,1,0,0,0".into(), "--cable".into(), "rope".into()], "--cable"),
+        (vec!["tho8".into(), "--pose=0,0,1,0,0,0".into(), "--cable".into(), "icspa:models/icspa.json".into()], "surrogate"),
+        (vec!["tho8".into(), "--pose=0,0,1,0,0,0".into(), "--curve-points".into(), "2".into()], "curve points"),
+        (vec!["tho8".into(), "--path".into(), "circle".into(), "--center".into(), "0,0,1".into()], "--radius"),
+        (vec!["tho8".into(), "--trajectory".into(), path("missing.jsonl")], "missing.jsonl"),
+        (vec!["tho8".into(), "--trajectory".into(), bad("empty.jsonl", "\n")], "no rows"),
+        (vec!["tho8".into(), "--trajectory".into(), bad("garbage.jsonl", &format!("{{\"pose\":[0,0,1,0,0,0],\"tension_n\":{t8}}}\nnot json\n"))], "line 2"),
+        (vec!["tho8".into(), "--trajectory".into(), bad("short.jsonl", "{\"pose\":[0,0,1],\"tension_n\":[1]}\n")], "`pose` has 3"),
+        (vec!["tho8".into(), "--trajectory".into(), bad("count.jsonl", "{\"pose\":[0,0,1,0,0,0],\"tension_n\":[1,2]}\n")], "2 tensions, but robot `tho8` has 8"),
+        (vec!["tho8".into(), "--trajectory".into(), bad("none.jsonl", "{\"pose\":[0,0,1,0,0,0]}\n")], "no tensions"),
+        (vec!["tho8".into(), "--trajectory".into(), bad("status.jsonl", &format!("{{\"pose\":[0,0,1,0,0,0],\"tension_n\":{t8},\"status\":\"fine\"}}\n"))], "unknown status `fine`"),
+        (vec!["tho8".into(), "--trajectory".into(), bad("time.jsonl", &format!("{{\"t_s\":1,\"pose\":[0,0,1,0,0,0],\"tension_n\":{t8}}}\n{{\"t_s\":0.5,\"pose\":[0,0,1,0,0,0],\"tension_n\":{t8}}}\n"))], "decreases"),
+    ];
+    for (args, says) in &cases {
+        let mut all: Vec<&str> = vec!["view"];
+        all.extend(args.iter().map(String::as_str));
+        all.extend(["--out", &out]);
+        fails_with_2(&all, says);
+    }
+    // --pose with --path conflict, and an unwritable --out.
+    fails_with_2(
+        &[
+            "view",
+            "tho8",
+            "--pose=0,0,1,0,0,0",
+            "--path",
+            "line",
+            "--out",
+            &out,
+        ],
+        "cannot be used with",
+    );
+    fails_with_2(
+        &[
+            "view",
+            "tho8",
+            "--pose=0,0,1,0,0,0",
+            "--out",
+            "/nonexistent-dir/x.html",
+        ],
+        "--out",
+    );
+}
+
+#[test]
+fn help_lists_the_sources_and_the_output() {
+    let o = cdpr(&["view", "--help"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    for s in [
+        "--pose",
+        "--trajectory",
+        "--path",
+        "--cable",
+        "--tension",
+        "--out",
+        "--curve-points",
+    ] {
+        assert!(text.contains(s), "help lacks {s}");
+    }
+}

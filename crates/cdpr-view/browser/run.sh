@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Browser test of `cdpr view` (issue #22), run by .ci/run: makes a pose page, a page from a
+# trajectory file and a 10,000-node page with the release binary, then opens them in
+# headless Debian Chromium through playwright-core (view.test.mjs). Installs what it needs:
+# the Debian package `chromium` (as root, or through sudo) and playwright-core (npm, into
+# this folder's node_modules). Writes the screenshot docs/img/view-tho8-circle.png.
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+root="$(cd "$here/../../.." && pwd)"
+cd "$root"
+
+if ! command -v chromium >/dev/null 2>&1; then
+  sudo=""
+  if [ "$(id -u)" != 0 ]; then sudo="sudo"; fi
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq chromium >/dev/null
+fi
+chromium --version 2>/dev/null || true
+(cd "$here" && npm ci --no-audit --no-fund --loglevel=error)
+
+cdpr="${CDPR:-$root/target/release/cdpr}"
+if [ ! -x "$cdpr" ]; then cargo build --release -p cdpr-cli; fi
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+"$cdpr" view tho8 --pose 0.3,0.2,1.2,0,0,0.05 --out "$work/pose.html"
+"$cdpr" trajectory tho8 --path circle --center 0,0,1 --radius 1 --nodes 126 --cable catenary \
+  --format jsonl --out "$work/circle.jsonl" 2>/dev/null
+"$cdpr" view tho8 --trajectory "$work/circle.jsonl" --out "$work/circle.html"
+"$cdpr" view tho8 --path circle --center 0,0,1 --radius 1 --nodes 10000 --out "$work/big.html"
+
+VIEW_POSE="$work/pose.html" VIEW_TRAJ="$work/circle.html" VIEW_BIG="$work/big.html" \
+  VIEW_SHOT="$root/docs/img/view-tho8-circle.png" \
+  node --test --test-reporter=spec "$here/view.test.mjs"

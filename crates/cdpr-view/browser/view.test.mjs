@@ -1,0 +1,222 @@
+// Browser test of `cdpr view` pages in headless Debian Chromium (run by run.sh, which makes
+// the pages and passes their paths in the environment). Fails on any console error.
+//
+//   VIEW_POSE   a one-pose page           VIEW_TRAJ  a page from a trajectory file
+//   VIEW_BIG    a 10,000-node page        VIEW_SHOT  where to write the screenshot (PNG)
+
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { mkdtempSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { chromium } from 'playwright-core';
+
+const env = (name) => {
+  const v = process.env[name];
+  assert.ok(v, `${name} is not set (run crates/cdpr-view/browser/run.sh)`);
+  return v;
+};
+const VIEWPORT = { width: 1280, height: 760 };
+const BACKGROUND = [255, 255, 255];
+let browser, profile; // browser: the persistent context
+
+before(async () => {
+  profile = mkdtempSync(join(tmpdir(), 'cdpr-view-chromium-'));
+  // A fresh, empty profile (Playwright passes it as --user-data-dir).
+  browser = await chromium.launchPersistentContext(profile, {
+    executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+    viewport: VIEWPORT,
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+  });
+});
+after(async () => {
+  await browser?.close();
+  rmSync(profile, { recursive: true, force: true });
+});
+
+// Opens `file`, waits for the first rendered frame; `errors` collects console errors,
+// uncaught exceptions and failed requests (there must be no network at all).
+async function open(file) {
+  const page = await browser.newPage();
+  const errors = [];
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(`console: ${m.text()}`); });
+  page.on('pageerror', (e) => errors.push(`exception: ${e.message}`));
+  page.on('request', (r) => {
+    const u = r.url();
+    if (!u.startsWith('file:') && !u.startsWith('blob:') && !u.startsWith('data:')) errors.push(`network: ${u}`);
+  });
+  const t0 = Date.now();
+  await page.goto(`file://${file}`);
+  await page.waitForFunction(() => window.cdprView && window.cdprView.ready, null, { timeout: 60_000 });
+  return { page, errors, loadMs: Date.now() - t0 };
+}
+
+// RGB of the screenshot `png` at CSS pixels `points`, read back through a canvas.
+async function pixels(png, points) {
+  const page = await browser.newPage();
+  const rgb = await page.evaluate(async ({ b64, points }) => {
+    const img = new Image();
+    img.src = `data:image/png;base64,${b64}`;
+    await img.decode();
+    const c = document.createElement('canvas');
+    c.width = img.width; c.height = img.height;
+    const g = c.getContext('2d');
+    g.drawImage(img, 0, 0);
+    return points.map(([x, y]) => {
+      // The most non-background pixel of the 5 × 5 block around (x, y).
+      const d = g.getImageData(Math.round(x) - 2, Math.round(y) - 2, 5, 5).data;
+      let best = [255, 255, 255], far = -1;
+      for (let k = 0; k < d.length; k += 4) {
+        const dist = Math.abs(255 - d[k]) + Math.abs(255 - d[k + 1]) + Math.abs(255 - d[k + 2]);
+        if (dist > far) { far = dist; best = [d[k], d[k + 1], d[k + 2]]; }
+      }
+      return best;
+    });
+  }, { b64: png.toString('base64'), points });
+  await page.close();
+  return rgb;
+}
+const differs = (rgb) => rgb.reduce((s, c, k) => s + Math.abs(c - BACKGROUND[k]), 0) > 60;
+
+// Points in CSS pixels where the platform centre and each cable's middle are drawn, and
+// whether each is on the canvas (not under the panel or the legend).
+async function drawnPoints(page) {
+  return page.evaluate((width) => {
+    const v = window.cdprView, K = v.meta.curve_points;
+    const onCanvas = ([x, y]) => document.elementFromPoint(x, y)?.tagName === 'CANVAS';
+    const at = (p) => { const q = v.project(p); return { q, visible: onCanvas(q) }; };
+    return {
+      platform: at(v.platformCentre()),
+      cables: v.meta.cables.map((_, i) => at(v.cablePoint(i, (K - 1) >> 1))),
+      empty: { q: [width - 8, 8], visible: onCanvas([width - 8, 8]) },
+    };
+  }, VIEWPORT.width);
+}
+
+test('pose page: first frame, platform and cables drawn, no console error', async () => {
+  const { page, errors } = await open(env('VIEW_POSE'));
+  const pts = await drawnPoints(page);
+  const png = await page.screenshot();
+  const targets = [pts.platform, ...pts.cables].filter((p) => p.visible);
+  assert.ok(pts.platform.visible, 'platform centre under an overlay');
+  assert.ok(targets.length >= pts.cables.length, `only ${targets.length - 1} cable midpoints visible`);
+  const rgb = await pixels(png, [...targets.map((p) => p.q), pts.empty.q]);
+  const empty = rgb.pop();
+  assert.ok(!differs(empty), `the empty corner is not background: ${empty}`);
+  rgb.forEach((c, k) => assert.ok(differs(c), `${k === 0 ? 'platform' : `cable ${k - 1}`} not drawn at ${targets[k].q}: ${c}`));
+  // Cable ends sit on the anchors and on the platform's attachment points (the pose's
+  // R = Rz·Ry·Rx as three.js applies it), within f32.
+  const ends = await page.evaluate(() => {
+    const v = window.cdprView, K = v.meta.curve_points;
+    return v.meta.cables.map((c, i) => ({
+      a: c.anchor_m, first: v.cablePoint(i, 0), att: v.attachmentWorld(i), last: v.cablePoint(i, K - 1),
+    }));
+  });
+  for (const [i, e] of ends.entries()) {
+    for (let d = 0; d < 3; d++) {
+      assert.ok(Math.abs(e.first[d] - e.a[d]) < 1e-5, `cable ${i} start`);
+      assert.ok(Math.abs(e.last[d] - e.att[d]) < 1e-5, `cable ${i} end ${e.last} vs attachment ${e.att}`);
+    }
+  }
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('pose page: drawn sag equals the library deflection, scaled by the exaggeration', async () => {
+  const { page, errors } = await open(env('VIEW_POSE'));
+  const r = await page.evaluate(() => {
+    const v = window.cdprView, K = v.meta.curve_points, out = [];
+    const sub = (a, b) => a.map((x, d) => x - b[d]);
+    const dev = (p, a, m) => {
+      // Distance of p from the line a–m.
+      const c = sub(m, a), q = sub(p, a), cc = c.reduce((s, x) => s + x * x, 0);
+      const t = q.reduce((s, x, d) => s + x * c[d], 0) / cc;
+      return Math.hypot(...q.map((x, d) => x - t * c[d]));
+    };
+    for (let i = 0; i < v.meta.cables.length; i++) {
+      let d1 = 0, d10 = 0;
+      const a = v.curvePoint(0, i, 0, 1), m = v.curvePoint(0, i, K - 1, 1);
+      for (let k = 1; k < K - 1; k++) {
+        d1 = Math.max(d1, dev(v.curvePoint(0, i, k, 1), a, m));
+        d10 = Math.max(d10, dev(v.curvePoint(0, i, k, 10), a, m));
+      }
+      const text = v.cableText(0, i);
+      const lib = Number(/max deflection\s+([0-9.]+) mm/.exec(text)[1]) / 1000;
+      out.push({ d1, d10, lib });
+    }
+    return out;
+  });
+  for (const [i, c] of r.entries()) {
+    assert.ok(c.lib > 0, `cable ${i}: library deflection`);
+    assert.ok(Math.abs(c.d1 - c.lib) <= 0.01 * c.lib + 2e-5, `cable ${i}: drawn ${c.d1} vs library ${c.lib}`);
+    assert.ok(Math.abs(c.d10 - 10 * c.d1) <= 1e-3 * c.d10, `cable ${i}: ×10 gives ${c.d10}, expected ${10 * c.d1}`);
+  }
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('trajectory page: time slider, play/pause, hover tooltip, screenshot', async () => {
+  const { page, errors } = await open(env('VIEW_TRAJ'));
+  const n = await page.evaluate(() => window.cdprView.meta.nodes);
+  assert.ok(n > 10);
+  const before = await page.evaluate(() => ({ c: window.cdprView.platformCentre(), f: window.cdprView.frames }));
+  // Step the time slider with the keyboard, as a user would.
+  await page.focus('#time');
+  for (let k = 0; k < 10; k++) await page.keyboard.press('ArrowRight');
+  await page.waitForFunction((f) => window.cdprView.frames > f, before.f);
+  const stepped = await page.evaluate(() => ({
+    node: window.cdprView.node, c: window.cdprView.platformCentre(), label: document.getElementById('node').textContent,
+  }));
+  assert.equal(stepped.node, 10);
+  assert.match(stepped.label, new RegExp(`node 11 / ${n}`));
+  assert.ok(Math.hypot(...stepped.c.map((x, d) => x - before.c[d])) > 1e-3, 'platform did not move');
+  // Play, then pause.
+  await page.click('#play');
+  await page.waitForFunction(() => window.cdprView.node > 12, null, { timeout: 10_000 });
+  await page.click('#play');
+  const paused = await page.evaluate(() => window.cdprView.node);
+  await page.waitForTimeout(300);
+  assert.equal(await page.evaluate(() => window.cdprView.node), paused, 'still moving after pause');
+  assert.equal(await page.evaluate(() => window.cdprView.playing), false);
+  // Hover the middle of cable 0: the tooltip names it with its length, sag and tensions.
+  await page.evaluate(() => window.cdprView.setNode(0));
+  await page.waitForTimeout(100);
+  const mid = await page.evaluate(() => {
+    const v = window.cdprView;
+    return v.meta.cables.map((_, i) => v.project(v.cablePoint(i, (v.meta.curve_points - 1) >> 1)));
+  });
+  let shown = null;
+  for (const [i, [x, y]] of mid.entries()) {
+    await page.mouse.move(x, y);
+    const t = await page.evaluate(() => { const el = document.getElementById('tooltip'); return el.hidden ? null : el.textContent; });
+    if (t && t.startsWith(`cable ${i} `)) { shown = t; break; }
+  }
+  assert.ok(shown, 'no tooltip on any cable midpoint');
+  for (const key of ['unstrained length', 'sag (arc − chord)', 'tension platform', 'tension anchor']) {
+    assert.ok(shown.includes(key), `tooltip lacks ${key}: ${shown}`);
+  }
+  assert.match(shown, /tension anchor\s+[0-9.]+ N/);
+  await page.mouse.move(VIEWPORT.width - 5, 5);
+  await page.screenshot({ path: env('VIEW_SHOT') });
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('10,000-node trajectory plays at ≥ 30 frames/s', async () => {
+  const { page, errors, loadMs } = await open(env('VIEW_BIG'));
+  assert.equal(await page.evaluate(() => window.cdprView.meta.nodes), 10_000);
+  await page.selectOption('#speed', '10');
+  await page.click('#play');
+  await page.waitForTimeout(500);
+  const r = await page.evaluate(() => new Promise((resolve) => {
+    const v = window.cdprView, f0 = v.frames, n0 = v.node, t0 = performance.now();
+    setTimeout(() => resolve({ frames: v.frames - f0, s: (performance.now() - t0) / 1000, n0, n1: v.node }), 4000);
+  }));
+  const fps = r.frames / r.s;
+  console.log(`# 10,000 nodes: ${fps.toFixed(1)} frames/s while playing (${r.frames} frames in ${r.s.toFixed(2)} s, node ${r.n0} → ${r.n1}); page ready ${loadMs} ms after navigation`);
+  assert.ok(r.n1 !== r.n0, 'not playing');
+  assert.ok(fps >= 30, `${fps.toFixed(1)} frames/s < 30`);
+  assert.deepEqual(errors, []);
+  await page.close();
+});

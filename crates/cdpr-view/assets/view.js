@@ -44,12 +44,12 @@ const chordStart = (node, i, out) => out.copy(anchors[i]);
 // ---- colours ----------------------------------------------------------------------------
 const RAMP = [[0, 0x2166ac], [0.35, 0x1a9850], [0.7, 0xf4a100], [1, 0xc0002a]];
 const BELOW = new THREE.Color(0x9b59d0), ABOVE = new THREE.Color(0xff00c8), UNSOLVED = new THREE.Color(0x9a9a9a);
+const RAMP_COLOURS = RAMP.map(([r, c]) => [r, new THREE.Color(c)]);
 const rampColour = (r, out) => {
-  for (let k = 1; k < RAMP.length; k++) {
-    if (r <= RAMP[k][0] || k === RAMP.length - 1) {
-      const [r0, c0] = RAMP[k - 1], [r1, c1] = RAMP[k];
-      const u = Math.min(1, Math.max(0, (r - r0) / (r1 - r0)));
-      return out.set(c0).lerp(new THREE.Color(c1), u);
+  for (let k = 1; k < RAMP_COLOURS.length; k++) {
+    if (r <= RAMP_COLOURS[k][0] || k === RAMP_COLOURS.length - 1) {
+      const [r0, c0] = RAMP_COLOURS[k - 1], [r1, c1] = RAMP_COLOURS[k];
+      return out.copy(c0).lerp(c1, Math.min(1, Math.max(0, (r - r0) / (r1 - r0))));
     }
   }
   return out;
@@ -67,8 +67,11 @@ function tensionColour(i, t, out) {
 
 // ---- three.js scene ---------------------------------------------------------------------
 const container = document.getElementById('view');
-const renderer = new THREE.WebGLRenderer({ antialias: true });
-renderer.setPixelRatio(window.devicePixelRatio || 1);
+// No MSAA: in software rendering (headless Chromium, machines without a GPU) it halves the
+// frame rate. Instead a still view is redrawn once at twice the resolution (see `frame`).
+const renderer = new THREE.WebGLRenderer({ antialias: false });
+const DPR = window.devicePixelRatio || 1;
+renderer.setPixelRatio(DPR);
 container.appendChild(renderer.domElement);
 const scene = new THREE.Scene();
 scene.background = new THREE.Color(0xffffff);
@@ -93,57 +96,65 @@ scene.add(sun);
   grid.position.set(centre.x, centre.y, frameMin.z);
   scene.add(grid);
 }
-const dot = (radius, colour) => new THREE.Mesh(new THREE.SphereGeometry(radius, 16, 12),
-  new THREE.MeshLambertMaterial({ color: colour }));
-for (const a of anchors) {
-  const s = dot(0.007 * size, 0x303030);
-  s.position.copy(a);
-  scene.add(s);
+// Points (anchors, attachments): one instanced sphere mesh per kind, one draw call each.
+function dots(points, radius, colour) {
+  const mesh = new THREE.InstancedMesh(new THREE.SphereGeometry(radius, 14, 10),
+    new THREE.MeshBasicMaterial({ color: colour }), points.length);
+  points.forEach((p, k) => mesh.setMatrixAt(k, new THREE.Matrix4().makeTranslation(p.x, p.y, p.z)));
+  return mesh;
 }
+scene.add(dots(anchors, 0.007 * size, 0x303030));
 
 // Platform: a box over the attachments (in E) with the attachment points.
 const platform = new THREE.Group();
+const attachments = meta.cables.map((c) => new THREE.Vector3(...c.attachment_m));
+const platformMid = new THREE.Vector3();
 {
   const lo = new THREE.Vector3(...meta.platform_min_m), hi = new THREE.Vector3(...meta.platform_max_m);
-  const ext = hi.clone().sub(lo), mid = lo.clone().add(hi).multiplyScalar(0.5);
+  const ext = hi.clone().sub(lo);
+  platformMid.copy(lo).add(hi).multiplyScalar(0.5);
   const geo = new THREE.BoxGeometry(ext.x, ext.y, ext.z);
   const body = new THREE.Mesh(geo, new THREE.MeshLambertMaterial({ color: 0x5b7fb0 }));
-  body.position.copy(mid);
+  body.position.copy(platformMid);
   const edges = new THREE.LineSegments(new THREE.EdgesGeometry(geo), new THREE.LineBasicMaterial({ color: 0x1f3556 }));
-  edges.position.copy(mid);
-  platform.add(body, edges);
-  for (const c of meta.cables) {
-    const s = dot(0.005 * size, 0xff8c1a);
-    s.position.set(...c.attachment_m);
-    platform.add(s);
-  }
+  edges.position.copy(platformMid);
+  platform.add(body, edges, dots(attachments, 0.005 * size, 0xff8c1a));
 }
 scene.add(platform);
 
-// Cables: tubes of K rings × R vertices, updated in place.
-const R = 8, tubeRadius = 0.0035 * size;
-const tubes = meta.cables.map(() => {
-  const geo = new THREE.BufferGeometry();
-  geo.setAttribute('position', new THREE.BufferAttribute(new Float32Array(3 * K * R), 3));
-  geo.setAttribute('color', new THREE.BufferAttribute(new Float32Array(3 * K * R), 3));
+// Cables: tubes of K rings × R vertices, all in one mesh (one buffer update and one draw
+// call per frame), updated in place; cable i owns vertices [i K R, (i + 1) K R).
+const R = 6, tubeRadius = 0.0035 * size, VC = K * R;
+const tubeGeometry = new THREE.BufferGeometry();
+tubeGeometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(3 * M * VC), 3));
+tubeGeometry.setAttribute('color', new THREE.BufferAttribute(new Float32Array(3 * M * VC), 3));
+{
   const index = [];
-  for (let k = 0; k + 1 < K; k++) {
-    for (let j = 0; j < R; j++) {
-      const a = k * R + j, b = k * R + (j + 1) % R, c = a + R, d = b + R;
-      index.push(a, c, b, b, c, d);
+  for (let i = 0; i < M; i++) {
+    for (let k = 0; k + 1 < K; k++) {
+      for (let j = 0; j < R; j++) {
+        const a = i * VC + k * R + j, b = i * VC + k * R + (j + 1) % R, c = a + R, d = b + R;
+        index.push(a, c, b, b, c, d);
+      }
     }
   }
-  geo.setIndex(index);
-  const mesh = new THREE.Mesh(geo, new THREE.MeshBasicMaterial({ vertexColors: true }));
+  tubeGeometry.setIndex(index);
+  const mesh = new THREE.Mesh(tubeGeometry, new THREE.MeshBasicMaterial({ vertexColors: true }));
   mesh.frustumCulled = false;
   scene.add(mesh);
-  return { mesh, points: Array.from({ length: K }, () => new THREE.Vector3()) };
-});
+}
+const tubes = meta.cables.map(() => ({ points: Array.from({ length: K }, () => new THREE.Vector3()) }));
 
 // Path of the platform origin (trajectories).
+// At most ~1000 vertices: every step-th node and the last (a 10,000-vertex line costs
+// software renderers milliseconds per frame, and looks the same).
 if (N > 1) {
-  const pts = new Float32Array(3 * N);
-  for (let j = 0; j < N; j++) for (let d = 0; d < 3; d++) pts[3 * j + d] = data.pose[6 * j + d];
+  const step = Math.ceil(N / 1000), count = Math.ceil(N / step) + 1;
+  const pts = new Float32Array(3 * count);
+  for (let q = 0; q < count; q++) {
+    const j = Math.min(q * step, N - 1);
+    for (let d = 0; d < 3; d++) pts[3 * q + d] = data.pose[6 * j + d];
+  }
   const geo = new THREE.BufferGeometry();
   geo.setAttribute('position', new THREE.BufferAttribute(pts, 3));
   scene.add(new THREE.Line(geo, new THREE.LineBasicMaterial({ color: 0x6d6d6d })));
@@ -176,10 +187,10 @@ function curvePoints(node, i, s, out) {
 }
 
 function updateTube(i) {
-  const { mesh, points } = tubes[i];
+  const { points } = tubes[i];
   const node = state.node;
   curvePoints(node, i, state.exaggeration, points);
-  const pos = mesh.geometry.attributes.position.array, col = mesh.geometry.attributes.color.array;
+  const pos = tubeGeometry.attributes.position.array, col = tubeGeometry.attributes.color.array;
   // Binormal: normal of the cable's plane (chord × vertical), or any normal of the chord.
   const chord = tmp.c.copy(points[K - 1]).sub(points[0]);
   const b = tmp.b.copy(chord).cross(up);
@@ -201,15 +212,13 @@ function updateTube(i) {
     tensionColour(i, tension, tmp.col);
     for (let j = 0; j < R; j++) {
       const th = (2 * Math.PI * j) / R, cs = Math.cos(th) * tubeRadius, sn = Math.sin(th) * tubeRadius;
-      const o = 3 * (k * R + j), p = points[k];
+      const o = 3 * (i * VC + k * R + j), p = points[k];
       pos[o] = p.x + cs * nrm.x + sn * b.x;
       pos[o + 1] = p.y + cs * nrm.y + sn * b.y;
       pos[o + 2] = p.z + cs * nrm.z + sn * b.z;
       col[o] = tmp.col.r; col[o + 1] = tmp.col.g; col[o + 2] = tmp.col.b;
     }
   }
-  mesh.geometry.attributes.position.needsUpdate = true;
-  mesh.geometry.attributes.color.needsUpdate = true;
 }
 
 function updatePlatform() {
@@ -251,8 +260,14 @@ exag.addEventListener('input', () => setExaggeration(10 ** Number(exag.value)));
 
 const timeSlider = $('time');
 const nodeTime = (j) => (data.time ? data.time[j] : j / 30);
+let labelShown = 0;
 function setNode(j) {
   state.node = Math.min(N - 1, Math.max(0, Math.round(j)));
+  state.dirty = true;
+  // While playing, the slider and the label follow at ~8 Hz (repainting them costs frames).
+  const now = performance.now();
+  if (state.playing && now - labelShown < 120) return;
+  labelShown = now;
   timeSlider.value = String(state.node);
   const st = meta.node_status_names[data.nodeStatus[state.node]];
   const t = data.time ? `, t = ${data.time[state.node].toFixed(3)} s` : '';
@@ -264,7 +279,11 @@ function setNode(j) {
 if (N > 1) {
   $('player').hidden = false;
   timeSlider.max = String(N - 1);
-  timeSlider.addEventListener('input', () => { pause(); setNode(Number(timeSlider.value)); });
+  timeSlider.addEventListener('input', () => {
+    const j = Number(timeSlider.value);
+    pause();
+    setNode(j);
+  });
 }
 function play() {
   if (N < 2) return;
@@ -277,6 +296,7 @@ function play() {
 function pause() {
   state.playing = false;
   $('play').textContent = '▶ play';
+  setNode(state.node);
 }
 $('play').addEventListener('click', () => (state.playing ? pause() : play()));
 function advance(now) {
@@ -408,19 +428,28 @@ window.addEventListener('resize', resize);
 resize();
 placeCamera();
 setNode(0);
-let firstFrame = null;
+// A view unchanged for this long is redrawn once at 2× resolution (supersampled).
+const SETTLE_MS = 250;
+let changedAt = 0, sharp = false;
 function frame(now) {
   if (state.playing) {
     advance(now);
     state.dirty = true; // while playing, every frame is drawn
   }
   if (state.dirty) {
+    if (sharp) { renderer.setPixelRatio(DPR); sharp = false; }
     for (let i = 0; i < M; i++) updateTube(i);
+    tubeGeometry.attributes.position.needsUpdate = true;
+    tubeGeometry.attributes.color.needsUpdate = true;
     updatePlatform();
     renderer.render(scene, camera);
     state.frames++;
     state.dirty = false;
-    if (!firstFrame) firstFrame = now;
+    changedAt = now;
+  } else if (!sharp && now - changedAt > SETTLE_MS) {
+    renderer.setPixelRatio(2 * DPR);
+    renderer.render(scene, camera);
+    sharp = true;
   }
   requestAnimationFrame(frame);
 }
@@ -430,6 +459,8 @@ requestAnimationFrame(frame);
 window.cdprView = {
   meta,
   get ready() { return state.frames > 0; },
+  // True once a still view has been redrawn at 2× resolution.
+  get sharp() { return sharp; },
   get frames() { return state.frames; },
   get node() { return state.node; },
   get exaggeration() { return state.exaggeration; },
@@ -440,8 +471,8 @@ window.cdprView = {
   // Point k of cable i at `node` and exaggeration s (the drawing formula, for checks).
   curvePoint: (node, i, k, s) => curvePoints(node, i, s, Array.from({ length: K }, () => new THREE.Vector3()))[k].toArray(),
   // World position of attachment i (through the platform's transform).
-  attachmentWorld: (i) => platform.children[2 + i].getWorldPosition(new THREE.Vector3()).toArray(),
-  platformCentre: () => platform.children[0].getWorldPosition(new THREE.Vector3()).toArray(),
+  attachmentWorld: (i) => { platform.updateMatrixWorld(); return platform.localToWorld(attachments[i].clone()).toArray(); },
+  platformCentre: () => { platform.updateMatrixWorld(); return platform.localToWorld(platformMid.clone()).toArray(); },
   // CSS pixel position in the page of a world point.
   project: (p) => {
     const [x, y] = project(new THREE.Vector3(...p));

@@ -23,7 +23,7 @@ if [ ! -x "$cdpr" ]; then cargo build --release -p cdpr-cli; fi
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 "$cdpr" view tho8 --pose 0.3,0.2,1.2,0,0,0.05 --out "$work/pose.html"
-"$cdpr" trajectory tho8 --path circle --center 0,0,1 --radius 1 --nodes 126 --cable catenary \
+"$cdpr" trajectory tho8 --path circle --center 0,0,1 --radius 1 --nodes 126 --cable catenary --tension dsa \
   --format jsonl --out "$work/circle.jsonl" 2>/dev/null
 "$cdpr" view tho8 --trajectory "$work/circle.jsonl" --out "$work/circle.html"
 "$cdpr" view tho8 --path circle --center 0,0,1 --radius 1 --nodes 10000 --out "$work/big.html"

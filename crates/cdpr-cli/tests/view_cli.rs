@@ -79,12 +79,12 @@ fn check_curves(scene: &Value, robot: &Robot, model: CableModel) -> f64 {
     let mut worst = 0.0_f64;
     for j in 0..n {
         for i in 0..m {
-            let anchor = robot.cables[i].anchor_m;
+            let anchor = robot.cables()[i].anchor_m;
             let e = 3 * (j * m + i);
             let mp = Vector3::new(end[e], end[e + 1], end[e + 2]);
             let tau = cable[7 * (j * m + i) + 3];
             // The library, for the stored platform point and tension.
-            let plane = CablePlane::new(&anchor, &mp, &robot.gravity_m_s2).unwrap();
+            let plane = CablePlane::new(&anchor, &mp, robot.gravity_m_s2()).unwrap();
             let sol = solvers[i].solve_tension(plane.x_m, plane.z_m, tau);
             assert!(sol.status.is_converged());
             let lib: Vec<Vector3<f64>> = solvers[i]
@@ -95,21 +95,21 @@ fn check_curves(scene: &Value, robot: &Robot, model: CableModel) -> f64 {
             let c = mp - anchor;
             let chat = c.normalize();
             let nhat = (up - chat * up.dot(&chat)).normalize();
-            for k in 1..k_pts - 1 {
+            for (k, want) in lib.iter().enumerate().take(k_pts - 1).skip(1) {
                 let at = 2 * ((k_pts - 2) * (j * m + i) + (k - 1));
                 let (t, delta) = (curve[at], curve[at + 1]);
                 let drawn = |s: f64| anchor + c * t + nhat * (s * delta);
-                let err = (drawn(1.0) - lib[k]).norm();
+                let err = (drawn(1.0) - want).norm();
                 assert!(
                     err < 4e-6 * (1.0 + c.norm()),
                     "node {j} cable {i} point {k}: {err:e}"
                 );
-                let foot = anchor + c * ((lib[k] - anchor).dot(&c) / c.norm_squared());
-                let want = foot + (lib[k] - foot) * 50.0;
-                assert!((drawn(50.0) - want).norm() < 50.0 * 4e-6 * (1.0 + c.norm()));
-                worst = worst.max((lib[k] - foot).norm());
+                let foot = anchor + c * ((want - anchor).dot(&c) / c.norm_squared());
+                let scaled = foot + (want - foot) * 50.0;
+                assert!((drawn(50.0) - scaled).norm() < 50.0 * 4e-6 * (1.0 + c.norm()));
+                worst = worst.max((want - foot).norm());
             }
-            // The stored deflection is the library's, and the sampled curve reaches it.
+            // The stored deflection is the library's.
             let defl = cable[7 * (j * m + i) + 2];
             assert!((defl - sol.max_deflection_m).abs() <= 1e-6 * defl + 1e-9);
         }
@@ -361,4 +361,42 @@ fn help_lists_the_sources_and_the_output() {
     ] {
         assert!(text.contains(s), "help lacks {s}");
     }
+}
+
+#[test]
+fn experiment_report_embeds_the_large16_circle_view() {
+    let out = dir().join("experiment");
+    let o = cdpr(&[
+        "experiment",
+        "large16-circle",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let page = std::fs::read_to_string(out.join("large16-circle-view.html")).unwrap();
+    let report = std::fs::read_to_string(out.join("report.html")).unwrap();
+    // The report holds the page itself, in an iframe's srcdoc (no file needed beside it).
+    let doc = &report[report.find("srcdoc=\"").unwrap() + 8..];
+    let doc = &doc[..doc.find("\"></iframe>").unwrap()];
+    let unescaped = doc
+        .replace("&quot;", "\"")
+        .replace("&lt;", "<")
+        .replace("&gt;", ">")
+        .replace("&amp;", "&");
+    assert_eq!(unescaped, page);
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains("(large16-circle-view.html)"));
+    // The view is the section's circle: 126 nodes of large16, QPA, catenary.
+    let key = "id=\"cdpr-scene\">";
+    let start = page.find(key).unwrap() + key.len();
+    let end = start + page[start..].find("</script>").unwrap();
+    let scene: Value = serde_json::from_str(&page[start..end]).unwrap();
+    assert_eq!(scene["robot"], "large16");
+    assert_eq!(scene["nodes"], 126);
+    assert_eq!(scene["cable_model"], "catenary");
+    assert_eq!(scene["labels"]["tension_method"], "qpa");
+    assert_eq!(bytes(&scene["arrays"]["node_status"]), vec![0; 126]);
+    let robot = cdpr::model::load_robot("large16").unwrap();
+    let worst = check_curves(&scene, &robot, CableModel::Catenary);
+    assert!(worst > 0.05, "large16 cables sag by centimetres: {worst}");
 }

@@ -255,7 +255,7 @@ impl<'r> SceneBuilder<'r> {
         if !(3..=257).contains(&k) {
             return Err(ViewError::CurvePoints { got: k });
         }
-        let up = CablePlane::up(&robot.gravity_m_s2).ok_or(ViewError::Gravity)?;
+        let up = CablePlane::up(robot.gravity_m_s2()).ok_or(ViewError::Gravity)?;
         let solvers = cable_solvers(robot, model);
         let meta = meta(robot, model, &solvers, up, k);
         Ok(SceneBuilder {
@@ -340,7 +340,7 @@ impl<'r> SceneBuilder<'r> {
     /// Solves and stores cable `i` of node `node` ending at `end` with platform-end tension
     /// `tension` (NaN: not solved).
     fn cable(&mut self, i: usize, node: usize, end: &Vector3<f64>, tension: f64) {
-        let anchor = self.robot.cables[i].anchor_m;
+        let anchor = self.robot.cables()[i].anchor_m;
         let plane = if tension.is_finite() {
             CablePlane::with_up(&anchor, end, &self.up)
         } else {
@@ -443,11 +443,11 @@ fn meta(
     up: Vector3<f64>,
     k: usize,
 ) -> SceneMeta {
-    let (mut lo, mut hi) = bounds(robot.cables.iter().map(|c| c.anchor_m));
+    let (mut lo, mut hi) = bounds(robot.cables().iter().map(|c| c.anchor_m));
     lo.z = lo.z.min(0.0);
     hi.z = hi.z.max(0.0);
     let size = (hi - lo).norm().max(1e-3);
-    let (mut plo, mut phi) = bounds(robot.cables.iter().map(|c| c.attachment_m));
+    let (mut plo, mut phi) = bounds(robot.cables().iter().map(|c| c.attachment_m));
     for d in 0..3 {
         let min = 0.03 * size;
         if phi[d] - plo[d] < min {
@@ -460,8 +460,8 @@ fn meta(
     SceneMeta {
         format: "cdpr-view/1",
         labels: SceneLabels::default(),
-        robot: robot.name.clone(),
-        motion: robot.motion.name().to_string(),
+        robot: robot.name().to_string(),
+        motion: robot.motion().name().to_string(),
         cable_model: model.name(),
         up: arr(up),
         frame_min_m: arr(lo),
@@ -469,7 +469,7 @@ fn meta(
         platform_min_m: arr(plo),
         platform_max_m: arr(phi),
         cables: robot
-            .cables
+            .cables()
             .iter()
             .zip(solvers)
             .map(|(c, s)| CableMeta {

@@ -74,10 +74,10 @@ fn rebuilt(
     s: f64,
 ) -> Vector3<f64> {
     let m = robot.cable_count();
-    let a = robot.cables[i].anchor_m;
+    let a = robot.cables()[i].anchor_m;
     let e = 3 * (j * m + i);
     let end = Vector3::new(d.end[e], d.end[e + 1], d.end[e + 2]);
-    let up = CablePlane::up(&robot.gravity_m_s2).unwrap();
+    let up = CablePlane::up(robot.gravity_m_s2()).unwrap();
     let at = 2 * ((k_pts - 2) * (j * m + i) + (k - 1));
     let (t, delta) = (d.curve[at], d.curve[at + 1]);
     a + (end - a) * t + normal(&a, &end, &up) * (s * delta)
@@ -92,8 +92,8 @@ fn library_curve(
     tau: f64,
     k: usize,
 ) -> Vec<Vector3<f64>> {
-    let a = robot.cables[i].anchor_m;
-    let plane = CablePlane::new(&a, end, &robot.gravity_m_s2).unwrap();
+    let a = robot.cables()[i].anchor_m;
+    let plane = CablePlane::new(&a, end, robot.gravity_m_s2()).unwrap();
     let solver = cable_solvers(robot, model)[i];
     let sol = solver.solve_tension(plane.x_m, plane.z_m, tau);
     assert!(sol.status.is_converged(), "cable {i}: {:?}", sol.status);
@@ -152,15 +152,15 @@ fn check_robot(
     for (j, p) in poses.iter().enumerate() {
         let (status, tau, lengths) = &tensions[j];
         assert_eq!(d.node_status[j], *status as u8);
-        for q in 0..6 {
-            assert!((d.pose[6 * j + q] - p[q]).abs() <= 1e-6 * (1.0 + p[q].abs()));
+        for (stored, given) in d.pose[6 * j..6 * j + 6].iter().zip(p) {
+            assert!((stored - given).abs() <= 1e-6 * (1.0 + given.abs()));
         }
         straight
             .compute(robot, &cdpr::Pose::from_slice(p).unwrap())
             .unwrap();
         for i in 0..m {
             let end = straight.platform_point_m[i];
-            let chord = (end - robot.cables[i].anchor_m).norm();
+            let chord = (end - robot.cables()[i].anchor_m).norm();
             let lib = library_curve(robot, model, i, &end, tau[i], k_pts);
             assert_eq!(d.cable_status[j * m + i], 0, "converged");
             for (k, want) in lib.iter().enumerate().take(k_pts - 1).skip(1) {
@@ -169,7 +169,7 @@ fn check_robot(
                 assert!(
                     err <= 4e-6 * (1.0 + chord),
                     "{}: node {j} cable {i} point {k}: {err:e} m",
-                    robot.name
+                    robot.name()
                 );
                 let at = 2 * ((k_pts - 2) * (j * m + i) + (k - 1));
                 worst_delta = worst_delta.max(d.curve[at + 1].abs());
@@ -230,7 +230,7 @@ fn curves_are_the_library_catenary_on_the_builtins() {
 fn exaggeration_scales_only_the_deviation_from_the_chord() {
     let robot = cdpr::model::load_robot("large16").unwrap();
     let up = Vector3::z();
-    let a = robot.cables[0].anchor_m;
+    let a = robot.cables()[0].anchor_m;
     let end = Vector3::new(0.5, 0.5, 2.5);
     let lib = library_curve(&robot, CableModel::Catenary, 0, &end, 300.0, 9);
     let c = end - a;

@@ -11,7 +11,7 @@ use cdpr::ik::{IkSettings, IkSolver, IkStatus};
 use cdpr::sag::{CoupledSettings, Coupling};
 use cdpr::trajectory::InverseDynamicsSettings;
 use cdpr::Robot;
-use cdpr_view::{NodeInput, SceneBuilder, SceneLabels, SceneSettings};
+use cdpr_view::{NodeInput, SceneBuilder, SceneLabels, SceneSettings, SceneSummary};
 
 use super::ik::{parse_cable, parse_coupling};
 use super::path::PathArgs;
@@ -57,7 +57,7 @@ pub struct ViewArgs {
 }
 
 /// One node read or computed before drawing.
-struct Node {
+pub struct Node {
     time_s: Option<f64>,
     pose: [f64; 6],
     tensions_n: Vec<f64>,
@@ -78,24 +78,13 @@ pub fn run(a: &ViewArgs) -> Result<(), CliError> {
     let settings = SceneSettings {
         curve_points: a.curve_points,
     };
-    let mut builder =
-        SceneBuilder::new(&robot, model, settings).map_err(|e| usage(format!("--{e}")))?;
+    // Checked before the (possibly long) computation of the nodes.
+    SceneBuilder::new(&robot, model, settings).map_err(|e| usage(format!("--{e}")))?;
     let (nodes, mut labels) = nodes(a, &robot, model, coupling)?;
-    labels.title = format!("{} — {}", robot.name, labels.source);
-    for n in &nodes {
-        builder.push(&NodeInput {
-            time_s: n.time_s,
-            pose: n.pose,
-            tensions_n: &n.tensions_n,
-            status: n.status,
-            message: n.message.as_deref(),
-        });
-    }
-    let scene = builder.finish(labels);
-    let page = cdpr_view::page::html(&scene);
+    labels.title = format!("{} — {}", robot.name(), labels.source);
+    let (page, s) = page(&robot, model, &nodes, labels, settings)?;
     std::fs::write(&a.out, &page)
         .map_err(|e| usage(format!("--out {}: cannot write: {e}", a.out.display())))?;
-    let s = scene.summary();
     eprintln!(
         "view: {} node(s) ({} not ok), {} cables × {} points, {} curve(s) not solved (drawn as chords); \
          largest deflection {:.3} mm (cable {}, node {}); {} ({:.1} MB)",
@@ -111,6 +100,48 @@ pub fn run(a: &ViewArgs) -> Result<(), CliError> {
         page.len() as f64 / 1e6
     );
     Ok(())
+}
+
+/// The page of `nodes` drawn with `model`, and what it holds.
+pub fn page(
+    robot: &Robot,
+    model: CableModel,
+    nodes: &[Node],
+    labels: SceneLabels,
+    settings: SceneSettings,
+) -> Result<(String, SceneSummary), CliError> {
+    let mut builder =
+        SceneBuilder::new(robot, model, settings).map_err(|e| usage(format!("--{e}")))?;
+    for n in nodes {
+        builder.push(&NodeInput {
+            time_s: n.time_s,
+            pose: n.pose,
+            tensions_n: &n.tensions_n,
+            status: n.status,
+            message: n.message.as_deref(),
+        });
+    }
+    let scene = builder.finish(labels);
+    Ok((cdpr_view::page::html(&scene), scene.summary()))
+}
+
+/// Untimed nodes of `poses` with the IK's tensions (`settings.cable` solves the sag; a
+/// coupled IK gives the tensions of the catenary structure matrix).
+pub fn ik_nodes(robot: &Robot, poses: &[[f64; 6]], settings: IkSettings) -> Vec<Node> {
+    let mut solver = IkSolver::new(robot, settings);
+    poses
+        .iter()
+        .map(|p| {
+            let report = solver.solve(robot, p);
+            Node {
+                time_s: None,
+                pose: *p,
+                tensions_n: solver.tension_solution().tensions_n.clone(),
+                status: report.status,
+                message: report.message,
+            }
+        })
+        .collect()
 }
 
 /// The nodes of `--pose`, `--path` or `--trajectory`, and what they are.
@@ -138,22 +169,14 @@ fn nodes(
             load,
             surrogate: None,
         };
-        let mut solver = IkSolver::new(robot, settings);
-        let report = solver.solve(robot, &v);
-        if report.status == IkStatus::Error {
+        let node = ik_nodes(robot, &[v], settings).remove(0);
+        if node.status == IkStatus::Error {
             return Err(usage(format!(
                 "--pose: {}",
-                report.message.unwrap_or_default()
+                node.message.unwrap_or_default()
             )));
         }
         labels.source = format!("pose {}", crate::output::pose_text(&v));
-        let node = Node {
-            time_s: None,
-            pose: v,
-            tensions_n: solver.tension_solution().tensions_n.clone(),
-            status: report.status,
-            message: report.message,
-        };
         return Ok((vec![node], labels));
     }
     if let Some(kind) = a.path.path {
@@ -253,7 +276,7 @@ fn read_jsonl(file: &Path, robot: &Robot) -> Result<(Vec<Node>, Option<String>),
             return Err(at(format!(
                 "{} tensions, but robot `{}` has {m} cables",
                 tensions.len(),
-                robot.name
+                robot.name()
             )));
         }
         let time_s = match &row["t_s"] {

@@ -10,9 +10,9 @@ use base64::Engine;
 use nalgebra::Vector3;
 use serde_json::Value;
 
+use cdpr::cable::cable_solvers;
 use cdpr::cable::{CableModel, CablePlane};
-use cdpr::ik::{IkSettings, IkSolver};
-use cdpr::sag::cable_solvers;
+use cdpr::pipeline::{Pipeline, PipelineSettings};
 use cdpr::{Pose, Robot, StraightIk};
 
 fn cdpr(args: &[&str]) -> Output {
@@ -133,11 +133,11 @@ fn pose_page_holds_the_library_catenary_of_the_ik() {
     assert!(scene["arrays"]["time_s"].is_null(), "one pose is untimed");
     assert_eq!(bytes(&scene["arrays"]["node_status"]), vec![0]);
     // The tensions are the IK's.
-    let mut ik = IkSolver::new(
+    let mut ik = Pipeline::new(
         &robot,
-        IkSettings {
+        PipelineSettings {
             cable: CableModel::Catenary,
-            ..IkSettings::default()
+            ..PipelineSettings::default()
         },
     );
     ik.solve(&robot, &pose);

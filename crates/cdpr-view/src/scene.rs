@@ -17,9 +17,9 @@
 use nalgebra::{Vector2, Vector3};
 use serde::Serialize;
 
+use cdpr::cable::cable_solvers;
 use cdpr::cable::{CableModel, CablePlane, CableSolution, CableSolver, CableStatus};
-use cdpr::ik::IkStatus;
-use cdpr::sag::cable_solvers;
+use cdpr::pipeline::IkStatus;
 use cdpr::{Pose, Robot, StraightIk};
 
 use crate::encode::{base64, base64_f32};

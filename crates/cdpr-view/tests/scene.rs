@@ -6,9 +6,9 @@
 use base64::Engine;
 use nalgebra::Vector3;
 
+use cdpr::cable::cable_solvers;
 use cdpr::cable::{CableModel, CablePlane};
-use cdpr::ik::{IkSettings, IkSolver, IkStatus};
-use cdpr::sag::cable_solvers;
+use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
 use cdpr::tension::{TensionReference, TensionSettings};
 use cdpr::{Robot, StraightIk};
 use cdpr_testkit::{feasible_poses, random_robot, Rng, RobotShape};
@@ -113,15 +113,15 @@ fn check_robot(
     reference: TensionReference,
 ) -> f64 {
     let k_pts = 17;
-    let settings = IkSettings {
+    let settings = PipelineSettings {
         cable: model,
         tension: TensionSettings {
             reference,
             ..TensionSettings::default()
         },
-        ..IkSettings::default()
+        ..PipelineSettings::default()
     };
-    let mut ik = IkSolver::new(robot, settings);
+    let mut ik = Pipeline::new(robot, settings);
     let mut builder = SceneBuilder::new(
         robot,
         model,

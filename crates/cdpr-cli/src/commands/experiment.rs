@@ -10,7 +10,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use cdpr::cable::CableModel;
-use cdpr::ik::IkSettings;
+use cdpr::pipeline::PipelineSettings;
 use cdpr::sag::Coupling;
 use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
 use cdpr_experiments::{circle_poses, run, Column, Models, Scenario, Section, Table};
@@ -125,14 +125,14 @@ const VIEW_HEIGHT_PX: u32 = 620;
 fn large16_view() -> Result<String, CliError> {
     let spec = cdpr_experiments::LARGE16;
     let robot = cdpr::model::load_robot(spec.robot)?;
-    let settings = IkSettings {
+    let settings = PipelineSettings {
         tension: TensionSettings {
             method: TensionMethod::Qpa,
             reference: TensionReference::Min,
         },
         cable: CableModel::Catenary,
         coupling: Coupling::Decoupled,
-        ..IkSettings::default()
+        ..PipelineSettings::default()
     };
     let nodes = super::view::ik_nodes(&robot, &circle_poses(&spec), settings);
     let labels = SceneLabels {

@@ -7,9 +7,8 @@ use clap::Args;
 use serde_json::Value;
 
 use cdpr::cable::CableModel;
-use cdpr::ik::{IkSettings, IkSolver, IkStatus};
+use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
 use cdpr::sag::{CoupledSettings, Coupling};
-use cdpr::trajectory::InverseDynamicsSettings;
 use cdpr::Robot;
 use cdpr_view::{NodeInput, SceneBuilder, SceneLabels, SceneSettings, SceneSummary};
 
@@ -127,8 +126,8 @@ pub fn page(
 
 /// Untimed nodes of `poses` with the IK's tensions (`settings.cable` solves the sag; a
 /// coupled IK gives the tensions of the catenary structure matrix).
-pub fn ik_nodes(robot: &Robot, poses: &[[f64; 6]], settings: IkSettings) -> Vec<Node> {
-    let mut solver = IkSolver::new(robot, settings);
+pub fn ik_nodes(robot: &Robot, poses: &[[f64; 6]], settings: PipelineSettings) -> Vec<Node> {
+    let mut solver = Pipeline::new(robot, settings);
     poses
         .iter()
         .map(|p| {
@@ -160,7 +159,7 @@ fn nodes(
     };
     if let Some(pose) = &a.pose {
         let v = crate::args::parse_array::<6>(pose, "--pose")?;
-        let settings = IkSettings {
+        let settings = PipelineSettings {
             tension,
             cable: model,
             coupling,
@@ -181,12 +180,7 @@ fn nodes(
     }
     if let Some(kind) = a.path.path {
         let (_, traj) = a.path.plan()?;
-        let settings = InverseDynamicsSettings {
-            tension,
-            load,
-            home_length_m: None,
-        };
-        let report = super::trajectory::solve(robot, &traj, settings, model, coupling)?;
+        let report = super::trajectory::solve(robot, &traj, tension, load, model, coupling)?;
         labels.source = format!(
             "{} path, {} nodes, {:.2} s",
             format!("{kind:?}").to_lowercase(),

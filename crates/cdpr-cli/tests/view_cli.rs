@@ -376,14 +376,8 @@ fn experiment_report_embeds_the_large16_circle_view() {
     let page = std::fs::read_to_string(out.join("large16-circle-view.html")).unwrap();
     let report = std::fs::read_to_string(out.join("report.html")).unwrap();
     // The report holds the page itself, in an iframe's srcdoc (no file needed beside it).
-    let doc = &report[report.find("srcdoc=\"").unwrap() + 8..];
-    let doc = &doc[..doc.find("\"></iframe>").unwrap()];
-    let unescaped = doc
-        .replace("&quot;", "\"")
-        .replace("&lt;", "<")
-        .replace("&gt;", ">")
-        .replace("&amp;", "&");
-    assert_eq!(unescaped, page);
+    let srcdoc = format!("srcdoc=\"{}\"></iframe>", cdpr_view::page::escape(&page));
+    assert!(report.contains(&srcdoc), "report.html embeds large16-circle-view.html");
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(md.contains("(large16-circle-view.html)"));
     // The view is the section's circle: 126 nodes of large16, QPA, catenary.

@@ -377,7 +377,10 @@ fn experiment_report_embeds_the_large16_circle_view() {
     let report = std::fs::read_to_string(out.join("report.html")).unwrap();
     // The report holds the page itself, in an iframe's srcdoc (no file needed beside it).
     let srcdoc = format!("srcdoc=\"{}\"></iframe>", cdpr_view::page::escape(&page));
-    assert!(report.contains(&srcdoc), "report.html embeds large16-circle-view.html");
+    assert!(
+        report.contains(&srcdoc),
+        "report.html embeds large16-circle-view.html"
+    );
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(md.contains("(large16-circle-view.html)"));
     // The view is the section's circle: 126 nodes of large16, QPA, catenary.

@@ -204,7 +204,6 @@ pub struct Scene {
 /// Collects nodes into a [`Scene`].
 pub struct SceneBuilder<'r> {
     robot: &'r Robot,
-    model: CableModel,
     solvers: Vec<CableSolver>,
     ik: StraightIk,
     up: Vector3<f64>,
@@ -260,7 +259,6 @@ impl<'r> SceneBuilder<'r> {
         let meta = meta(robot, model, &solvers, up, k);
         Ok(SceneBuilder {
             robot,
-            model,
             solvers,
             ik: StraightIk::new(robot),
             up,
@@ -347,24 +345,22 @@ impl<'r> SceneBuilder<'r> {
             None
         };
         let sol = plane.map(|p| self.solvers[i].solve_tension(p.x_m, p.z_m, tension));
+        // The plane of a curve that can be drawn (solved, finite samples in `self.samples`).
         let drawn = match (&plane, &sol) {
-            (Some(plane), Some(sol)) => {
-                sample(&self.solvers[i], sol, &mut self.samples).then(|| {
-                    let (c, n) = (end - anchor, chord_normal(&anchor, end, &self.up));
-                    let (c2, samples) = (c.norm_squared(), &self.samples);
-                    move |k: usize| {
-                        let rel = plane.to_base(&samples[k]) - anchor;
-                        (rel.dot(&c) / c2, rel.dot(&n))
-                    }
-                })
+            (Some(plane), Some(sol)) if sample(&self.solvers[i], sol, &mut self.samples) => {
+                Some(plane)
             }
             _ => None,
         };
+        let (c, n) = (end - anchor, chord_normal(&anchor, end, &self.up));
         let s = &mut self.scene;
         s.end_m.extend(end.iter().map(|&x| x as f32));
         for k in 1..self.k - 1 {
-            let (t, d) = match &drawn {
-                Some(chord_coordinates) => chord_coordinates(k),
+            let (t, d) = match drawn {
+                Some(plane) => {
+                    let rel = plane.to_base(&self.samples[k]) - anchor;
+                    (rel.dot(&c) / c.norm_squared(), rel.dot(&n))
+                }
                 None => (k as f64 / (self.k - 1) as f64, 0.0),
             };
             s.curve.push(t as f32);
@@ -385,11 +381,6 @@ impl<'r> SceneBuilder<'r> {
             s.summary.max_deflection_cable = i;
             s.summary.max_deflection_node = node;
         }
-    }
-
-    /// The cable model of the curves.
-    pub fn model(&self) -> CableModel {
-        self.model
     }
 
     /// The scene, with `labels`.

@@ -291,6 +291,8 @@ function play() {
   state.playing = true;
   state.playTime = nodeTime(state.node);
   state.last = performance.now();
+  playback.lastFrame = 0;
+  playback.avgMs = 1000 / 60;
   $('play').textContent = '❚❚ pause';
 }
 function pause() {
@@ -431,13 +433,35 @@ setNode(0);
 // A view unchanged for this long is redrawn once at 2× resolution (supersampled).
 const SETTLE_MS = 250;
 let changedAt = 0, sharp = false;
+// While playing, a renderer that cannot keep up (software WebGL, no GPU) draws at a lower
+// resolution: when frames take longer than 1/40 s on average, the pixel ratio drops by 15 %,
+// down to half; a pause (or a still view) restores it.
+const playback = { scale: 1, lastFrame: 0, avgMs: 1000 / 60 };
+function setScale(scale) {
+  playback.scale = scale;
+  renderer.setPixelRatio(DPR * scale);
+}
+function adaptResolution(now) {
+  const dt = now - playback.lastFrame;
+  playback.lastFrame = now;
+  if (dt <= 0 || dt > 500) return;
+  playback.avgMs = 0.8 * playback.avgMs + 0.2 * dt;
+  if (playback.avgMs > 25 && playback.scale > 0.5) {
+    setScale(Math.max(0.5, playback.scale * 0.85));
+    playback.avgMs = 1000 / 60;
+  }
+}
 function frame(now) {
   if (state.playing) {
     advance(now);
+    adaptResolution(now);
     state.dirty = true; // while playing, every frame is drawn
+  } else if (playback.scale !== 1) {
+    setScale(1);
+    state.dirty = true;
   }
   if (state.dirty) {
-    if (sharp) { renderer.setPixelRatio(DPR); sharp = false; }
+    if (sharp) { renderer.setPixelRatio(DPR * playback.scale); sharp = false; }
     for (let i = 0; i < M; i++) updateTube(i);
     tubeGeometry.attributes.position.needsUpdate = true;
     tubeGeometry.attributes.color.needsUpdate = true;
@@ -461,6 +485,8 @@ window.cdprView = {
   get ready() { return state.frames > 0; },
   // True once a still view has been redrawn at 2× resolution.
   get sharp() { return sharp; },
+  // Drawing resolution while playing, relative to the display (1, or down to 0.5).
+  get resolution() { return playback.scale; },
   get frames() { return state.frames; },
   get node() { return state.node; },
   get exaggeration() { return state.exaggeration; },

@@ -219,14 +219,15 @@ test('10,000-node trajectory plays at ≥ 30 frames/s', async () => {
       const v = window.cdprView, f0 = v.frames, n0 = v.node, t0 = performance.now();
       setTimeout(() => {
         const s = (performance.now() - t0) / 1000;
-        resolve({ fps: (v.frames - f0) / s, frames: v.frames - f0, s, n0, n1: v.node });
+        resolve({ fps: (v.frames - f0) / s, frames: v.frames - f0, s, n0, n1: v.node, res: v.resolution });
       }, 3000);
     })));
   }
   const best = windows.reduce((a, b) => (b.fps > a.fps ? b : a));
   const load = loadavg().map((x) => x.toFixed(1)).join(' ');
   console.log(`# 10,000 nodes: ${best.fps.toFixed(1)} frames/s while playing (${best.frames} frames in ` +
-    `${best.s.toFixed(2)} s, node ${best.n0} → ${best.n1}; windows ${windows.map((w) => w.fps.toFixed(1)).join(', ')}); ` +
+    `${best.s.toFixed(2)} s, node ${best.n0} → ${best.n1}, drawn at ${(100 * best.res).toFixed(0)} % resolution; ` +
+    `windows ${windows.map((w) => w.fps.toFixed(1)).join(', ')}); ` +
     `page ready ${loadMs} ms after navigation; load average ${load}`);
   assert.ok(best.n1 !== best.n0, 'not playing');
   assert.ok(best.fps >= 30, `${best.fps.toFixed(1)} frames/s < 30`);

@@ -1,22 +1,15 @@
 //! `cdpr ik ROBOT --pose …|--poses FILE …`.
 
-use std::path::Path;
-use std::sync::Arc;
-
 use clap::Args;
 
-use cdpr::cable::{CableModel, SagModel};
-use cdpr::pipeline::{CableReport, IkReport, Pipeline, PipelineSettings};
-use cdpr::sag::{CoupledSettings, Coupling};
-use cdpr::surrogate::SagPredictor;
-use cdpr::tension::TensionSettings;
-use cdpr::Robot;
+use cdpr::pipeline::{CableReport, IkReport, Pipeline};
+use cdpr::request;
 
-use super::surrogate_io::load_model;
 use super::{pose_rows, row_pose, POSE_COLUMNS};
 use crate::args::{Format, PoseArgs, TensionFlags};
 use crate::error::{usage, CliError};
-use crate::output::{num, pose_text, render, Emitter, Report};
+use crate::input::CsvRows;
+use crate::output::{num, pose_text, render_at, Emitter, Report};
 
 /// Arguments of `cdpr ik`.
 #[derive(Debug, Args)]
@@ -37,111 +30,34 @@ pub struct IkArgs {
     /// forces in the equilibrium).
     #[arg(long, default_value = "decoupled")]
     pub coupling: String,
-}
-
-/// Parses `--cable`.
-pub fn parse_cable(s: &str) -> Result<CableModel, CliError> {
-    s.parse::<CableModel>().ok().ok_or_else(|| {
-        usage(format!(
-            "--cable: unknown cable model `{s}` (expected straight, elastic, catenary, elastic-catenary, icspa:FILE or cspa:FILE)"
-        ))
-    })
-}
-
-/// Parses `--coupling`.
-pub fn parse_coupling(s: &str) -> Result<Coupling, CliError> {
-    s.parse::<Coupling>().ok().ok_or_else(|| {
-        usage(format!(
-            "--coupling: unknown value `{s}` (expected decoupled or coupled)"
-        ))
-    })
-}
-
-/// Loads `--cable icspa:FILE|cspa:FILE` for `robot` (checks kind, robot and tension method);
-/// `None` for a physical cable model.
-pub fn parse_surrogate(
-    s: &str,
-    robot: &Robot,
-    tension: &TensionSettings,
-) -> Result<Option<Arc<SagPredictor>>, CliError> {
-    let (prefix, file) = match s.split_once(':') {
-        Some((p @ ("icspa" | "cspa"), f)) => (p, f),
-        _ => return Ok(None),
-    };
-    if file.is_empty() {
-        return Err(usage(format!(
-            "--cable {prefix}:FILE: the model file is missing"
-        )));
-    }
-    let model = load_model(Path::new(file))?;
-    match (&model, prefix) {
-        (SagPredictor::Icspa(_), "icspa") => {}
-        (SagPredictor::Cspa(m), "cspa") => {
-            if m.cable_count() != robot.cable_count() {
-                return Err(usage(format!(
-                    "--cable cspa:{file}: the model has {} cables, robot `{}` has {}",
-                    m.cable_count(),
-                    robot.name(),
-                    robot.cable_count()
-                )));
-            }
-            if m.robot != robot.name() {
-                return Err(usage(format!(
-                    "--cable cspa:{file}: the model was trained for robot `{}`, not `{}`",
-                    m.robot,
-                    robot.name()
-                )));
-            }
-            if m.tension != *tension {
-                return Err(usage(format!(
-                    "--cable cspa:{file}: the model was trained with --tension {} (and its reference); this run uses --tension {}",
-                    m.tension.method.name(),
-                    tension.method.name()
-                )));
-            }
-        }
-        (m, p) => {
-            return Err(usage(format!(
-                "--cable {p}:{file}: the file holds a {} model",
-                m.name()
-            )))
-        }
-    }
-    Ok(Some(Arc::new(model)))
+    /// Only the rows of shard i of n of --poses (1 ≤ i ≤ n): a contiguous block, numbered as in
+    /// the whole file (which is read once more to count its rows); `cdpr merge` joins the
+    /// shards' outputs (jsonl, json or csv).
+    #[arg(long, value_name = "i/n")]
+    pub shard: Option<String>,
 }
 
 /// Runs the inverse kinematics on every pose, streaming.
 pub fn run(a: &IkArgs) -> Result<(), CliError> {
     let robot = cdpr::model::load_robot(&a.robot)?;
-    let tension = a.tension.settings(robot.cable_count())?;
-    let surrogate = parse_surrogate(&a.cable, &robot, &tension)?;
-    let coupling = parse_coupling(&a.coupling)?;
-    if surrogate.is_some() && coupling == Coupling::Coupled {
-        return Err(usage(
-            "--coupling coupled needs a physical cable model: a surrogate predicts sag only, not the end-force direction",
-        ));
-    }
-    if surrogate.is_some() && a.tension.load()? != Default::default() {
-        if let Some(SagPredictor::Cspa(_)) = surrogate.as_deref() {
+    let settings = a.tension.options(&a.cable, &a.coupling).settings(&robot)?;
+    let (format, single) = (a.poses.format(), a.poses.poses.is_none());
+    let shard = a.shard.as_deref().map(request::shard).transpose()?;
+    let mut rows = pose_rows(a.poses.pose.as_deref(), a.poses.poses.as_deref())?;
+    let mut first = 0;
+    if let Some(shard) = shard {
+        let Some(path) = a.poses.poses.as_deref() else {
+            return Err(usage("--shard applies to --poses FILE.csv only"));
+        };
+        if format == Format::Table {
             return Err(usage(
-                "--cable cspa:FILE: a CSPA model is trained for gravity alone; --payload-kg/--wrench change the tensions it learned (use icspa)",
+                "--shard: table output cannot be merged; use --format jsonl, json or csv",
             ));
         }
+        let range = shard.range(CsvRows::open(path, &POSE_COLUMNS, &[])?.count());
+        first = range.start;
+        rows = Box::new(rows.skip(range.start).take(range.len()));
     }
-    let settings = PipelineSettings {
-        tension,
-        cable: match surrogate {
-            Some(_) => CableModel::Catenary,
-            None => parse_cable(&a.cable)?,
-        },
-        coupling,
-        coupled: CoupledSettings::default(),
-        warm_start: false,
-        load: a.tension.load()?,
-        surrogate: surrogate.map(|s| s as Arc<dyn SagModel>),
-    };
-    let rows = pose_rows(a.poses.pose.as_deref(), a.poses.poses.as_deref())?;
-    let (format, single) = (a.poses.format(), a.poses.poses.is_none());
     let mut out = Emitter::new(format, single);
     crate::batch::run_blocks(
         rows,
@@ -166,7 +82,9 @@ pub fn run(a: &IkArgs) -> Result<(), CliError> {
                     buf.extend_from_slice(if index == 0 { b"[\n" } else { b",\n" });
                     write_json(report, buf);
                 }
-                _ => buf.extend_from_slice(render(format, single, &*report, index)?.as_bytes()),
+                _ => buf.extend_from_slice(
+                    render_at(format, single, &*report, index, first + index)?.as_bytes(),
+                ),
             }
             Ok(())
         },
@@ -311,7 +229,11 @@ impl Report for IkReport {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use cdpr::cable::SagModel;
     use cdpr::model::builtin;
+    use cdpr::pipeline::PipelineSettings;
+    use cdpr::sag::{CoupledSettings, Coupling};
+    use std::sync::Arc;
 
     fn check(r: &IkReport) {
         let mut b = Vec::new();
@@ -332,7 +254,7 @@ mod tests {
             let cable = if cable == "icspa" { "catenary" } else { cable };
             let settings = PipelineSettings {
                 tension: cdpr::tension::TensionSettings::default(),
-                cable: parse_cable(cable).unwrap(),
+                cable: cdpr::request::cable_model(cable).unwrap(),
                 coupling: Coupling::Decoupled,
                 coupled: CoupledSettings::default(),
                 warm_start: false,

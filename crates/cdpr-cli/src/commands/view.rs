@@ -8,11 +8,11 @@ use serde_json::Value;
 
 use cdpr::cable::CableModel;
 use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
+use cdpr::request;
 use cdpr::sag::{CoupledSettings, Coupling};
 use cdpr::Robot;
 use cdpr_view::{NodeInput, SceneBuilder, SceneLabels, SceneSettings, SceneSummary};
 
-use super::ik::{parse_cable, parse_coupling};
 use super::path::PathArgs;
 use crate::args::TensionFlags;
 use crate::error::{usage, CliError};
@@ -67,13 +67,13 @@ pub struct Node {
 /// Runs the command.
 pub fn run(a: &ViewArgs) -> Result<(), CliError> {
     let robot = cdpr::model::load_robot(&a.robot)?;
-    let model = parse_cable(&a.cable).map_err(|e| match a.cable.split_once(':') {
+    let model = request::cable_model(&a.cable).map_err(|e| match a.cable.split_once(':') {
         Some(("icspa" | "cspa", _)) => usage(
             "--cable: a surrogate predicts the sag only, not the cable's shape; draw with straight, elastic, catenary or elastic-catenary",
         ),
-        _ => e,
+        _ => e.into(),
     })?;
-    let coupling = parse_coupling(&a.coupling)?;
+    let coupling = request::coupling(&a.coupling)?;
     let settings = SceneSettings {
         curve_points: a.curve_points,
     };

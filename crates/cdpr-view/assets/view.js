@@ -494,8 +494,16 @@ window.cdprView = {
   setNode, setExaggeration, play, pause,
   // Drawn point k of cable i at the current node and exaggeration, world coordinates.
   cablePoint: (i, k) => tubes[i].points[k].toArray(),
+  // Colour drawn at point k of cable i (sRGB, 0…255), as the tube's vertices hold it.
+  cableColour: (i, k) => {
+    const o = 3 * (i * VC + k * R), c = tubeGeometry.attributes.color.array;
+    const { r, g, b } = new THREE.Color(c[o], c[o + 1], c[o + 2]).getRGB({}, THREE.SRGBColorSpace);
+    return [r, g, b].map((x) => Math.round(255 * x));
+  },
   // Point k of cable i at `node` and exaggeration s (the drawing formula, for checks).
   curvePoint: (node, i, k, s) => curvePoints(node, i, s, Array.from({ length: K }, () => new THREE.Vector3()))[k].toArray(),
+  // Platform origin at node j (a point of the drawn path), world coordinates.
+  pathPoint: (j) => Array.from(data.pose.subarray(6 * j, 6 * j + 3)),
   // World position of attachment i (through the platform's transform).
   attachmentWorld: (i) => { platform.updateMatrixWorld(); return platform.localToWorld(attachments[i].clone()).toArray(); },
   platformCentre: () => { platform.updateMatrixWorld(); return platform.localToWorld(platformMid.clone()).toArray(); },

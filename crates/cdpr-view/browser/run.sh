@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Browser test of `cdpr view` (issue #22), run by .ci/run: makes a pose page, a page from a
-# trajectory file and a 10,000-node page with the release binary, then opens them in
-# headless Debian Chromium through playwright-core (view.test.mjs). Installs what it needs:
-# the Debian package `chromium` (as root, or through sudo) and playwright-core (npm, into
-# this folder's node_modules). Writes the screenshot docs/img/view-tho8-circle.png.
+# trajectory file, a 10,000-node page and the experiment report with the release binary, then
+# opens them in headless Debian Chromium through playwright-core (view.test.mjs). Installs
+# what it needs: the Debian package `chromium` (as root, or through sudo) and playwright-core
+# (npm, into this folder's node_modules). Writes the screenshot docs/img/view-tho8-circle.png.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../../.." && pwd)"
@@ -27,7 +27,10 @@ trap 'rm -rf "$work"' EXIT
   --format jsonl --out "$work/circle.jsonl" 2>/dev/null
 "$cdpr" view tho8 --trajectory "$work/circle.jsonl" --out "$work/circle.html"
 "$cdpr" view tho8 --path circle --center 0,0,1 --radius 1 --nodes 10000 --out "$work/big.html"
+# The report of `cdpr experiment` embeds the large16 circle's view (what `all` writes for it).
+"$cdpr" experiment large16-circle --out "$work/experiment" >/dev/null
 
 VIEW_POSE="$work/pose.html" VIEW_TRAJ="$work/circle.html" VIEW_BIG="$work/big.html" \
+  VIEW_REPORT="$work/experiment/report.html" \
   VIEW_SHOT="$root/docs/img/view-tho8-circle.png" \
   node --test --test-reporter=spec "$here/view.test.mjs"

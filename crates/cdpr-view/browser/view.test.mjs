@@ -3,6 +3,7 @@
 //
 //   VIEW_POSE   a one-pose page           VIEW_TRAJ  a page from a trajectory file
 //   VIEW_BIG    a 10,000-node page        VIEW_SHOT  where to write the screenshot (PNG)
+//   VIEW_REPORT the report.html of `cdpr experiment large16-circle` (embeds a view)
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -156,7 +157,88 @@ test('pose page: drawn sag equals the library deflection, scaled by the exaggera
   await page.close();
 });
 
-test('trajectory page: time slider, play/pause, hover tooltip, screenshot', async () => {
+// The colour of the legend's bar at fraction r (0 = τ_min, 1 = τ_max), read from the bar's
+// CSS gradient as the browser computed it (sRGB stops, interpolated between them).
+async function legendColour(page, rs) {
+  return page.evaluate((rs) => {
+    const css = getComputedStyle(document.querySelector('#legend .bar')).backgroundImage;
+    const stops = [...css.matchAll(/rgb\((\d+), (\d+), (\d+)\) ([0-9.]+)%/g)]
+      .map((m) => ({ rgb: [Number(m[1]), Number(m[2]), Number(m[3])], at: Number(m[4]) / 100 }));
+    return rs.map((r) => {
+      let k = 1;
+      while (k < stops.length - 1 && stops[k].at < r) k++;
+      const a = stops[k - 1], b = stops[k], u = Math.min(1, Math.max(0, (r - a.at) / (b.at - a.at)));
+      return a.rgb.map((x, d) => x + u * (b.rgb[d] - x));
+    });
+  }, rs);
+}
+
+test('pose page: sag slider spans 1× to 1000×; tension colours relative to the bounds, as the legend reads', async () => {
+  const { page, errors } = await open(env('VIEW_POSE'));
+  const K = await page.evaluate(() => window.cdprView.meta.curve_points);
+  // Drawn deflection of each cable's middle point from its chord, at the current slider.
+  const drawn = () => page.evaluate(() => {
+    const v = window.cdprView, K = v.meta.curve_points;
+    return v.meta.cables.map((_, i) => {
+      const a = v.cablePoint(i, 0), b = v.cablePoint(i, K - 1), p = v.cablePoint(i, (K - 1) >> 1);
+      const c = b.map((x, d) => x - a[d]), q = p.map((x, d) => x - a[d]);
+      const t = q.reduce((s, x, d) => s + x * c[d], 0) / c.reduce((s, x) => s + x * x, 0);
+      return Math.hypot(...q.map((x, d) => x - t * c[d]));
+    });
+  });
+  const slide = async (key) => {
+    const f = await page.evaluate(() => window.cdprView.frames);
+    await page.focus('#exag');
+    await page.keyboard.press(key);
+    await page.waitForFunction((f) => window.cdprView.frames > f, f);
+    return { s: await page.evaluate(() => window.cdprView.exaggeration), label: await page.textContent('#exag-label'), d: await drawn() };
+  };
+  const lo = await slide('Home'), hi = await slide('End');
+  assert.equal(lo.s, 1);
+  assert.equal(lo.label, '×1');
+  assert.ok(Math.abs(hi.s - 1000) < 1e-9, `slider end ${hi.s}`);
+  assert.equal(hi.label, '×1000');
+  for (const [i, d1] of lo.d.entries()) {
+    assert.ok(d1 > 0, `cable ${i} drawn straight at ×1`);
+    assert.ok(Math.abs(hi.d[i] - 1000 * d1) <= 2e-3 * hi.d[i], `cable ${i}: ×1000 draws ${hi.d[i]}, ×1 ${d1}`);
+  }
+  // Colour at each end: the legend's colour at (τ − τ_min)/(τ_max − τ_min), with τ the
+  // tension the tooltip reports at that end (anchor: first point, platform: last point); the
+  // sRGB interpolation of the bar is within 1/255 of the ramp here, so 3/255 tells r apart
+  // to ~0.02 (the tensions span r = 0.08…0.14).
+  const ends = await page.evaluate((K) => {
+    const v = window.cdprView;
+    return v.meta.cables.map((c, i) => {
+      const text = v.cableText(0, i);
+      const at = (key) => Number(new RegExp(`${key}\\s+([0-9.]+) N`).exec(text)[1]);
+      return {
+        lo: c.tension_min_n, hi: c.tension_max_n, anchor: at('tension anchor'), platform: at('tension platform'),
+        anchorColour: v.cableColour(i, 0), platformColour: v.cableColour(i, K - 1),
+      };
+    });
+  }, K);
+  const rs = ends.flatMap((e) => [e.anchor, e.platform].map((t) => (t - e.lo) / (e.hi - e.lo)));
+  for (const r of rs) assert.ok(r >= -1e-6 && r <= 1 + 1e-6, `tension outside its bounds: r = ${r}`);
+  assert.ok(Math.max(...rs) - Math.min(...rs) > 0.05, `tensions too alike to test the colours: ${rs}`);
+  const want = await legendColour(page, rs);
+  ends.flatMap((e) => [e.anchorColour, e.platformColour]).forEach((got, k) => {
+    const diff = Math.max(...got.map((x, d) => Math.abs(x - want[k][d])));
+    assert.ok(diff <= 3, `cable ${k >> 1} ${k & 1 ? 'platform' : 'anchor'} end: colour ${got}, legend at r = ${rs[k].toFixed(3)}: ${want[k].map(Math.round)}`);
+  });
+  // The legend names what the colours mean, and is on the page.
+  const legend = await page.evaluate(() => {
+    const el = document.getElementById('legend'), r = el.getBoundingClientRect();
+    return { text: el.textContent, inside: r.width > 0 && r.right <= innerWidth && r.bottom <= innerHeight };
+  });
+  assert.ok(legend.inside, 'legend off the page');
+  for (const key of ['relative to its bounds', 'τmin', 'τmax', 'below τmin', 'above τmax']) {
+    assert.ok(legend.text.includes(key), `legend lacks ${key}: ${legend.text}`);
+  }
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('trajectory page: time slider, play/pause, path drawn, hover tooltip, screenshot', async () => {
   const { page, errors } = await open(env('VIEW_TRAJ'));
   const n = await page.evaluate(() => window.cdprView.meta.nodes);
   assert.ok(n > 10);
@@ -183,6 +265,15 @@ test('trajectory page: time slider, play/pause, hover tooltip, screenshot', asyn
   // length, sag and tensions.
   await page.evaluate(() => window.cdprView.setNode(0));
   await page.waitForTimeout(100);
+  // The path is drawn: the platform origin's positions at later nodes are not background.
+  await page.waitForFunction(() => window.cdprView.sharp, null, { timeout: 10_000 });
+  const path = await page.evaluate((n) => {
+    const v = window.cdprView;
+    return [0.25, 0.5, 0.75].map((u) => v.project(v.pathPoint(Math.round(u * (n - 1)))))
+      .filter(([x, y]) => document.elementFromPoint(x, y)?.tagName === 'CANVAS');
+  }, n);
+  assert.ok(path.length >= 2, `only ${path.length} path points on the canvas`);
+  (await pixels(await page.screenshot(), path)).forEach((c, k) => assert.ok(differs(c), `path not drawn at ${path[k]}: ${c}`));
   const mid = await page.evaluate(() => {
     const v = window.cdprView;
     return v.meta.cables.map((_, i) => v.project(v.cablePoint(i, (v.meta.curve_points - 1) >> 2)));
@@ -231,6 +322,46 @@ test('10,000-node trajectory plays at ≥ 30 frames/s', async () => {
     `page ready ${loadMs} ms after navigation; load average ${load}`);
   assert.ok(best.n1 !== best.n0, 'not playing');
   assert.ok(best.fps >= 30, `${best.fps.toFixed(1)} frames/s < 30`);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('report.html: the embedded large16 circle view draws, no console error', async () => {
+  const page = await browser.newPage();
+  const errors = [];
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(`console: ${m.text()}`); });
+  page.on('pageerror', (e) => errors.push(`exception: ${e.message}`));
+  page.on('request', (r) => {
+    const u = r.url();
+    if (!u.startsWith('file:') && !u.startsWith('blob:') && !u.startsWith('data:') && u !== 'about:srcdoc') errors.push(`network: ${u}`);
+  });
+  await page.goto(`file://${env('VIEW_REPORT')}`);
+  const iframe = page.locator('iframe[srcdoc]');
+  assert.equal(await iframe.count(), 1, 'one embedded view');
+  await iframe.scrollIntoViewIfNeeded();
+  const view = await (await iframe.elementHandle()).contentFrame();
+  await view.waitForFunction(() => window.cdprView && window.cdprView.ready, null, { timeout: 60_000 });
+  const meta = await view.evaluate(() => ({ robot: window.cdprView.meta.robot, nodes: window.cdprView.meta.nodes }));
+  assert.deepEqual(meta, { robot: 'large16', nodes: 126 });
+  // Platform and cable middles drawn inside the iframe (its own coordinates; 1 px border).
+  const pts = await view.evaluate(() => {
+    const v = window.cdprView, K = v.meta.curve_points;
+    const onCanvas = ([x, y]) => document.elementFromPoint(x, y)?.tagName === 'CANVAS';
+    return [v.project(v.platformCentre()), ...v.meta.cables.map((_, i) => v.project(v.cablePoint(i, (K - 1) >> 1)))]
+      .filter(onCanvas);
+  });
+  assert.ok(pts.length >= 9, `only ${pts.length} of the platform and 16 cable middles on the canvas`);
+  await view.waitForFunction(() => window.cdprView.sharp, null, { timeout: 10_000 });
+  const shot = await iframe.screenshot();
+  (await pixels(shot, pts.map(([x, y]) => [x + 1, y + 1]))).forEach((c, k) =>
+    assert.ok(differs(c), `${k === 0 ? 'platform' : 'a cable'} not drawn at ${pts[k]}: ${c}`));
+  // Its time slider steps the platform along the circle.
+  const c0 = await view.evaluate(() => window.cdprView.platformCentre());
+  await view.focus('#time');
+  for (let k = 0; k < 20; k++) await page.keyboard.press('ArrowRight');
+  assert.equal(await view.evaluate(() => window.cdprView.node), 20);
+  const c1 = await view.evaluate(() => window.cdprView.platformCentre());
+  assert.ok(Math.hypot(...c1.map((x, d) => x - c0[d])) > 1e-2, 'platform did not move');
   assert.deepEqual(errors, []);
   await page.close();
 });

@@ -51,6 +51,15 @@ fn all_scenarios_write_data_pictures_and_report() {
     }
     let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
     assert!(html.contains("<svg"), "pictures are embedded");
+    // The 3D view of the large16 circle (issue #22), embedded whole: the page, escaped, in
+    // one iframe's srcdoc (view_cli.rs checks the page's scene against the library).
+    let view = std::fs::read_to_string(dir.join("large16-circle-view.html")).unwrap();
+    assert_eq!(html.matches("<iframe").count(), 1, "one embedded view");
+    assert!(html.contains(&format!(
+        "srcdoc=\"{}\"></iframe>",
+        cdpr_view::page::escape(&view)
+    )));
+    assert!(view.contains("\"robot\":\"large16\""));
     let ws = std::fs::read_to_string(dir.join("workspace.csv")).unwrap();
     assert_eq!(
         ws.lines().count(),

@@ -409,3 +409,21 @@ fn the_page_is_one_offline_file_and_embeds_in_an_iframe() {
         .replace("&amp;", "&");
     assert_eq!(unescaped, html);
 }
+
+/// The view sits beside the experiments, above the library only (ARCHITECTURE.md, "Crates"):
+/// its one workspace dependency is `cdpr`, so any crate above the library (the CLI's report
+/// today, the experiments if the report moves there) can use it without a cycle.
+#[test]
+fn the_view_depends_on_the_library_only() {
+    let toml = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/Cargo.toml")).unwrap();
+    let deps = toml
+        .split("[dependencies]")
+        .nth(1)
+        .unwrap()
+        .split("\n[")
+        .next()
+        .unwrap();
+    let paths: Vec<&str> = deps.lines().filter(|l| l.contains("path =")).collect();
+    assert_eq!(paths.len(), 1, "{paths:?}");
+    assert!(paths[0].starts_with("cdpr = "), "{paths:?}");
+}

@@ -7,7 +7,7 @@
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdtempSync, rmSync } from 'node:fs';
+import { mkdtempSync, rmSync, statSync } from 'node:fs';
 import { loadavg, tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { chromium } from 'playwright-core';
@@ -299,6 +299,15 @@ test('trajectory page: time slider, play/pause, path drawn, hover tooltip, scree
 test('10,000-node trajectory plays at ≥ 30 frames/s', async () => {
   const { page, errors, loadMs } = await open(env('VIEW_BIG'));
   assert.equal(await page.evaluate(() => window.cdprView.meta.nodes), 10_000);
+  // Compact per-node data: the file holds the nodes as base64 f32/u8 arrays only (time, pose,
+  // cable ends, interior curve points as (t, δ), 7 numbers and a status per cable, a node
+  // status), besides a fixed ~0.7 MB (three.js, the page's code, the robot).
+  const { m, K } = await page.evaluate(() => ({ m: window.cdprView.meta.cables.length, K: window.cdprView.meta.curve_points }));
+  const packed = 4 * (1 + 6 + m * (3 + 2 * (K - 2) + 7)) + m + 1;
+  const bytes = statSync(env('VIEW_BIG')).size;
+  console.log(`# 10,000 nodes: ${(bytes / 1e6).toFixed(1)} MB page, ${(bytes / 1e4).toFixed(0)} bytes per node all told; ` +
+    `the node arrays ${packed} bytes per node, ${Math.ceil(packed * 4 / 3)} in base64`);
+  assert.ok(bytes <= 1e6 + 10_000 * Math.ceil(packed * 4 / 3) * 1.01, `${bytes} bytes for 10,000 nodes`);
   await page.selectOption('#speed', '10');
   await page.click('#play');
   await page.waitForTimeout(500);

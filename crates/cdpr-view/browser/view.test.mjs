@@ -36,17 +36,23 @@ after(async () => {
   rmSync(profile, { recursive: true, force: true });
 });
 
-// Opens `file`, waits for the first rendered frame; `errors` collects console errors,
-// uncaught exceptions and failed requests (there must be no network at all).
-async function open(file) {
+// A new page and the list that its console errors, uncaught exceptions and requests other than
+// local files, blobs, data and iframe srcdocs go to (there must be no network at all).
+async function watchedPage() {
   const page = await browser.newPage();
   const errors = [];
   page.on('console', (m) => { if (m.type() === 'error') errors.push(`console: ${m.text()}`); });
   page.on('pageerror', (e) => errors.push(`exception: ${e.message}`));
   page.on('request', (r) => {
     const u = r.url();
-    if (!u.startsWith('file:') && !u.startsWith('blob:') && !u.startsWith('data:')) errors.push(`network: ${u}`);
+    if (!/^(file|blob|data):/.test(u) && u !== 'about:srcdoc') errors.push(`network: ${u}`);
   });
+  return { page, errors };
+}
+
+// Opens `file`, waits for the first rendered frame.
+async function open(file) {
+  const { page, errors } = await watchedPage();
   const t0 = Date.now();
   await page.goto(`file://${file}`);
   await page.waitForFunction(() => window.cdprView && window.cdprView.ready, null, { timeout: 60_000 });
@@ -336,14 +342,7 @@ test('10,000-node trajectory plays at ≥ 30 frames/s', async () => {
 });
 
 test('report.html: the embedded large16 circle view draws, no console error', async () => {
-  const page = await browser.newPage();
-  const errors = [];
-  page.on('console', (m) => { if (m.type() === 'error') errors.push(`console: ${m.text()}`); });
-  page.on('pageerror', (e) => errors.push(`exception: ${e.message}`));
-  page.on('request', (r) => {
-    const u = r.url();
-    if (!u.startsWith('file:') && !u.startsWith('blob:') && !u.startsWith('data:') && u !== 'about:srcdoc') errors.push(`network: ${u}`);
-  });
+  const { page, errors } = await watchedPage();
   await page.goto(`file://${env('VIEW_REPORT')}`);
   const iframe = page.locator('iframe[srcdoc]');
   assert.equal(await iframe.count(), 1, 'one embedded view');

@@ -18,7 +18,7 @@ use std::sync::Arc;
 
 use cdpr::surrogate::SagPredictor;
 
-pub use circles::{circle_poses, CircleSpec};
+pub use circles::{circle_poses, CircleSpec, FIG4_21, FIG4_27, LARGE16};
 pub use data::{Column, Figure, HeatMap, Section, Series, Table};
 pub use workspace::{WorkspaceSpec, LARGE16_WORKSPACE, THO8_WORKSPACE};
 

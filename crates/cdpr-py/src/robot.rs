@@ -254,6 +254,36 @@ impl Robot {
         )
     }
 
+    /// Stiffness, natural frequencies and compliance at `(N, 6)` or `(6,)` poses (`cdpr
+    /// stiffness`, SPEC §7.5): the same as `cdpr.stiffness(robot, poses, …)`, in parallel
+    /// without the GIL.
+    #[pyo3(signature = (poses, tension = "qpa", tension_ref = None, cable = "elastic-catenary",
+                        coupling = "coupled", payload_kg = 0.0, wrench = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn stiffness(
+        &self,
+        py: Python<'_>,
+        poses: FloatsLike<'_>,
+        tension: &str,
+        tension_ref: Option<&Bound<'_, PyAny>>,
+        cable: &str,
+        coupling: &str,
+        payload_kg: f64,
+        wrench: Option<FloatsLike<'_>>,
+    ) -> PyResult<crate::stiffness::StiffnessResult> {
+        crate::stiffness::stiffness(
+            py,
+            self,
+            poses,
+            tension,
+            tension_ref,
+            cable,
+            coupling,
+            payload_kg,
+            wrench,
+        )
+    }
+
     /// Workspace grid (`cdpr workspace`): WCW or WFW over a position grid
     /// `((x0, x1, nx), (y0, y1, ny), (z0, z1, nz))` (m, endpoints included) at a fixed
     /// `orientation` (rad), or over an `orientation_grid` of (rx, ry, rz) ranges at a fixed

@@ -38,6 +38,10 @@ def test_shapes_statuses_and_compliance():
     assert np.isnan(r.stiffness_matrix[1]).all() and r.message[1]
     assert r.cable_model == "elastic-catenary" and r.coupling == "coupled"
     assert cdpr.stiffness(robot, poses[0]).compliance_displacement is None
+    method = robot.stiffness(poses, wrench=dw)
+    np.testing.assert_array_equal(method.stiffness_matrix, r.stiffness_matrix)
+    np.testing.assert_array_equal(method.compliance_displacement, r.compliance_displacement)
+    assert list(method.status) == list(r.status)
     planar = cdpr.stiffness(cdpr.Robot.load("planar4"), [0.1, 0, 1.1, 0, 0.05, 0], cable="elastic")
     assert planar.stiffness_matrix.shape == (1, 3, 3)
 

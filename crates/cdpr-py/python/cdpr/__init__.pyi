@@ -132,6 +132,18 @@ class Robot:
     ) -> SagResult:
         """``cdpr sag --robot R --cable-index i``: broadcast arrays of horizontal offset (m),
         height of the platform end above the anchor (m) and platform-end tension (N)."""
+    def stiffness(
+        self,
+        poses: _ArrayLike,
+        tension: str = "qpa",
+        tension_ref: Union[str, _ArrayLike, None] = None,
+        cable: str = "elastic-catenary",
+        coupling: str = "coupled",
+        payload_kg: float = 0.0,
+        wrench: Optional[_ArrayLike] = None,
+    ) -> StiffnessResult:
+        """``cdpr stiffness`` at ``(N, 6)`` or ``(6,)`` poses: the same as
+        :func:`stiffness` ``(self, poses, …)``."""
     def workspace(
         self,
         criterion: str = "wfw",

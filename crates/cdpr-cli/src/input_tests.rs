@@ -173,5 +173,5 @@ fn count_matches_the_rows_the_iterator_yields() {
     text.extend(b"\n0,0,1,0,0,0");
     let open = || CsvRows::from_reader(&text[..], "t.csv", &POSE, &[]).unwrap();
     assert_eq!(open().count(), 5);
-    assert_eq!(open().map(|r| r.values).count(), 5);
+    assert_eq!(open().fold(0, |n, _row| n + 1), 5);
 }

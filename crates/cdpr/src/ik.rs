@@ -11,7 +11,8 @@ use serde::Serialize;
 
 use crate::cable::{CableModel, CablePlane, CableSolution, CableSolver, CableStatus, TensionBatch};
 use crate::sag::{
-    cable_solvers, equilibrium_residual, CoupledSettings, CoupledSolver, CoupledStatus, Coupling,
+    cable_solvers, equilibrium_residual, CoupledProblem, CoupledSettings, CoupledSolver,
+    CoupledStatus, Coupling,
 };
 use crate::statics::{external_wrench, reduce_wrench, Load};
 use crate::surrogate::SagPredictor;
@@ -237,7 +238,7 @@ impl IkSolver {
         let settings_surrogate = settings.surrogate.clone();
         IkSolver {
             tension: TensionSolver::new(settings.tension.clone(), n, m),
-            coupled: CoupledSolver::new(robot, settings.coupled),
+            coupled: CoupledSolver::new(robot, settings.coupled).with_warm_start(settings.warm_start),
             settings,
             ik: StraightIk::new(robot),
             solution: TensionSolution::new(m),
@@ -345,21 +346,29 @@ impl IkSolver {
         }
         let coupled = self.settings.is_coupled();
         let mut residual = self.solution.residual_n;
-        if coupled && status == IkStatus::Ok {
-            let out = self.coupled.solve(
+        if coupled {
+            // Also when the straight problem is infeasible: sag may make the pose feasible
+            // (the coupled solve then starts from mid-range tensions).
+            let problem = CoupledProblem {
                 robot,
-                &self.ik,
-                &self.planes,
-                &self.solvers,
-                &w6,
-                &self.wrench,
-                (&self.tmin, &self.tmax),
+                ik: &self.ik,
+                planes: &self.planes,
+                solvers: &self.solvers,
+                wrench6: &w6,
+                wrench: &self.wrench,
+                tension_min_n: &self.tmin,
+                tension_max_n: &self.tmax,
+            };
+            let out = self.coupled.solve(
+                &problem,
                 &mut self.tension,
                 &mut self.solution,
                 &mut self.cables,
             );
             residual = out.residual_n;
-            if out.status != CoupledStatus::Converged {
+            if out.status == CoupledStatus::Converged {
+                (status, message) = (IkStatus::Ok, None);
+            } else if status == IkStatus::Ok {
                 status = IkStatus::Infeasible;
                 message = Some(format!(
                     "coupled sag IK: {} after {} iterations (residual {:.3e} N, tension method {})",

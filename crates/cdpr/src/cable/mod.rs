@@ -447,6 +447,30 @@ impl CableSolver {
         )
     }
 
+    /// The state a cold given-tension solve of a heavy cable starts from (see
+    /// [`CableSolver::solve_tension`]), for robot-level Newton methods that carry the cable
+    /// unknowns themselves.
+    pub(crate) fn cold_start_state(&self, x_m: f64, z_m: f64, tension_n: f64) -> CableState {
+        trda::cold_start_state(self, x_m, z_m, tension_n)
+    }
+
+    /// The solution at a known heavy-cable state `st` ending at `(x_m, z_m)`, given the
+    /// integrals `it` at `st` ([`elastic_catenary`]'s) and the scaled residual the caller
+    /// solved the end point to: every SPEC §1 quantity, status converged (invalid input if
+    /// not finite or the residual exceeds the tolerance, as for every solve).
+    pub(crate) fn solution_from(
+        &self,
+        st: CableState,
+        it: &elastic_catenary::Integrals,
+        (x_m, z_m): (f64, f64),
+        residual: f64,
+        iterations: usize,
+    ) -> CableSolution {
+        let status = CableStatus::Converged;
+        let sol = trda::heavy_solution_from(self, status, st, it, x_m, z_m, residual, iterations);
+        trda::finalize(self, sol)
+    }
+
     /// Fills `out` with points `(x, z)` of the cable curve in the cable plane, equally spaced
     /// in unstrained arc length from the anchor (`out[0] = (0, 0)`) to the platform end.
     pub fn sample_curve(&self, h_n: f64, v_n: f64, length_m: f64, out: &mut [Vector2<f64>]) {

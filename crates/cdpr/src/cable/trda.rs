@@ -184,7 +184,7 @@ fn heavy_solution(
 
 /// [`heavy_solution`] from the integrals at `st`.
 #[allow(clippy::too_many_arguments)]
-fn heavy_solution_from(
+pub(crate) fn heavy_solution_from(
     solver: &CableSolver,
     status: CableStatus,
     st: CableState,
@@ -407,6 +407,29 @@ fn converged(
     let (x, z) = (sys.x_m, sys.z_m);
     let status = CableStatus::Converged;
     heavy_solution_from(solver, status, st, &it, x, z, residual, iterations)
+}
+
+/// The physical starting state a cold given-tension solve begins from (heavy model, valid
+/// inputs): the closed form of a vertical cable, the parabolic guess for moderate sag, else
+/// the exact inextensible shape (the parabolic guess if that does not exist).
+pub(crate) fn cold_start_state(solver: &CableSolver, x: f64, z: f64, tau: f64) -> CableState {
+    let (w, c) = solver.model.effective(&solver.params);
+    if x == 0.0 {
+        if let Some(st) = vertical_tension(w, c, z, tau) {
+            return st;
+        }
+    }
+    let parabolic = parabolic_state(w, c, x, z, tau);
+    if moderate_sag(&TensionSystem::new(w, c, x, z, tau)) {
+        return parabolic;
+    }
+    catenary::given_tension(w, x, z, tau)
+        .map(|(h, v, l)| CableState {
+            h_n: h,
+            v_n: v,
+            length_m: l / (1.0 + c * (tau - 0.5 * w * z).max(0.0)),
+        })
+        .unwrap_or(parabolic)
 }
 
 /// Given tension: see [`CableSolver::solve_tension`].

@@ -5,20 +5,46 @@
 //! is a tension distribution with a tension-dependent structure matrix,
 //! `A_cat(τ) τ + w = 0`, column i = `[d_i ; (R b_i) × d_i]`.
 //!
-//! **Which redundancy resolution is computed.** The solution is the fixed point
-//! `τ* = T(τ*)`, where `T(τ)` is the chosen tension method (dsa: min Σ τ; qpa: min ½‖τ − τ_ref‖²;
-//! cf/icf: their formulas) applied to the frozen matrix `A_cat(τ)` within the tension bounds.
-//! So `τ*` is exactly what the method would pick if it knew the true cable directions at
-//! `τ*`. It is found by iterating `τ ← T(τ)` from the straight-cable solution, accelerated by
-//! Anderson mixing ([`super::anderson`]); it stops when both the equilibrium residual
-//! `‖A_cat(τ) τ + w‖` and the fixed-point change `‖T(τ) − τ‖∞` are below tolerance.
+//! **Which redundancy resolution is computed.** The fixed point `τ* = T(τ*)`, where `T(τ)` is
+//! the chosen tension method (dsa: min Σ τ; qpa: min ½‖τ − τ_ref‖²; cf/icf: their formulas)
+//! applied to the frozen matrix `A_cat(τ)` within the tension bounds: the tensions the method
+//! would pick if it knew the true cable directions at `τ*`. The bounds are those of the robot
+//! with one addition: a cable's upper bound limits the larger of its two end tensions (for a
+//! cable hanging from a high anchor, the anchor end, which carries the cable's weight; SPEC
+//! §1), its lower bound the platform-end tension.
+//!
+//! **How it is found.** The fixed point satisfies the optimality conditions of the frozen
+//! problem, which for a given active set (the cables at a bound; for dsa the basis) are
+//! smooth equations in the cables' unknowns `(H_i, V_i, L0_i)`: end points, equilibrium,
+//! bounds, and for qpa/cf/icf `τ_F = τ_ref,F + A_cat,Fᵀ λ`. Newton's method solves them with
+//! the analytic catenary Jacobians (`kkt.rs`), starting from the straight-cable
+//! solution's active set and the cables' physical initial guesses at its tensions: from a
+//! 1 % change of direction 3–5 steps reach 1e-12 N. At convergence the active set is
+//! checked with the method's own optimality test (qpa: bound multipliers; dsa: reduced
+//! costs; cf: the bounds; icf: its clamping, by running it); if it fails, the method on
+//! `A_cat` at the new point gives the next active set and Newton continues. When the frozen
+//! problem has no solution within the bounds at the current point (a start from straight
+//! tensions at `τ_min` whose sag is large, or a pose whose straight problem is infeasible:
+//! the solve then starts from mid-range tensions), a feasibility phase first finds tensions
+//! that balance the platform with the true catenaries — the method's problem on the
+//! linearised equilibrium `Σ_i ∂f_i/∂τ_i (τ_i − τ_i⁰) = −E(τ⁰)`, repeated — after which the
+//! frozen problem is feasible by construction. The solve stops when the equilibrium residual
+//! is below [`CoupledSettings::tolerance_n`], the active-set conditions below
+//! [`CoupledSettings::fixed_point_tolerance_n`] and each cable's end point within its
+//! solver's tolerance.
 
-use nalgebra::{DMatrix, DVector, Vector3, Vector6};
+use nalgebra::{DMatrix, Vector3, Vector6};
 
-use super::anderson::Anderson;
 use super::equilibrium_residual;
+mod fixed_point;
+mod kkt;
+
+use kkt::{equilibrium, optimal, Kind, Lane, Residuals, System, Vect, NMAX};
 use crate::cable::{CablePlane, CableSolution, CableSolver, CableState};
-use crate::tension::{TensionProblem, TensionSolution, TensionSolver, TensionStatus};
+use crate::tension::{
+    TensionMethod, TensionProblem, TensionReference, TensionSolution, TensionSolver,
+    TensionStatus, VarState,
+};
 use crate::{Robot, StraightIk};
 
 /// Settings of the coupled solve.
@@ -26,13 +52,16 @@ use crate::{Robot, StraightIk};
 pub struct CoupledSettings {
     /// Equilibrium residual target `‖A_cat(τ) τ + w‖`, N. Default `1e-9` (SPEC §3.4).
     pub tolerance_n: f64,
-    /// Fixed-point change target `‖T(τ) − τ‖∞`, N. Default `1e-9`.
+    /// Target for the active-set conditions (a bounded end tension minus its bound; for
+    /// qpa/cf/icf `τ_i − τ_ref,i − c_iᵀλ` of a free cable), N. Default `1e-9`.
     pub fixed_point_tolerance_n: f64,
-    /// Iteration cap (each iteration: m catenary solves and one tension solve). Default 100;
-    /// Anderson-accelerated poses take 3–15.
+    /// Cap on Newton steps (each: one evaluation of every cable and one small solve),
+    /// feasibility-phase steps included. Default 100; poses take 3–8.
     pub max_iterations: usize,
-    /// Anderson depth (0: plain iteration). Default 4.
-    pub anderson_depth: usize,
+    /// Cap on plain fixed-point steps `τ ← T(τ)` (each: a tension solve and a given-tension
+    /// solve per cable), taken only where Newton on the current active set fails or its
+    /// solution is not optimal. Default 400; most poses take none.
+    pub max_fixed_point_steps: usize,
 }
 
 impl Default for CoupledSettings {
@@ -41,7 +70,7 @@ impl Default for CoupledSettings {
             tolerance_n: 1e-9,
             fixed_point_tolerance_n: 1e-9,
             max_iterations: 100,
-            anderson_depth: 4,
+            max_fixed_point_steps: 400,
         }
     }
 }
@@ -51,11 +80,13 @@ impl Default for CoupledSettings {
 pub enum CoupledStatus {
     /// Fixed point found within tolerance.
     Converged,
-    /// The tension method has no solution within bounds (straight start or on the way).
+    /// The tension method has no solution within bounds (no tensions within the bounds
+    /// balance the platform with the catenaries' pulls, as far as the solve can tell).
     Infeasible,
-    /// A cable's catenary could not be solved for its tension.
+    /// A cable has no catenary on the way (e.g. a tension too small to hold it over its
+    /// span, or a folded vertical cable), or the Newton iteration could not proceed.
     CableFailure,
-    /// Iteration cap reached; the result is the last iterate.
+    /// Iteration or active-set-change cap reached; the result is the last iterate.
     MaxIterations,
 }
 
@@ -76,22 +107,67 @@ impl CoupledStatus {
 pub struct CoupledOutcome {
     /// Status.
     pub status: CoupledStatus,
-    /// Fixed-point iterations.
+    /// Newton iterations (feasibility phase included).
     pub iterations: usize,
     /// Final equilibrium residual `‖A_cat(τ) τ + w‖`, N.
     pub residual_n: f64,
-    /// The tension method's status on the last solve.
+    /// The tension method's status on its last solve (feasible if it was not needed).
     pub tension_status: TensionStatus,
+}
+
+/// One pose's coupled problem: the pose's straight kinematics and cable planes, the cables,
+/// the load and the bounds.
+#[derive(Debug, Clone, Copy)]
+pub struct CoupledProblem<'a> {
+    /// The robot.
+    pub robot: &'a Robot,
+    /// Straight kinematics at the pose (`R b_i`).
+    pub ik: &'a StraightIk,
+    /// Each cable's plane at the pose.
+    pub planes: &'a [CablePlane],
+    /// Each cable's model and parameters.
+    pub solvers: &'a [CableSolver],
+    /// The full external wrench `w` (six components, N and N·m).
+    pub wrench6: &'a Vector6<f64>,
+    /// `w` reduced to the motion pattern's rows.
+    pub wrench: &'a [f64],
+    /// Lower bounds (platform-end tension), N.
+    pub tension_min_n: &'a [f64],
+    /// Upper bounds (larger end tension), N.
+    pub tension_max_n: &'a [f64],
+}
+
+/// How a Newton run on one active set ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Run {
+    Converged,
+    Failed,
+    Cap,
 }
 
 /// Scratch of the coupled solve for one robot (reused across poses).
 #[derive(Debug, Clone)]
 pub struct CoupledSolver {
     settings: CoupledSettings,
+    warm_start: bool,
+    lanes: Vec<Lane>,
+    saved: Vec<CableState>,
+    origin: Vec<CableState>,
+    states: Vec<VarState>,
+    delta_tau: Vec<f64>,
+    pivots: Vec<f64>,
+    lambda: Vect,
+    reference: Vec<f64>,
+    upper: Vec<f64>,
+    start: Vec<f64>,
+    target: Vec<f64>,
+    rhs: Vec<f64>,
     structure: DMatrix<f64>,
     next: TensionSolution,
-    anderson: Anderson,
     forces: Vec<Vector3<f64>>,
+    /// The last converged pose's cables, active set and multipliers.
+    warm: Option<(Vec<CableState>, Vec<VarState>, Vect)>,
+    iterations: usize,
 }
 
 impl CoupledSolver {
@@ -100,112 +176,608 @@ impl CoupledSolver {
         let (n, m) = (robot.dof(), robot.cable_count());
         CoupledSolver {
             settings,
+            warm_start: false,
+            lanes: vec![Lane::default(); m],
+            saved: Vec::with_capacity(m),
+            origin: Vec::with_capacity(m),
+            states: vec![VarState::Basic; m],
+            delta_tau: vec![0.0; m],
+            pivots: vec![0.0; m],
+            lambda: [0.0; NMAX],
+            reference: vec![0.0; m],
+            upper: vec![0.0; m],
+            start: vec![0.0; m],
+            target: vec![0.0; m],
+            rhs: vec![0.0; n],
             structure: DMatrix::zeros(n, m),
             next: TensionSolution::new(m),
-            anderson: Anderson::new(settings.anderson_depth),
             forces: vec![Vector3::zeros(); m],
+            warm: None,
+            iterations: 0,
         }
     }
 
-    /// Solves the coupled problem at the pose of `ik` (already computed). `solution` holds the
-    /// starting tensions on entry (status feasible; normally the straight-cable tension
-    /// solution, or any tensions within the bounds, e.g. mid-range when the straight problem
-    /// is infeasible) and the coupled tensions on exit; `cables` receives each cable's
-    /// catenary at its final tension.
-    #[allow(clippy::too_many_arguments)]
+    /// Starts each solve from the previous converged pose's cables and active set (along a
+    /// trajectory: 1–2 Newton steps) instead of from the straight-cable solution. Off by
+    /// default, so that a pose's result does not depend on the poses solved before it.
+    pub fn with_warm_start(mut self, on: bool) -> CoupledSolver {
+        self.warm_start = on;
+        self
+    }
+
+    /// Forgets the previous pose (the next warm-started solve starts cold).
+    pub fn reset_warm_start(&mut self) {
+        self.warm = None;
+    }
+
+    /// Solves the coupled problem. `solution` holds the straight-cable tension solution of
+    /// the pose on entry (`tension` having just produced it: its active set is the start;
+    /// if it is infeasible the solve starts from mid-range tensions; singular or invalid
+    /// input gives [`CoupledStatus::Infeasible`]) and the coupled tensions on exit; `cables`
+    /// receives each cable's catenary at its final tension. On every exit all of `cables`
+    /// and the tensions are this pose's (the last iterate when not converged), never a
+    /// previous pose's.
     pub fn solve(
         &mut self,
-        robot: &Robot,
-        ik: &StraightIk,
-        planes: &[CablePlane],
-        solvers: &[CableSolver],
-        w6: &Vector6<f64>,
-        problem_wrench: &[f64],
-        bounds: (&[f64], &[f64]),
+        p: &CoupledProblem,
         tension: &mut TensionSolver,
         solution: &mut TensionSolution,
         cables: &mut [CableSolution],
     ) -> CoupledOutcome {
-        let m = robot.cable_count();
-        let rows = robot.motion.rows();
+        let m = p.robot.cable_count();
+        let n = p.robot.dof();
+        let rows = p.robot.motion.rows();
+        let (lo, hi) = (p.tension_min_n, p.tension_max_n);
+        self.iterations = 0;
         let mut outcome = CoupledOutcome {
             status: CoupledStatus::Infeasible,
             iterations: 0,
             residual_n: f64::NAN,
             tension_status: solution.status,
         };
-        if solution.status != TensionStatus::Feasible {
-            return outcome;
+        for k in 0..m {
+            self.lanes[k].set_geometry(&p.planes[k], &p.ik.rb[k], rows, &p.solvers[k]);
         }
-        self.anderson.reset();
-        let (tmin, tmax) = bounds;
-        let mut tau = DVector::from_column_slice(&solution.tensions_n);
-        let mut warm: Option<Vec<CableState>> = None;
-        for it in 0..self.settings.max_iterations {
-            outcome.iterations = it;
-            // Catenaries at the current tensions → A_cat(τ).
-            for i in 0..m {
-                let (x, z) = (planes[i].x_m, planes[i].z_m);
-                let sol = match &warm {
-                    Some(s) => solvers[i].solve_tension_warm(x, z, tau[i], &s[i]),
-                    None => solvers[i].solve_tension(x, z, tau[i]),
-                };
-                if !sol.status.is_converged() {
-                    outcome.status = CoupledStatus::CableFailure;
-                    return outcome;
-                }
-                let Some(d) = planes[i].pull_direction(sol.h_n, sol.v_n) else {
-                    outcome.status = CoupledStatus::CableFailure;
-                    return outcome;
-                };
-                self.forces[i] = planes[i].force_on_platform(sol.h_n, sol.v_n);
-                let mom = ik.rb[i].cross(&d);
-                let col = [d.x, d.y, d.z, mom.x, mom.y, mom.z];
-                for (r, &k) in rows.iter().enumerate() {
-                    self.structure[(r, i)] = col[k];
-                }
-                cables[i] = sol;
+        let settings = tension.settings().clone();
+        match (settings.method, &settings.reference) {
+            (TensionMethod::Qpa, TensionReference::Min) => self.reference.copy_from_slice(lo),
+            (TensionMethod::Qpa, TensionReference::Given(v)) if v.len() == m => {
+                self.reference.copy_from_slice(v)
             }
-            warm = Some(cables.iter().map(|c| c.state()).collect());
-            outcome.residual_n = equilibrium_residual(robot, &ik.rb, &self.forces, w6);
-            // T(τ): the tension method on the frozen A_cat(τ).
+            _ => {
+                for k in 0..m {
+                    self.reference[k] = 0.5 * (lo[k] + hi[k]);
+                }
+            }
+        }
+        let kind = match settings.method {
+            TensionMethod::Dsa => Kind::Vertex,
+            _ => Kind::MinNorm,
+        };
+        let mut wrench = [0.0; NMAX];
+        wrench[..n].copy_from_slice(&p.wrench[..n]);
+        let b_max = p.wrench.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
+        let r_max = self.reference.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
+        let bound_max = lo.iter().chain(hi).fold(0.0_f64, |a, x| a.max(x.abs()));
+        let scale = 1.0 + bound_max.max(b_max);
+        let tol_p = 1e-10 * if kind == Kind::MinNorm { scale.max(1.0 + r_max) } else { scale };
+
+        let straight_ok = solution.status == TensionStatus::Feasible;
+        if matches!(
+            solution.status,
+            TensionStatus::Singular | TensionStatus::InvalidInput
+        ) {
+            return self.fail(p, outcome, CoupledStatus::Infeasible, solution, cables);
+        }
+        if self.lanes.iter().all(|l| l.is_massless()) {
+            return self.massless(p, outcome, solution, cables);
+        }
+
+        // Start: the previous pose (warm), else the straight solution, else mid-range.
+        let mut phase_one = false;
+        let warm = self.warm.take().filter(|_| self.warm_start);
+        let from_warm = warm.is_some();
+        if let Some((states, active, lambda)) = &warm {
+            for (lane, s) in self.lanes.iter_mut().zip(states) {
+                lane.state = *s;
+            }
+            self.states.copy_from_slice(active);
+            self.lambda = *lambda;
+        } else {
+            self.cold_start(p, solution, tension, straight_ok);
+            phase_one = !straight_ok;
+        }
+        self.warm = warm;
+        if !self.evaluate_all() {
+            if !from_warm {
+                return self.fail(p, outcome, CoupledStatus::CableFailure, solution, cables);
+            }
+            self.cold_start(p, solution, tension, straight_ok);
+            phase_one = !straight_ok;
+            if !self.evaluate_all() {
+                return self.fail(p, outcome, CoupledStatus::CableFailure, solution, cables);
+            }
+        }
+        let mut retried_cold = !from_warm;
+        // Plain fixed-point steps taken, steps since the active set last changed, and how
+        // many stable steps Newton waits for after a failure.
+        let (mut plain, mut stable, mut wait) = (0, 0, 0);
+        let mut semismooth = true;
+        let mut newton_due = true;
+        loop {
+            if phase_one {
+                let status = self.feasibility_phase(p, tension, &wrench, scale);
+                outcome.tension_status = self.next.status;
+                if status != CoupledStatus::Converged {
+                    return self.fail(p, outcome, status, solution, cables);
+                }
+                if self.frozen_solve(p, tension) != TensionStatus::Feasible {
+                    outcome.tension_status = self.next.status;
+                    return self.fail(p, outcome, CoupledStatus::Infeasible, solution, cables);
+                }
+                self.states.copy_from_slice(tension.active_set());
+                self.lambda = [0.0; NMAX];
+                phase_one = false;
+                newton_due = true;
+            }
+            if newton_due {
+                newton_due = false;
+                match self.newton(kind, lo, hi, &wrench, n, scale) {
+                    Run::Cap => {
+                        return self.fail(p, outcome, CoupledStatus::MaxIterations, solution, cables)
+                    }
+                    Run::Failed if !retried_cold => {
+                        // The previous pose was a poor start: start again as a cold solve would.
+                        retried_cold = true;
+                        self.cold_start(p, solution, tension, straight_ok);
+                        phase_one = !straight_ok;
+                        newton_due = true;
+                        if !self.evaluate_all() {
+                            return self.fail(p, outcome, CoupledStatus::CableFailure, solution, cables);
+                        }
+                        continue;
+                    }
+                    // No solution of this active set's equations from here (the fixed point
+                    // has another one, or is too far): fixed-point steps until the method's
+                    // active set has settled.
+                    Run::Failed => wait = (2 * wait).max(2),
+                    Run::Converged => {
+                        let sys = System {
+                            kind,
+                            states: &self.states,
+                            lo,
+                            hi,
+                            reference: &self.reference,
+                            wrench: &wrench,
+                            n,
+                        };
+                        let ok = optimal(&sys, &self.lanes, &self.lambda, tol_p, 1e-11);
+                        match settings.method {
+                            TensionMethod::Dsa | TensionMethod::Qpa if ok => {
+                                return self.finish(p, outcome, kind, solution, cables)
+                            }
+                            TensionMethod::ClosedForm => {
+                                // cf has no active set: its fixed point is within the bounds or
+                                // there is none.
+                                let status = if ok {
+                                    return self.finish(p, outcome, kind, solution, cables);
+                                } else {
+                                    CoupledStatus::Infeasible
+                                };
+                                return self.fail(p, outcome, status, solution, cables);
+                            }
+                            // Not the fixed point: back to where Newton started, and the
+                            // fixed-point steps from there find the next active set (a
+                            // Newton solution on the wrong active set can lie where they
+                            // cycle). Newton waits for T's active set to settle.
+                            _ => {
+                                self.restore_origin();
+                                wait = if wait == 0 { 1 } else { 2 * wait };
+                            }
+                        }
+                    }
+                }
+            }
+            // A fixed-point step from T(τ): the method on the frozen problem here. The
+            // semismooth steps first; if they have not converged after a quarter of the
+            // budget (a local minimum of ‖τ − T(τ)‖, or a cycle between two active sets),
+            // the plain iteration from the cold start, as robust as the iteration itself.
+            if plain >= self.settings.max_fixed_point_steps {
+                return self.fail(p, outcome, CoupledStatus::MaxIterations, solution, cables);
+            }
+            if semismooth && plain >= self.settings.max_fixed_point_steps / 4 {
+                semismooth = false;
+                self.cold_start(p, solution, tension, straight_ok);
+                phase_one = !straight_ok;
+                (stable, wait) = (0, 3);
+                if !self.evaluate_all() {
+                    return self.fail(p, outcome, CoupledStatus::CableFailure, solution, cables);
+                }
+                if phase_one {
+                    continue;
+                }
+            }
+            plain += 1;
+            let status = self.frozen_solve(p, tension);
+            outcome.tension_status = status;
+            if status != TensionStatus::Feasible {
+                phase_one = true;
+                continue;
+            }
+            let same = tension.active_set() == self.states.as_slice();
+            if self.fixed_point_change() <= self.settings.fixed_point_tolerance_n
+                && self.balanced(&wrench, n)
+            {
+                // The plain iteration's own stopping rule: τ = T(τ), equilibrium holds.
+                self.states.copy_from_slice(tension.active_set());
+                return self.finish(p, outcome, kind, solution, cables);
+            }
+            self.states.copy_from_slice(tension.active_set());
+            if !self.fixed_point_step(p, tension, kind, semismooth) {
+                return self.fail(p, outcome, CoupledStatus::CableFailure, solution, cables);
+            }
+            stable = if same { stable + 1 } else { 0 };
+            if stable >= wait {
+                self.lambda = [0.0; NMAX];
+                newton_due = true;
+            }
+        }
+    }
+
+    /// Cold start: the straight solution's tensions and active set, or mid-range tensions.
+    fn cold_start(
+        &mut self,
+        p: &CoupledProblem,
+        solution: &TensionSolution,
+        tension: &TensionSolver,
+        straight_ok: bool,
+    ) {
+        let m = self.lanes.len();
+        if straight_ok {
+            self.start.copy_from_slice(&solution.tensions_n);
+            self.states.copy_from_slice(tension.active_set());
+        } else {
+            for k in 0..m {
+                self.start[k] = 0.5 * (p.tension_min_n[k] + p.tension_max_n[k]);
+            }
+            self.states.fill(VarState::Basic);
+        }
+        self.lambda = [0.0; NMAX];
+        for k in 0..m {
+            let lane = &mut self.lanes[k];
+            let tau = self.start[k].max(1e-9 * p.tension_max_n[k].max(1.0));
+            lane.state = p.solvers[k].cold_start_state(lane.end.0, lane.end.1, tau);
+        }
+    }
+
+    fn evaluate_all(&mut self) -> bool {
+        self.lanes.iter_mut().all(|l| l.evaluate())
+    }
+
+    /// Newton on the current active set from the evaluated lanes.
+    fn newton(&mut self, kind: Kind, lo: &[f64], hi: &[f64], w: &Vect, n: usize, f: f64) -> Run {
+        let cable_tol = 1e-13;
+        let sys = System {
+            kind,
+            states: &self.states,
+            lo,
+            hi,
+            reference: &self.reference,
+            wrench: w,
+            n,
+        };
+        // A failed run leaves the lanes where it started: its iterates may have wandered.
+        self.origin.clear();
+        self.origin.extend(self.lanes.iter().map(|l| l.state));
+        let mut res = sys.residuals(&self.lanes, &self.lambda);
+        // Steps that did not halve the merit in a row: Newton has lost its quadratic
+        // convergence (no solution of these equations nearby).
+        let mut slow = 0;
+        loop {
+            if converged(&res, &self.settings, cable_tol) {
+                return Run::Converged;
+            }
+            if self.iterations >= self.settings.max_iterations {
+                return Run::Cap;
+            }
+            let mut dl = [0.0; NMAX];
+            if !sys.step(
+                &self.lanes,
+                &self.lambda,
+                &mut self.delta_tau,
+                &mut dl,
+                &mut self.pivots,
+            ) {
+                self.restore_origin();
+                return Run::Failed;
+            }
+            self.iterations += 1;
+            let merit = res.merit(f);
+            self.saved.clear();
+            self.saved.extend(self.lanes.iter().map(|l| l.state));
+            let mut alpha = 1.0;
+            let mut accepted = None;
+            for _ in 0..12 {
+                for (k, lane) in self.lanes.iter_mut().enumerate() {
+                    lane.advance(&self.saved[k], alpha, self.delta_tau[k]);
+                }
+                if self.lanes.iter_mut().all(|l| l.evaluate()) {
+                    let mut lambda = self.lambda;
+                    for i in 0..NMAX {
+                        lambda[i] += alpha * dl[i];
+                    }
+                    let r = sys.residuals(&self.lanes, &lambda);
+                    if r.merit(f) < merit || converged(&r, &self.settings, cable_tol) {
+                        accepted = Some((r, lambda));
+                        break;
+                    }
+                }
+                alpha *= 0.5;
+            }
+            let Some((r, lambda)) = accepted else {
+                self.restore_origin();
+                return Run::Failed;
+            };
+            slow = if r.merit(f) > 0.5 * merit { slow + 1 } else { 0 };
+            res = r;
+            self.lambda = lambda;
+            if slow >= 4 {
+                self.restore_origin();
+                return Run::Failed;
+            }
+        }
+    }
+
+    /// The tensions and active set the method picks on the frozen problem at the lanes'
+    /// current catenaries (upper bounds tightened by each cable's anchor-end excess).
+    fn frozen_solve(&mut self, p: &CoupledProblem, tension: &mut TensionSolver) -> TensionStatus {
+        let n = p.robot.dof();
+        for (k, lane) in self.lanes.iter().enumerate() {
+            for i in 0..n {
+                self.structure[(i, k)] = lane.col[i];
+            }
+        }
+        self.set_upper(p);
+        let problem = TensionProblem {
+            structure: &self.structure,
+            wrench: p.wrench,
+            tension_min_n: p.tension_min_n,
+            tension_max_n: &self.upper,
+        };
+        let refs = (p.tension_min_n, p.tension_max_n);
+        tension.solve_with_reference(&problem, refs, &mut self.next);
+        self.next.status
+    }
+
+    /// Platform-end upper bounds that keep the larger end within `tension_max_n`.
+    fn set_upper(&mut self, p: &CoupledProblem) {
+        for (k, lane) in self.lanes.iter().enumerate() {
+            let excess = (lane.tau_a - lane.tau).max(0.0);
+            self.upper[k] = (p.tension_max_n[k] - excess).max(p.tension_min_n[k]);
+        }
+    }
+
+    /// Puts the lanes back where the last Newton run started.
+    fn restore_origin(&mut self) {
+        for (lane, s) in self.lanes.iter_mut().zip(&self.origin) {
+            lane.state = *s;
+            lane.evaluate();
+        }
+    }
+
+    /// Whether the lanes balance the platform and meet their end points (to the solve's
+    /// tolerances).
+    fn balanced(&self, w: &Vect, n: usize) -> bool {
+        let e = equilibrium(&self.lanes, w);
+        let eq = (0..n).map(|i| e[i] * e[i]).sum::<f64>().sqrt();
+        eq <= self.settings.tolerance_n && self.lanes.iter().all(|l| l.end_residual <= 1e-13)
+    }
+
+    /// `‖T(τ) − τ‖∞` of the last frozen solve.
+    fn fixed_point_change(&self) -> f64 {
+        self.lanes
+            .iter()
+            .zip(&self.next.tensions_n)
+            .fold(0.0, |a, (l, t)| a.max((l.tau - t).abs()))
+    }
+
+    /// Steps on the linearised equilibrium with the tension method's problem
+    /// (`Σ_k g̃_k τ'_k = Σ_k g̃_k τ_k − E − Σ_k G_k a_k`, within the bounds) until the lanes
+    /// balance the platform: [`CoupledStatus::Converged`] then, else why not.
+    fn feasibility_phase(
+        &mut self,
+        p: &CoupledProblem,
+        tension: &mut TensionSolver,
+        w: &Vect,
+        f: f64,
+    ) -> CoupledStatus {
+        let n = p.robot.dof();
+        let cable_tol = 1e-13;
+        let mut first = true;
+        loop {
+            let e = equilibrium(&self.lanes, w);
+            let eq = (0..n).map(|i| e[i] * e[i]).sum::<f64>().sqrt();
+            let end = self.lanes.iter().fold(0.0_f64, |a, l| a.max(l.end_residual));
+            // Done as soon as the frozen problem has a solution here (the caller's next
+            // step), at the latest once the lanes balance the platform.
+            let balanced = eq <= self.settings.tolerance_n && end <= cable_tol;
+            if balanced || (!first && self.frozen_solve(p, tension) == TensionStatus::Feasible) {
+                return CoupledStatus::Converged;
+            }
+            first = false;
+            if self.iterations >= self.settings.max_iterations {
+                return CoupledStatus::MaxIterations;
+            }
+            self.iterations += 1;
+            for i in 0..n {
+                self.rhs[i] = e[i];
+            }
+            for (k, lane) in self.lanes.iter().enumerate() {
+                for i in 0..n {
+                    self.structure[(i, k)] = lane.gt[i];
+                    self.rhs[i] += lane.ga[i] - lane.gt[i] * lane.tau;
+                }
+            }
+            self.set_upper(p);
             let problem = TensionProblem {
                 structure: &self.structure,
-                wrench: problem_wrench,
-                tension_min_n: tmin,
-                tension_max_n: tmax,
+                wrench: &self.rhs,
+                tension_min_n: p.tension_min_n,
+                tension_max_n: &self.upper,
             };
-            tension.solve(&problem, &mut self.next);
-            outcome.tension_status = self.next.status;
+            let refs = (p.tension_min_n, p.tension_max_n);
+            tension.solve_with_reference(&problem, refs, &mut self.next);
             if self.next.status != TensionStatus::Feasible {
-                outcome.status = CoupledStatus::Infeasible;
-                return outcome;
+                return CoupledStatus::Infeasible;
             }
-            let t_next = DVector::from_column_slice(&self.next.tensions_n);
-            let change = (&t_next - &tau).amax();
-            if outcome.residual_n <= self.settings.tolerance_n
-                && change <= self.settings.fixed_point_tolerance_n
-            {
-                outcome.status = CoupledStatus::Converged;
-                solution.status = TensionStatus::Feasible;
-                solution.tensions_n.copy_from_slice(tau.as_slice());
-                solution.residual_n = outcome.residual_n;
-                solution.objective = self.next.objective;
-                solution.iterations = it;
-                return outcome;
+            self.saved.clear();
+            self.saved.extend(self.lanes.iter().map(|l| l.state));
+            let merit = eq / f + end;
+            let mut alpha = 1.0;
+            let mut accepted = false;
+            for _ in 0..12 {
+                for (k, lane) in self.lanes.iter_mut().enumerate() {
+                    let d = self.next.tensions_n[k] - lane_tau(&self.saved[k]);
+                    lane.advance(&self.saved[k], alpha, d);
+                }
+                if self.lanes.iter_mut().all(|l| l.evaluate()) {
+                    let e = equilibrium(&self.lanes, w);
+                    let eq = (0..n).map(|i| e[i] * e[i]).sum::<f64>().sqrt();
+                    let end = self.lanes.iter().fold(0.0_f64, |a, l| a.max(l.end_residual));
+                    if eq / f + end < merit {
+                        accepted = true;
+                        break;
+                    }
+                }
+                alpha *= 0.5;
             }
-            let mut mixed = self.anderson.step(&tau, &t_next);
-            for i in 0..m {
-                // Stay inside the bounds (and positive) so every catenary exists.
-                let lo = tmin[i].max(1e-9 * tmax[i].max(1.0));
-                mixed[i] = mixed[i].clamp(lo, tmax[i]);
+            if !accepted {
+                for (lane, s) in self.lanes.iter_mut().zip(&self.saved) {
+                    lane.state = *s;
+                    lane.evaluate();
+                }
+                return CoupledStatus::CableFailure;
             }
-            tau = mixed;
         }
-        outcome.status = CoupledStatus::MaxIterations;
-        outcome.iterations = self.settings.max_iterations;
-        solution.tensions_n.copy_from_slice(tau.as_slice());
+    }
+
+    /// Converged: the reports, the tensions and the warm start.
+    fn finish(
+        &mut self,
+        p: &CoupledProblem,
+        mut outcome: CoupledOutcome,
+        kind: Kind,
+        solution: &mut TensionSolution,
+        cables: &mut [CableSolution],
+    ) -> CoupledOutcome {
+        for (k, lane) in self.lanes.iter().enumerate() {
+            let sol = p.solvers[k].solution_from(
+                lane.state,
+                &lane.it,
+                lane.end,
+                lane.end_residual,
+                self.iterations,
+            );
+            if !(sol.status.is_converged() && lane.state.h_n >= 0.0) {
+                return self.fail(p, outcome, CoupledStatus::CableFailure, solution, cables);
+            }
+            cables[k] = sol;
+            self.forces[k] = p.planes[k].force_on_platform(sol.h_n, sol.v_n);
+        }
+        outcome.status = CoupledStatus::Converged;
+        outcome.iterations = self.iterations;
+        outcome.residual_n = equilibrium_residual(p.robot, &p.ik.rb, &self.forces, p.wrench6);
+        outcome.tension_status = TensionStatus::Feasible;
+        for (t, lane) in solution.tensions_n.iter_mut().zip(&self.lanes) {
+            *t = lane.tau;
+        }
+        solution.status = TensionStatus::Feasible;
         solution.residual_n = outcome.residual_n;
+        solution.iterations = self.iterations;
+        solution.objective = match kind {
+            Kind::Vertex => solution.tensions_n.iter().sum(),
+            Kind::MinNorm => {
+                0.5 * solution
+                    .tensions_n
+                    .iter()
+                    .zip(&self.reference)
+                    .map(|(t, r)| (t - r) * (t - r))
+                    .sum::<f64>()
+            }
+        };
+        if self.warm_start {
+            let mut warm = self.warm.take().unwrap_or_default();
+            warm.0.clear();
+            warm.0.extend(self.lanes.iter().map(|l| l.state));
+            warm.1.clear();
+            warm.1.extend_from_slice(&self.states);
+            warm.2 = self.lambda;
+            self.warm = Some(warm);
+        }
         outcome
     }
+
+    /// Not converged: `solution` keeps the straight-cable tensions it came with and every
+    /// cable is solved (cold) at them — what the decoupled pipeline reports for the pose —
+    /// so that nothing of another pose, and nothing of the iteration's path, is reported.
+    /// The residual is that of the last iterate.
+    fn fail(
+        &mut self,
+        p: &CoupledProblem,
+        mut outcome: CoupledOutcome,
+        status: CoupledStatus,
+        solution: &mut TensionSolution,
+        cables: &mut [CableSolution],
+    ) -> CoupledOutcome {
+        self.warm = None;
+        outcome.status = status;
+        outcome.iterations = self.iterations;
+        let mut evaluated = true;
+        for (k, lane) in self.lanes.iter().enumerate() {
+            evaluated &= lane.tau.is_finite();
+            self.forces[k] = p.planes[k].force_on_platform(lane.state.h_n, lane.state.v_n);
+            cables[k] = p.solvers[k].solve_tension(lane.end.0, lane.end.1, solution.tensions_n[k]);
+        }
+        outcome.residual_n = if evaluated {
+            equilibrium_residual(p.robot, &p.ik.rb, &self.forces, p.wrench6)
+        } else {
+            f64::NAN
+        };
+        outcome
+    }
+
+    /// Massless cables pull along the chord whatever their tension: the coupled problem is
+    /// the straight one.
+    fn massless(
+        &mut self,
+        p: &CoupledProblem,
+        mut outcome: CoupledOutcome,
+        solution: &mut TensionSolution,
+        cables: &mut [CableSolution],
+    ) -> CoupledOutcome {
+        if solution.status != TensionStatus::Feasible {
+            return self.fail(p, outcome, CoupledStatus::Infeasible, solution, cables);
+        }
+        for (k, lane) in self.lanes.iter().enumerate() {
+            cables[k] = p.solvers[k].solve_tension(lane.end.0, lane.end.1, solution.tensions_n[k]);
+            if !cables[k].status.is_converged() {
+                return self.fail(p, outcome, CoupledStatus::CableFailure, solution, cables);
+            }
+            self.forces[k] = p.planes[k].force_on_platform(cables[k].h_n, cables[k].v_n);
+        }
+        outcome.status = CoupledStatus::Converged;
+        outcome.residual_n = equilibrium_residual(p.robot, &p.ik.rb, &self.forces, p.wrench6);
+        outcome.tension_status = TensionStatus::Feasible;
+        outcome
+    }
+}
+
+fn lane_tau(s: &CableState) -> f64 {
+    s.h_n.hypot(s.v_n)
+}
+
+fn converged(r: &Residuals, s: &CoupledSettings, cable_tol: f64) -> bool {
+    r.equilibrium_n <= s.tolerance_n
+        && r.condition_n <= s.fixed_point_tolerance_n
+        && r.end_point <= cable_tol
 }

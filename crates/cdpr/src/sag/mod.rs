@@ -2,11 +2,10 @@
 //! forces leaves, the coupled inverse kinematics (catenary shapes and platform equilibrium
 //! solved together), and the forward geometrico-static problem with sagging cables.
 
-pub mod anderson;
 mod coupled;
 mod forward;
 
-pub use coupled::{CoupledOutcome, CoupledSettings, CoupledSolver, CoupledStatus};
+pub use coupled::{CoupledOutcome, CoupledProblem, CoupledSettings, CoupledSolver, CoupledStatus};
 pub use forward::{sagging_fk, SagFkSettings, SagFkSolution};
 
 use nalgebra::{Vector3, Vector6};

@@ -53,6 +53,11 @@ impl ClosedForm {
         }
     }
 
+    /// Free (`Basic`) or clamped cables of the last solve.
+    pub(crate) fn states(&self) -> &[VarState] {
+        &self.state
+    }
+
     /// The tensions of the last solve.
     pub(crate) fn solution(&self) -> &[f64] {
         &self.tau

@@ -4,7 +4,7 @@
 
 use super::active_set_qp::ActiveSetQp;
 use super::closed_form::ClosedForm;
-use super::dual_simplex::DualSimplex;
+use super::dual_simplex::{DualSimplex, VarState};
 use super::linalg::{max_abs, NMAX};
 use super::{
     TensionMethod, TensionProblem, TensionReference, TensionSettings, TensionSolution,
@@ -111,13 +111,34 @@ impl TensionSolver {
     /// iterations (dsa: pivots; qpa: start-up clamps and LP pivots + working-set changes; cf: 1;
     /// icf: closed-form rounds).
     pub fn solve(&mut self, p: &TensionProblem, out: &mut TensionSolution) {
+        self.solve_with_reference(p, (p.tension_min_n, p.tension_max_n), out);
+    }
+
+    /// [`TensionSolver::solve`] with the reference tension (`τ_ref = τ_min` or `mid`, and the
+    /// `τ_mid` of cf/icf) taken from `reference_bounds` instead of the problem's bounds (same
+    /// lengths; a given `τ_ref` is unaffected). The sag-aware pipelines tighten a cable's upper
+    /// bound so that its anchor-end tension stays within `tension_max_n`; the objective keeps
+    /// the robot's bounds, so a pose whose solution never meets the tightened bound gets the
+    /// same tensions as without it.
+    pub fn solve_with_reference(
+        &mut self,
+        p: &TensionProblem,
+        reference_bounds: (&[f64], &[f64]),
+        out: &mut TensionSolution,
+    ) {
         let a = p.structure;
         let (n, m) = (a.nrows(), a.ncols());
         if out.tensions_n.len() != m {
             out.tensions_n.resize(m, 0.0);
         }
         out.iterations = 0;
-        if !self.valid(p) {
+        let (ref_lo, ref_hi) = reference_bounds;
+        let own = std::ptr::eq(ref_lo, p.tension_min_n) && std::ptr::eq(ref_hi, p.tension_max_n);
+        let ref_ok = own
+            || (ref_lo.len() == m
+                && ref_hi.len() == m
+                && ref_lo.iter().chain(ref_hi).all(|x| x.is_finite()));
+        if !self.valid(p) || !ref_ok {
             out.status = TensionStatus::InvalidInput;
             out.tensions_n.fill(0.0);
             out.objective = f64::NAN;
@@ -134,10 +155,10 @@ impl TensionSolver {
         let a = a.as_slice();
         let method = self.settings.method;
         match (method, &self.settings.reference) {
-            (TensionMethod::Qpa, TensionReference::Min) => self.reference.copy_from_slice(lo),
+            (TensionMethod::Qpa, TensionReference::Min) => self.reference.copy_from_slice(ref_lo),
             (TensionMethod::Qpa, TensionReference::Given(v)) => self.reference.copy_from_slice(v),
             _ => {
-                for (r, (l, h)) in self.reference.iter_mut().zip(lo.iter().zip(hi)) {
+                for (r, (l, h)) in self.reference.iter_mut().zip(ref_lo.iter().zip(ref_hi)) {
                     *r = 0.5 * (l + h);
                 }
             }
@@ -201,6 +222,23 @@ impl TensionSolver {
             res2 += s * s;
         }
         out.residual_n = res2.sqrt();
+    }
+
+    /// The reference tensions of the last solve: `τ_ref` for qpa, `τ_mid` for the others
+    /// (dsa's objective does not use it).
+    pub fn reference(&self) -> &[f64] {
+        &self.reference
+    }
+
+    /// Where each cable ended in the last solve: dsa: basic or nonbasic at a bound; qpa: free
+    /// or in the working set at a bound; icf: free or clamped; cf: all free. After a
+    /// non-feasible solve, the state the method stopped in.
+    pub fn active_set(&self) -> &[VarState] {
+        match self.settings.method {
+            TensionMethod::Dsa => self.dsa.states(),
+            TensionMethod::Qpa => self.qp.states(),
+            TensionMethod::ClosedForm | TensionMethod::ImprovedClosedForm => self.cf.states(),
+        }
     }
 
     /// Dimensions agree and every number is finite.

@@ -14,7 +14,8 @@
 //! infeasible wrench. The check is exact for a single wrench (no box).
 //!
 //! **Margin.** The tension distance to the bounds of the coupled solution,
-//! `min_v min_i min(τ*_i − τ_min,i, τ_max,i − τ*_i)` over the required wrenches `v`, N: how
+//! `min_v min_i min(τ*_i − τ_min,i, τ_max,i − max(τ*_i, τ*_a,i))` over the required wrenches
+//! `v` (`τ*_a,i` the anchor-end tension: the upper bound limits the larger end), N: how
 //! far the solution the method actually picks stays from the bounds. It is `≥ 0` inside the
 //! workspace and `−∞` outside (no solution, no distance). Note that it depends on the method:
 //! a dual-simplex (DSA) solution is a vertex with `m − n` cables at a bound, so its margin is
@@ -22,41 +23,26 @@
 //! `τ_min`. Use the straight-cable tension distance ([`super::WfwMargin::TensionDistance`])
 //! for a method-independent margin.
 //!
-//! **Start.** Each coupled solve starts from the method's straight-cable solution; when the
-//! straight problem is infeasible (a pose that sag might still make feasible), or the solve
-//! from there fails, it starts (again) from mid-range tensions `(τ_min + τ_max)/2`. This
-//! matters for DSA: on large16 near the ceiling (z = 7 m) its straight solution leaves many
-//! long cables at `τ_min`, whose sag makes the first frozen problem `A_cat(τ) τ + w = 0`
-//! infeasible although the coupled fixed point exists. A rank-deficient straight `A` is
-//! infeasible. The warm start of the tension method is reset for every wrench, so a grid's
-//! result does not depend on the order or the thread its points run on.
+//! **Start.** Each coupled solve starts from the method's straight-cable solution, or, when
+//! the straight problem is infeasible (a pose that sag might still make feasible), from
+//! mid-range tensions (see [`CoupledSolver`]: a feasibility phase on the linearised coupled
+//! equilibrium finds balancing tensions first, so a pose whose straight solution leaves long
+//! cables at `τ_min`, whose sag makes the first frozen problem infeasible, is still solved).
+//! A rank-deficient straight `A` is infeasible. The warm start of the tension method is
+//! reset for every wrench, so a grid's result does not depend on the order or the thread
+//! its points run on.
 //!
-//! **DSA vs QPA.** Feasibility is per method (the fixed point of *that* method must exist and
-//! be reached), so the two can differ even though both are exact on a frozen matrix: DSA's
-//! vertex solution drops cables to `τ_min`, where their sag is largest, and on some poses the
-//! frozen problem at those tensions has no solution from either start — e.g. large16 at
-//! (1.72…1.94, 0, 7) m and tho8 at (1.62, 0, 0.6) m are feasible for QPA and straight cables
-//! but not for DSA with sagging cables.
-//!
-//! **Non-convergence.** The Anderson-accelerated fixed point sometimes stalls on poses that
-//! are well inside the workspace (on large16 at z = 4 m, QPA, e.g. (−2.5, 6.25) m: 100
-//! iterations leave a residual of 5.5e-3 N). A solve that hits its cap is therefore retried
-//! with the plain iteration `τ ← T(τ)` (no mixing, linear convergence) and
-//! [`FALLBACK_ITERATION_FACTOR`] × the cap; a pose that still does not converge counts as
-//! infeasible.
+//! **DSA vs QPA.** Feasibility is per method (the fixed point of *that* method must exist
+//! within the bounds), so the two can differ even though both are exact on a frozen matrix:
+//! DSA's vertex solution drops cables to `τ_min`, where their sag is largest.
 
 use nalgebra::Vector6;
 
 use super::PointResult;
 use crate::cable::{CableModel, CablePlane, CableSolution, CableSolver};
-use crate::sag::{cable_solvers, CoupledSettings, CoupledSolver, CoupledStatus};
-use crate::tension::{
-    TensionProblem, TensionSettings, TensionSolution, TensionSolver, TensionStatus,
-};
+use crate::sag::{cable_solvers, CoupledProblem, CoupledSettings, CoupledSolver, CoupledStatus};
+use crate::tension::{TensionProblem, TensionSettings, TensionSolution, TensionSolver};
 use crate::{Robot, StraightIk};
-
-/// The plain-iteration retry gets this many times [`CoupledSettings::max_iterations`].
-pub const FALLBACK_ITERATION_FACTOR: usize = 4;
 
 /// The sagging-cable model a workspace is computed with.
 #[derive(Debug, Clone, PartialEq)]
@@ -68,8 +54,8 @@ pub struct SaggingCables {
     /// Tension method and reference that resolve the redundancy. Default: QPA with
     /// `τ_ref = τ_min`.
     pub tension: TensionSettings,
-    /// Tolerances and iteration cap of the coupled fixed point. Default:
-    /// [`CoupledSettings::default`] (residual `1e-9` N, 100 iterations).
+    /// Tolerances and iteration caps of the coupled solve. Default:
+    /// [`CoupledSettings::default`] (residual `1e-9` N, 100 Newton steps).
     pub coupled: CoupledSettings,
 }
 
@@ -91,9 +77,6 @@ pub(super) struct SagState {
     tension: TensionSolver,
     solution: TensionSolution,
     coupled: CoupledSolver,
-    /// Plain iteration with a larger cap, for solves the accelerated one leaves unconverged.
-    fallback: CoupledSolver,
-    start: Vec<f64>,
     wrench: Vec<f64>,
 }
 
@@ -109,15 +92,6 @@ impl SagState {
             tension: TensionSolver::new(s.tension.clone(), n, m),
             solution: TensionSolution::new(m),
             coupled: CoupledSolver::new(robot, s.coupled),
-            fallback: CoupledSolver::new(
-                robot,
-                CoupledSettings {
-                    anderson_depth: 0,
-                    max_iterations: FALLBACK_ITERATION_FACTOR * s.coupled.max_iterations,
-                    ..s.coupled
-                },
-            ),
-            start: vec![0.0; m],
             wrench: vec![0.0; n],
         }
     }
@@ -196,63 +170,29 @@ impl SagState {
             tension_max_n: tmax,
         };
         self.tension.solve(&problem, &mut self.solution);
-        let straight_start = match self.solution.status {
-            TensionStatus::Feasible => true,
-            TensionStatus::Infeasible | TensionStatus::MaxIterations => false,
-            TensionStatus::Singular | TensionStatus::InvalidInput => return None,
+        let problem = CoupledProblem {
+            robot,
+            ik,
+            planes: &self.planes,
+            solvers: &self.solvers,
+            wrench6: w6,
+            wrench: &self.wrench,
+            tension_min_n: tmin,
+            tension_max_n: tmax,
         };
-        let mut out = None;
-        for from_straight in [true, false] {
-            if from_straight {
-                if !straight_start {
-                    continue;
-                }
-                self.start.copy_from_slice(&self.solution.tensions_n);
-            } else {
-                for ((t, lo), hi) in self.start.iter_mut().zip(tmin).zip(tmax) {
-                    *t = 0.5 * (lo + hi);
-                }
-            }
-            for plain in [false, true] {
-                self.solution.tensions_n.copy_from_slice(&self.start);
-                self.solution.status = TensionStatus::Feasible;
-                self.tension.reset_warm_start();
-                let solver = if plain {
-                    &mut self.fallback
-                } else {
-                    &mut self.coupled
-                };
-                let o = solver.solve(
-                    robot,
-                    ik,
-                    &self.planes,
-                    &self.solvers,
-                    w6,
-                    &self.wrench,
-                    (tmin, tmax),
-                    &mut self.tension,
-                    &mut self.solution,
-                    &mut self.cables,
-                );
-                out = Some(o.status);
-                if o.status != CoupledStatus::MaxIterations {
-                    break;
-                }
-            }
-            if out == Some(CoupledStatus::Converged) {
-                break;
-            }
-        }
-        if out != Some(CoupledStatus::Converged) {
+        let out = self.coupled.solve(
+            &problem,
+            &mut self.tension,
+            &mut self.solution,
+            &mut self.cables,
+        );
+        if out.status != CoupledStatus::Converged {
             return None;
         }
-        let slack = self
-            .solution
-            .tensions_n
-            .iter()
-            .zip(tmin)
-            .zip(tmax)
-            .map(|((t, lo), hi)| (t - lo).min(hi - t))
+        // The upper bound limits the larger end (the anchor end of a hanging cable).
+        let slack = (self.solution.tensions_n.iter().zip(&self.cables))
+            .zip(tmin.iter().zip(tmax))
+            .map(|((t, c), (lo, hi))| (t - lo).min(hi - t.max(c.tension_anchor_n)))
             .fold(f64::INFINITY, f64::min);
         Some(slack)
     }

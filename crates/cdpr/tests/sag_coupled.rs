@@ -6,9 +6,10 @@
 //! bounds, `T(τ*) = τ*`), on the built-ins and on random robots.
 
 use cdpr::cable::{CableModel, CablePlane, CableSolver, CableStatus};
-use cdpr::ik::{IkReport, IkSettings, IkSolver, IkStatus};
+use cdpr::pipeline::{IkReport, IkStatus, Pipeline as IkSolver, PipelineSettings as IkSettings};
 use cdpr::model::builtin;
-use cdpr::sag::{cable_solvers, CoupledSettings, Coupling};
+use cdpr::cable::cable_solvers;
+use cdpr::sag::{CoupledSettings, Coupling};
 use cdpr::statics::{external_wrench, reduce_wrench, Load};
 use cdpr::tension::{
     TensionMethod, TensionProblem, TensionReference, TensionSettings, TensionSolution,
@@ -50,8 +51,8 @@ struct PoseData {
 fn pose_data(robot: &Robot, model: CableModel, pose: &Pose) -> Option<PoseData> {
     let mut ik = StraightIk::new(robot);
     ik.compute(robot, pose).ok()?;
-    let planes = (robot.cables.iter().enumerate())
-        .map(|(i, c)| CablePlane::new(&c.anchor_m, &ik.platform_point_m[i], &robot.gravity_m_s2))
+    let planes = (robot.cables().iter().enumerate())
+        .map(|(i, c)| CablePlane::new(&c.anchor_m, &ik.platform_point_m[i], &robot.gravity_m_s2()))
         .collect::<Option<Vec<_>>>()?;
     let w6 = external_wrench(robot, &ik.rotation, &Load::default());
     let mut wrench = vec![0.0; robot.dof()];
@@ -66,7 +67,7 @@ fn pose_data(robot: &Robot, model: CableModel, pose: &Pose) -> Option<PoseData> 
 
 /// `A_cat(τ)` from cold TRDA solves at `τ`, and each cable's anchor-end excess `τ_a − τ`.
 fn frozen(robot: &Robot, d: &PoseData, tau: &[f64]) -> Option<(DMatrix<f64>, Vec<f64>)> {
-    let rows = robot.motion.rows();
+    let rows = robot.motion().rows();
     let m = robot.cable_count();
     let mut a = DMatrix::zeros(rows.len(), m);
     let mut excess = vec![0.0; m];
@@ -197,7 +198,7 @@ fn compare(robot: &Robot, poses: &[Pose]) -> (usize, usize, f64, f64) {
                     r.status,
                     IkStatus::Ok,
                     "{} {:?} {model:?} at {pose:?}: the fixed point exists, {:?}",
-                    robot.name,
+                    robot.name(),
                     t.method,
                     r.message
                 );
@@ -211,7 +212,7 @@ fn compare(robot: &Robot, poses: &[Pose]) -> (usize, usize, f64, f64) {
                     // it for Newton's). Counted; rare (asserted by the callers).
                     println!(
                         "{} {:?} {model:?} at {:?}: another fixed point (|Δτ| {worst:.3} N)",
-                        robot.name,
+                        robot.name(),
                         t.method,
                         pose.to_array(),
                     );
@@ -245,7 +246,7 @@ fn pattern_poses(robot: &Robot, rng: &mut Rng, n: usize) -> Vec<Pose> {
         ..IkSettings::default()
     };
     let mut ik = IkSolver::new(robot, straight);
-    let rows = robot.motion.rows();
+    let rows = robot.motion().rows();
     let mut out = Vec::new();
     for _ in 0..40 * n {
         let mut q = random_pose(robot, rng).to_array();
@@ -320,7 +321,7 @@ fn newton_matches_the_fixed_point_on_random_robots() {
 fn reachable(robot: &Robot, d: &PoseData) -> Option<Vec<f64>> {
     use microlp::{ComparisonOp, OptimizationDirection, Problem};
     let (lo, hi) = (robot.tension_min_n(), robot.tension_max_n());
-    let rows = robot.motion.rows();
+    let rows = robot.motion().rows();
     let m = robot.cable_count();
     let pull = |k: usize, tau: f64| -> Option<(Vector3<f64>, f64)> {
         let p = &d.planes[k];

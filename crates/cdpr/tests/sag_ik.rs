@@ -3,9 +3,9 @@
 //! (≤ 1e-9 m); everything tends to the straight cable as the cable weight → 0.
 
 use cdpr::cable::CableModel;
-use cdpr::ik::{IkReport, IkSettings, IkSolver, IkStatus};
 use cdpr::kinematics::FkStatus;
 use cdpr::model::builtin;
+use cdpr::pipeline::{IkReport, IkStatus, Pipeline, PipelineSettings};
 use cdpr::sag::{sagging_fk, CoupledSettings, Coupling, SagFkSettings};
 use cdpr::statics::Load;
 use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
@@ -17,8 +17,8 @@ fn settings(
     reference: TensionReference,
     cable: CableModel,
     coupling: Coupling,
-) -> IkSettings {
-    IkSettings {
+) -> PipelineSettings {
+    PipelineSettings {
         tension: TensionSettings { method, reference },
         cable,
         coupling,
@@ -29,13 +29,13 @@ fn settings(
     }
 }
 
-fn solve(robot: &Robot, s: IkSettings, pose: [f64; 6]) -> IkReport {
-    IkSolver::new(robot, s).solve(robot, &pose)
+fn solve(robot: &Robot, s: PipelineSettings, pose: [f64; 6]) -> IkReport {
+    Pipeline::new(robot, s).solve(robot, &pose)
 }
 
 /// A pose in the central region of each spatial built-in, from unit samples.
 fn pose_in(robot: &Robot, s: [f64; 6]) -> [f64; 6] {
-    let (half, z0, z1, ang) = match robot.name.as_str() {
+    let (half, z0, z1, ang) = match robot.name() {
         "tho8" => (1.2, 0.6, 1.6, 0.06),
         "large16" => (4.0, 1.0, 4.0, 0.05),
         _ => unreachable!(),
@@ -114,8 +114,8 @@ proptest! {
         prop_assume!(r.status == IkStatus::Ok);
         prop_assert!(r.equilibrium_residual <= 1e-9, "residual {}", r.equilibrium_residual);
         for c in &r.cables {
-            prop_assert!(c.tension_n >= robot.cables[c.index].props.tension_min_n - 1e-9);
-            prop_assert!(c.tension_n <= robot.cables[c.index].props.tension_max_n + 1e-9);
+            prop_assert!(c.tension_n >= robot.cables()[c.index].props.tension_min_n - 1e-9);
+            prop_assert!(c.tension_n <= robot.cables()[c.index].props.tension_max_n + 1e-9);
         }
         let lengths: Vec<f64> = r.cables.iter().map(|c| c.length_m).collect();
         let fk = sagging_fk(&robot, model, &lengths, &Load::default(), None, &SagFkSettings::default()).unwrap();

@@ -48,6 +48,10 @@ pub struct DoglegSettings {
     pub max_evaluations: usize,
     /// Initial trust radius factor (MINPACK `factor`, range 0.1–100). Default 100.
     pub factor: f64,
+    /// Plain Newton steps tried before the trust-region solve when a caller starts from a
+    /// physical guess (the cable solves: from the parabolic or exact-catenary guess 2–4
+    /// steps reach `ftol`). Default 8.
+    pub newton_steps: usize,
 }
 
 impl Default for DoglegSettings {
@@ -57,32 +61,22 @@ impl Default for DoglegSettings {
             xtol: 1e-15,
             max_evaluations: 100,
             factor: 100.0,
+            newton_steps: 8,
         }
     }
 }
 
-/// Outcome of [`solve`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum DoglegStatus {
-    /// `‖F‖∞ ≤ ftol`.
-    Converged,
-    /// The evaluation budget ran out.
-    MaxIterations,
-    /// The iteration stalled (see the module docs): typically no root nearby.
-    NotProgressing,
-    /// The system cannot be evaluated at the starting point.
-    EvaluationFailed,
-}
-
-impl DoglegStatus {
-    /// `converged`, `max_iterations`, `not_progressing`, `evaluation_failed`.
-    pub fn name(self) -> &'static str {
-        match self {
-            DoglegStatus::Converged => "converged",
-            DoglegStatus::MaxIterations => "max_iterations",
-            DoglegStatus::NotProgressing => "not_progressing",
-            DoglegStatus::EvaluationFailed => "evaluation_failed",
-        }
+crate::named_enum! {
+    /// Outcome of [`solve`].
+    pub enum DoglegStatus: "dogleg status", success = Converged {
+        /// `‖F‖∞ ≤ ftol`.
+        Converged = "converged",
+        /// The evaluation budget ran out.
+        MaxIterations = "max_iterations",
+        /// The iteration stalled (see the module docs): typically no root nearby.
+        NotProgressing = "not_progressing",
+        /// The system cannot be evaluated at the starting point.
+        EvaluationFailed = "evaluation_failed",
     }
 }
 

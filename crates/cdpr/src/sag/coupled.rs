@@ -75,30 +75,19 @@ impl Default for CoupledSettings {
     }
 }
 
-/// Outcome of a coupled solve.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum CoupledStatus {
-    /// Fixed point found within tolerance.
-    Converged,
-    /// The tension method has no solution within bounds (no tensions within the bounds
-    /// balance the platform with the catenaries' pulls, as far as the solve can tell).
-    Infeasible,
-    /// A cable has no catenary on the way (e.g. a tension too small to hold it over its
-    /// span, or a folded vertical cable), or the Newton iteration could not proceed.
-    CableFailure,
-    /// Iteration or active-set-change cap reached; the result is the last iterate.
-    MaxIterations,
-}
-
-impl CoupledStatus {
-    /// `converged`, `infeasible`, `cable_failure`, `max_iterations`.
-    pub fn name(self) -> &'static str {
-        match self {
-            CoupledStatus::Converged => "converged",
-            CoupledStatus::Infeasible => "infeasible",
-            CoupledStatus::CableFailure => "cable_failure",
-            CoupledStatus::MaxIterations => "max_iterations",
-        }
+crate::named_enum! {
+    /// Outcome of a coupled solve.
+    pub enum CoupledStatus: "coupled status", success = Converged {
+        /// Fixed point found within tolerance.
+        Converged = "converged",
+        /// The tension method has no solution within bounds (no tensions within the bounds
+        /// balance the platform with the catenaries' pulls, as far as the solve can tell).
+        Infeasible = "infeasible",
+        /// A cable has no catenary on the way (e.g. a tension too small to hold it over its
+        /// span, or a folded vertical cable), or the Newton iteration could not proceed.
+        CableFailure = "cable_failure",
+        /// Iteration cap reached; the result is the last iterate.
+        MaxIterations = "max_iterations",
     }
 }
 
@@ -127,8 +116,8 @@ pub struct CoupledProblem<'a> {
     pub planes: &'a [CablePlane],
     /// Each cable's model and parameters.
     pub solvers: &'a [CableSolver],
-    /// The full external wrench `w` (six components, N and N·m).
-    pub wrench6: &'a Vector6<f64>,
+    /// The full six-component external wrench `w`.
+    pub w6: &'a Vector6<f64>,
     /// `w` reduced to the motion pattern's rows.
     pub wrench: &'a [f64],
     /// Lower bounds (platform-end tension), N.
@@ -226,7 +215,7 @@ impl CoupledSolver {
     ) -> CoupledOutcome {
         let m = p.robot.cable_count();
         let n = p.robot.dof();
-        let rows = p.robot.motion.rows();
+        let rows = p.robot.motion().rows();
         let (lo, hi) = (p.tension_min_n, p.tension_max_n);
         self.iterations = 0;
         let mut outcome = CoupledOutcome {
@@ -686,7 +675,7 @@ impl CoupledSolver {
         }
         outcome.status = CoupledStatus::Converged;
         outcome.iterations = self.iterations;
-        outcome.residual_n = equilibrium_residual(p.robot, &p.ik.rb, &self.forces, p.wrench6);
+        outcome.residual_n = equilibrium_residual(p.robot, &p.ik.rb, &self.forces, p.w6);
         outcome.tension_status = TensionStatus::Feasible;
         for (t, lane) in solution.tensions_n.iter_mut().zip(&self.lanes) {
             *t = lane.tau;
@@ -739,7 +728,7 @@ impl CoupledSolver {
             cables[k] = p.solvers[k].solve_tension(lane.end.0, lane.end.1, solution.tensions_n[k]);
         }
         outcome.residual_n = if evaluated {
-            equilibrium_residual(p.robot, &p.ik.rb, &self.forces, p.wrench6)
+            equilibrium_residual(p.robot, &p.ik.rb, &self.forces, p.w6)
         } else {
             f64::NAN
         };
@@ -766,7 +755,7 @@ impl CoupledSolver {
             self.forces[k] = p.planes[k].force_on_platform(cables[k].h_n, cables[k].v_n);
         }
         outcome.status = CoupledStatus::Converged;
-        outcome.residual_n = equilibrium_residual(p.robot, &p.ik.rb, &self.forces, p.wrench6);
+        outcome.residual_n = equilibrium_residual(p.robot, &p.ik.rb, &self.forces, p.w6);
         outcome.tension_status = TensionStatus::Feasible;
         outcome
     }

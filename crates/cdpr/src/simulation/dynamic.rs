@@ -3,15 +3,16 @@
 use nalgebra::{Vector3, Vector6};
 
 use super::{
-    empty_report, pose_error, CommandModel, NodeStatus, SimulationNode, SimulationReport,
+    empty_report, pose_error, Command, NodeStatus, SimulationNode, SimulationReport,
     SimulationSettings,
 };
+use crate::cable::cable_solvers;
 use crate::cable::{CableModel, CablePlane, CableSolver, CableState, CableStatus};
 use crate::control::{WinchReference, WinchState};
 use crate::dynamics::{PlatformState, RigidBody};
-use crate::ik::IkStatus;
 use crate::kinematics::FkStatus;
-use crate::sag::{cable_solvers, sagging_fk};
+use crate::pipeline::{IkStatus, Pipeline};
+use crate::sag::sagging_fk;
 use crate::statics::{external_wrench, Load};
 use crate::trajectory::{TimedPath, Trajectory};
 use crate::{Pose, Robot};
@@ -47,10 +48,10 @@ impl CablePlant {
     ) -> Option<Vector6<f64>> {
         let rot = state.rotation();
         let mut total = external_wrench(robot, &rot, load);
-        for (i, c) in robot.cables.iter().enumerate() {
+        for (i, c) in robot.cables().iter().enumerate() {
             let rb = rot * c.attachment_m;
             let point = state.position_m + rb;
-            let plane = CablePlane::new(&c.anchor_m, &point, &robot.gravity_m_s2)?;
+            let plane = CablePlane::new(&c.anchor_m, &point, robot.gravity_m_s2())?;
             let sol = match &self.warm[i] {
                 Some(w) => self.solvers[i].solve_length_warm(plane.x_m, plane.z_m, lengths_m[i], w),
                 None => self.solvers[i].solve_length(plane.x_m, plane.z_m, lengths_m[i]),
@@ -95,13 +96,15 @@ fn plan(
     points: usize,
 ) -> Plan {
     let m = robot.cable_count();
-    let mut model = CommandModel::new(
+    let mut pipeline = Pipeline::new(
         robot,
-        settings.compensation,
-        settings.tension.clone(),
-        settings.load,
-        settings.surrogate.clone(),
+        settings.compensation.pipeline_settings(
+            settings.tension.clone(),
+            settings.load,
+            settings.surrogate.clone(),
+        ),
     );
+    let mut report = pipeline.empty_report();
     let mut p = Plan {
         length_m: Vec::with_capacity(points * m),
         tension_n: Vec::with_capacity(points * m),
@@ -111,7 +114,8 @@ fn plan(
     for j in 0..points {
         let s = path.evaluate(j as f64 * settings.step_s);
         let rate = body.momentum_rate(&s.pose.rotation(), &s.velocity, &s.acceleration);
-        let c = model.command(robot, &s.pose, &rate);
+        pipeline.solve_with_momentum(robot, &s.pose, &rate, &mut report);
+        let c = Command::from_report(&report, m);
         let usable = c.length_m.iter().all(|l| l.is_finite() && *l > 0.0)
             && c.tension_anchor_n.iter().all(|t| t.is_finite());
         let message = (c.status != IkStatus::Ok)
@@ -177,7 +181,7 @@ pub(super) fn run(
     let dt = settings.step_s;
     let load = &settings.load;
     let body = RigidBody::for_robot(robot, load);
-    let winch = robot.winch;
+    let winch = robot.winch();
     let mut out = Vec::with_capacity(nodes.samples.len());
     // Grid points 0..=steps plus one beyond for the reference differences.
     let plan = plan(robot, path, settings, &body, steps + 2);
@@ -283,11 +287,11 @@ pub(super) fn run(
                 acceleration_rad_s2: k_ref * (l_p - 2.0 * l_0 + l_m) / (dt * dt),
             };
             let ff = plan.tension_anchor_n[j * m + i];
-            w.step(&winch, &reference, ff, plant.tension_anchor_n[i], dt);
-            paid[i] = home[i] + w.paid_out_m(&winch);
+            w.step(winch, &reference, ff, plant.tension_anchor_n[i], dt);
+            paid[i] = home[i] + w.paid_out_m(winch);
         }
         let mut failed = false;
-        let stepped = body.rk4_step(robot.motion, &state, t, dt, &mut |ts, s| {
+        let stepped = body.rk4_step(robot.motion(), &state, t, dt, &mut |ts, s| {
             let f = ((ts - t) / dt).clamp(0.0, 1.0);
             let lengths = lerp(&before, &paid, f);
             plant.wrench(robot, load, s, &lengths).unwrap_or_else(|| {

@@ -5,7 +5,7 @@
 //!
 //! # Commands
 //! At each instant the desired pose and the wrench the cables must supply go through
-//! [`CommandModel`] (the `cdpr ik` pipeline): the chosen tension method on the straight
+//! [`crate::pipeline::Pipeline`] (the `cdpr ik` pipeline): the chosen tension method on the straight
 //! structure matrix, then per cable
 //!
 //! | [`Compensation`] | `L0` commanded |
@@ -79,71 +79,38 @@ mod command;
 mod dynamic;
 mod quasi_static;
 
-pub use command::{inverse_dynamics_with, Command, CommandModel};
+pub use command::Command;
 
 use serde::Serialize;
 
-use crate::ik::IkStatus;
+use crate::pipeline::IkStatus;
 use crate::sag::SagFkSettings;
 use crate::statics::Load;
 use crate::tension::TensionSettings;
 use crate::trajectory::{TimedPath, Trajectory};
 use crate::{Pose, Robot, TrajectoryError};
 
-/// Which cable model computes the commanded lengths (`--compensation`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Compensation {
-    /// Chord lengths: no sag compensation.
-    None,
-    /// Decoupled inextensible catenary (the thesis's TRDA).
-    Trda,
-    /// Decoupled elastic catenary.
-    ElasticTrda,
-    /// Coupled elastic catenary (catenary end forces in the platform equilibrium).
-    Coupled,
-}
-
-impl Compensation {
-    /// All compensations.
-    pub const ALL: [Compensation; 4] = [
-        Compensation::None,
-        Compensation::Trda,
-        Compensation::ElasticTrda,
-        Compensation::Coupled,
-    ];
-
-    /// `none`, `trda`, `elastic-trda`, `coupled`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Compensation::None => "none",
-            Compensation::Trda => "trda",
-            Compensation::ElasticTrda => "elastic-trda",
-            Compensation::Coupled => "coupled",
-        }
-    }
-
-    /// Parses a name (see [`Compensation::name`]).
-    pub fn from_name(s: &str) -> Option<Compensation> {
-        Compensation::ALL.into_iter().find(|c| c.name() == s)
+crate::named_enum! {
+    /// Which cable model computes the commanded lengths (`--compensation`).
+    pub enum Compensation: "compensation" {
+        /// Chord lengths: no sag compensation.
+        None = "none",
+        /// Decoupled inextensible catenary (the thesis's TRDA).
+        Trda = "trda",
+        /// Decoupled elastic catenary.
+        ElasticTrda = "elastic-trda",
+        /// Coupled elastic catenary (catenary end forces in the platform equilibrium).
+        Coupled = "coupled",
     }
 }
 
-/// Quasi-static or dynamic plant.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum SimulationMode {
-    /// Static equilibrium at every node.
-    QuasiStatic,
-    /// Closed-loop rigid-body dynamics with winch controllers.
-    Dynamic,
-}
-
-impl SimulationMode {
-    /// `quasi-static`, `dynamic`.
-    pub fn name(self) -> &'static str {
-        match self {
-            SimulationMode::QuasiStatic => "quasi-static",
-            SimulationMode::Dynamic => "dynamic",
-        }
+crate::named_enum! {
+    /// Quasi-static or dynamic plant.
+    pub enum SimulationMode: "simulation mode" {
+        /// Static equilibrium at every node.
+        QuasiStatic = "quasi-static",
+        /// Closed-loop rigid-body dynamics with winch controllers.
+        Dynamic = "dynamic",
     }
 }
 
@@ -167,7 +134,7 @@ pub struct SimulationSettings {
     pub fk: SagFkSettings,
     /// An ICSPA/CSPA surrogate replacing the per-cable solve of a decoupled compensation
     /// (`--compensation icspa:FILE|cspa:FILE` = `trda` with the surrogate). Default: none.
-    pub surrogate: Option<std::sync::Arc<crate::surrogate::SagPredictor>>,
+    pub surrogate: Option<std::sync::Arc<dyn crate::cable::SagModel>>,
 }
 
 impl Default for SimulationSettings {
@@ -280,7 +247,7 @@ pub struct SimulationReport {
     /// `quasi-static` or `dynamic`.
     pub mode: &'static str,
     /// Tension method name.
-    pub tension_method: &'static str,
+    pub tension_method: crate::tension::TensionMethod,
     /// Integration steps taken (0 for quasi-static).
     pub steps: usize,
     /// Integration step, s (dynamic).
@@ -350,7 +317,7 @@ fn empty_report(settings: &SimulationSettings, nodes: Vec<SimulationNode>) -> Si
     SimulationReport {
         compensation: settings.compensation.name(),
         mode: settings.mode.name(),
-        tension_method: settings.tension.method.name(),
+        tension_method: settings.tension.method,
         steps: 0,
         step_s: settings.step_s,
         max_plant_residual_n: None,

@@ -45,7 +45,7 @@
 mod controller;
 mod reason;
 
-pub use controller::{CommandSolver, IkCommandSolver, JointCommand, StreamController};
+pub use controller::{JointCommand, StreamController};
 pub use reason::{MessageError, MessageField, Rejection, StreamReason};
 
 use nalgebra::Vector3;
@@ -66,28 +66,17 @@ pub struct StreamMessage {
     pub pose: [f64; 6],
 }
 
-/// Status of an answer.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum StreamStatus {
-    /// A new command for this message's pose (or, if `rate_limited`, for a pose towards it).
-    Ok,
-    /// The pose cannot be held within the tension bounds: the last command is repeated.
-    Infeasible,
-    /// The message is invalid: the last command is repeated.
-    Error,
-    /// Watchdog: no input for the watchdog time; the last command is repeated.
-    Hold,
-}
-
-impl StreamStatus {
-    /// `ok`, `infeasible`, `error`, `hold` (the JSON values).
-    pub fn name(self) -> &'static str {
-        match self {
-            StreamStatus::Ok => "ok",
-            StreamStatus::Infeasible => "infeasible",
-            StreamStatus::Error => "error",
-            StreamStatus::Hold => "hold",
-        }
+crate::named_enum! {
+    /// Status of an answer.
+    pub enum StreamStatus: "stream status", success = Ok {
+        /// A new command for this message's pose (or, if `rate_limited`, for a pose towards it).
+        Ok = "ok",
+        /// The pose cannot be held within the tension bounds: the last command is repeated.
+        Infeasible = "infeasible",
+        /// The message is invalid: the last command is repeated.
+        Error = "error",
+        /// Watchdog: no input for the watchdog time; the last command is repeated.
+        Hold = "hold",
     }
 }
 
@@ -110,7 +99,7 @@ impl PoseLimits {
     pub fn for_robot(robot: &Robot) -> PoseLimits {
         let mut lo = Vector3::repeat(f64::INFINITY);
         let mut hi = Vector3::repeat(f64::NEG_INFINITY);
-        for c in &robot.cables {
+        for c in robot.cables() {
             lo = lo.inf(&c.anchor_m);
             hi = hi.sup(&c.anchor_m);
         }
@@ -155,6 +144,10 @@ pub struct StreamSettings {
     /// Tolerance of the controller's own check of the tension bounds, N (≥ 0). Default
     /// 1e-6 N: far above the solvers' round-off (≈ 1e-12 N), far below any physical effect.
     pub tension_tolerance_n: f64,
+    /// Attempts at a speed-limited pose (each shrinking the step towards the target) before
+    /// the stream gives up and holds the last command (≥ 1). Default 4: lengths are nearly
+    /// linear in the pose over one step, so the first attempt nearly always fits.
+    pub rate_limit_tries: usize,
 }
 
 impl StreamSettings {
@@ -183,6 +176,7 @@ impl Default for StreamSettings {
             max_time_jump_s: 60.0,
             pose_limits: None,
             tension_tolerance_n: 1e-6,
+            rate_limit_tries: 4,
         }
     }
 }

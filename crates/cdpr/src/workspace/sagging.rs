@@ -39,8 +39,9 @@
 use nalgebra::Vector6;
 
 use super::PointResult;
+use crate::cable::cable_solvers;
 use crate::cable::{CableModel, CablePlane, CableSolution, CableSolver};
-use crate::sag::{cable_solvers, CoupledProblem, CoupledSettings, CoupledSolver, CoupledStatus};
+use crate::sag::{CoupledProblem, CoupledSettings, CoupledSolver, CoupledStatus};
 use crate::tension::{TensionProblem, TensionSettings, TensionSolution, TensionSolver};
 use crate::{Robot, StraightIk};
 
@@ -108,8 +109,8 @@ impl SagState {
         (tmin, tmax): (&[f64], &[f64]),
     ) -> PointResult {
         self.planes.clear();
-        for (i, c) in robot.cables.iter().enumerate() {
-            match CablePlane::new(&c.anchor_m, &ik.platform_point_m[i], &robot.gravity_m_s2) {
+        for (i, c) in robot.cables().iter().enumerate() {
+            match CablePlane::new(&c.anchor_m, &ik.platform_point_m[i], robot.gravity_m_s2()) {
                 Some(p) => self.planes.push(p),
                 None => {
                     return PointResult {
@@ -119,7 +120,7 @@ impl SagState {
                 }
             }
         }
-        let rows = robot.motion.rows();
+        let rows = robot.motion().rows();
         let n = w.len();
         let mut active = [0usize; 6];
         let mut count = 0;
@@ -175,7 +176,7 @@ impl SagState {
             ik,
             planes: &self.planes,
             solvers: &self.solvers,
-            wrench6: w6,
+            w6,
             wrench: &self.wrench,
             tension_min_n: tmin,
             tension_max_n: tmax,

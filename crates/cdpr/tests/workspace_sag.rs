@@ -103,7 +103,7 @@ fn boundary(r: &[PointResult]) -> usize {
 }
 
 #[test]
-fn sagging_moves_the_large16_boundary_by_one_or_two_centimetres() {
+fn sagging_moves_the_large16_boundary_by_centimetres() {
     let robot = cdpr::model::builtin("large16").unwrap();
     // Lines towards the wall at y = 0 (5 mm steps) across the WFW boundary, at two heights.
     let step = 0.005;
@@ -122,11 +122,13 @@ fn sagging_moves_the_large16_boundary_by_one_or_two_centimetres() {
         );
         let (bs, bg) = (boundary(&exact), boundary(&sag));
         let shift = (bg as f64 - bs as f64) * step;
-        // Measured: the sagging WFW reaches 1–2 cm further towards the wall (x ≈ 5.96 m at
-        // z = 0.5 m, ≈ 6.74 m at z = 4 m): a cable going slack at τ_min limits the straight
+        // Measured: the sagging WFW reaches 1–5 cm further towards the wall (x ≈ 5.96 m at
+        // z = 0.5 m, ≈ 6.78 m at z = 4 m): a cable going slack at τ_min limits the straight
         // workspace, and the catenary's pull direction at 50 N lets it hold slightly further.
+        // (The Anderson-accelerated fixed point of earlier versions stalled beyond 6.74 m at
+        // z = 4 m; the plain iteration converges there too, e.g. at 6.77 m in 14 steps.)
         assert!(
-            shift > 0.0 && shift <= 0.03,
+            shift > 0.0 && shift <= 0.05,
             "z = {z}: straight boundary x = {}, sagging x = {}",
             grid.point(bs)[0],
             grid.point(bg)[0]

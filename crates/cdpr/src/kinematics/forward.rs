@@ -1,10 +1,34 @@
-//! Forward kinematics with straight cables: the pose whose chord lengths equal the given
-//! lengths, by Levenberg–Marquardt on the length residuals `|l_i(x)| − L_i` over the motion
-//! pattern's pose components, with the analytic Jacobian.
+//! Forward kinematics with straight cables (SPEC §3.1, §7.2): the pose whose chord lengths
+//! equal the given lengths, by Levenberg–Marquardt on the length residuals `|l_i(x)| − L_i`
+//! over the motion pattern's pose components, with the analytic Jacobian.
+//!
+//! **Start (SPEC §7.2).** Without a guess the solve does not rely on the anchors' layout: a
+//! closed-form linear estimate of the position from the squared-length equations with the
+//! orientation at zero, `|c_i − r|² = L_i²`, `c_i = a_i − b_i`. Subtracting their mean
+//! removes `|r|²`:
+//!
+//! ```text
+//! 2 (c_i − c̄)ᵀ d = |c_i − c̄|² − mean|c − c̄|² − (L_i² − mean L²),     r = c̄ + d
+//! ```
+//!
+//! a linear least-squares problem. Its directions with little spread of the anchors (all
+//! anchors of a suspended robot at nearly one height: the vertical) are fixed by the mean
+//! equation `|d|² = mean L² − mean|c − c̄|²` instead, which has two roots — one on each side
+//! of the anchors. Newton (Levenberg–Marquardt) runs from each root, and from a few rotated
+//! and shifted restarts if neither converges. When two distinct poses fit the lengths the
+//! status is [`FkStatus::Ambiguous`] and the other pose is in
+//! [`FkSolution::alternative`] (the sagging forward problem, which knows the load, keeps the
+//! one whose weight the cables can hold).
+//!
+//! **Cost.** Each iteration accumulates `JᵀJ` and `Jᵀr` cable by cable (no `m × n` matrix)
+//! and solves the damped `n × n` normal equations by Cholesky: nothing allocates.
 
-use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+// Dense kernels over fixed arrays read more clearly with index loops.
+#![allow(clippy::needless_range_loop)]
 
-use super::Pose;
+use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+
+use super::{euler_rate_matrix, Pose};
 use crate::{PoseError, Robot};
 
 crate::named_enum! {
@@ -16,6 +40,12 @@ crate::named_enum! {
         MaxIterations = "max_iterations",
         /// The Jacobian lost rank (the lengths do not determine the pose here).
         Singular = "singular",
+        /// Two distinct poses fit the lengths (the other is in the solution's
+        /// `alternative`).
+        Ambiguous = "ambiguous",
+        /// Sagging forward problem: the only equilibrium found is unstable (the platform
+        /// would not rest there).
+        Unstable = "unstable",
     }
 }
 
@@ -25,8 +55,13 @@ pub struct FkSettings {
     /// Stop when the largest length residual is below this, m. Default `1e-12`: far below
     /// any winch resolution, still above round-off for 10–100 m cables.
     pub tolerance_m: f64,
-    /// Iteration limit. Default 100 (converged poses take 5–15).
+    /// Iteration limit per start. Default 100 (converged poses take 3–10).
     pub max_iterations: usize,
+    /// Damping increases tried per iteration before the solve gives up. Default 30.
+    pub max_damping_tries: usize,
+    /// Two solutions closer than this (m or rad, largest component) are the same pose.
+    /// Default `1e-6`.
+    pub distinct_m: f64,
 }
 
 impl Default for FkSettings {
@@ -34,6 +69,8 @@ impl Default for FkSettings {
         FkSettings {
             tolerance_m: 1e-12,
             max_iterations: 100,
+            max_damping_tries: 30,
+            distinct_m: 1e-6,
         }
     }
 }
@@ -47,85 +84,272 @@ pub struct FkSolution {
     pub status: FkStatus,
     /// Largest `| |l_i| − L_i |`, m.
     pub residual_m: f64,
-    /// Iterations used.
+    /// Iterations used (all starts).
     pub iterations: usize,
+    /// With [`FkStatus::Ambiguous`]: the other pose that fits the lengths.
+    pub alternative: Option<Pose>,
 }
 
-/// The default initial pose: the centroid of the anchors, lowered below them when they all
-/// hang at one height (a suspended robot), so the solve starts on the physical side.
+/// The starts of a default solve: the linear estimate's one or two roots (see the module
+/// docs), as full poses with zero orientation; `None` entries are unused.
+pub fn default_starts(robot: &Robot, lengths_m: &[f64]) -> [Option<Pose>; 2] {
+    let rows = robot.motion().rows();
+    let pos: Vec<usize> = rows.iter().copied().filter(|&k| k < 3).collect();
+    let m = robot.cable_count();
+    let mf = m as f64;
+    let c: Vec<Vector3<f64>> = (robot.cables().iter())
+        .map(|c| {
+            let mut v = c.anchor_m - c.attachment_m;
+            for k in 0..3 {
+                if !pos.contains(&k) {
+                    v[k] = 0.0;
+                }
+            }
+            v
+        })
+        .collect();
+    let cbar = c.iter().sum::<Vector3<f64>>() / mf;
+    let spread = c.iter().map(|ci| (ci - cbar).norm_squared()).sum::<f64>() / mf;
+    let l2 = lengths_m.iter().map(|l| l * l).sum::<f64>() / mf;
+    // Normal equations of 2 (c_i − c̄)ᵀ d = b_i.
+    let mut normal = Matrix3::zeros();
+    let mut rhs = Vector3::zeros();
+    for (ci, li) in c.iter().zip(lengths_m) {
+        let e = ci - cbar;
+        let b = e.norm_squared() - spread - (li * li - l2);
+        normal += 4.0 * e * e.transpose();
+        rhs += 2.0 * e * b;
+    }
+    let eig = SymmetricEigen::new(normal);
+    let top = eig.eigenvalues.iter().fold(0.0_f64, |a, v| a.max(*v));
+    let mut d = Vector3::zeros();
+    let mut weak = None;
+    for k in 0..3 {
+        let v: Vector3<f64> = eig.eigenvectors.column(k).into();
+        // A direction outside the pattern has no spread at all: skip it.
+        if pos.iter().all(|&i| v[i].abs() < 1e-12) && v.norm() > 0.0 {
+            continue;
+        }
+        let lam = eig.eigenvalues[k];
+        if lam > 1e-2 * top && lam > 0.0 {
+            d += v * (v.dot(&rhs) / lam);
+        } else if weak.is_none() {
+            weak = Some(v);
+        }
+    }
+    let make = |d: Vector3<f64>| -> Option<Pose> {
+        let r = cbar + d;
+        let mut q = [0.0; 6];
+        for &k in &pos {
+            q[k] = r[k];
+        }
+        Pose::from_slice(&q).ok()
+    };
+    match weak {
+        Some(v) => {
+            let a2 = l2 - spread - d.norm_squared();
+            let a = a2.max(0.0).sqrt();
+            // The root below the anchors first (where a suspended robot hangs).
+            let v = if v.z > 0.0 { -v } else { v };
+            [make(d + v * a), (a > 0.0).then(|| make(d - v * a)).flatten()]
+        }
+        None => [make(d), None],
+    }
+}
+
+/// The first default start ([`default_starts`]): the linear estimate's root on the
+/// physical side of a suspended robot's anchors.
 pub fn default_guess(robot: &Robot, lengths_m: &[f64]) -> Pose {
-    let m = robot.cable_count() as f64;
-    let mut c = robot
-        .cables()
-        .iter()
-        .map(|c| c.anchor_m)
-        .sum::<Vector3<f64>>()
-        / m;
-    let zmin = robot
-        .cables()
-        .iter()
-        .map(|c| c.anchor_m.z)
-        .fold(f64::INFINITY, f64::min);
-    let zmax = robot
-        .cables()
-        .iter()
-        .map(|c| c.anchor_m.z)
-        .fold(f64::NEG_INFINITY, f64::max);
-    if zmax - zmin < 1e-9 && robot.motion().rows().contains(&2) {
-        let mean_len = lengths_m.iter().sum::<f64>() / m;
-        c.z -= 0.7 * mean_len;
-    }
-    let mut a = [c.x, c.y, c.z, 0.0, 0.0, 0.0];
-    let rows = robot.motion().rows();
-    for (k, v) in a.iter_mut().enumerate() {
-        if !rows.contains(&k) {
-            *v = 0.0;
-        }
-    }
-    Pose::from_slice(&a).expect("finite guess")
+    default_starts(robot, lengths_m)[0].unwrap_or(Pose {
+        position_m: Vector3::zeros(),
+        angles_rad: Vector3::zeros(),
+    })
 }
 
-fn skew(v: Vector3<f64>) -> Matrix3<f64> {
-    Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
+/// `JᵀJ`, `Jᵀr`, `½‖r‖²` and `max |r_i|` of the length residuals at `q` (pattern columns).
+struct Normal {
+    jtj: [[f64; 6]; 6],
+    jtr: [f64; 6],
+    cost: f64,
+    max_residual: f64,
 }
 
-/// Residuals `|l_i| − L_i` and their Jacobian with respect to the pattern's components.
-fn residuals(
-    robot: &Robot,
-    q: &[f64; 6],
-    lengths: &[f64],
-    r: &mut DVector<f64>,
-    jac: &mut DMatrix<f64>,
-) {
-    let (rx, ry, rz) = (q[3], q[4], q[5]);
-    let rot_x = nalgebra::Rotation3::from_axis_angle(&Vector3::x_axis(), rx).into_inner();
-    let rot_y = nalgebra::Rotation3::from_axis_angle(&Vector3::y_axis(), ry).into_inner();
-    let rot_z = nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), rz).into_inner();
-    let rot = rot_z * rot_y * rot_x;
-    let d_rot = [
-        rot * skew(Vector3::x()),
-        rot_z * skew(Vector3::y()) * rot_y * rot_x,
-        skew(Vector3::z()) * rot,
-    ];
-    let p = Vector3::new(q[0], q[1], q[2]);
+fn normal_equations(robot: &Robot, q: &[f64; 6], lengths: &[f64]) -> Normal {
     let rows = robot.motion().rows();
-    for (i, c) in robot.cables().iter().enumerate() {
-        let l = c.anchor_m - p - rot * c.attachment_m;
-        let len = l.norm().max(1e-300);
-        let u = l / len;
-        r[i] = len - lengths[i];
+    let n = rows.len();
+    let pose = Pose {
+        position_m: Vector3::new(q[0], q[1], q[2]),
+        angles_rad: Vector3::new(q[3], q[4], q[5]),
+    };
+    let rot = pose.rotation();
+    let e = euler_rate_matrix(&pose.angles_rad);
+    let mut out = Normal {
+        jtj: [[0.0; 6]; 6],
+        jtr: [0.0; 6],
+        cost: 0.0,
+        max_residual: 0.0,
+    };
+    for (c, &len) in robot.cables().iter().zip(lengths) {
+        let rb = rot * c.attachment_m;
+        let l = c.anchor_m - pose.position_m - rb;
+        let norm = l.norm();
+        let u = l / norm.max(1e-300);
+        let r = norm - len;
+        // ∂|l|/∂r = −u, ∂|l|/∂α_k = −(R b × u)·e_k.
+        let m = e.transpose() * rb.cross(&u);
+        let full = [-u.x, -u.y, -u.z, -m.x, -m.y, -m.z];
+        let mut g = [0.0; 6];
         for (col, &k) in rows.iter().enumerate() {
-            jac[(i, col)] = if k < 3 {
-                -u[k]
-            } else {
-                -u.dot(&(d_rot[k - 3] * c.attachment_m))
-            };
+            g[col] = full[k];
+        }
+        for a in 0..n {
+            out.jtr[a] += g[a] * r;
+            for b in 0..=a {
+                out.jtj[a][b] += g[a] * g[b];
+            }
+        }
+        out.cost += 0.5 * r * r;
+        out.max_residual = out.max_residual.max(r.abs());
+    }
+    for a in 0..n {
+        for b in 0..a {
+            out.jtj[b][a] = out.jtj[a][b];
         }
     }
+    if !(out.cost.is_finite() && out.jtj.iter().flatten().all(|v| v.is_finite())) {
+        out.cost = f64::INFINITY;
+        out.max_residual = f64::INFINITY;
+    }
+    out
 }
 
-/// Solves forward kinematics for `lengths_m` (one per cable) from `guess` (default:
-/// [`default_guess`]).
+/// Solves the `n × n` symmetric positive definite system `a x = b` (Cholesky); `None` if
+/// a pivot is not positive relative to `rel` times the largest diagonal entry.
+fn cholesky_solve(a: &[[f64; 6]; 6], b: &[f64; 6], n: usize, rel: f64) -> Option<[f64; 6]> {
+    let mut l = [[0.0; 6]; 6];
+    let dmax = (0..n).fold(0.0_f64, |m, k| m.max(a[k][k]));
+    for i in 0..n {
+        for j in 0..=i {
+            let mut s = a[i][j];
+            for k in 0..j {
+                s -= l[i][k] * l[j][k];
+            }
+            if i == j {
+                if !(s > rel * dmax) {
+                    return None;
+                }
+                l[i][i] = s.sqrt();
+            } else {
+                l[i][j] = s / l[j][j];
+            }
+        }
+    }
+    let mut y = [0.0; 6];
+    for i in 0..n {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= l[i][k] * y[k];
+        }
+        y[i] = s / l[i][i];
+    }
+    let mut x = [0.0; 6];
+    for i in (0..n).rev() {
+        let mut s = y[i];
+        for k in i + 1..n {
+            s -= l[k][i] * x[k];
+        }
+        x[i] = s / l[i][i];
+    }
+    Some(x)
+}
+
+/// One Levenberg–Marquardt run from `start`: the pose, its status (converged, max
+/// iterations or singular), largest residual and iterations.
+fn solve_from(
+    robot: &Robot,
+    lengths: &[f64],
+    start: &[f64; 6],
+    settings: &FkSettings,
+) -> ([f64; 6], FkStatus, f64, usize) {
+    let rows = robot.motion().rows();
+    let n = rows.len();
+    let mut q = *start;
+    let mut cur = normal_equations(robot, &q, lengths);
+    let mut lambda = 1e-3;
+    let mut iterations = 0;
+    while iterations < settings.max_iterations {
+        if cur.max_residual <= settings.tolerance_m {
+            return (q, FkStatus::Converged, cur.max_residual, iterations);
+        }
+        iterations += 1;
+        let mut accepted = false;
+        for _ in 0..settings.max_damping_tries {
+            let mut a = cur.jtj;
+            for k in 0..n {
+                a[k][k] += lambda * cur.jtj[k][k].max(1e-9);
+            }
+            let mut g = [0.0; 6];
+            for k in 0..n {
+                g[k] = -cur.jtr[k];
+            }
+            let Some(step) = cholesky_solve(&a, &g, n, 1e-300) else {
+                lambda *= 10.0;
+                continue;
+            };
+            let mut trial = q;
+            for (col, &k) in rows.iter().enumerate() {
+                trial[k] += step[col];
+            }
+            let next = normal_equations(robot, &trial, lengths);
+            if trial.iter().all(|v| v.is_finite()) && next.cost <= cur.cost {
+                q = trial;
+                cur = next;
+                lambda = (lambda * 0.2).max(1e-12);
+                accepted = true;
+                break;
+            }
+            lambda *= 10.0;
+        }
+        if !accepted {
+            break;
+        }
+    }
+    if cur.max_residual <= settings.tolerance_m {
+        return (q, FkStatus::Converged, cur.max_residual, iterations);
+    }
+    // Rank of J: the smallest singular value below 1e-10 of the largest (squared: 1e-20).
+    let zero = [0.0; 6];
+    let status = if cur.cost.is_finite() && cholesky_solve(&cur.jtj, &zero, n, 1e-20).is_some() {
+        FkStatus::MaxIterations
+    } else {
+        FkStatus::Singular
+    };
+    (q, status, cur.max_residual, iterations)
+}
+
+/// Restarts tried when neither root of the linear estimate converges: the first root
+/// rotated about each axis by ±0.3 rad, and shifted by ±10 % of the mean length vertically.
+fn restarts(robot: &Robot, first: &Pose, lengths: &[f64]) -> Vec<[f64; 6]> {
+    let rows = robot.motion().rows();
+    let mean = lengths.iter().sum::<f64>() / lengths.len() as f64;
+    let base = first.to_array();
+    let mut out = Vec::new();
+    for k in 2..6 {
+        if !rows.contains(&k) {
+            continue;
+        }
+        let delta = if k == 2 { 0.1 * mean } else { 0.3 };
+        for s in [1.0, -1.0] {
+            let mut q = base;
+            q[k] += s * delta;
+            out.push(q);
+        }
+    }
+    out
+}
+
+/// Solves forward kinematics for `lengths_m` (one per cable) from `guess`, or from the
+/// default starts (module docs) without one, or when the guess does not converge.
 pub fn forward_kinematics(
     robot: &Robot,
     lengths_m: &[f64],
@@ -147,79 +371,91 @@ pub fn forward_kinematics(
             });
         }
     }
-    let start = match guess {
-        Some(g) => {
-            g.check_for(robot)?;
-            *g
-        }
-        None => default_guess(robot, lengths_m),
-    };
-    let rows = robot.motion().rows();
-    let n = rows.len();
-    let mut q = start.to_array();
-    let mut r = DVector::zeros(m);
-    let mut jac = DMatrix::zeros(m, n);
-    residuals(robot, &q, lengths_m, &mut r, &mut jac);
-    let mut cost = r.norm_squared();
-    let mut lambda = 1e-3;
-    let mut status = FkStatus::MaxIterations;
+    if let Some(g) = guess {
+        g.check_for(robot)?;
+    }
     let mut iterations = 0;
-    while iterations < settings.max_iterations {
-        if r.amax() <= settings.tolerance_m {
-            status = FkStatus::Converged;
-            break;
+    let mut best: Option<([f64; 6], FkStatus, f64)> = None;
+    let keep = |q: [f64; 6], status: FkStatus, res: f64, best: &mut Option<_>| {
+        let better = match best {
+            None => true,
+            Some((_, s, r)) => {
+                (status == FkStatus::Converged && *s != FkStatus::Converged)
+                    || (status == *s && res < *r)
+            }
+        };
+        if better {
+            *best = Some((q, status, res));
         }
-        iterations += 1;
-        let jtj = jac.transpose() * &jac;
-        let g = jac.transpose() * &r;
-        let mut improved = false;
-        for _ in 0..30 {
-            let mut a = jtj.clone();
-            for k in 0..n {
-                a[(k, k)] += lambda * jtj[(k, k)].max(1e-9);
-            }
-            let Some(step) = a.cholesky().map(|c| c.solve(&(-&g))) else {
-                lambda *= 10.0;
-                continue;
-            };
-            let mut q_new = q;
-            for (col, &k) in rows.iter().enumerate() {
-                q_new[k] += step[col];
-            }
-            let mut r_new = DVector::zeros(m);
-            let mut jac_new = DMatrix::zeros(m, n);
-            residuals(robot, &q_new, lengths_m, &mut r_new, &mut jac_new);
-            let cost_new = r_new.norm_squared();
-            if cost_new.is_finite() && cost_new <= cost {
-                q = q_new;
-                r = r_new;
-                jac = jac_new;
-                cost = cost_new;
-                lambda = (lambda * 0.2).max(1e-12);
-                improved = true;
-                break;
-            }
-            lambda *= 10.0;
+    };
+    if let Some(g) = guess {
+        let (q, s, r, it) = solve_from(robot, lengths_m, &g.to_array(), settings);
+        iterations += it;
+        if s == FkStatus::Converged {
+            return Ok(solution(q, s, r, iterations, None));
         }
-        if !improved {
-            break;
+        keep(q, s, r, &mut best);
+    }
+    // The default starts: both roots (to see whether two poses fit), then restarts.
+    let starts = default_starts(robot, lengths_m);
+    let mut found: Vec<[f64; 6]> = Vec::new();
+    for start in starts.iter().flatten() {
+        let (q, s, r, it) = solve_from(robot, lengths_m, &start.to_array(), settings);
+        iterations += it;
+        if s == FkStatus::Converged && !found.iter().any(|f| same(f, &q, settings)) {
+            found.push(q);
+        }
+        keep(q, s, r, &mut best);
+    }
+    if found.is_empty() {
+        if let Some(first) = starts[0] {
+            for start in restarts(robot, &first, lengths_m) {
+                let (q, s, r, it) = solve_from(robot, lengths_m, &start, settings);
+                iterations += it;
+                keep(q, s, r, &mut best);
+                if s == FkStatus::Converged {
+                    found.push(q);
+                    break;
+                }
+            }
         }
     }
-    if status != FkStatus::Converged {
-        let sv = jac.clone().svd(false, false).singular_values;
-        let smax = sv.max();
-        let smin = sv.min();
-        if smin <= 1e-10 * smax.max(1e-300) {
-            status = FkStatus::Singular;
+    let (q, status, res) = match found.len() {
+        0 => best.unwrap_or(([0.0; 6], FkStatus::Singular, f64::INFINITY)),
+        1 => {
+            let r = normal_equations(robot, &found[0], lengths_m).max_residual;
+            (found[0], FkStatus::Converged, r)
         }
-    }
-    Ok(FkSolution {
-        pose: Pose::from_slice(&q).map_err(|_| PoseError::NotFinite {
-            component: "pose".into(),
-            value: f64::NAN,
-        })?,
+        _ => {
+            let r = normal_equations(robot, &found[0], lengths_m).max_residual;
+            let other = Pose::from_slice(&found[1]).ok();
+            return Ok(solution(found[0], FkStatus::Ambiguous, r, iterations, other));
+        }
+    };
+    Ok(solution(q, status, res, iterations, None))
+}
+
+fn same(a: &[f64; 6], b: &[f64; 6], settings: &FkSettings) -> bool {
+    a.iter().zip(b).all(|(x, y)| (x - y).abs() <= settings.distinct_m)
+}
+
+fn solution(
+    q: [f64; 6],
+    status: FkStatus,
+    residual_m: f64,
+    iterations: usize,
+    alternative: Option<Pose>,
+) -> FkSolution {
+    // Every accepted iterate is finite (the runs reject non-finite trials).
+    let pose = Pose::from_slice(&q).unwrap_or(Pose {
+        position_m: Vector3::zeros(),
+        angles_rad: Vector3::zeros(),
+    });
+    FkSolution {
+        pose,
         status,
-        residual_m: r.amax(),
+        residual_m,
         iterations,
-    })
+        alternative,
+    }
 }

@@ -25,13 +25,19 @@ use crate::cable::{
     SagScratch,
 };
 use crate::sag::{
-    equilibrium_residual, CoupledProblem, CoupledSettings, CoupledSolver, CoupledStatus, Coupling,
+    equilibrium_residual, larger_end_excess, CoupledProblem, CoupledSettings, CoupledSolver,
+    CoupledStatus, Coupling,
 };
 use crate::statics::{external_wrench, reduce_wrench, Load};
 use crate::tension::{
     TensionProblem, TensionSettings, TensionSolution, TensionSolver, TensionStatus,
 };
 use crate::{Pose, Robot, StraightIk};
+
+/// Rounds of [`Pipeline::bound_larger_ends`]: an inextensible catenary needs one (its
+/// anchor-end excess `−w z_m` does not depend on the tension), an elastic one two (the excess
+/// moves by ~1e-5 N per newton of tension change).
+const LARGER_END_ROUNDS: usize = 4;
 
 /// Settings of a [`Pipeline`].
 #[derive(Debug, Clone, PartialEq)]
@@ -107,6 +113,8 @@ pub struct Pipeline {
     wrench: Vec<f64>,
     tmin: Vec<f64>,
     tmax: Vec<f64>,
+    /// Platform-end upper bounds tightened by the anchor-end excess.
+    upper: Vec<f64>,
     exact: ExactSag,
     params: Vec<CableParams>,
     scratch: SagScratch,
@@ -134,6 +142,7 @@ impl Pipeline {
             wrench: vec![0.0; n],
             tmin: robot.tension_min_n(),
             tmax: robot.tension_max_n(),
+            upper: robot.tension_max_n(),
             // Before the first pose a warm start has no previous solution: every cable starts
             // from a converged unit cable (a warm start that fails falls back to the cold one).
             cables: vec![exact.solvers()[0].forward(1.0, 0.0, 1.0); m],
@@ -262,6 +271,11 @@ impl Pipeline {
                 &mut self.scratch,
                 &mut self.cables,
             );
+            if status == IkStatus::Ok && self.settings.surrogate.is_none() {
+                if let Some(msg) = self.bound_larger_ends(&pose) {
+                    (status, message) = (IkStatus::Infeasible, Some(msg));
+                }
+            }
         }
         for (i, c) in self.cables.iter().enumerate() {
             self.forces[i] = match c.status {
@@ -343,6 +357,61 @@ impl Pipeline {
                 Some(format!("tension distribution: {}", self.solution.status)),
             )
         }
+    }
+
+    /// Decoupled sag: `tension_max_n` bounds the larger end tension
+    /// ([`larger_end_excess`]). Where a cable's anchor end exceeds it, that cable's
+    /// platform-end bound is lowered by the excess and the tensions (same objective) and
+    /// cables are solved again — a few rounds, as an elastic catenary's excess depends
+    /// weakly on its tension; a pose within the bound is left as it is. The message of the
+    /// `infeasible` row when no distribution within the tightened bounds exists.
+    fn bound_larger_ends(&mut self, pose: &Pose) -> Option<String> {
+        for _ in 0..LARGER_END_ROUNDS {
+            let (i, top) = larger_end_excess(
+                &self.tmin,
+                &self.tmax,
+                &self.solution.tensions_n,
+                &self.cables,
+                &mut self.upper,
+            )?;
+            let problem = TensionProblem {
+                structure: &self.ik.structure,
+                wrench: &self.wrench,
+                tension_min_n: &self.tmin,
+                tension_max_n: &self.upper,
+            };
+            let refs = (self.tmin.as_slice(), self.tmax.as_slice());
+            self.tension
+                .solve_with_reference(&problem, refs, &mut self.solution);
+            if self.solution.status != TensionStatus::Feasible {
+                return Some(format!(
+                    "tension distribution: {} with the larger end tensions within \
+                     tension_max_n (cable {i}: {top:.6e} N > {:.6e} N at the straight solution)",
+                    self.solution.status, self.tmax[i]
+                ));
+            }
+            let inputs = SagInputs {
+                pose: &pose.to_array(),
+                planes: &self.planes,
+                chords_m: &self.ik.chord_m,
+                tensions_n: &self.solution.tensions_n,
+                params: &self.params,
+            };
+            let warm = self.settings.warm_start;
+            self.exact
+                .solve(&inputs, warm, &mut self.scratch, &mut self.cables);
+        }
+        let (i, top) = larger_end_excess(
+            &self.tmin,
+            &self.tmax,
+            &self.solution.tensions_n,
+            &self.cables,
+            &mut self.upper,
+        )?;
+        Some(format!(
+            "cable {i}: larger end tension {top:.6e} N exceeds tension_max_n {:.6e} N",
+            self.tmax[i]
+        ))
     }
 
     /// The coupled solve from the straight solution; `None` when it converged, else the

@@ -18,6 +18,11 @@
 //! cable longer than its chord is slack (zero force); a straight (rigid) cable model has no
 //! force law, so it is the geometric forward kinematics.
 
+mod descent;
+mod joint;
+
+pub use descent::is_stable_equilibrium;
+
 use std::ops::AddAssign;
 
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector3, Vector6};
@@ -25,8 +30,9 @@ use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector3, Vector6};
 use crate::cable::cable_solvers;
 use crate::cable::{CableModel, CablePlane, CableSolution, CableSolver, CableState, CableStatus};
 use crate::kinematics::euler_rate_matrix;
-use crate::kinematics::{forward_kinematics, FkSettings, FkStatus};
-use crate::statics::{external_wrench, Load};
+use crate::kinematics::{forward_kinematics, FkSettings, FkSolution, FkStatus};
+use crate::statics::{external_wrench, reduce_wrench, Load};
+use crate::tension::{TensionProblem, TensionSettings, TensionSolution, TensionSolver};
 use crate::{Pose, PoseError, Robot, StraightIk};
 
 /// Settings of [`sagging_fk`].
@@ -42,6 +48,11 @@ pub struct SagFkSettings {
     /// Also converged when the Newton step is below this, m or rad, and the residual is
     /// within `1e-6·max(1, ‖w‖)` (the round-off floor of nearly taut cables). Default `1e-12`.
     pub step_tolerance: f64,
+    /// An equilibrium that the lengths do not pin down to this, m or rad — the residual
+    /// tolerance over the platform's smallest stiffness — is [`FkStatus::Singular`] (a
+    /// near-mechanism: other equilibria within that distance fit the lengths as well).
+    /// Default `1e-6`.
+    pub indeterminate_m: f64,
 }
 
 impl Default for SagFkSettings {
@@ -51,6 +62,7 @@ impl Default for SagFkSettings {
             max_iterations: 60,
             max_step: 0.05,
             step_tolerance: 1e-12,
+            indeterminate_m: 1e-6,
         }
     }
 }
@@ -120,7 +132,8 @@ impl Evaluator<'_> {
 }
 
 /// Solves the sagging forward problem for unstrained `lengths_m` under `load`, from `guess`
-/// (default: the straight-cable forward kinematics of the lengths).
+/// (default: the straight-cable forward kinematics of the lengths, from its default start;
+/// see [`SagFkSolver`]). Allocates its scratch: along a trajectory use a [`SagFkSolver`].
 pub fn sagging_fk(
     robot: &Robot,
     model: CableModel,
@@ -129,22 +142,363 @@ pub fn sagging_fk(
     guess: Option<&Pose>,
     settings: &SagFkSettings,
 ) -> Result<SagFkSolution, PoseError> {
-    let straight = forward_kinematics(robot, lengths_m, guess, &FkSettings::default())?;
-    if model == CableModel::Straight {
-        return Ok(SagFkSolution {
-            pose: straight.pose,
-            status: straight.status,
-            residual: straight.residual_m,
-            iterations: straight.iterations,
-            cables: Vec::new(),
+    SagFkSolver::new(robot, model).solve(robot, lengths_m, load, guess, settings)
+}
+
+/// The sagging forward problem's solver for one robot and cable model, with its scratch and
+/// (optionally) the previous solution as the next start.
+///
+/// **Method.** From the straight-cable forward kinematics of the lengths (its default start
+/// does not depend on the anchors' layout, SPEC §7.2) and cable forces estimated there (the
+/// tension distribution of the load at the lowest tensions above a floor of a tenth of the
+/// load per cable, and each cable's physical guess at its tension), Newton's method on the
+/// pose and all cable forces together (`joint.rs`: one evaluation of each cable per step).
+/// When the straight solution is ambiguous, from both poses; a sagging equilibrium at both
+/// is [`FkStatus::Ambiguous`]. A heavy model whose joint Newton does not converge, and the
+/// massless elastic model (whose cables may be slack), use the eliminating method: each
+/// cable's given-length solve at every trial pose, damped Newton on the equilibrium alone
+/// (robust, ~10× slower). Massless straight cables are the geometric forward kinematics;
+/// when it is ambiguous, the pose whose load the cables can hold (qpa) is kept.
+///
+/// **Warm start** ([`SagFkSolver::with_warm_start`]): given a guess, the previous converged
+/// solution's cable forces are the start and the straight kinematics is skipped — one or
+/// two Newton steps along a trajectory (falls back to the cold path if that fails).
+#[derive(Debug, Clone)]
+pub struct SagFkSolver {
+    model: CableModel,
+    solvers: Vec<CableSolver>,
+    /// The elastic catenary's cables without their weight (a first stage), `None` for the
+    /// inextensible catenary.
+    springs: Option<Vec<CableSolver>>,
+    joint: joint::Joint,
+    tension: TensionSolver,
+    solution: TensionSolution,
+    ik: StraightIk,
+    wrench: Vec<f64>,
+    warm_start: bool,
+    previous: Option<Vec<(f64, f64)>>,
+}
+
+impl SagFkSolver {
+    /// A solver for `robot`'s cables with `model`.
+    pub fn new(robot: &Robot, model: CableModel) -> SagFkSolver {
+        let (n, m) = (robot.dof(), robot.cable_count());
+        let solvers = cable_solvers(robot, model);
+        let springs = (model == CableModel::ElasticCatenary).then(|| {
+            (solvers.iter())
+                .map(|s| {
+                    let mut light = *s;
+                    light.params.weight_per_m_n = 0.0;
+                    light
+                })
+                .collect()
         });
+        SagFkSolver {
+            model,
+            solvers,
+            springs,
+            joint: joint::Joint::default(),
+            tension: TensionSolver::new(TensionSettings::default(), n, m),
+            solution: TensionSolution::new(m),
+            ik: StraightIk::new(robot),
+            wrench: vec![0.0; n],
+            warm_start: false,
+            previous: None,
+        }
     }
+
+    /// Starts from the previous converged solution's cable forces when a guess is given (a
+    /// trajectory's plant: the guess is the previous pose, or a prediction). Off by default:
+    /// then a solve does not depend on the ones before it.
+    pub fn with_warm_start(mut self, on: bool) -> SagFkSolver {
+        self.warm_start = on;
+        self
+    }
+
+    /// Solves for `lengths_m` under `load` (see the type docs and [`sagging_fk`]).
+    pub fn solve(
+        &mut self,
+        robot: &Robot,
+        lengths_m: &[f64],
+        load: &Load,
+        guess: Option<&Pose>,
+        settings: &SagFkSettings,
+    ) -> Result<SagFkSolution, PoseError> {
+        let model = self.model;
+        let heavy = model.is_heavy();
+        let previous = self.previous.take();
+        if let (true, true, Some(g), Some(hv)) = (self.warm_start, heavy, guess, &previous) {
+            let valid = lengths_m.len() == robot.cable_count()
+                && lengths_m.iter().all(|l| l.is_finite() && *l > 0.0);
+            let mut it = 0;
+            if valid {
+                let q = g.to_array();
+                let solvers = &self.solvers;
+                let out = self
+                    .joint
+                    .solve(robot, solvers, lengths_m, load, &q, hv, settings, &mut it);
+                if let Some(c) = out.filter(|c| c.stable()) {
+                    return Ok(self.converged(c, lengths_m, it, settings));
+                }
+            }
+        }
+        let straight = forward_kinematics(robot, lengths_m, guess, &FkSettings::default())?;
+        if model == CableModel::Straight {
+            return Ok(self.straight(robot, load, straight));
+        }
+        let mut iterations = straight.iterations;
+        if heavy {
+            // Starts: the caller's estimate of the sagging pose, else the straight pose(s);
+            // cable forces from the low tension distribution, then from a stiffer one when
+            // that ends in an unstable equilibrium.
+            let poses: Vec<Pose> = match guess {
+                Some(g) => vec![*g],
+                None => [Some(straight.pose), straight.alternative].into_iter().flatten().collect(),
+            };
+            let mut stable: Vec<(joint::Converged, Vec<CableSolution>)> = Vec::new();
+            let mut unstable = None;
+            for start in &poses {
+                for stiff in [false, true] {
+                    let Some(hv) = self.start_forces(robot, load, start, stiff) else {
+                        continue;
+                    };
+                    let mut q = start.to_array();
+                    let mut hv = hv;
+                    let mut it = 0;
+                    // Elastic cables: the weightless springs' equilibrium first (the straight
+                    // pose of stretched lengths can be centimetres off), then the catenaries.
+                    if let Some(springs) = &self.springs {
+                        if let Some(c) =
+                            self.joint
+                                .solve(robot, springs, lengths_m, load, &q, &hv, settings, &mut it)
+                        {
+                            q = c.pose.to_array();
+                            hv = c.forces;
+                        }
+                    }
+                    let solvers = &self.solvers;
+                    let out = self
+                        .joint
+                        .solve(robot, solvers, lengths_m, load, &q, &hv, settings, &mut it);
+                    iterations += it;
+                    let Some(c) = out else { continue };
+                    let cables = self.joint.cables(&self.solvers, lengths_m, it);
+                    if !c.stable() {
+                        unstable.get_or_insert((c, cables));
+                        continue;
+                    }
+                    let distinct = stable.iter().all(|(f, _)| {
+                        let (a, b) = (f.pose.to_array(), c.pose.to_array());
+                        a.iter().zip(&b).any(|(x, y)| (x - y).abs() > 1e-6)
+                    });
+                    if distinct {
+                        stable.push((c, cables));
+                    }
+                    break;
+                }
+            }
+            // Only an unstable equilibrium, or none: the platform would roll off it along its
+            // softest direction; the energy descent finds where it comes to rest, Newton
+            // polishes that.
+            if stable.is_empty() {
+                let (from, dir) = match &unstable {
+                    Some((u, _)) => (u.pose.to_array(), u.unstable_direction),
+                    None => (poses[0].to_array(), None),
+                };
+                let w_scale = external_wrench(robot, &poses[0].rotation(), load).norm().max(1.0);
+                let tol = 1e-6 * w_scale;
+                // Off an unstable equilibrium the energy falls both ways: both are followed.
+                let signs: &[f64] = if dir.is_some() { &[1.0, -1.0] } else { &[1.0] };
+                for &sign in signs {
+                    let dir = dir.map(|d| d.map(|x| sign * x));
+                    let solvers = &self.solvers;
+                    let rest = descent::descend(
+                        robot, solvers, lengths_m, load, &from, dir, tol, settings, &mut iterations,
+                    );
+                    let Some((q, hv)) = rest else { continue };
+                    let mut it = 0;
+                    let out = self
+                        .joint
+                        .solve(robot, solvers, lengths_m, load, &q, &hv, settings, &mut it);
+                    iterations += it;
+                    if let Some(c) = out.filter(|c| c.stable()) {
+                        let distinct = stable.iter().all(|(f, _)| {
+                            let (a, b) = (f.pose.to_array(), c.pose.to_array());
+                            a.iter().zip(&b).any(|(x, y)| (x - y).abs() > 1e-6)
+                        });
+                        if distinct {
+                            let cables = self.joint.cables(&self.solvers, lengths_m, it);
+                            stable.push((c, cables));
+                        }
+                    }
+                }
+                // The nearer rest pose first.
+                let gap = |c: &joint::Converged| {
+                    let p = c.pose.to_array();
+                    p.iter().zip(&from).fold(0.0_f64, |a, (x, y)| a.max((x - y).abs()))
+                };
+                stable.sort_by(|a, b| gap(&a.0).total_cmp(&gap(&b.0)));
+            }
+            let pick = match (stable.len(), unstable) {
+                (0, Some(u)) => Some((u, FkStatus::Unstable)),
+                (0, None) => None,
+                (1, _) => {
+                    let c = stable.swap_remove(0);
+                    let status = if c.0.uncertainty_m > settings.indeterminate_m {
+                        FkStatus::Singular
+                    } else {
+                        FkStatus::Converged
+                    };
+                    Some((c, status))
+                }
+                _ => Some((stable.swap_remove(0), FkStatus::Ambiguous)),
+            };
+            if let Some(((c, cables), status)) = pick {
+                if status == FkStatus::Converged {
+                    self.previous = Some(cables.iter().map(|c| (c.h_n, c.v_n)).collect());
+                }
+                return Ok(SagFkSolution {
+                    pose: c.pose,
+                    status,
+                    residual: c.residual_n,
+                    iterations,
+                    cables,
+                });
+            }
+        }
+        let out = eliminated(robot, &self.solvers, lengths_m, load, guess, &straight, settings);
+        if out.status == FkStatus::Converged && out.cables.iter().all(|c| c.status.is_converged()) {
+            self.previous = Some(out.cables.iter().map(|c| (c.h_n, c.v_n)).collect());
+        }
+        Ok(SagFkSolution {
+            iterations: out.iterations + iterations,
+            ..out
+        })
+    }
+
+    /// The joint Newton's converged solution, kept as the next warm start.
+    fn converged(
+        &mut self,
+        c: joint::Converged,
+        lengths: &[f64],
+        it: usize,
+        settings: &SagFkSettings,
+    ) -> SagFkSolution {
+        let cables = self.joint.cables(&self.solvers, lengths, it);
+        self.previous = Some(cables.iter().map(|c| (c.h_n, c.v_n)).collect());
+        let status = if c.uncertainty_m > settings.indeterminate_m {
+            FkStatus::Singular
+        } else {
+            FkStatus::Converged
+        };
+        SagFkSolution {
+            pose: c.pose,
+            status,
+            residual: c.residual_n,
+            iterations: c.iterations,
+            cables,
+        }
+    }
+
+    /// Cable forces to start Newton from at `pose`: the load's tension distribution on the
+    /// straight structure matrix (qpa, as low as possible above a floor of a tenth of the
+    /// load per cable — `stiff`: the whole load per cable —, within the robot's bounds if
+    /// it can be), each cable's physical guess at its tension. `None` if the pose has no
+    /// straight kinematics.
+    fn start_forces(
+        &mut self,
+        robot: &Robot,
+        load: &Load,
+        pose: &Pose,
+        stiff: bool,
+    ) -> Option<Vec<(f64, f64)>> {
+        let m = robot.cable_count();
+        self.ik.compute(robot, pose).ok()?;
+        let w6 = external_wrench(robot, &self.ik.rotation, load);
+        reduce_wrench(robot, &w6, &mut self.wrench);
+        let floor = if stiff { 1.0 } else { 0.1 } * w6.norm() / m as f64;
+        let (tmin, tmax) = (robot.tension_min_n(), robot.tension_max_n());
+        let lo: Vec<f64> = tmin.iter().zip(&tmax).map(|(l, h)| l.max(floor).min(*h)).collect();
+        let problem = TensionProblem {
+            structure: &self.ik.structure,
+            wrench: &self.wrench,
+            tension_min_n: &lo,
+            tension_max_n: &tmax,
+        };
+        self.tension.reset_warm_start();
+        self.tension.solve(&problem, &mut self.solution);
+        let feasible = self.solution.status == crate::tension::TensionStatus::Feasible;
+        let up = CablePlane::up(robot.gravity_m_s2())?;
+        let mut out = Vec::with_capacity(m);
+        for (i, c) in robot.cables().iter().enumerate() {
+            let plane = CablePlane::with_up(&c.anchor_m, &self.ik.platform_point_m[i], &up)?;
+            let tau = if feasible {
+                self.solution.tensions_n[i].max(floor.max(1e-9))
+            } else {
+                lo[i].max(floor.max(1e-9))
+            };
+            let st = self.solvers[i].cold_start_state(plane.x_m, plane.z_m, tau);
+            out.push((st.h_n, st.v_n));
+        }
+        Some(out)
+    }
+
+    /// Straight cables: the geometric solution; of two poses that fit, the one whose load
+    /// the cables can hold (qpa on the straight structure matrix).
+    fn straight(&mut self, robot: &Robot, load: &Load, fk: FkSolution) -> SagFkSolution {
+        let mut pose = fk.pose;
+        let mut status = fk.status;
+        if let (FkStatus::Ambiguous, Some(other)) = (fk.status, fk.alternative) {
+            let holds = |s: &mut SagFkSolver, p: &Pose| -> bool {
+                if s.ik.compute(robot, p).is_err() {
+                    return false;
+                }
+                let w6 = external_wrench(robot, &s.ik.rotation, load);
+                reduce_wrench(robot, &w6, &mut s.wrench);
+                let (lo, hi) = (robot.tension_min_n(), robot.tension_max_n());
+                let problem = TensionProblem {
+                    structure: &s.ik.structure,
+                    wrench: &s.wrench,
+                    tension_min_n: &lo,
+                    tension_max_n: &hi,
+                };
+                s.tension.reset_warm_start();
+                s.tension.solve(&problem, &mut s.solution);
+                s.solution.status == crate::tension::TensionStatus::Feasible
+            };
+            match (holds(self, &fk.pose), holds(self, &other)) {
+                (true, false) => status = FkStatus::Converged,
+                (false, true) => (pose, status) = (other, FkStatus::Converged),
+                _ => {}
+            }
+        }
+        SagFkSolution {
+            pose,
+            status,
+            residual: fk.residual_m,
+            iterations: fk.iterations,
+            cables: Vec::new(),
+        }
+    }
+}
+
+/// The eliminating method (the type docs of [`SagFkSolver`]) from the straight solution
+/// `straight` (or the guess).
+fn eliminated(
+    robot: &Robot,
+    solvers: &[CableSolver],
+    lengths_m: &[f64],
+    load: &Load,
+    guess: Option<&Pose>,
+    straight: &FkSolution,
+    settings: &SagFkSettings,
+) -> SagFkSolution {
     let rows = robot.motion().rows();
     let mut ev = Evaluator {
         robot,
         load,
         lengths: lengths_m,
-        solvers: cable_solvers(robot, model),
+        solvers: solvers.to_vec(),
         ik: StraightIk::new(robot),
         warm: vec![None; robot.cable_count()],
     };
@@ -169,7 +523,7 @@ pub fn sagging_fk(
         shrink *= 4.0;
     }
     let Some((mut r, mut cables)) = first else {
-        return Ok(failed(start, robot));
+        return failed(start, robot);
     };
     let w_scale = external_wrench(robot, &start.rotation(), load)
         .norm()
@@ -235,13 +589,13 @@ pub fn sagging_fk(
             break;
         }
     }
-    Ok(SagFkSolution {
+    SagFkSolution {
         pose: Pose::from_slice(&q).unwrap_or(start),
         status,
         residual: r.norm(),
         iterations,
         cables,
-    })
+    }
 }
 
 fn failed(start: Pose, robot: &Robot) -> SagFkSolution {

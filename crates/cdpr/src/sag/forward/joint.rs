@@ -1,0 +1,404 @@
+//! The sagging forward problem by Newton's method on all its unknowns together: the pose
+//! `q` (the motion pattern's components) and every cable's `(H_i, V_i)` at its fixed `L0_i`.
+//!
+//! Equations: each cable's end point `e_i(H_i, V_i, L0_i) = (x_m, z_m)_i(q)` (2 per cable)
+//! and the equilibrium `F(q, H, V) = Σ_i [f_i ; (R b_i) × f_i] + w(q) = 0`,
+//! `f_i = −(H_i x̂_i + V_i ẑ_i)`. Linearised, a cable's end-point rows give
+//! `δ(H, V)_i = S_i ([x̂ᵀ ; ẑᵀ] δp_i − r_i)` with `S_i = E_HV⁻¹` (its in-plane stiffness,
+//! [`crate::cable::CableSensitivity::d_force_d_end`]) and `r_i` its end-point residual, so
+//! `δf_i = K_i δp_i + x̂ (S r)_H + ẑ (S r)_V`, `K_i = ∂f_i/∂p_i` at fixed `L0`
+//! ([`CablePlane::force_jacobian`]). What is left is the equilibrium's `n × n` system in
+//! `δq`, with the pose Jacobian of the eliminating method (module docs of
+//! [`super::sagging_fk`]) — one evaluation of each cable per step instead of a given-length
+//! solve, so a step costs what one evaluation of the eliminated residual costs. Where a
+//! cable's stiffness is singular (a vertical inextensible cable) or a step fails to reduce
+//! the residuals, the caller falls back to the eliminating method.
+
+// Dense kernels over fixed arrays read more clearly with index loops.
+#![allow(clippy::needless_range_loop)]
+
+use nalgebra::{Matrix2, Matrix3, Vector2, Vector3, Vector6};
+
+use super::SagFkSettings;
+use crate::cable::elastic_catenary::{end_point_jacobian_from, integrals, Integrals};
+use crate::cable::{CablePlane, CableSensitivity, CableSolution, CableSolver, CableState};
+use crate::kinematics::euler_rate_matrix;
+use crate::statics::{external_wrench, Load};
+use crate::{Pose, Robot};
+
+/// One cable's unknowns and linearisation.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Lane {
+    pub h: f64,
+    pub v: f64,
+    plane: CablePlane,
+    rb: Vector3<f64>,
+    it: Integrals,
+    residual: Vector2<f64>,
+    stiffness: Matrix2<f64>,
+    d_force: Matrix3<f64>,
+    force: Vector3<f64>,
+    /// `max |r_i| / L_s`.
+    relative: f64,
+}
+
+/// The joint Newton's scratch (one lane per cable).
+#[derive(Debug, Clone, Default)]
+pub(super) struct Joint {
+    lanes: Vec<Lane>,
+    saved: Vec<(f64, f64)>,
+}
+
+/// Converged: the pose, the steps taken and the equilibrium residual.
+pub(super) struct Converged {
+    pub pose: Pose,
+    pub iterations: usize,
+    pub residual_n: f64,
+    /// The residual tolerance over the smallest stiffness: how far the pose could be from
+    /// the exact equilibrium, m or rad.
+    pub uncertainty_m: f64,
+    /// `None` for a stable equilibrium (positive definite stiffness), else the pose
+    /// direction (full six components, largest entry 1) of its most negative stiffness.
+    pub unstable_direction: Option<[f64; 6]>,
+    /// Every cable's `(H, V)`.
+    pub forces: Vec<(f64, f64)>,
+}
+
+impl Converged {
+    /// Whether the equilibrium is stable.
+    pub fn stable(&self) -> bool {
+        self.unstable_direction.is_none()
+    }
+}
+
+/// Stability of the equilibrium with wrench Jacobian `jac = ∂[F ; M]/∂(r, α)` at `q`: the
+/// stiffness in the generalised coordinates, `K = −∂Q/∂q` with `Q` = the force and the
+/// moment along each angle's axis `e_k` (columns of `E(α)`; the moment itself vanishes at
+/// the equilibrium), must be positive definite on the pattern — its symmetric part has no
+/// eigenvalue below `−1e-9` of the largest. `None` if it is, else the eigenvector of the
+/// most negative eigenvalue as a pose direction.
+fn unstable_direction(jac: &nalgebra::Matrix6<f64>, q: &[f64; 6], rows: &[usize]) -> Option<[f64; 6]> {
+    let e = euler_rate_matrix(&Vector3::new(q[3], q[4], q[5]));
+    let n = rows.len();
+    let k = nalgebra::DMatrix::from_fn(n, n, |a, b| {
+        let (ra, cb) = (rows[a], rows[b]);
+        let d = if ra < 3 {
+            jac[(ra, cb)]
+        } else {
+            (0..3).map(|j| e[(j, ra - 3)] * jac[(3 + j, cb)]).sum()
+        };
+        -d
+    });
+    let sym = (&k + k.transpose()) * 0.5;
+    let eig = sym.symmetric_eigen();
+    let top = eig.eigenvalues.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+    let (worst, value) = (eig.eigenvalues.iter().enumerate())
+        .fold((0, f64::INFINITY), |a, (i, v)| if *v < a.1 { (i, *v) } else { a });
+    if value >= -1e-9 * top {
+        return None;
+    }
+    let v = eig.eigenvectors.column(worst);
+    let big = v.iter().fold(0.0_f64, |a, x| a.max(x.abs())).max(1e-300);
+    let mut out = [0.0; 6];
+    for (c, &k) in rows.iter().enumerate() {
+        out[k] = v[c] / big;
+    }
+    Some(out)
+}
+
+impl Joint {
+    /// Newton from pose `q0` and cable forces `hv0` (one `(H, V)` per cable); `None` if it
+    /// does not converge (the caller falls back).
+    #[allow(clippy::too_many_arguments)]
+    pub fn solve(
+        &mut self,
+        robot: &Robot,
+        solvers: &[CableSolver],
+        lengths: &[f64],
+        load: &Load,
+        q0: &[f64; 6],
+        hv0: &[(f64, f64)],
+        settings: &SagFkSettings,
+        iterations: &mut usize,
+    ) -> Option<Converged> {
+        let rows = robot.motion().rows();
+        let m = robot.cable_count();
+        let up = CablePlane::up(robot.gravity_m_s2())?;
+        if self.lanes.len() != m {
+            self.lanes = vec![placeholder(); m];
+        }
+        for (lane, &(h, v)) in self.lanes.iter_mut().zip(hv0) {
+            (lane.h, lane.v) = (h, v);
+        }
+        let mut q = *q0;
+        let mut f = self.evaluate(robot, solvers, lengths, load, &q, &up)?;
+        let w_scale = f.1.max(1.0);
+        let tol = settings.relative_tolerance * w_scale;
+        let merit = |f: &(Vector6<f64>, f64), lanes: &[Lane]| {
+            let eq = rows.iter().map(|&k| f.0[k] * f.0[k]).sum::<f64>().sqrt();
+            let end = lanes.iter().fold(0.0_f64, |a, l| a.max(l.relative));
+            (eq, eq / w_scale + end)
+        };
+        let (mut eq, mut score) = merit(&f, &self.lanes);
+        let start = *iterations;
+        loop {
+            let end = self.lanes.iter().fold(0.0_f64, |a, l| a.max(l.relative));
+            if eq <= tol && end <= 1e-13 {
+                let pose = Pose::from_slice(&q).ok()?;
+                // How far the pose could move within the tolerance: the tolerance over the
+                // smallest stiffness (singular value of the equilibrium's pose Jacobian).
+                let (jac, _, full) = self.reduced(robot, &q, &f.0, rows)?;
+                let sv = jac.singular_values();
+                let softest = sv.iter().fold(f64::INFINITY, |a, v| a.min(*v));
+                return Some(Converged {
+                    pose,
+                    iterations: *iterations - start,
+                    residual_n: eq,
+                    uncertainty_m: tol / softest,
+                    unstable_direction: unstable_direction(&full, &q, rows),
+                    forces: self.lanes.iter().map(|l| (l.h, l.v)).collect(),
+                });
+            }
+            if *iterations - start >= settings.max_iterations {
+                return None;
+            }
+            *iterations += 1;
+            let dq = self.step(robot, &q, &f.0, rows)?;
+            let big = dq.iter().fold(0.0_f64, |a, d| a.max(d.abs()));
+            let mut alpha = if big > settings.max_step {
+                settings.max_step / big
+            } else {
+                1.0
+            };
+            let dhv = self.force_steps(&q, &dq, rows);
+            self.saved.clear();
+            self.saved.extend(self.lanes.iter().map(|l| (l.h, l.v)));
+            let mut accepted = None;
+            for _ in 0..12 {
+                let mut trial = q;
+                for (c, &k) in rows.iter().enumerate() {
+                    trial[k] += alpha * dq[c];
+                }
+                for (lane, (&(h, v), d)) in self.lanes.iter_mut().zip(self.saved.iter().zip(&dhv)) {
+                    lane.h = h + alpha * d.x;
+                    lane.v = v + alpha * d.y;
+                }
+                if let Some(ft) = self.evaluate(robot, solvers, lengths, load, &trial, &up) {
+                    let (e2, s2) = merit(&ft, &self.lanes);
+                    if s2 < score {
+                        accepted = Some((trial, ft, e2, s2));
+                        break;
+                    }
+                }
+                alpha *= 0.5;
+            }
+            let (trial, ft, e2, s2) = accepted?;
+            q = trial;
+            f = ft;
+            (eq, score) = (e2, s2);
+        }
+    }
+
+    /// Every cable at the pose `q` and its current `(H, V)`: the total wrench (six rows) and
+    /// `‖w‖`; `None` if a cable has no plane or its equations are singular there.
+    fn evaluate(
+        &mut self,
+        robot: &Robot,
+        solvers: &[CableSolver],
+        lengths: &[f64],
+        load: &Load,
+        q: &[f64; 6],
+        up: &Vector3<f64>,
+    ) -> Option<(Vector6<f64>, f64)> {
+        let pose = Pose::from_slice(q).ok()?;
+        let rot = pose.rotation();
+        let w6 = external_wrench(robot, &rot, load);
+        let mut total = w6;
+        for (((lane, c), solver), &l0) in (self.lanes.iter_mut())
+            .zip(robot.cables())
+            .zip(solvers)
+            .zip(lengths)
+        {
+            let rb = rot * c.attachment_m;
+            let plane = CablePlane::with_up(&c.anchor_m, &(pose.position_m + rb), up)?;
+            let (w, cc) = solver.model.effective(&solver.params);
+            if !(lane.h.is_finite() && lane.v.is_finite() && lane.h >= 0.0) {
+                return None;
+            }
+            let it = integrals(lane.h, lane.v, l0, w);
+            let (e, j) = end_point_jacobian_from(&it, lane.h, lane.v, l0, cc);
+            let residual = Vector2::new(e.x - plane.x_m, e.y - plane.z_m);
+            let ehv = Matrix2::new(j[(0, 0)], j[(0, 1)], j[(1, 0)], j[(1, 1)]);
+            let det = ehv.determinant();
+            if !(det.abs() > 1e-12 * ehv.norm_squared()) {
+                return None;
+            }
+            let stiffness = ehv.try_inverse()?;
+            let sens = CableSensitivity {
+                d_force_d_end: stiffness,
+                d_force_d_length: Vector2::zeros(),
+                d_state_d_tension: Vector3::zeros(),
+            };
+            let (d_force, _) = plane.force_jacobian(lane.h, &sens);
+            let force = plane.force_on_platform(lane.h, lane.v);
+            let mom = rb.cross(&force);
+            for k in 0..3 {
+                total[k] += force[k];
+                total[k + 3] += mom[k];
+            }
+            *lane = Lane {
+                h: lane.h,
+                v: lane.v,
+                plane,
+                rb,
+                it,
+                residual,
+                stiffness,
+                d_force,
+                force,
+                relative: residual.x.abs().max(residual.y.abs()) / plane.chord_m(),
+            };
+            let finite = residual.iter().chain(d_force.iter()).all(|x| x.is_finite());
+            if !finite {
+                return None;
+            }
+        }
+        Some((total, w6.norm()))
+    }
+
+    /// `δq` of the reduced system `J δq = −F − Σ [g_i ; R b_i × g_i]`.
+    fn step(
+        &self,
+        robot: &Robot,
+        q: &[f64; 6],
+        f: &Vector6<f64>,
+        rows: &[usize],
+    ) -> Option<[f64; 6]> {
+        let (reduced, r, _) = self.reduced(robot, q, f, rows)?;
+        let d = reduced.lu().solve(&r)?;
+        let mut out = [0.0; 6];
+        for c in 0..rows.len() {
+            out[c] = d[c];
+        }
+        out.iter().all(|x| x.is_finite()).then_some(out)
+    }
+
+    /// The reduced system's matrix `J` (the pattern's rows and columns; finite), its
+    /// right-hand side, and the full 6 × 6 `∂[F ; M]/∂(r, α)`.
+    #[allow(clippy::type_complexity)]
+    fn reduced(
+        &self,
+        robot: &Robot,
+        q: &[f64; 6],
+        f: &Vector6<f64>,
+        rows: &[usize],
+    ) -> Option<(nalgebra::DMatrix<f64>, nalgebra::DVector<f64>, nalgebra::Matrix6<f64>)> {
+        let angles = Vector3::new(q[3], q[4], q[5]);
+        let e = euler_rate_matrix(&angles);
+        let axes: [Vector3<f64>; 3] = [e.column(0).into(), e.column(1).into(), e.column(2).into()];
+        let mut jac = nalgebra::Matrix6::<f64>::zeros();
+        let mut rhs = -f;
+        for lane in &self.lanes {
+            let (k, fo, rb) = (&lane.d_force, &lane.force, &lane.rb);
+            let rbx = rb.cross_matrix();
+            let kr = rbx * k;
+            for a in 0..3 {
+                for b in 0..3 {
+                    jac[(a, b)] += k[(a, b)];
+                    jac[(a + 3, b)] += kr[(a, b)];
+                }
+            }
+            for (j, ej) in axes.iter().enumerate() {
+                let dp = ej.cross(rb);
+                let df = k * dp;
+                let dm = dp.cross(fo) + rb.cross(&df);
+                for a in 0..3 {
+                    jac[(a, 3 + j)] += df[a];
+                    jac[(a + 3, 3 + j)] += dm[a];
+                }
+            }
+            let sr = lane.stiffness * lane.residual;
+            let g = lane.plane.x_hat * sr.x + lane.plane.z_hat * sr.y;
+            let gm = rb.cross(&g);
+            for a in 0..3 {
+                rhs[a] -= g[a];
+                rhs[a + 3] -= gm[a];
+            }
+        }
+        // The platform weight's moment (R c) × m g turns with the platform.
+        let pose = Pose::from_slice(q).ok()?;
+        let fg = robot.platform().mass_kg * robot.gravity_m_s2();
+        let rc = pose.rotation() * robot.platform().com_m;
+        for (j, ej) in axes.iter().enumerate() {
+            let dm = ej.cross(&rc).cross(&fg);
+            for a in 0..3 {
+                jac[(a + 3, 3 + j)] += dm[a];
+            }
+        }
+        let n = rows.len();
+        let reduced = nalgebra::DMatrix::from_fn(n, n, |a, b| jac[(rows[a], rows[b])]);
+        let r = nalgebra::DVector::from_fn(n, |a, _| rhs[rows[a]]);
+        (reduced.iter().chain(r.iter()).all(|x| x.is_finite())).then_some((reduced, r, jac))
+    }
+
+    /// Each cable's `δ(H, V) = S ([x̂ᵀ ; ẑᵀ] δp − r)` for the pose step `dq`.
+    fn force_steps(&self, q: &[f64; 6], dq: &[f64; 6], rows: &[usize]) -> Vec<Vector2<f64>> {
+        let e = euler_rate_matrix(&Vector3::new(q[3], q[4], q[5]));
+        let mut dr = Vector3::zeros();
+        let mut da = Vector3::zeros();
+        for (c, &k) in rows.iter().enumerate() {
+            if k < 3 {
+                dr[k] = dq[c];
+            } else {
+                da[k - 3] = dq[c];
+            }
+        }
+        let omega = e * da;
+        self.lanes
+            .iter()
+            .map(|l| {
+                let dp = dr + omega.cross(&l.rb);
+                let de = Vector2::new(l.plane.x_hat.dot(&dp), l.plane.z_hat.dot(&dp));
+                l.stiffness * (de - l.residual)
+            })
+            .collect()
+    }
+
+    /// The cables at the converged state, with every SPEC §1 quantity.
+    pub fn cables(&self, solvers: &[CableSolver], lengths: &[f64], iterations: usize) -> Vec<CableSolution> {
+        self.lanes
+            .iter()
+            .zip(solvers)
+            .zip(lengths)
+            .map(|((l, s), &l0)| {
+                let st = CableState {
+                    h_n: l.h,
+                    v_n: l.v,
+                    length_m: l0,
+                };
+                s.solution_from(st, &l.it, (l.plane.x_m, l.plane.z_m), l.relative, iterations)
+            })
+            .collect()
+    }
+}
+
+fn placeholder() -> Lane {
+    Lane {
+        h: 0.0,
+        v: 0.0,
+        plane: CablePlane {
+            anchor_m: Vector3::zeros(),
+            x_hat: Vector3::x(),
+            z_hat: Vector3::z(),
+            x_m: 1.0,
+            z_m: 0.0,
+        },
+        rb: Vector3::zeros(),
+        it: integrals(1.0, 0.0, 1.0, 0.0),
+        residual: Vector2::zeros(),
+        stiffness: Matrix2::zeros(),
+        d_force: Matrix3::zeros(),
+        force: Vector3::zeros(),
+        relative: f64::NAN,
+    }
+}

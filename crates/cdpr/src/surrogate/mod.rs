@@ -29,7 +29,8 @@ pub mod scaled;
 
 pub use cspa::{CspaModel, CspaSample, PoseBox};
 pub use dataset::{
-    cspa_dataset, icspa_dataset, CspaDatasetSettings, Generated, IcspaDatasetSettings,
+    cspa_dataset, cspa_dataset_draws, icspa_dataset, icspa_dataset_draws, CspaDatasetSettings,
+    Generated, IcspaDatasetSettings,
 };
 pub use icspa::{IcspaDomain, IcspaKind, IcspaModel, IcspaSample};
 pub use metrics::Metrics;

@@ -174,3 +174,86 @@ fn sagging_flags_are_checked() {
         assert!(e.contains(needle), "{full:?}: {e}");
     }
 }
+
+/// The status of every pose row of a `cdpr ik --format csv` output (one line per cable).
+fn ik_statuses(csv: &str) -> Vec<String> {
+    let mut statuses: Vec<String> = Vec::new();
+    for line in csv.lines().skip(1) {
+        let v: Vec<&str> = line.split(',').collect();
+        let row: usize = v[0].parse().unwrap();
+        if row == statuses.len() {
+            statuses.push(v[7].to_string());
+        } else {
+            assert_eq!(statuses[row], v[7], "one status per row: {line}");
+        }
+    }
+    statuses
+}
+
+/// #19.1: the workspace decides through the same pipeline as `cdpr ik --coupling coupled`,
+/// so on the workspace's grid every reachable pose is `ok` in `ik` and every unreachable one
+/// `infeasible` (both tension methods, both sagging models, two robots, grids across the
+/// boundary and up to the ceiling where the DSA fixed point used to fail).
+#[test]
+fn coupled_ik_agrees_with_the_sagging_workspace_on_its_grid() {
+    let cases = [
+        ("tho8", "--grid=-2.4:2.4:9,-2.4:2.4:9,0.5:2.5:3"),
+        ("large16", "--grid=-6.4:6.4:9,-6.4:6.4:9,0.5:7:3"),
+        ("large16", "--grid=5.8:6.1:31,0:0:1,0.5:0.5:1"),
+    ];
+    for (robot, grid) in cases {
+        for method in ["qpa", "dsa"] {
+            for model in ["catenary", "elastic-catenary"] {
+                let ws = temp(&format!("agree-{robot}-{method}-{model}.csv"));
+                let o = cdpr(&[
+                    "workspace",
+                    robot,
+                    "--criterion",
+                    "wfw",
+                    grid,
+                    "--cable",
+                    model,
+                    "--tension",
+                    method,
+                    "--out",
+                    ws.to_str().unwrap(),
+                ]);
+                assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+                let r = rows(&ws);
+                let poses = temp(&format!("agree-{robot}-{method}-{model}-poses.csv"));
+                let text: String = std::iter::once("x,y,z,rx,ry,rz\n".to_string())
+                    .chain(r[1..].iter().map(|v| v[..6].join(",") + "\n"))
+                    .collect();
+                std::fs::write(&poses, text).unwrap();
+                let o = cdpr(&[
+                    "ik",
+                    robot,
+                    "--poses",
+                    poses.to_str().unwrap(),
+                    "--format",
+                    "csv",
+                    "--coupling",
+                    "coupled",
+                    "--cable",
+                    model,
+                    "--tension",
+                    method,
+                ]);
+                assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+                let statuses = ik_statuses(&String::from_utf8_lossy(&o.stdout));
+                assert_eq!(statuses.len(), r.len() - 1);
+                let mut reachable = 0;
+                for (v, status) in r[1..].iter().zip(&statuses) {
+                    let feasible = v[6] == "true";
+                    reachable += feasible as usize;
+                    let expected = if feasible { "ok" } else { "infeasible" };
+                    assert_eq!(status, expected, "{robot} {method} {model} at {v:?}");
+                }
+                assert!(
+                    reachable > 0 && reachable < statuses.len(),
+                    "the grid crosses the boundary: {robot} {grid} {reachable}"
+                );
+            }
+        }
+    }
+}

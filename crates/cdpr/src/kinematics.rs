@@ -5,7 +5,9 @@
 
 mod forward;
 
-pub use forward::{default_guess, default_starts, forward_kinematics, FkSettings, FkSolution, FkStatus};
+pub use forward::{
+    default_guess, default_starts, forward_kinematics, FkSettings, FkSolution, FkStatus,
+};
 
 use nalgebra::{DMatrix, Matrix3, Rotation3, Vector3};
 

@@ -55,13 +55,22 @@ fn straight_fk_from_the_default_start_finds_the_pose_on_random_robots() {
             ik.compute(&robot, pose).unwrap();
             // The geometric solution: two poses may fit (a 6-cable robot's lengths have several
             // solutions); the user-facing FK keeps the one whose weight the cables hold.
-            let geo = forward_kinematics(&robot, &ik.chord_m, None, &FkSettings::default()).unwrap();
+            let geo =
+                forward_kinematics(&robot, &ik.chord_m, None, &FkSettings::default()).unwrap();
             if geo.status == FkStatus::Ambiguous {
                 *ambiguous_by_cables.entry(robot.cable_count()).or_insert(0) += 1;
                 let other = geo.alternative.unwrap();
                 assert!(error(&geo.pose, pose) <= 1e-9 || error(&other, pose) <= 1e-9);
             }
-            let fk = sagging_fk(&robot, CableModel::Straight, &ik.chord_m, &Load::default(), None, &SagFkSettings::default()).unwrap();
+            let fk = sagging_fk(
+                &robot,
+                CableModel::Straight,
+                &ik.chord_m,
+                &Load::default(),
+                None,
+                &SagFkSettings::default(),
+            )
+            .unwrap();
             total += 1;
             *statuses.entry(fk.status.name()).or_insert(0) += 1;
             let err = error(&fk.pose, pose);
@@ -121,17 +130,27 @@ fn sagging_fk_from_the_default_start_finds_the_pose_on_random_robots() {
             continue;
         }
         for model in [CableModel::Catenary, CableModel::ElasticCatenary] {
-            let mut ik = Pipeline::new(&robot, PipelineSettings { cable: model, ..settings.clone() });
+            let mut ik = Pipeline::new(
+                &robot,
+                PipelineSettings {
+                    cable: model,
+                    ..settings.clone()
+                },
+            );
             for pose in &poses {
                 let r = ik.solve(&robot, &pose.to_array());
                 if r.status != IkStatus::Ok {
                     continue;
                 }
                 let lengths: Vec<f64> = r.cables.iter().map(|c| c.length_m).collect();
-                let slack = r.cables.iter().zip(robot.cables()).fold(0.0_f64, |a, (c, rc)| {
-                    let w = rc.props.weight_per_m_n(robot.gravity_m_s2());
-                    a.max(w * c.chord_m / c.tension_n)
-                });
+                let slack = r
+                    .cables
+                    .iter()
+                    .zip(robot.cables())
+                    .fold(0.0_f64, |a, (c, rc)| {
+                        let w = rc.props.weight_per_m_n(robot.gravity_m_s2());
+                        a.max(w * c.chord_m / c.tension_n)
+                    });
                 // An IK pose the platform would not rest at (an unstable equilibrium of its
                 // lengths) is not what a forward solve should return.
                 let load = Load::default();
@@ -139,8 +158,15 @@ fn sagging_fk_from_the_default_start_finds_the_pose_on_random_robots() {
                     unstable += 1;
                     continue;
                 }
-                let fk = sagging_fk(&robot, model, &lengths, &load, None, &SagFkSettings::default())
-                    .unwrap();
+                let fk = sagging_fk(
+                    &robot,
+                    model,
+                    &lengths,
+                    &load,
+                    None,
+                    &SagFkSettings::default(),
+                )
+                .unwrap();
                 *statuses.entry(fk.status.name()).or_insert(0) += 1;
                 let err = error(&fk.pose, pose);
                 let converged = fk.status == FkStatus::Converged;
@@ -149,12 +175,17 @@ fn sagging_fk_from_the_default_start_finds_the_pose_on_random_robots() {
                     taut.add(converged, err);
                 }
                 if converged && err > 1e-9 {
-                    println!("{model}: converged {err:.3e} away (w L/τ {slack:.1e}) from {:?}", pose.to_array());
+                    println!(
+                        "{model}: converged {err:.3e} away (w L/τ {slack:.1e}) from {:?}",
+                        pose.to_array()
+                    );
                 }
             }
         }
     }
-    println!("all {all:?}; taut {taut:?}; statuses {statuses:?}; {unstable} unstable IK poses skipped");
+    println!(
+        "all {all:?}; taut {taut:?}; statuses {statuses:?}; {unstable} unstable IK poses skipped"
+    );
     assert!(all.poses >= 500 && taut.poses >= 350, "{all:?} {taut:?}");
     // Measured (seed 16): all 467 of 511 exact (91 %), 11 converged elsewhere; taut 396 of
     // 404 (98 %), 5 elsewhere. The misses are lengths with several equilibria (each one

@@ -60,7 +60,12 @@ fn check_bounds(robot: &Robot, r: &IkReport) -> bool {
     for (k, c) in r.cables.iter().enumerate() {
         let tol = 1e-9 * (1.0 + hi[k]);
         let top = c.tension_n.max(c.tension_anchor_n);
-        assert!(c.tension_n >= lo[k] - tol, "{:?}: cable {k} {}", r.pose, c.tension_n);
+        assert!(
+            c.tension_n >= lo[k] - tol,
+            "{:?}: cable {k} {}",
+            r.pose,
+            c.tension_n
+        );
         assert!(
             top <= hi[k] + tol,
             "{:?} {:?} {:?}: cable {k} larger end {top} > {}",
@@ -98,7 +103,10 @@ fn ok_rows_keep_the_larger_end_within_tension_max() {
         }
     }
     println!("{ok} ok rows, {active} with a larger end at tension_max_n");
-    assert!(ok > 1000 && active > 20, "{ok} ok rows, {active} at the bound");
+    assert!(
+        ok > 1000 && active > 20,
+        "{ok} ok rows, {active} at the bound"
+    );
 }
 
 /// Bitwise equality of two reports (NaN equal to NaN).

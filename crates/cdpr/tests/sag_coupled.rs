@@ -5,10 +5,10 @@
 //! the invariants of every `ok` row (equilibrium ≤ 1e-9 N, both end tensions within the
 //! bounds, `T(τ*) = τ*`), on the built-ins and on random robots.
 
-use cdpr::cable::{CableModel, CablePlane, CableSolver, CableStatus};
-use cdpr::pipeline::{IkReport, IkStatus, Pipeline as IkSolver, PipelineSettings as IkSettings};
-use cdpr::model::builtin;
 use cdpr::cable::cable_solvers;
+use cdpr::cable::{CableModel, CablePlane, CableSolver, CableStatus};
+use cdpr::model::builtin;
+use cdpr::pipeline::{IkReport, IkStatus, Pipeline as IkSolver, PipelineSettings as IkSettings};
 use cdpr::sag::{CoupledSettings, Coupling};
 use cdpr::statics::{external_wrench, reduce_wrench, Load};
 use cdpr::tension::{
@@ -147,13 +147,26 @@ fn fixed_point(robot: &Robot, t: &TensionSettings, d: &PoseData) -> Option<Vec<f
 /// (the upper one on the larger end), and `T(τ*) = τ*` (the documented resolution).
 fn check_ok_row(robot: &Robot, t: &TensionSettings, model: CableModel, pose: &Pose, r: &IkReport) {
     assert_eq!(r.status, IkStatus::Ok, "{:?}", r.message);
-    assert!(r.equilibrium_residual <= 1e-9, "residual {}", r.equilibrium_residual);
+    assert!(
+        r.equilibrium_residual <= 1e-9,
+        "residual {}",
+        r.equilibrium_residual
+    );
     let (lo, hi) = (robot.tension_min_n(), robot.tension_max_n());
     for (k, c) in r.cables.iter().enumerate() {
         let tol = 1e-9 * (1.0 + hi[k]);
-        assert!(c.tension_n >= lo[k] - tol, "cable {k}: {} < {}", c.tension_n, lo[k]);
+        assert!(
+            c.tension_n >= lo[k] - tol,
+            "cable {k}: {} < {}",
+            c.tension_n,
+            lo[k]
+        );
         let top = c.tension_n.max(c.tension_anchor_n);
-        assert!(top <= hi[k] + tol, "cable {k}: larger end {top} > {}", hi[k]);
+        assert!(
+            top <= hi[k] + tol,
+            "cable {k}: larger end {top} > {}",
+            hi[k]
+        );
     }
     let d = pose_data(robot, model, pose).unwrap();
     let tau: Vec<f64> = r.cables.iter().map(|c| c.tension_n).collect();
@@ -168,7 +181,10 @@ fn check_ok_row(robot: &Robot, t: &TensionSettings, model: CableModel, pose: &Po
         // A vertex may differ on ties; the objective may not.
         TensionMethod::Dsa => {
             let (sum_t, sum_tau): (f64, f64) = (next.tensions_n.iter().sum(), tau.iter().sum());
-            assert!((sum_t - sum_tau).abs() <= 1e-7 * (1.0 + sum_tau), "{sum_t} vs {sum_tau}");
+            assert!(
+                (sum_t - sum_tau).abs() <= 1e-7 * (1.0 + sum_tau),
+                "{sum_t} vs {sum_tau}"
+            );
         }
         _ => assert!(change <= 1e-7, "‖T(τ*) − τ*‖ = {change:e} at {pose:?}"),
     }
@@ -202,9 +218,8 @@ fn compare(robot: &Robot, poses: &[Pose]) -> (usize, usize, f64, f64) {
                     t.method,
                     r.message
                 );
-                let worst = (r.cables.iter().zip(&tau)).fold(0.0_f64, |a, (c, t)| {
-                    a.max((c.tension_n - t).abs())
-                });
+                let worst = (r.cables.iter().zip(&tau))
+                    .fold(0.0_f64, |a, (c, t)| a.max((c.tension_n - t).abs()));
                 if worst > 1e-6 {
                     // The fixed point need not be unique where the catenaries' pulls turn
                     // strongly with the tension (cables spanning metres at a fraction of their
@@ -270,7 +285,9 @@ fn newton_matches_the_fixed_point_on_the_builtins() {
         let poses = pattern_poses(&robot, &mut rng, 12);
         assert!(poses.len() >= 6, "{name}: {} poses", poses.len());
         let (count, other, dt, dl) = compare(&robot, &poses);
-        println!("{name}: {count} rows, max |Δτ| = {dt:.2e} N, max |ΔL| = {dl:.2e} m; {other} other");
+        println!(
+            "{name}: {count} rows, max |Δτ| = {dt:.2e} N, max |ΔL| = {dl:.2e} m; {other} other"
+        );
         assert!(count >= 4 * poses.len(), "{name}: {count} rows compared");
         assert!(other * 20 <= count, "{name}: {other} other fixed points");
         assert!(dt <= 1e-7 && dl <= 1e-9, "{name}: |Δτ| {dt:e}, |ΔL| {dl:e}");
@@ -364,7 +381,9 @@ fn reachable(robot: &Robot, d: &PoseData) -> Option<Vec<f64>> {
         // max t s.t. J (τ' − τ) = −E, lo + t·range ≤ τ' ≤ hi − excess − t·range, t ≤ 1e-3.
         let mut lp = Problem::new(OptimizationDirection::Maximize);
         let t = lp.add_var(1.0, (-1.0, 1e-3));
-        let vars: Vec<_> = (0..m).map(|k| lp.add_var(0.0, (lo[k] - 1e4, hi[k] + 1e4))).collect();
+        let vars: Vec<_> = (0..m)
+            .map(|k| lp.add_var(0.0, (lo[k] - 1e4, hi[k] + 1e4)))
+            .collect();
         for k in 0..m {
             let range = hi[k] - lo[k];
             lp.add_constraint(vec![(vars[k], 1.0), (t, -range)], ComparisonOp::Ge, lo[k]);
@@ -421,7 +440,9 @@ fn reachable_poses_are_never_infeasible_on_the_workspace_grids() {
                         if let Some(tau) = reachable(&robot, &d) {
                             panic!(
                                 "{name} {model:?} {:?} at {:?}: reachable (τ = {tau:?}) but {:?}",
-                                t, pose.to_array(), r.message
+                                t,
+                                pose.to_array(),
+                                r.message
                             );
                         }
                     }
@@ -429,5 +450,8 @@ fn reachable_poses_are_never_infeasible_on_the_workspace_grids() {
             }
         }
     }
-    println!("ok rows {}, infeasible qpa rows checked {}", counts.0, counts.1);
+    println!(
+        "ok rows {}, infeasible qpa rows checked {}",
+        counts.0, counts.1
+    );
 }

@@ -151,7 +151,10 @@ pub fn default_starts(robot: &Robot, lengths_m: &[f64]) -> [Option<Pose>; 2] {
             let a = a2.max(0.0).sqrt();
             // The root below the anchors first (where a suspended robot hangs).
             let v = if v.z > 0.0 { -v } else { v };
-            [make(d + v * a), (a > 0.0).then(|| make(d - v * a)).flatten()]
+            [
+                make(d + v * a),
+                (a > 0.0).then(|| make(d - v * a)).flatten(),
+            ]
         }
         None => [make(d), None],
     }
@@ -429,14 +432,22 @@ pub fn forward_kinematics(
         _ => {
             let r = normal_equations(robot, &found[0], lengths_m).max_residual;
             let other = Pose::from_slice(&found[1]).ok();
-            return Ok(solution(found[0], FkStatus::Ambiguous, r, iterations, other));
+            return Ok(solution(
+                found[0],
+                FkStatus::Ambiguous,
+                r,
+                iterations,
+                other,
+            ));
         }
     };
     Ok(solution(q, status, res, iterations, None))
 }
 
 fn same(a: &[f64; 6], b: &[f64; 6], settings: &FkSettings) -> bool {
-    a.iter().zip(b).all(|(x, y)| (x - y).abs() <= settings.distinct_m)
+    a.iter()
+        .zip(b)
+        .all(|(x, y)| (x - y).abs() <= settings.distinct_m)
 }
 
 fn solution(

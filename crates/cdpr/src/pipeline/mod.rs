@@ -136,7 +136,8 @@ impl Pipeline {
         };
         Pipeline {
             tension: TensionSolver::new(settings.tension.clone(), n, m),
-            coupled: CoupledSolver::new(robot, settings.coupled).with_warm_start(settings.warm_start),
+            coupled: CoupledSolver::new(robot, settings.coupled)
+                .with_warm_start(settings.warm_start),
             ik: StraightIk::new(robot),
             solution: TensionSolution::new(m),
             wrench: vec![0.0; n],

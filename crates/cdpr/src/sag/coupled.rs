@@ -39,13 +39,13 @@ use super::equilibrium_residual;
 mod fixed_point;
 mod kkt;
 
-use kkt::{equilibrium, optimal, Kind, Lane, Residuals, System, Vect, NMAX};
 use crate::cable::{CablePlane, CableSolution, CableSolver, CableState};
 use crate::tension::{
-    TensionMethod, TensionProblem, TensionReference, TensionSolution, TensionSolver,
-    TensionStatus, VarState,
+    TensionMethod, TensionProblem, TensionReference, TensionSolution, TensionSolver, TensionStatus,
+    VarState,
 };
 use crate::{Robot, StraightIk};
+use kkt::{equilibrium, optimal, Kind, Lane, Residuals, System, Vect, NMAX};
 
 /// Settings of the coupled solve.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -249,7 +249,12 @@ impl CoupledSolver {
         let r_max = self.reference.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
         let bound_max = lo.iter().chain(hi).fold(0.0_f64, |a, x| a.max(x.abs()));
         let scale = 1.0 + bound_max.max(b_max);
-        let tol_p = 1e-10 * if kind == Kind::MinNorm { scale.max(1.0 + r_max) } else { scale };
+        let tol_p = 1e-10
+            * if kind == Kind::MinNorm {
+                scale.max(1.0 + r_max)
+            } else {
+                scale
+            };
 
         let straight_ok = solution.status == TensionStatus::Feasible;
         if matches!(
@@ -313,7 +318,13 @@ impl CoupledSolver {
                 newton_due = false;
                 match self.newton(kind, lo, hi, &wrench, n, scale) {
                     Run::Cap => {
-                        return self.fail(p, outcome, CoupledStatus::MaxIterations, solution, cables)
+                        return self.fail(
+                            p,
+                            outcome,
+                            CoupledStatus::MaxIterations,
+                            solution,
+                            cables,
+                        )
                     }
                     Run::Failed if !retried_cold => {
                         // The previous pose was a poor start: start again as a cold solve would.
@@ -322,7 +333,13 @@ impl CoupledSolver {
                         phase_one = !straight_ok;
                         newton_due = true;
                         if !self.evaluate_all() {
-                            return self.fail(p, outcome, CoupledStatus::CableFailure, solution, cables);
+                            return self.fail(
+                                p,
+                                outcome,
+                                CoupledStatus::CableFailure,
+                                solution,
+                                cables,
+                            );
                         }
                         continue;
                     }
@@ -507,7 +524,11 @@ impl CoupledSolver {
                 self.restore_origin();
                 return Run::Failed;
             };
-            slow = if r.merit(f) > 0.5 * merit { slow + 1 } else { 0 };
+            slow = if r.merit(f) > 0.5 * merit {
+                slow + 1
+            } else {
+                0
+            };
             res = r;
             self.lambda = lambda;
             if slow >= 4 {
@@ -586,7 +607,10 @@ impl CoupledSolver {
         loop {
             let e = equilibrium(&self.lanes, w);
             let eq = (0..n).map(|i| e[i] * e[i]).sum::<f64>().sqrt();
-            let end = self.lanes.iter().fold(0.0_f64, |a, l| a.max(l.end_residual));
+            let end = self
+                .lanes
+                .iter()
+                .fold(0.0_f64, |a, l| a.max(l.end_residual));
             // Done as soon as the frozen problem has a solution here (the caller's next
             // step), at the latest once the lanes balance the platform.
             let balanced = eq <= self.settings.tolerance_n && end <= cable_tol;
@@ -632,7 +656,10 @@ impl CoupledSolver {
                 if self.lanes.iter_mut().all(|l| l.evaluate()) {
                     let e = equilibrium(&self.lanes, w);
                     let eq = (0..n).map(|i| e[i] * e[i]).sum::<f64>().sqrt();
-                    let end = self.lanes.iter().fold(0.0_f64, |a, l| a.max(l.end_residual));
+                    let end = self
+                        .lanes
+                        .iter()
+                        .fold(0.0_f64, |a, l| a.max(l.end_residual));
                     if eq / f + end < merit {
                         accepted = true;
                         break;

@@ -253,7 +253,10 @@ impl SagFkSolver {
             // that ends in an unstable equilibrium.
             let poses: Vec<Pose> = match guess {
                 Some(g) => vec![*g],
-                None => [Some(straight.pose), straight.alternative].into_iter().flatten().collect(),
+                None => [Some(straight.pose), straight.alternative]
+                    .into_iter()
+                    .flatten()
+                    .collect(),
             };
             let mut stable: Vec<(joint::Converged, Vec<CableSolution>)> = Vec::new();
             let mut unstable = None;
@@ -268,9 +271,9 @@ impl SagFkSolver {
                     // Elastic cables: the weightless springs' equilibrium first (the straight
                     // pose of stretched lengths can be centimetres off), then the catenaries.
                     if let Some(springs) = &self.springs {
-                        if let Some(c) =
-                            self.joint
-                                .solve(robot, springs, lengths_m, load, &q, &hv, settings, &mut it)
+                        if let Some(c) = self
+                            .joint
+                            .solve(robot, springs, lengths_m, load, &q, &hv, settings, &mut it)
                         {
                             q = c.pose.to_array();
                             hv = c.forces;
@@ -305,7 +308,9 @@ impl SagFkSolver {
                     Some((u, _)) => (u.pose.to_array(), u.unstable_direction),
                     None => (poses[0].to_array(), None),
                 };
-                let w_scale = external_wrench(robot, &poses[0].rotation(), load).norm().max(1.0);
+                let w_scale = external_wrench(robot, &poses[0].rotation(), load)
+                    .norm()
+                    .max(1.0);
                 let tol = 1e-6 * w_scale;
                 // Off an unstable equilibrium the energy falls both ways: both are followed.
                 let signs: &[f64] = if dir.is_some() { &[1.0, -1.0] } else { &[1.0] };
@@ -313,7 +318,15 @@ impl SagFkSolver {
                     let dir = dir.map(|d| d.map(|x| sign * x));
                     let solvers = &self.solvers;
                     let rest = descent::descend(
-                        robot, solvers, lengths_m, load, &from, dir, tol, settings, &mut iterations,
+                        robot,
+                        solvers,
+                        lengths_m,
+                        load,
+                        &from,
+                        dir,
+                        tol,
+                        settings,
+                        &mut iterations,
                     );
                     let Some((q, hv)) = rest else { continue };
                     let mut it = 0;
@@ -335,7 +348,9 @@ impl SagFkSolver {
                 // The nearer rest pose first.
                 let gap = |c: &joint::Converged| {
                     let p = c.pose.to_array();
-                    p.iter().zip(&from).fold(0.0_f64, |a, (x, y)| a.max((x - y).abs()))
+                    p.iter()
+                        .zip(&from)
+                        .fold(0.0_f64, |a, (x, y)| a.max((x - y).abs()))
                 };
                 stable.sort_by(|a, b| gap(&a.0).total_cmp(&gap(&b.0)));
             }
@@ -366,7 +381,15 @@ impl SagFkSolver {
                 });
             }
         }
-        let out = eliminated(robot, &self.solvers, lengths_m, load, guess, &straight, settings);
+        let out = eliminated(
+            robot,
+            &self.solvers,
+            lengths_m,
+            load,
+            guess,
+            &straight,
+            settings,
+        );
         if out.status == FkStatus::Converged && out.cables.iter().all(|c| c.status.is_converged()) {
             self.previous = Some(out.cables.iter().map(|c| (c.h_n, c.v_n)).collect());
         }
@@ -418,7 +441,11 @@ impl SagFkSolver {
         reduce_wrench(robot, &w6, &mut self.wrench);
         let floor = if stiff { 1.0 } else { 0.1 } * w6.norm() / m as f64;
         let (tmin, tmax) = (robot.tension_min_n(), robot.tension_max_n());
-        let lo: Vec<f64> = tmin.iter().zip(&tmax).map(|(l, h)| l.max(floor).min(*h)).collect();
+        let lo: Vec<f64> = tmin
+            .iter()
+            .zip(&tmax)
+            .map(|(l, h)| l.max(floor).min(*h))
+            .collect();
         let problem = TensionProblem {
             structure: &self.ik.structure,
             wrench: &self.wrench,

@@ -71,7 +71,11 @@ pub fn larger_end_excess(
     let mut worst_excess = 0.0;
     for (i, c) in cables.iter().enumerate() {
         let (tau, ta, hi) = (tensions_n[i], c.tension_anchor_n, tension_max_n[i]);
-        let excess = if ta.is_finite() { (ta - tau).max(0.0) } else { 0.0 };
+        let excess = if ta.is_finite() {
+            (ta - tau).max(0.0)
+        } else {
+            0.0
+        };
         upper[i] = (hi - excess).max(tension_min_n[i]);
         let over = tau.max(ta) - hi;
         if over > 1e-10 * (1.0 + hi.abs()) && over > worst_excess {

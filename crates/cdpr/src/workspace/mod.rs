@@ -355,16 +355,7 @@ impl WorkspaceEvaluator {
             };
         }
         if let (Some(sag), Criterion::Wfw(wrenches)) = (&mut self.sag, &self.settings.criterion) {
-            let w6 = external_wrench(robot, &self.ik.rotation, &wrenches.load);
-            reduce_wrench(robot, &w6, &mut self.wrench);
-            return sag.evaluate(
-                robot,
-                &self.ik,
-                &w6,
-                &self.wrench,
-                &self.half_widths,
-                (&self.tmin, &self.tmax),
-            );
+            return sag.evaluate(robot, pose, &wrenches.load, &self.half_widths);
         }
         let a = &self.ik.structure;
         match (&self.settings.criterion, self.settings.method) {

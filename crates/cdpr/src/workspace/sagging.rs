@@ -1,7 +1,7 @@
 //! WFW with sagging cables: feasibility through the coupled sag model (SPEC §3.4, §3.7).
 //!
 //! A pose is feasible iff, for every required wrench, the coupled sag IK
-//! `A_cat(τ) τ + w = 0` ([`CoupledSolver`]) converges with tensions within
+//! `A_cat(τ) τ + w = 0` ([`crate::sag::CoupledSolver`]) converges with tensions within
 //! `[τ_min, τ_max]` for the chosen tension method (the fixed point `τ* = T(τ*)` of that method
 //! on the tension-dependent structure matrix). The required wrenches are the external wrench
 //! (gravity, payload, extra wrench) and, with a wrench box, each of its `2ᵏ` vertices (`k`
@@ -23,27 +23,28 @@
 //! `τ_min`. Use the straight-cable tension distance ([`super::WfwMargin::TensionDistance`])
 //! for a method-independent margin.
 //!
-//! **Start.** Each coupled solve starts from the method's straight-cable solution, or, when
-//! the straight problem is infeasible (a pose that sag might still make feasible), from
-//! mid-range tensions (see [`CoupledSolver`]: a feasibility phase on the linearised coupled
-//! equilibrium finds balancing tensions first, so a pose whose straight solution leaves long
-//! cables at `τ_min`, whose sag makes the first frozen problem infeasible, is still solved).
-//! A rank-deficient straight `A` is infeasible. The warm start of the tension method is
-//! reset for every wrench, so a grid's result does not depend on the order or the thread
-//! its points run on.
+//! **One pipeline.** Each required wrench is solved by the pose → commands
+//! [`Pipeline`] with `--coupling coupled` (the load's extra wrench shifted to the box
+//! vertex), so the workspace and `cdpr ik --coupling coupled` agree pose by pose: a pose is
+//! feasible here iff the pipeline's row is `ok`, with no retries of its own. The coupled solve
+//! starts from the method's straight-cable solution, or, when the straight problem is
+//! infeasible (a pose that sag might still make feasible), from mid-range tensions (see
+//! [`crate::sag::CoupledSolver`]: a feasibility phase on the linearised coupled equilibrium
+//! finds balancing tensions first). A rank-deficient straight `A` is infeasible. The pipeline
+//! runs with cold starts, so a grid's result does not depend on the order or the thread its
+//! points run on.
 //!
 //! **DSA vs QPA.** Feasibility is per method (the fixed point of *that* method must exist
 //! within the bounds), so the two can differ even though both are exact on a frozen matrix:
 //! DSA's vertex solution drops cables to `τ_min`, where their sag is largest.
 
-use nalgebra::Vector6;
-
 use super::PointResult;
-use crate::cable::cable_solvers;
-use crate::cable::{CableModel, CablePlane, CableSolution, CableSolver};
-use crate::sag::{CoupledProblem, CoupledSettings, CoupledSolver, CoupledStatus};
-use crate::tension::{TensionProblem, TensionSettings, TensionSolution, TensionSolver};
-use crate::{Robot, StraightIk};
+use crate::cable::CableModel;
+use crate::pipeline::{IkReport, IkStatus, Pipeline, PipelineSettings};
+use crate::sag::{CoupledSettings, Coupling};
+use crate::statics::Load;
+use crate::tension::TensionSettings;
+use crate::{Pose, Robot};
 
 /// The sagging-cable model a workspace is computed with.
 #[derive(Debug, Clone, PartialEq)]
@@ -70,82 +71,77 @@ impl Default for SaggingCables {
     }
 }
 
-/// Per-thread state of the sagging-cable check.
+/// Per-thread state of the sagging-cable check: the coupled pipeline and its report.
 pub(super) struct SagState {
-    solvers: Vec<CableSolver>,
-    planes: Vec<CablePlane>,
-    cables: Vec<CableSolution>,
-    tension: TensionSolver,
-    solution: TensionSolution,
-    coupled: CoupledSolver,
-    wrench: Vec<f64>,
+    pipeline: Pipeline,
+    report: IkReport,
+    tmin: Vec<f64>,
+    tmax: Vec<f64>,
 }
 
 impl SagState {
     pub(super) fn new(robot: &Robot, s: &SaggingCables) -> SagState {
-        let (n, m) = (robot.dof(), robot.cable_count());
-        let solvers = cable_solvers(robot, s.model);
-        let probe = solvers[0].forward(1.0, 0.0, 1.0);
+        let pipeline = Pipeline::new(
+            robot,
+            PipelineSettings {
+                tension: s.tension.clone(),
+                cable: s.model,
+                coupling: Coupling::Coupled,
+                coupled: s.coupled,
+                ..PipelineSettings::default()
+            },
+        );
         SagState {
-            solvers,
-            planes: Vec::with_capacity(m),
-            cables: vec![probe; m],
-            tension: TensionSolver::new(s.tension.clone(), n, m),
-            solution: TensionSolution::new(m),
-            coupled: CoupledSolver::new(robot, s.coupled),
-            wrench: vec![0.0; n],
+            report: pipeline.empty_report(),
+            pipeline,
+            tmin: robot.tension_min_n(),
+            tmax: robot.tension_max_n(),
         }
     }
 
-    /// WFW at the pose of `ik` (computed) for the wrench box `w ± half_widths` (reduced
-    /// rows; `w6` is the full external wrench `w` came from).
+    /// WFW at `pose` for the wrench box `w(load) ± half_widths` (`half_widths` in reduced
+    /// rows).
     pub(super) fn evaluate(
         &mut self,
         robot: &Robot,
-        ik: &StraightIk,
-        w6: &Vector6<f64>,
-        w: &[f64],
+        pose: &Pose,
+        load: &Load,
         half_widths: &[f64; 6],
-        (tmin, tmax): (&[f64], &[f64]),
     ) -> PointResult {
-        self.planes.clear();
-        for (i, c) in robot.cables().iter().enumerate() {
-            match CablePlane::new(&c.anchor_m, &ik.platform_point_m[i], robot.gravity_m_s2()) {
-                Some(p) => self.planes.push(p),
-                None => {
-                    return PointResult {
-                        feasible: false,
-                        margin: f64::NAN,
-                    }
-                }
-            }
-        }
         let rows = robot.motion().rows();
-        let n = w.len();
         let mut active = [0usize; 6];
         let mut count = 0;
-        for (r, &h) in half_widths.iter().enumerate().take(n) {
+        for (r, &h) in half_widths.iter().enumerate().take(rows.len()) {
             if h > 0.0 {
                 active[count] = r;
                 count += 1;
             }
         }
-        let infeasible = PointResult {
-            feasible: false,
-            margin: f64::NEG_INFINITY,
-        };
+        let pose = pose.to_array();
         let mut margin = f64::INFINITY;
         for mask in 0..1usize << count {
-            let mut wv6 = *w6;
-            self.wrench.copy_from_slice(w);
+            let mut vertex = *load;
             for (bit, &r) in active[..count].iter().enumerate() {
                 let delta = if mask >> bit & 1 == 1 { 1.0 } else { -1.0 } * half_widths[r];
-                self.wrench[r] += delta;
-                wv6[rows[r]] += delta;
+                vertex.wrench[rows[r]] += delta;
             }
-            match self.solve_one(robot, ik, &wv6, (tmin, tmax)) {
-                Some(slack) => margin = margin.min(slack),
-                None => return infeasible,
+            self.pipeline.set_load(vertex);
+            self.pipeline.solve_into(robot, &pose, &mut self.report);
+            match self.report.status {
+                IkStatus::Ok => margin = margin.min(self.slack()),
+                // A pose without cable planes (a zero-length cable).
+                IkStatus::Error => {
+                    return PointResult {
+                        feasible: false,
+                        margin: f64::NAN,
+                    }
+                }
+                IkStatus::Infeasible => {
+                    return PointResult {
+                        feasible: false,
+                        margin: f64::NEG_INFINITY,
+                    }
+                }
             }
         }
         PointResult {
@@ -154,47 +150,13 @@ impl SagState {
         }
     }
 
-    /// The coupled solve for the wrench in `self.wrench`: the solution's tension slack, or
-    /// `None` when it does not converge within the bounds.
-    fn solve_one(
-        &mut self,
-        robot: &Robot,
-        ik: &StraightIk,
-        w6: &Vector6<f64>,
-        (tmin, tmax): (&[f64], &[f64]),
-    ) -> Option<f64> {
-        self.tension.reset_warm_start();
-        let problem = TensionProblem {
-            structure: &ik.structure,
-            wrench: &self.wrench,
-            tension_min_n: tmin,
-            tension_max_n: tmax,
-        };
-        self.tension.solve(&problem, &mut self.solution);
-        let problem = CoupledProblem {
-            robot,
-            ik,
-            planes: &self.planes,
-            solvers: &self.solvers,
-            w6,
-            wrench: &self.wrench,
-            tension_min_n: tmin,
-            tension_max_n: tmax,
-        };
-        let out = self.coupled.solve(
-            &problem,
-            &mut self.tension,
-            &mut self.solution,
-            &mut self.cables,
-        );
-        if out.status != CoupledStatus::Converged {
-            return None;
-        }
-        // The upper bound limits the larger end (the anchor end of a hanging cable).
-        let slack = (self.solution.tensions_n.iter().zip(&self.cables))
-            .zip(tmin.iter().zip(tmax))
-            .map(|((t, c), (lo, hi))| (t - lo).min(hi - t.max(c.tension_anchor_n)))
-            .fold(f64::INFINITY, f64::min);
-        Some(slack)
+    /// The tension slack of the last (ok) row; the upper bound limits the larger end (the
+    /// anchor end of a hanging cable). An ok row is within the bounds to the tension
+    /// solver's round-off, which counts as 0.
+    fn slack(&self) -> f64 {
+        (self.report.cables.iter().zip(&self.tmin).zip(&self.tmax))
+            .map(|((c, lo), hi)| (c.tension_n - lo).min(hi - c.tension_n.max(c.tension_anchor_n)))
+            .fold(f64::INFINITY, f64::min)
+            .max(0.0)
     }
 }

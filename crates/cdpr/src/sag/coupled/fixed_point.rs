@@ -62,10 +62,10 @@ impl CoupledSolver {
             let candidates = [to_bound, 1.0, 0.5, 0.25, 0.125];
             for &alpha in candidates.iter().filter(|a| **a <= 1.0) {
                 for k in 0..m {
-                    self.target[k] = (tau[k] + alpha * delta[k]).clamp(lower(k), p.tension_max_n[k]);
+                    self.target[k] =
+                        (tau[k] + alpha * delta[k]).clamp(lower(k), p.tension_max_n[k]);
                 }
-                if self.move_lanes(p) && self.frozen_solve(p, tension) == TensionStatus::Feasible
-                {
+                if self.move_lanes(p) && self.frozen_solve(p, tension) == TensionStatus::Feasible {
                     let now: Vec<f64> = self.lanes.iter().map(|l| l.tau).collect();
                     if norm_diff(&now, &self.next.tensions_n) < (1.0 - 1e-4 * alpha) * f0 {
                         return true;
@@ -141,7 +141,12 @@ impl CoupledSolver {
                 Kind::MinNorm => {
                     own = if free_j { dot(cj, &lambda) } else { 0.0 };
                     for i in 0..n {
-                        rhs[i] = -cj[i] * t[j] - if free_j { self.lanes[j].col[i] * own } else { 0.0 };
+                        rhs[i] = -cj[i] * t[j]
+                            - if free_j {
+                                self.lanes[j].col[i] * own
+                            } else {
+                                0.0
+                            };
                     }
                 }
                 Kind::Vertex => {

@@ -77,7 +77,11 @@ impl Converged {
 /// the equilibrium), must be positive definite on the pattern — its symmetric part has no
 /// eigenvalue below `−1e-9` of the largest. `None` if it is, else the eigenvector of the
 /// most negative eigenvalue as a pose direction.
-fn unstable_direction(jac: &nalgebra::Matrix6<f64>, q: &[f64; 6], rows: &[usize]) -> Option<[f64; 6]> {
+fn unstable_direction(
+    jac: &nalgebra::Matrix6<f64>,
+    q: &[f64; 6],
+    rows: &[usize],
+) -> Option<[f64; 6]> {
     let e = euler_rate_matrix(&Vector3::new(q[3], q[4], q[5]));
     let n = rows.len();
     let k = nalgebra::DMatrix::from_fn(n, n, |a, b| {
@@ -92,8 +96,14 @@ fn unstable_direction(jac: &nalgebra::Matrix6<f64>, q: &[f64; 6], rows: &[usize]
     let sym = (&k + k.transpose()) * 0.5;
     let eig = sym.symmetric_eigen();
     let top = eig.eigenvalues.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
-    let (worst, value) = (eig.eigenvalues.iter().enumerate())
-        .fold((0, f64::INFINITY), |a, (i, v)| if *v < a.1 { (i, *v) } else { a });
+    let (worst, value) =
+        (eig.eigenvalues.iter().enumerate()).fold((0, f64::INFINITY), |a, (i, v)| {
+            if *v < a.1 {
+                (i, *v)
+            } else {
+                a
+            }
+        });
     if value >= -1e-9 * top {
         return None;
     }
@@ -292,7 +302,11 @@ impl Joint {
         q: &[f64; 6],
         f: &Vector6<f64>,
         rows: &[usize],
-    ) -> Option<(nalgebra::DMatrix<f64>, nalgebra::DVector<f64>, nalgebra::Matrix6<f64>)> {
+    ) -> Option<(
+        nalgebra::DMatrix<f64>,
+        nalgebra::DVector<f64>,
+        nalgebra::Matrix6<f64>,
+    )> {
         let angles = Vector3::new(q[3], q[4], q[5]);
         let e = euler_rate_matrix(&angles);
         let axes: [Vector3<f64>; 3] = [e.column(0).into(), e.column(1).into(), e.column(2).into()];
@@ -365,7 +379,12 @@ impl Joint {
     }
 
     /// The cables at the converged state, with every SPEC §1 quantity.
-    pub fn cables(&self, solvers: &[CableSolver], lengths: &[f64], iterations: usize) -> Vec<CableSolution> {
+    pub fn cables(
+        &self,
+        solvers: &[CableSolver],
+        lengths: &[f64],
+        iterations: usize,
+    ) -> Vec<CableSolution> {
         self.lanes
             .iter()
             .zip(solvers)
@@ -376,7 +395,13 @@ impl Joint {
                     v_n: l.v,
                     length_m: l0,
                 };
-                s.solution_from(st, &l.it, (l.plane.x_m, l.plane.z_m), l.relative, iterations)
+                s.solution_from(
+                    st,
+                    &l.it,
+                    (l.plane.x_m, l.plane.z_m),
+                    l.relative,
+                    iterations,
+                )
             })
             .collect()
     }

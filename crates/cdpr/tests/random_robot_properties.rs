@@ -38,11 +38,11 @@ const BUDGET: Duration = Duration::from_secs(1);
 
 /// Check the tension at the anchor end against `tension_max_n` too. Off until the perf
 /// helper's anchor-end bound (issue 21) is merged; then switch it on.
-const ANCHOR_END_BOUND: bool = false;
+const ANCHOR_END_BOUND: bool = true;
 
 /// Check that failed (non-`ok`) coupled rows are row-independent too. Off until the perf
 /// helper's fix of F7 (a failed cable reporting the previous row's values) is merged.
-const FAILED_COUPLED_ROWS_INDEPENDENT: bool = false;
+const FAILED_COUPLED_ROWS_INDEPENDENT: bool = true;
 
 fn methods() -> [TensionSettings; 5] {
     let s = |method, reference| TensionSettings { method, reference };

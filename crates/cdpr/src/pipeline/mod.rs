@@ -34,13 +34,19 @@ use crate::cable::{
     SagScratch, ZERO_TENSION_REASON,
 };
 use crate::sag::{
-    equilibrium_residual, CoupledProblem, CoupledSettings, CoupledSolver, CoupledStatus, Coupling,
+    equilibrium_residual, larger_end_excess, CoupledProblem, CoupledSettings, CoupledSolver,
+    CoupledStatus, Coupling,
 };
 use crate::statics::{external_wrench, reduce_wrench, Load};
 use crate::tension::{
     TensionProblem, TensionSettings, TensionSolution, TensionSolver, TensionStatus,
 };
 use crate::{Pose, Robot, StraightIk};
+
+/// Rounds of [`Pipeline::bound_larger_ends`]: an inextensible catenary needs one (its
+/// anchor-end excess `−w z_m` does not depend on the tension), an elastic one two (the excess
+/// moves by ~1e-5 N per newton of tension change).
+const LARGER_END_ROUNDS: usize = 4;
 
 /// Settings of a [`Pipeline`].
 #[derive(Debug, Clone, PartialEq)]
@@ -116,6 +122,8 @@ pub struct Pipeline {
     wrench: Vec<f64>,
     tmin: Vec<f64>,
     tmax: Vec<f64>,
+    /// Platform-end upper bounds tightened by the anchor-end excess.
+    upper: Vec<f64>,
     exact: ExactSag,
     params: Vec<CableParams>,
     scratch: SagScratch,
@@ -143,12 +151,14 @@ impl Pipeline {
         };
         Pipeline {
             tension: TensionSolver::new(settings.tension.clone(), n, m),
-            coupled: CoupledSolver::new(robot, settings.coupled),
+            coupled: CoupledSolver::new(robot, settings.coupled)
+                .with_warm_start(settings.warm_start),
             ik: StraightIk::new(robot),
             solution: TensionSolution::new(m),
             wrench: vec![0.0; n],
             tmin: robot.tension_min_n(),
             tmax: robot.tension_max_n(),
+            upper: robot.tension_max_n(),
             // Before the first pose a warm start has no previous solution: every cable starts
             // from a converged unit cable (a warm start that fails falls back to the cold one).
             cables: vec![exact.solvers()[0].forward(1.0, 0.0, 1.0); m],
@@ -259,24 +269,30 @@ impl Pipeline {
         let coupled = self.settings.is_coupled();
         let mut residual = self.solution.residual_n;
         if coupled {
-            // The coupled solve fills every cable only when it converges: nothing of an
-            // earlier pose may show in a row that fails (see `CableSolution::invalid`).
-            for c in &mut self.cables {
-                *c = CableSolution::invalid(self.settings.cable, CableStatus::InvalidInput);
-            }
-            if status == IkStatus::Ok {
-                if let Some((r, msg)) = self.solve_coupled(robot, &w6) {
-                    status = IkStatus::Infeasible;
-                    message = Some(msg);
-                    residual = r;
-                } else {
+            // The coupled solve writes every cable of this pose (the straight tensions'
+            // catenaries when it does not converge): nothing of an earlier pose shows. It
+            // also runs when the straight problem is infeasible: sag may make the pose
+            // feasible (it then starts from mid-range tensions).
+            match self.solve_coupled(robot, &w6) {
+                None => {
+                    (status, message) = (IkStatus::Ok, None);
                     residual = self.solution.residual_n;
-                }
-                for i in 0..robot.cable_count() {
-                    if let Some(p) = self.coupled.pulley_solution(i) {
-                        self.planes[i] = p.plane;
-                        self.wrap[i] = p.wrap_m;
+                    // SPEC §7.1 on the coupled tensions too.
+                    if let Some(msg) = self.zero_tension() {
+                        (status, message) = (IkStatus::Infeasible, Some(msg));
                     }
+                }
+                Some((r, msg)) => {
+                    if status == IkStatus::Ok {
+                        (status, message) = (IkStatus::Infeasible, Some(msg));
+                    }
+                    residual = r;
+                }
+            }
+            for i in 0..robot.cable_count() {
+                if let Some(p) = self.coupled.pulley_solution(i) {
+                    self.planes[i] = p.plane;
+                    self.wrap[i] = p.wrap_m;
                 }
             }
         } else if self.settings.surrogate.is_none() && robot.has_pulleys() {
@@ -311,6 +327,11 @@ impl Pipeline {
                 for (c, w) in self.cables.iter_mut().zip(&self.ik.wrap_m) {
                     c.length_m += w;
                     c.arc_length_m += w;
+                }
+            }
+            if status == IkStatus::Ok && self.settings.surrogate.is_none() {
+                if let Some(msg) = self.bound_larger_ends(&pose) {
+                    (status, message) = (IkStatus::Infeasible, Some(msg));
                 }
             }
         }
@@ -455,6 +476,61 @@ impl Pipeline {
         Some(format!(
             "cable {i}: {} model: {ZERO_TENSION_REASON}",
             model.name()
+        ))
+    }
+
+    /// Decoupled sag: `tension_max_n` bounds the larger end tension
+    /// ([`larger_end_excess`]). Where a cable's anchor end exceeds it, that cable's
+    /// platform-end bound is lowered by the excess and the tensions (same objective) and
+    /// cables are solved again — a few rounds, as an elastic catenary's excess depends
+    /// weakly on its tension; a pose within the bound is left as it is. The message of the
+    /// `infeasible` row when no distribution within the tightened bounds exists.
+    fn bound_larger_ends(&mut self, pose: &Pose) -> Option<String> {
+        for _ in 0..LARGER_END_ROUNDS {
+            let (i, top) = larger_end_excess(
+                &self.tmin,
+                &self.tmax,
+                &self.solution.tensions_n,
+                &self.cables,
+                &mut self.upper,
+            )?;
+            let problem = TensionProblem {
+                structure: &self.ik.structure,
+                wrench: &self.wrench,
+                tension_min_n: &self.tmin,
+                tension_max_n: &self.upper,
+            };
+            let refs = (self.tmin.as_slice(), self.tmax.as_slice());
+            self.tension
+                .solve_with_reference(&problem, refs, &mut self.solution);
+            if self.solution.status != TensionStatus::Feasible {
+                return Some(format!(
+                    "tension distribution: {} with the larger end tensions within \
+                     tension_max_n (cable {i}: {top:.6e} N > {:.6e} N at the straight solution)",
+                    self.solution.status, self.tmax[i]
+                ));
+            }
+            let inputs = SagInputs {
+                pose: &pose.to_array(),
+                planes: &self.planes,
+                chords_m: &self.ik.chord_m,
+                tensions_n: &self.solution.tensions_n,
+                params: &self.params,
+            };
+            let warm = self.settings.warm_start;
+            self.exact
+                .solve(&inputs, warm, &mut self.scratch, &mut self.cables);
+        }
+        let (i, top) = larger_end_excess(
+            &self.tmin,
+            &self.tmax,
+            &self.solution.tensions_n,
+            &self.cables,
+            &mut self.upper,
+        )?;
+        Some(format!(
+            "cable {i}: larger end tension {top:.6e} N exceeds tension_max_n {:.6e} N",
+            self.tmax[i]
         ))
     }
 

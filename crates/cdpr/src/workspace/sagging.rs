@@ -1,7 +1,7 @@
 //! WFW with sagging cables: feasibility through the coupled sag model (SPEC §3.4, §3.7).
 //!
 //! A pose is feasible iff, for every required wrench, the coupled sag IK
-//! `A_cat(τ) τ + w = 0` ([`CoupledSolver`]) converges with tensions within
+//! `A_cat(τ) τ + w = 0` ([`crate::sag::CoupledSolver`]) converges with tensions within
 //! `[τ_min, τ_max]` for the chosen tension method (the fixed point `τ* = T(τ*)` of that method
 //! on the tension-dependent structure matrix). The required wrenches are the external wrench
 //! (gravity, payload, extra wrench) and, with a wrench box, each of its `2ᵏ` vertices (`k`
@@ -14,7 +14,8 @@
 //! infeasible wrench. The check is exact for a single wrench (no box).
 //!
 //! **Margin.** The tension distance to the bounds of the coupled solution,
-//! `min_v min_i min(τ*_i − τ_min,i, τ_max,i − τ*_i)` over the required wrenches `v`, N: how
+//! `min_v min_i min(τ*_i − τ_min,i, τ_max,i − max(τ*_i, τ*_a,i))` over the required wrenches
+//! `v` (`τ*_a,i` the anchor-end tension: the upper bound limits the larger end), N: how
 //! far the solution the method actually picks stays from the bounds. It is `≥ 0` inside the
 //! workspace and `−∞` outside (no solution, no distance). Note that it depends on the method:
 //! a dual-simplex (DSA) solution is a vertex with `m − n` cables at a bound, so its margin is
@@ -22,42 +23,28 @@
 //! `τ_min`. Use the straight-cable tension distance ([`super::WfwMargin::TensionDistance`])
 //! for a method-independent margin.
 //!
-//! **Start.** Each coupled solve starts from the method's straight-cable solution; when the
-//! straight problem is infeasible (a pose that sag might still make feasible), or the solve
-//! from there fails, it starts (again) from mid-range tensions `(τ_min + τ_max)/2`. This
-//! matters for DSA: on large16 near the ceiling (z = 7 m) its straight solution leaves many
-//! long cables at `τ_min`, whose sag makes the first frozen problem `A_cat(τ) τ + w = 0`
-//! infeasible although the coupled fixed point exists. A rank-deficient straight `A` is
-//! infeasible. The warm start of the tension method is reset for every wrench, so a grid's
-//! result does not depend on the order or the thread its points run on.
+//! **One pipeline.** Each required wrench is solved by the pose → commands
+//! [`Pipeline`] with `--coupling coupled` (the load's extra wrench shifted to the box
+//! vertex), so the workspace and `cdpr ik --coupling coupled` agree pose by pose: a pose is
+//! feasible here iff the pipeline's row is `ok`, with no retries of its own. The coupled solve
+//! starts from the method's straight-cable solution, or, when the straight problem is
+//! infeasible (a pose that sag might still make feasible), from mid-range tensions (see
+//! [`crate::sag::CoupledSolver`]: a feasibility phase on the linearised coupled equilibrium
+//! finds balancing tensions first). A rank-deficient straight `A` is infeasible. The pipeline
+//! runs with cold starts, so a grid's result does not depend on the order or the thread its
+//! points run on.
 //!
-//! **DSA vs QPA.** Feasibility is per method (the fixed point of *that* method must exist and
-//! be reached), so the two can differ even though both are exact on a frozen matrix: DSA's
-//! vertex solution drops cables to `τ_min`, where their sag is largest, and on some poses the
-//! frozen problem at those tensions has no solution from either start — e.g. large16 at
-//! (1.72…1.94, 0, 7) m and tho8 at (1.62, 0, 0.6) m are feasible for QPA and straight cables
-//! but not for DSA with sagging cables.
-//!
-//! **Non-convergence.** The Anderson-accelerated fixed point sometimes stalls on poses that
-//! are well inside the workspace (on large16 at z = 4 m, QPA, e.g. (−2.5, 6.25) m: 100
-//! iterations leave a residual of 5.5e-3 N). A solve that hits its cap is therefore retried
-//! with the plain iteration `τ ← T(τ)` (no mixing, linear convergence) and
-//! [`FALLBACK_ITERATION_FACTOR`] × the cap; a pose that still does not converge counts as
-//! infeasible.
-
-use nalgebra::Vector6;
+//! **DSA vs QPA.** Feasibility is per method (the fixed point of *that* method must exist
+//! within the bounds), so the two can differ even though both are exact on a frozen matrix:
+//! DSA's vertex solution drops cables to `τ_min`, where their sag is largest.
 
 use super::PointResult;
-use crate::cable::cable_solvers;
-use crate::cable::{CableModel, CablePlane, CableSolution, CableSolver};
-use crate::sag::{CoupledProblem, CoupledSettings, CoupledSolver, CoupledStatus};
-use crate::tension::{
-    TensionProblem, TensionSettings, TensionSolution, TensionSolver, TensionStatus,
-};
-use crate::{Robot, StraightIk};
-
-/// The plain-iteration retry gets this many times [`CoupledSettings::max_iterations`].
-pub const FALLBACK_ITERATION_FACTOR: usize = 4;
+use crate::cable::CableModel;
+use crate::pipeline::{IkReport, IkStatus, Pipeline, PipelineSettings};
+use crate::sag::{CoupledSettings, Coupling};
+use crate::statics::Load;
+use crate::tension::TensionSettings;
+use crate::{Pose, Robot};
 
 /// The sagging-cable model a workspace is computed with.
 #[derive(Debug, Clone, PartialEq)]
@@ -69,8 +56,8 @@ pub struct SaggingCables {
     /// Tension method and reference that resolve the redundancy. Default: QPA with
     /// `τ_ref = τ_min`.
     pub tension: TensionSettings,
-    /// Tolerances and iteration cap of the coupled fixed point. Default:
-    /// [`CoupledSettings::default`] (residual `1e-9` N, 100 iterations).
+    /// Tolerances and iteration caps of the coupled solve. Default:
+    /// [`CoupledSettings::default`] (residual `1e-9` N, 100 Newton steps).
     pub coupled: CoupledSettings,
 }
 
@@ -84,100 +71,77 @@ impl Default for SaggingCables {
     }
 }
 
-/// Per-thread state of the sagging-cable check.
+/// Per-thread state of the sagging-cable check: the coupled pipeline and its report.
 pub(super) struct SagState {
-    solvers: Vec<CableSolver>,
-    planes: Vec<CablePlane>,
-    cables: Vec<CableSolution>,
-    tension: TensionSolver,
-    solution: TensionSolution,
-    coupled: CoupledSolver,
-    /// Plain iteration with a larger cap, for solves the accelerated one leaves unconverged.
-    fallback: CoupledSolver,
-    start: Vec<f64>,
-    wrench: Vec<f64>,
+    pipeline: Pipeline,
+    report: IkReport,
+    tmin: Vec<f64>,
+    tmax: Vec<f64>,
 }
 
 impl SagState {
     pub(super) fn new(robot: &Robot, s: &SaggingCables) -> SagState {
-        let (n, m) = (robot.dof(), robot.cable_count());
-        let solvers = cable_solvers(robot, s.model);
-        let probe = solvers[0].forward(1.0, 0.0, 1.0);
+        let pipeline = Pipeline::new(
+            robot,
+            PipelineSettings {
+                tension: s.tension.clone(),
+                cable: s.model,
+                coupling: Coupling::Coupled,
+                coupled: s.coupled,
+                ..PipelineSettings::default()
+            },
+        );
         SagState {
-            solvers,
-            planes: Vec::with_capacity(m),
-            cables: vec![probe; m],
-            tension: TensionSolver::new(s.tension.clone(), n, m),
-            solution: TensionSolution::new(m),
-            coupled: CoupledSolver::new(robot, s.coupled),
-            fallback: CoupledSolver::new(
-                robot,
-                CoupledSettings {
-                    anderson_depth: 0,
-                    max_iterations: FALLBACK_ITERATION_FACTOR * s.coupled.max_iterations,
-                    ..s.coupled
-                },
-            ),
-            start: vec![0.0; m],
-            wrench: vec![0.0; n],
+            report: pipeline.empty_report(),
+            pipeline,
+            tmin: robot.tension_min_n(),
+            tmax: robot.tension_max_n(),
         }
     }
 
-    /// WFW at the pose of `ik` (computed) for the wrench box `w ± half_widths` (reduced
-    /// rows; `w6` is the full external wrench `w` came from).
+    /// WFW at `pose` for the wrench box `w(load) ± half_widths` (`half_widths` in reduced
+    /// rows).
     pub(super) fn evaluate(
         &mut self,
         robot: &Robot,
-        ik: &StraightIk,
-        w6: &Vector6<f64>,
-        w: &[f64],
+        pose: &Pose,
+        load: &Load,
         half_widths: &[f64; 6],
-        (tmin, tmax): (&[f64], &[f64]),
     ) -> PointResult {
-        self.planes.clear();
-        for i in 0..robot.cable_count() {
-            // From the anchor, or the straight tangent point on the cable's pulley (the
-            // coupled solve moves it with the tension).
-            match CablePlane::new(
-                &ik.span_start_m[i],
-                &ik.platform_point_m[i],
-                robot.gravity_m_s2(),
-            ) {
-                Some(p) => self.planes.push(p),
-                None => {
-                    return PointResult {
-                        feasible: false,
-                        margin: f64::NAN,
-                    }
-                }
-            }
-        }
         let rows = robot.motion().rows();
-        let n = w.len();
         let mut active = [0usize; 6];
         let mut count = 0;
-        for (r, &h) in half_widths.iter().enumerate().take(n) {
+        for (r, &h) in half_widths.iter().enumerate().take(rows.len()) {
             if h > 0.0 {
                 active[count] = r;
                 count += 1;
             }
         }
-        let infeasible = PointResult {
-            feasible: false,
-            margin: f64::NEG_INFINITY,
-        };
+        let pose = pose.to_array();
         let mut margin = f64::INFINITY;
         for mask in 0..1usize << count {
-            let mut wv6 = *w6;
-            self.wrench.copy_from_slice(w);
+            let mut vertex = *load;
             for (bit, &r) in active[..count].iter().enumerate() {
                 let delta = if mask >> bit & 1 == 1 { 1.0 } else { -1.0 } * half_widths[r];
-                self.wrench[r] += delta;
-                wv6[rows[r]] += delta;
+                vertex.wrench[rows[r]] += delta;
             }
-            match self.solve_one(robot, ik, &wv6, (tmin, tmax)) {
-                Some(slack) => margin = margin.min(slack),
-                None => return infeasible,
+            self.pipeline.set_load(vertex);
+            self.pipeline.solve_into(robot, &pose, &mut self.report);
+            match self.report.status {
+                IkStatus::Ok => margin = margin.min(self.slack()),
+                // A pose without cable planes (a zero-length cable).
+                IkStatus::Error => {
+                    return PointResult {
+                        feasible: false,
+                        margin: f64::NAN,
+                    }
+                }
+                IkStatus::Infeasible => {
+                    return PointResult {
+                        feasible: false,
+                        margin: f64::NEG_INFINITY,
+                    }
+                }
             }
         }
         PointResult {
@@ -186,85 +150,13 @@ impl SagState {
         }
     }
 
-    /// The coupled solve for the wrench in `self.wrench`: the solution's tension slack, or
-    /// `None` when it does not converge within the bounds.
-    fn solve_one(
-        &mut self,
-        robot: &Robot,
-        ik: &StraightIk,
-        w6: &Vector6<f64>,
-        (tmin, tmax): (&[f64], &[f64]),
-    ) -> Option<f64> {
-        self.tension.reset_warm_start();
-        let problem = TensionProblem {
-            structure: &ik.structure,
-            wrench: &self.wrench,
-            tension_min_n: tmin,
-            tension_max_n: tmax,
-        };
-        self.tension.solve(&problem, &mut self.solution);
-        let straight_start = match self.solution.status {
-            TensionStatus::Feasible => true,
-            TensionStatus::Infeasible | TensionStatus::MaxIterations => false,
-            TensionStatus::Singular | TensionStatus::InvalidInput => return None,
-        };
-        let mut out = None;
-        for from_straight in [true, false] {
-            if from_straight {
-                if !straight_start {
-                    continue;
-                }
-                self.start.copy_from_slice(&self.solution.tensions_n);
-            } else {
-                for ((t, lo), hi) in self.start.iter_mut().zip(tmin).zip(tmax) {
-                    *t = 0.5 * (lo + hi);
-                }
-            }
-            for plain in [false, true] {
-                self.solution.tensions_n.copy_from_slice(&self.start);
-                self.solution.status = TensionStatus::Feasible;
-                self.tension.reset_warm_start();
-                let solver = if plain {
-                    &mut self.fallback
-                } else {
-                    &mut self.coupled
-                };
-                let problem = CoupledProblem {
-                    robot,
-                    ik,
-                    planes: &self.planes,
-                    solvers: &self.solvers,
-                    w6,
-                    wrench: &self.wrench,
-                    tension_min_n: tmin,
-                    tension_max_n: tmax,
-                };
-                let o = solver.solve(
-                    &problem,
-                    &mut self.tension,
-                    &mut self.solution,
-                    &mut self.cables,
-                );
-                out = Some(o.status);
-                if o.status != CoupledStatus::MaxIterations {
-                    break;
-                }
-            }
-            if out == Some(CoupledStatus::Converged) {
-                break;
-            }
-        }
-        if out != Some(CoupledStatus::Converged) {
-            return None;
-        }
-        let slack = self
-            .solution
-            .tensions_n
-            .iter()
-            .zip(tmin)
-            .zip(tmax)
-            .map(|((t, lo), hi)| (t - lo).min(hi - t))
-            .fold(f64::INFINITY, f64::min);
-        Some(slack)
+    /// The tension slack of the last (ok) row; the upper bound limits the larger end (the
+    /// anchor end of a hanging cable). An ok row is within the bounds to the tension
+    /// solver's round-off, which counts as 0.
+    fn slack(&self) -> f64 {
+        (self.report.cables.iter().zip(&self.tmin).zip(&self.tmax))
+            .map(|((c, lo), hi)| (c.tension_n - lo).min(hi - c.tension_n.max(c.tension_anchor_n)))
+            .fold(f64::INFINITY, f64::min)
+            .max(0.0)
     }
 }

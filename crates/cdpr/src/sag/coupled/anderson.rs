@@ -1,6 +1,6 @@
 //! Anderson acceleration (type II, depth `p`) of a fixed-point iteration `x ← T(x)`, used by
-//! the coupled sag IK, whose plain iteration converges linearly (as slowly as 0.8× per step
-//! on some poses of large robots).
+//! the coupled sag IK over guide pulleys ([`super::over_pulleys`]), whose plain iteration
+//! converges linearly (as slowly as 0.8× per step on some poses of large robots).
 //!
 //! With residuals `f_k = T(x_k) − x_k`, the next iterate is
 //! `x_{k+1} = T(x_k) − Σ_j γ_j (T(x_{k−j+1}) − T(x_{k−j}))`, where `γ` minimises

@@ -57,7 +57,9 @@ fn f1_fk_with_a_huge_guess_returns_at_once() {
                 if model == CableModel::Straight {
                     let settings = FkSettings::default();
                     let s = forward_kinematics(&robot, &lengths, Some(&g), &settings).unwrap();
-                    assert!(s.iterations <= settings.max_iterations);
+                    // The guess, then the two default starts and at most eight restarts
+                    // (SPEC §7.2): bounded work whatever the guess.
+                    assert!(s.iterations <= 11 * settings.max_iterations, "{s:?}");
                     if s.status == FkStatus::Converged {
                         assert!(s.residual_m <= settings.tolerance_m, "{s:?}");
                     }

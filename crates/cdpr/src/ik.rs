@@ -109,7 +109,8 @@ pub struct CableReport {
     pub index: usize,
     /// Straight distance anchor → platform point, m.
     pub chord_m: f64,
-    /// Unstrained length the winch pays out, m.
+    /// The joint command: the unstrained length the winch pays out, minus the cable's
+    /// `length_offset_m` (so `elongation_m` = arc − command − offset), m.
     pub length_m: f64,
     /// Strained arc length, m.
     pub arc_length_m: f64,
@@ -427,7 +428,11 @@ impl IkSolver {
             .extend(self.cables.iter().enumerate().map(|(i, c)| CableReport {
                 index: i,
                 chord_m: self.ik.chord_m[i],
-                length_m: c.length_m,
+                // The winch command: the model's unstrained length minus the cable's zero
+                // offset (`length_offset_m`, SPEC §7.6; true length = command + offset).
+                // The only place the offset enters the IK: `cable_solutions()` keep the
+                // true unstrained lengths.
+                length_m: c.length_m - robot.cables[i].length_offset_m,
                 arc_length_m: c.arc_length_m,
                 sag_correction_m: c.sag_correction_m,
                 elongation_m: c.elongation_m,

@@ -51,6 +51,7 @@ fn spec(motion: &str, mass: f64, lo: f64, hi: f64, cables: Vec<([f64; 3], [f64; 
                 youngs_modulus_pa: None,
                 tension_min_n: None,
                 tension_max_n: None,
+                length_offset_m: None,
             })
             .collect(),
     }

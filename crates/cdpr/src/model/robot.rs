@@ -48,6 +48,9 @@ pub struct Cable {
     pub attachment_m: Vector3<f64>,
     /// Physical properties.
     pub props: CableProperties,
+    /// Winch zero offset, m: true unstrained length = commanded length + this
+    /// (`length_offset_m`, default 0; SPEC §7.6).
+    pub length_offset_m: f64,
 }
 
 /// The rigid moving platform.

@@ -137,6 +137,11 @@ pub struct CableSpec {
     /// Override of `[cable].tension_max_n`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tension_max_n: Option<f64>,
+    /// Winch zero offset, m (SPEC §7.6): the cable's true unstrained length is the
+    /// commanded length plus this. Absent: 0. `ik` subtracts it from the lengths it
+    /// reports, `fk` adds it to the lengths it is given; `cdpr calibrate` identifies it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length_offset_m: Option<f64>,
 }
 
 impl CableSpec {

@@ -84,10 +84,13 @@ pub(super) fn validate(spec: RobotSpec, file: &str) -> Result<Robot, ModelError>
             ));
         }
         let props = resolve_props(&cx, i, &spec.cable.merged(&c.overrides()))?;
+        let length_offset_m = c.length_offset_m.unwrap_or(0.0);
+        cx.finite(&field("length_offset_m"), &[length_offset_m])?;
         cables.push(Cable {
             anchor_m: anchor,
             attachment_m: attachment,
             props,
+            length_offset_m,
         });
     }
     let winch = match &spec.winch {

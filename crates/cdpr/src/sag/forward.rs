@@ -119,8 +119,10 @@ impl Evaluator<'_> {
     }
 }
 
-/// Solves the sagging forward problem for unstrained `lengths_m` under `load`, from `guess`
-/// (default: the straight-cable forward kinematics of the lengths).
+/// Solves the sagging forward problem for the winch commands `lengths_m` under `load`, from
+/// `guess` (default: the straight-cable forward kinematics of the lengths). Each cable's
+/// true unstrained length is its command plus its `length_offset_m` (SPEC §7.6; the
+/// reported [`SagFkSolution::cables`] carry the true lengths).
 pub fn sagging_fk(
     robot: &Robot,
     model: CableModel,
@@ -129,6 +131,16 @@ pub fn sagging_fk(
     guess: Option<&Pose>,
     settings: &SagFkSettings,
 ) -> Result<SagFkSolution, PoseError> {
+    let true_lengths: Vec<f64>;
+    let offset = robot.cables.iter().any(|c| c.length_offset_m != 0.0);
+    let lengths_m = if offset && lengths_m.len() == robot.cable_count() {
+        true_lengths = (lengths_m.iter().zip(&robot.cables))
+            .map(|(l, c)| l + c.length_offset_m)
+            .collect();
+        &true_lengths[..]
+    } else {
+        lengths_m
+    };
     let straight = forward_kinematics(robot, lengths_m, guess, &FkSettings::default())?;
     if model == CableModel::Straight {
         return Ok(SagFkSolution {

@@ -51,9 +51,12 @@ impl CablePlant {
             let rb = rot * c.attachment_m;
             let point = state.position_m + rb;
             let plane = CablePlane::new(&c.anchor_m, &point, &robot.gravity_m_s2)?;
+            // `lengths_m` are winch commands: the true unstrained length adds the cable's
+            // zero offset (SPEC §7.6), as `sagging_fk` does for the quasi-static plant.
+            let l0 = lengths_m[i] + c.length_offset_m;
             let sol = match &self.warm[i] {
-                Some(w) => self.solvers[i].solve_length_warm(plane.x_m, plane.z_m, lengths_m[i], w),
-                None => self.solvers[i].solve_length(plane.x_m, plane.z_m, lengths_m[i]),
+                Some(w) => self.solvers[i].solve_length_warm(plane.x_m, plane.z_m, l0, w),
+                None => self.solvers[i].solve_length(plane.x_m, plane.z_m, l0),
             };
             let f: Vector3<f64> = match sol.status {
                 CableStatus::Converged => {

@@ -58,6 +58,8 @@ enum Command {
     Predict(commands::predict::PredictArgs),
     /// Accuracy and speed of a surrogate against TRDA on a (held-out) data set.
     Eval(commands::eval::EvalArgs),
+    /// Identify anchors, attachments, winch offsets and cable stiffness from measured poses.
+    Calibrate(commands::calibrate::CalibrateArgs),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -77,6 +79,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Train(a) => commands::train::run(&a),
         Command::Predict(a) => commands::predict::run(&a),
         Command::Eval(a) => commands::eval::run(&a),
+        Command::Calibrate(a) => commands::calibrate::run(&a),
     }
 }
 

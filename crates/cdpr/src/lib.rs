@@ -2,6 +2,7 @@
 #![warn(missing_docs)]
 
 pub mod cable;
+pub mod calibration;
 pub mod control;
 pub mod dynamics;
 pub mod error;

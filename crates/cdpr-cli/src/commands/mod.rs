@@ -1,5 +1,6 @@
 //! One module per subcommand; each parses its flags, calls the library and prints.
 
+pub mod calibrate;
 pub mod dataset;
 pub mod eval;
 pub mod experiment;

@@ -52,7 +52,7 @@ mod trda;
 
 pub use dogleg::{DoglegSettings, DoglegSolution, DoglegStatus, DoglegSystem};
 pub use plane::CablePlane;
-pub use sensitivity::CableSensitivity;
+pub use sensitivity::{CableSensitivity, ParameterSensitivity};
 pub use trda::{LengthSystem, TensionBatch, TensionSystem};
 
 use nalgebra::{Vector2, Vector3};

@@ -76,3 +76,60 @@ impl CableSolver {
         finite.then_some(out)
     }
 }
+
+/// How a solved cable's platform-end force changes with its physical parameters at a
+/// fixed end point and unstrained length (what calibration needs): from
+/// `E_HV δ(H, V) + e_w δw + e_c δc = 0`, `δ(H, V) = −E_HV⁻¹ (e_w δw + e_c δc)` with
+///
+/// ```text
+/// e_c = ∂(x, z)/∂c = (H L0, L0 (V + V_a)/2)                       (c = 1/EA)
+/// e_w = ∂(x, z)/∂w = ((L0 H/T_a − x₀)/w, (L0 V_a/T_a − z₀)/w − c L0²/2)
+/// ```
+///
+/// where `(x₀, z₀)` is the inextensible part of the end point. `e_w` follows from the
+/// scaling `x₀(H, V, λL0, w/λ) = λ x₀(H, V, L0, w)` (Euler: `L0 ∂x₀/∂L0 − w ∂x₀/∂w = x₀`,
+/// with `∂x₀/∂L0 = H/T_a`, `∂z₀/∂L0 = V_a/T_a`); it cancels to relative precision
+/// `ε·T/(w L0)`, ample for any cable with weight. Zero for a parameter the model does not
+/// use (`w` of a massless model, `c` of an inextensible one).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ParameterSensitivity {
+    /// `∂(H, V)/∂w` (weight per unstrained metre), m.
+    pub d_force_d_weight: Vector2<f64>,
+    /// `∂(H, V)/∂c` (compliance `1/EA`), N².
+    pub d_force_d_compliance: Vector2<f64>,
+}
+
+impl CableSolver {
+    /// [`ParameterSensitivity`] at a converged solution `sol` whose
+    /// [`CableSolver::sensitivity`] is `sens`.
+    pub fn parameter_sensitivity(
+        &self,
+        sol: &CableSolution,
+        sens: &CableSensitivity,
+    ) -> ParameterSensitivity {
+        let (w, c) = self.model.effective(&self.params);
+        let (h, v, l0) = (sol.h_n, sol.v_n, sol.length_m);
+        let it = super::elastic_catenary::integrals(h, v, l0, w);
+        let inv = &sens.d_force_d_end;
+        let e_c = Vector2::new(h * l0, 0.5 * l0 * (v + it.va));
+        let d_force_d_compliance = if self.model.is_elastic() {
+            -(inv * e_c)
+        } else {
+            Vector2::zeros()
+        };
+        let d_force_d_weight = if self.model.is_heavy() && w > 0.0 && it.ta > 0.0 {
+            let x0 = if h == 0.0 { 0.0 } else { h * it.phi };
+            let e_w = Vector2::new(
+                (l0 * h / it.ta - x0) / w,
+                (l0 * it.va / it.ta - it.z) / w - 0.5 * c * l0 * l0,
+            );
+            -(inv * e_w)
+        } else {
+            Vector2::zeros()
+        };
+        ParameterSensitivity {
+            d_force_d_weight,
+            d_force_d_compliance,
+        }
+    }
+}

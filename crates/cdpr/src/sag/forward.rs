@@ -141,7 +141,23 @@ pub fn sagging_fk(
     } else {
         lengths_m
     };
-    let straight = forward_kinematics(robot, lengths_m, guess, &FkSettings::default())?;
+    // The straight pose is the answer for straight cables and the start without a guess;
+    // with a guess, zero iterations only validate the inputs (a least-squares fit of
+    // inconsistent sagging lengths runs to its iteration cap: most of a warm solve's time).
+    let iterations = if model == CableModel::Straight || guess.is_none() {
+        FkSettings::default().max_iterations
+    } else {
+        0
+    };
+    let straight = forward_kinematics(
+        robot,
+        lengths_m,
+        guess,
+        &FkSettings {
+            max_iterations: iterations,
+            ..FkSettings::default()
+        },
+    )?;
     if model == CableModel::Straight {
         return Ok(SagFkSolution {
             pose: straight.pose,

@@ -1,0 +1,246 @@
+//! The identified parameters: which ones (groups × cables), their names, how the solver
+//! sees them and how they are written back into the robot file.
+//!
+//! Internally every parameter is a number `θ` that is 0 at the nominal model: the metre
+//! offset from the nominal value for anchor and attachment coordinates and length offsets,
+//! `ln(value / nominal)` for the axial stiffness `EA` and the linear density (positive by
+//! construction, and relative: a 10 % error is 0.095 whatever the cable).
+
+use serde::Serialize;
+
+use crate::model::{Robot, RobotSpec};
+
+/// A group of per-cable parameters (`--params`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ParamGroup {
+    /// Anchor `a_i` in B: 3 per cable, m.
+    Anchors,
+    /// Attachment `b_i` in E: 3 per cable, m.
+    Attachments,
+    /// Winch zero offset `length_offset_m`: 1 per cable, m.
+    LengthOffsets,
+    /// Axial stiffness `EA`: 1 per cable, N (written back as `youngs_modulus_pa` with the
+    /// cable's diameter kept).
+    AxialStiffness,
+    /// Mass per unstrained metre: 1 per cable, kg/m (`linear_density_kg_per_m`).
+    LinearDensity,
+}
+
+impl ParamGroup {
+    /// All groups.
+    pub const ALL: [ParamGroup; 5] = [
+        ParamGroup::Anchors,
+        ParamGroup::Attachments,
+        ParamGroup::LengthOffsets,
+        ParamGroup::AxialStiffness,
+        ParamGroup::LinearDensity,
+    ];
+
+    /// The default of `--params`: anchors and length offsets.
+    pub const DEFAULT: [ParamGroup; 2] = [ParamGroup::Anchors, ParamGroup::LengthOffsets];
+
+    /// `anchors`, `attachments`, `length-offsets`, `axial-stiffness`, `linear-density`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ParamGroup::Anchors => "anchors",
+            ParamGroup::Attachments => "attachments",
+            ParamGroup::LengthOffsets => "length-offsets",
+            ParamGroup::AxialStiffness => "axial-stiffness",
+            ParamGroup::LinearDensity => "linear-density",
+        }
+    }
+
+    /// Parses a group name (see [`ParamGroup::name`]).
+    pub fn from_name(name: &str) -> Option<ParamGroup> {
+        ParamGroup::ALL.into_iter().find(|g| g.name() == name)
+    }
+}
+
+/// One scalar parameter of one cable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub(crate) enum ParamKind {
+    /// Anchor coordinate `k` (0 = x, 1 = y, 2 = z), m.
+    Anchor(usize),
+    /// Attachment coordinate `k`, m.
+    Attachment(usize),
+    /// Length offset, m.
+    LengthOffset,
+    /// `EA`, N (log-parameterised).
+    AxialStiffness,
+    /// Linear density, kg/m (log-parameterised).
+    LinearDensity,
+}
+
+impl ParamKind {
+    /// Log-parameterised (`θ = ln(value/nominal)`)?
+    pub(crate) fn is_relative(self) -> bool {
+        matches!(self, ParamKind::AxialStiffness | ParamKind::LinearDensity)
+    }
+}
+
+/// A parameter: its cable and kind.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Param {
+    pub cable: usize,
+    pub kind: ParamKind,
+    /// Nominal physical value (SI).
+    pub nominal: f64,
+}
+
+const AXES: [&str; 3] = ["x", "y", "z"];
+
+impl Param {
+    /// `cables[3].anchor_m.x`, `cables[3].length_offset_m`, `cables[3].axial_stiffness_n`…
+    pub(crate) fn name(&self) -> String {
+        let i = self.cable;
+        match self.kind {
+            ParamKind::Anchor(k) => format!("cables[{i}].anchor_m.{}", AXES[k]),
+            ParamKind::Attachment(k) => format!("cables[{i}].attachment_m.{}", AXES[k]),
+            ParamKind::LengthOffset => format!("cables[{i}].length_offset_m"),
+            ParamKind::AxialStiffness => format!("cables[{i}].axial_stiffness_n"),
+            ParamKind::LinearDensity => format!("cables[{i}].linear_density_kg_per_m"),
+        }
+    }
+
+    /// Physical value at `θ`.
+    pub(crate) fn value(&self, theta: f64) -> f64 {
+        if self.kind.is_relative() {
+            self.nominal * theta.exp()
+        } else {
+            self.nominal + theta
+        }
+    }
+
+    /// `d value / d θ` at `θ`.
+    pub(crate) fn derivative(&self, theta: f64) -> f64 {
+        if self.kind.is_relative() {
+            self.value(theta)
+        } else {
+            1.0
+        }
+    }
+}
+
+/// Why a parameter set cannot be built.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum LayoutError {
+    /// A cable index outside the robot.
+    CableIndex { cable: usize, count: usize },
+    /// `axial-stiffness` for a cable without a modulus (inextensible).
+    NoModulus { cable: usize },
+    /// Nothing to identify.
+    Empty,
+}
+
+impl std::fmt::Display for LayoutError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            LayoutError::CableIndex { cable, count } => {
+                write!(f, "cable {cable} does not exist (the robot has {count} cables)")
+            }
+            LayoutError::NoModulus { cable } => write!(
+                f,
+                "cable {cable} has no youngs_modulus_pa (inextensible): its axial stiffness \
+                 cannot be identified"
+            ),
+            LayoutError::Empty => write!(f, "no parameters to identify"),
+        }
+    }
+}
+
+/// The parameters being identified, in a fixed order (cable by cable, group by group).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Layout {
+    pub params: Vec<Param>,
+    /// Per cable: the indices into `params` of its parameters.
+    pub by_cable: Vec<Vec<usize>>,
+}
+
+impl Layout {
+    /// The parameters of `groups` for `cables` (all cables if `None`).
+    pub(crate) fn new(
+        robot: &Robot,
+        groups: &[ParamGroup],
+        cables: Option<&[usize]>,
+    ) -> Result<Layout, LayoutError> {
+        let m = robot.cable_count();
+        let all: Vec<usize> = (0..m).collect();
+        let cables = cables.unwrap_or(&all);
+        let mut groups = groups.to_vec();
+        groups.sort();
+        groups.dedup();
+        let mut chosen: Vec<usize> = cables.to_vec();
+        chosen.sort_unstable();
+        chosen.dedup();
+        let mut params = Vec::new();
+        let mut by_cable = vec![Vec::new(); m];
+        for &i in &chosen {
+            let Some(c) = robot.cables.get(i) else {
+                return Err(LayoutError::CableIndex { cable: i, count: m });
+            };
+            for &g in &groups {
+                let mut push = |kind: ParamKind, nominal: f64| {
+                    by_cable[i].push(params.len());
+                    params.push(Param {
+                        cable: i,
+                        kind,
+                        nominal,
+                    });
+                };
+                match g {
+                    ParamGroup::Anchors => {
+                        (0..3).for_each(|k| push(ParamKind::Anchor(k), c.anchor_m[k]))
+                    }
+                    ParamGroup::Attachments => {
+                        (0..3).for_each(|k| push(ParamKind::Attachment(k), c.attachment_m[k]))
+                    }
+                    ParamGroup::LengthOffsets => push(ParamKind::LengthOffset, c.length_offset_m),
+                    ParamGroup::AxialStiffness => {
+                        let ea = c
+                            .props
+                            .axial_stiffness_n()
+                            .filter(|ea| ea.is_finite() && *ea > 0.0)
+                            .ok_or(LayoutError::NoModulus { cable: i })?;
+                        push(ParamKind::AxialStiffness, ea)
+                    }
+                    ParamGroup::LinearDensity => push(
+                        ParamKind::LinearDensity,
+                        c.props.linear_density_kg_per_m,
+                    ),
+                }
+            }
+        }
+        if params.is_empty() {
+            return Err(LayoutError::Empty);
+        }
+        Ok(Layout { params, by_cable })
+    }
+
+    pub(crate) fn len(&self) -> usize {
+        self.params.len()
+    }
+
+    /// The robot file with the parameters at `theta` written in as per-cable overrides.
+    /// Every override is exact: `EA` becomes `youngs_modulus_pa = EA / (π d²/4)` with the
+    /// cable's diameter unchanged (so the density a material derives from the diameter does
+    /// not move), the density `linear_density_kg_per_m`.
+    pub(crate) fn apply(&self, robot: &Robot, theta: &[f64]) -> RobotSpec {
+        let mut spec = robot.spec().clone();
+        for (p, &t) in self.params.iter().zip(theta) {
+            let v = p.value(t);
+            let c = &mut spec.cables[p.cable];
+            match p.kind {
+                ParamKind::Anchor(k) => c.anchor_m[k] = v,
+                ParamKind::Attachment(k) => c.attachment_m[k] = v,
+                ParamKind::LengthOffset => c.length_offset_m = Some(v),
+                ParamKind::AxialStiffness => {
+                    let area = robot.cables[p.cable].props.area_m2();
+                    c.youngs_modulus_pa = Some(v / area);
+                }
+                ParamKind::LinearDensity => c.linear_density_kg_per_m = Some(v),
+            }
+        }
+        spec
+    }
+}

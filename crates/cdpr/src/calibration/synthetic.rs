@@ -1,0 +1,190 @@
+//! Synthetic calibration data: a robot "as built" (the drawing perturbed) and the
+//! measurements a tracker would take on it. Used by the tests, the `calibration`
+//! experiment and the benchmark; deterministic for a seed.
+//!
+//! The robot is operated in a tensioned state, as a lab teaching poses does: at each
+//! desired pose the winches are commanded with the *true* robot's coupled sag IK
+//! (elastic catenary; QPA with `τ_ref = τ_min` at even and `τ_ref = mid` at odd poses, so
+//! every cable's tension varies between measurements), reported as winch commands (true
+//! unstrained length − true offset). The platform then settles where the true robot's
+//! forward problem puts it under the measurement's payload, and the "tracker" adds
+//! Gaussian noise: on each position component, and as a rotation vector `δθ` with
+//! independent components (`R_meas = exp([δθ]×) R_true`).
+
+use anfis::SplitMix64;
+
+use super::Measurement;
+use crate::cable::CableModel;
+use crate::ik::{IkSettings, IkSolver, IkStatus};
+use crate::kinematics::FkStatus;
+use crate::sag::{sagging_fk, CoupledSettings, Coupling, SagFkSettings};
+use crate::statics::Load;
+use crate::tension::{TensionMethod, TensionReference, TensionSettings};
+use crate::{Pose, Robot, RobotSpec};
+
+/// How far the robot as built is from its drawing: every number is the half-width of a
+/// uniform distribution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Perturbation {
+    /// Anchor coordinates, m. Default 5 mm.
+    pub anchor_m: f64,
+    /// Attachment coordinates, m. Default 0.
+    pub attachment_m: f64,
+    /// Winch zero offsets, m. Default 20 mm.
+    pub length_offset_m: f64,
+    /// Relative axial stiffness `EA` (its modulus). Default 10 %.
+    pub axial_stiffness: f64,
+    /// Relative linear density. Default 0.
+    pub linear_density: f64,
+}
+
+impl Default for Perturbation {
+    fn default() -> Self {
+        Perturbation {
+            anchor_m: 0.005,
+            attachment_m: 0.0,
+            length_offset_m: 0.02,
+            axial_stiffness: 0.1,
+            linear_density: 0.0,
+        }
+    }
+}
+
+/// Measurement noise (standard deviations of Gaussian noise).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Noise {
+    /// Per position component, m. Default 0.1 mm (a laser tracker over a few metres).
+    pub position_m: f64,
+    /// Per rotation-vector component, rad. Default 0.2 mrad.
+    pub orientation_rad: f64,
+}
+
+impl Default for Noise {
+    fn default() -> Self {
+        Noise {
+            position_m: 1e-4,
+            orientation_rad: 2e-4,
+        }
+    }
+}
+
+/// Gaussian samples by Box–Muller.
+struct Gauss(SplitMix64);
+
+impl Gauss {
+    fn uniform(&mut self, half: f64) -> f64 {
+        half * (2.0 * self.0.next_f64() - 1.0)
+    }
+
+    fn normal(&mut self) -> f64 {
+        let u1 = 1.0 - self.0.next_f64();
+        let u2 = self.0.next_f64();
+        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    }
+}
+
+/// The drawing `robot` perturbed by `p` (seeded): per-cable overrides in `[[cables]]`.
+pub fn perturbed_robot(robot: &Robot, p: &Perturbation, seed: u64) -> RobotSpec {
+    let mut g = Gauss(SplitMix64::new(seed));
+    let mut spec = robot.spec().clone();
+    for (i, c) in spec.cables.iter_mut().enumerate() {
+        let props = robot.cables[i].props;
+        for k in 0..3 {
+            c.anchor_m[k] += g.uniform(p.anchor_m);
+        }
+        for k in 0..3 {
+            c.attachment_m[k] += g.uniform(p.attachment_m);
+        }
+        c.length_offset_m = Some(robot.cables[i].length_offset_m + g.uniform(p.length_offset_m));
+        let ea = g.uniform(p.axial_stiffness);
+        if let Some(e) = props.youngs_modulus_pa {
+            c.youngs_modulus_pa = Some(e * (1.0 + ea));
+        }
+        let rho = g.uniform(p.linear_density);
+        if p.linear_density > 0.0 {
+            c.linear_density_kg_per_m = Some(props.linear_density_kg_per_m * (1.0 + rho));
+        }
+    }
+    spec
+}
+
+/// Measurements on `truth` at the desired `poses` (each with its payload, kg), with
+/// `noise` (seeded). Poses where the true robot's IK or forward problem fails are skipped.
+pub fn measurements(
+    truth: &Robot,
+    poses: &[(Pose, f64)],
+    noise: &Noise,
+    seed: u64,
+) -> Vec<Measurement> {
+    let mut g = Gauss(SplitMix64::new(seed));
+    let mut out = Vec::with_capacity(poses.len());
+    for (j, (pose, payload_kg)) in poses.iter().enumerate() {
+        let reference = if j % 2 == 0 {
+            TensionReference::Min
+        } else {
+            TensionReference::Mid
+        };
+        let load = Load {
+            payload_kg: *payload_kg,
+            wrench: [0.0; 6],
+        };
+        let settings = IkSettings {
+            tension: TensionSettings {
+                method: TensionMethod::Qpa,
+                reference,
+            },
+            cable: CableModel::ElasticCatenary,
+            coupling: Coupling::Coupled,
+            coupled: CoupledSettings::default(),
+            load,
+            ..IkSettings::default()
+        };
+        let report = IkSolver::new(truth, settings).solve(truth, &pose.to_array());
+        if report.status != IkStatus::Ok {
+            continue;
+        }
+        let lengths_m: Vec<f64> = report.cables.iter().map(|c| c.length_m).collect();
+        let Ok(fk) = sagging_fk(
+            truth,
+            CableModel::ElasticCatenary,
+            &lengths_m,
+            &load,
+            Some(pose),
+            &SagFkSettings::default(),
+        ) else {
+            continue;
+        };
+        if fk.status != FkStatus::Converged {
+            continue;
+        }
+        let rows = truth.motion.rows();
+        let mut q = fk.pose.to_array();
+        for k in 0..3 {
+            if rows.contains(&k) {
+                q[k] += noise.position_m * g.normal();
+            }
+        }
+        let measured = if rows.len() == 6 {
+            let d = nalgebra::Vector3::from_fn(|_, _| noise.orientation_rad * g.normal());
+            let r = nalgebra::Rotation3::from_scaled_axis(d) * fk.pose.rotation();
+            let (rx, ry, rz) = r.euler_angles();
+            [q[0], q[1], q[2], rx, ry, rz]
+        } else {
+            for k in 3..6 {
+                if rows.contains(&k) {
+                    q[k] += noise.orientation_rad * g.normal();
+                }
+            }
+            q
+        };
+        let Ok(pose) = Pose::from_slice(&measured) else {
+            continue;
+        };
+        out.push(Measurement {
+            lengths_m,
+            pose,
+            payload_kg: *payload_kg,
+        });
+    }
+    out
+}

@@ -116,7 +116,6 @@ pub(super) fn fit(
                 } else {
                     -1.0
                 };
-                eprintln!("DEBUG it {iterations} mu {mu:.2e} cost {cost:.6e} new {new_cost:.6e} rho {rho:.3}");
                 if new_cost < cost && rho > 0.0 {
                     let decrease = cost - new_cost;
                     theta = trial;

@@ -6,7 +6,6 @@ pub mod calibration;
 pub mod control;
 pub mod dynamics;
 pub mod error;
-pub mod experiment;
 pub mod ik;
 pub mod kinematics;
 pub mod model;
@@ -17,6 +16,7 @@ pub mod stream;
 pub mod surrogate;
 pub mod tension;
 pub mod trajectory;
+pub mod vocab;
 pub mod workspace;
 
 pub use error::{ModelError, PoseError, TrajectoryError};

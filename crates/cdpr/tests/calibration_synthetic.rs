@@ -37,24 +37,47 @@ fn explore_tho8() {
 
 #[test]
 fn explore_fk_speed() {
-    use cdpr::sag::{sagging_fk, SagFkSettings};
     use cdpr::kinematics::{forward_kinematics, FkSettings};
+    use cdpr::sag::{sagging_fk, SagFkSettings};
     use cdpr::statics::Load;
     let nominal = builtin("tho8").unwrap();
     let poses = box_poses(60, 1.2, (0.6, 1.6), 0.06, 30.0, 1);
-    let (truth, meas) = as_built(&nominal, &Perturbation::default(), &poses, &Noise::default(), 7);
+    let (truth, meas) = as_built(
+        &nominal,
+        &Perturbation::default(),
+        &poses,
+        &Noise::default(),
+        7,
+    );
     let t = std::time::Instant::now();
     let mut it = 0;
     for m in &meas {
-        let s = sagging_fk(&truth, CableModel::ElasticCatenary, &m.lengths_m, &Load::default(), Some(&m.pose), &SagFkSettings::default()).unwrap();
+        let s = sagging_fk(
+            &truth,
+            CableModel::ElasticCatenary,
+            &m.lengths_m,
+            &Load::default(),
+            Some(&m.pose),
+            &SagFkSettings::default(),
+        )
+        .unwrap();
         it += s.iterations;
     }
-    eprintln!("sagging fk {:?} per call, {} newton its avg", t.elapsed() / meas.len() as u32, it as f64 / meas.len() as f64);
+    eprintln!(
+        "sagging fk {:?} per call, {} newton its avg",
+        t.elapsed() / meas.len() as u32,
+        it as f64 / meas.len() as f64
+    );
     let t = std::time::Instant::now();
     let mut it = 0;
     for m in &meas {
-        let s = forward_kinematics(&truth, &m.lengths_m, Some(&m.pose), &FkSettings::default()).unwrap();
+        let s = forward_kinematics(&truth, &m.lengths_m, Some(&m.pose), &FkSettings::default())
+            .unwrap();
         it += s.iterations;
     }
-    eprintln!("straight fk {:?} per call, {} its avg", t.elapsed() / meas.len() as u32, it as f64 / meas.len() as f64);
+    eprintln!(
+        "straight fk {:?} per call, {} its avg",
+        t.elapsed() / meas.len() as u32,
+        it as f64 / meas.len() as f64
+    );
 }

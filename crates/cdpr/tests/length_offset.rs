@@ -22,7 +22,7 @@ fn offset_robot() -> Robot {
 #[test]
 fn absent_offset_is_zero_and_builtins_print_unchanged() {
     let robot = builtin("tho8").unwrap();
-    assert!(robot.cables.iter().all(|c| c.length_offset_m == 0.0));
+    assert!(robot.cables().iter().all(|c| c.length_offset_m == 0.0));
     assert!(!robot.to_toml().contains("length_offset_m"));
 }
 
@@ -33,7 +33,7 @@ fn offsets_round_trip_through_the_toml() {
     assert!(text.contains("length_offset_m = -0.02"), "{text}");
     let back = Robot::from_toml(&text, "back.toml").unwrap();
     assert_eq!(back, robot);
-    for (k, c) in back.cables.iter().enumerate() {
+    for (k, c) in back.cables().iter().enumerate() {
         assert_eq!(c.length_offset_m, 0.007 * k as f64 - 0.02);
     }
 }
@@ -85,7 +85,7 @@ fn ik_subtracts_and_fk_adds_the_offset() {
     for model in [CableModel::Straight, CableModel::ElasticCatenary] {
         let (plain, _) = ik(&nominal, model, &pose);
         let (cmd, true_l0) = ik(&robot, model, &pose);
-        for (k, c) in robot.cables.iter().enumerate() {
+        for (k, c) in robot.cables().iter().enumerate() {
             // The physics does not change: the true length is the nominal robot's.
             assert!((true_l0[k] - plain[k]).abs() < 1e-12);
             assert!((cmd[k] - (plain[k] - c.length_offset_m)).abs() < 1e-12);

@@ -79,7 +79,9 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
         CalibrationError::Measurement { index, reason } => {
             usage(format!("{file}: data row {}: {reason}", index + 1))
         }
-        CalibrationError::Settings { field, reason } => usage(format!("{}: {reason}", flag(&field))),
+        CalibrationError::Settings { field, reason } => {
+            usage(format!("{}: {reason}", flag(&field)))
+        }
         e @ CalibrationError::TooFewMeasurements { .. } => usage(format!("{file}: {e}")),
     })?;
     let out = a.out.display();
@@ -107,13 +109,9 @@ fn flag(field: &str) -> String {
 fn parse_groups(s: &str) -> Result<Vec<ParamGroup>, CliError> {
     s.split(',')
         .map(|t| {
-            ParamGroup::from_name(t.trim()).ok_or_else(|| {
-                let names: Vec<_> = ParamGroup::ALL.iter().map(|g| g.name()).collect();
-                usage(format!(
-                    "--params: unknown group `{t}` (expected {})",
-                    names.join(", ")
-                ))
-            })
+            t.trim()
+                .parse::<ParamGroup>()
+                .map_err(|e| usage(format!("--params: {e}")))
         })
         .collect()
 }
@@ -130,9 +128,8 @@ fn read_measurements(path: &std::path::Path, m: usize) -> Result<Vec<Measurement
         let v = row
             .values
             .map_err(|e| usage(format!("{e} (data row {})", k + 1)))?;
-        let pose = Pose::from_slice(&v[m..m + 6]).map_err(|e| {
-            usage(format!("{}: data row {}: pose: {e}", path.display(), k + 1))
-        })?;
+        let pose = Pose::from_slice(&v[m..m + 6])
+            .map_err(|e| usage(format!("{}: data row {}: pose: {e}", path.display(), k + 1)))?;
         out.push(Measurement {
             lengths_m: v[..m].to_vec(),
             pose,

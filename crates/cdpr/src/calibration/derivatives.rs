@@ -56,7 +56,7 @@ pub(super) fn equilibrium_pose_derivative(
             dp[(r + 3, col)] += dm[r];
         }
     };
-    for (i, c) in robot.cables.iter().enumerate() {
+    for (i, c) in robot.cables().iter().enumerate() {
         let sol = cables.get(i)?;
         if sol.status == CableStatus::Slack {
             // A slack massless cable pulls with zero force whatever its parameters.
@@ -66,7 +66,7 @@ pub(super) fn equilibrium_pose_derivative(
             return None;
         }
         let rb = rot * c.attachment_m;
-        let plane = CablePlane::new(&c.anchor_m, &(pose.position_m + rb), &robot.gravity_m_s2)?;
+        let plane = CablePlane::new(&c.anchor_m, &(pose.position_m + rb), &robot.gravity_m_s2())?;
         let sens = solvers[i].sensitivity(sol)?;
         let (k, f_l) = plane.force_jacobian(sol.h_n, &sens);
         let f = plane.force_on_platform(sol.h_n, sol.v_n);
@@ -83,7 +83,10 @@ pub(super) fn equilibrium_pose_derivative(
             }
         }
         let in_plane = |d: nalgebra::Vector2<f64>| -(plane.x_hat * d[0] + plane.z_hat * d[1]);
-        let ps = if layout.by_cable[i].iter().any(|&p| layout.params[p].kind.is_relative()) {
+        let ps = if layout.by_cable[i]
+            .iter()
+            .any(|&p| layout.params[p].kind.is_relative())
+        {
             Some(solvers[i].parameter_sensitivity(sol, &sens))
         } else {
             None
@@ -116,15 +119,15 @@ pub(super) fn equilibrium_pose_derivative(
             }
         }
     }
-    let fg = robot.platform.mass_kg * robot.gravity_m_s2;
-    let rc = rot * robot.platform.com_m;
+    let fg = robot.platform().mass_kg * robot.gravity_m_s2();
+    let rc = rot * robot.platform().com_m;
     for (j, ej) in cols.iter().enumerate() {
         let dm = ej.cross(&rc).cross(&fg);
         for r in 0..3 {
             dq[(r + 3, 3 + j)] += dm[r];
         }
     }
-    let rows = robot.motion.rows();
+    let rows = robot.motion().rows();
     let n = rows.len();
     let a = DMatrix::from_fn(n, n, |x, y| dq[(rows[x], rows[y])]);
     let b = DMatrix::from_fn(n, np, |x, y| dp[(rows[x], y)]);
@@ -143,11 +146,11 @@ pub(super) fn straight_pose_derivative(
     let rot = pose.rotation();
     let rm: Matrix3<f64> = *rot.matrix();
     let e = euler_rate_matrix(&pose.angles_rad);
-    let rows = robot.motion.rows();
+    let rows = robot.motion().rows();
     let (m, n, np) = (robot.cable_count(), rows.len(), layout.len());
     let mut gq = DMatrix::<f64>::zeros(m, n);
     let mut gp = DMatrix::<f64>::zeros(m, np);
-    for (i, c) in robot.cables.iter().enumerate() {
+    for (i, c) in robot.cables().iter().enumerate() {
         let rb = rot * c.attachment_m;
         let l = c.anchor_m - pose.position_m - rb;
         let len = l.norm();

@@ -125,7 +125,11 @@ pub(super) fn analyse(jac: &DMatrix<f64>, tol: f64) -> Analysis {
         range: to_matrix(&range_cols),
         null: to_matrix(&null_cols),
         rank,
-        condition: if smin > 0.0 { smax / smin } else { f64::INFINITY },
+        condition: if smin > 0.0 {
+            smax / smin
+        } else {
+            f64::INFINITY
+        },
     }
 }
 
@@ -251,7 +255,11 @@ fn candidates(
             _ => false,
         };
         let description = if blind {
-            format!("{} (the {} cable model does not use it)", p.name(), model.name())
+            format!(
+                "{} (the {} cable model does not use it)",
+                p.name(),
+                model.name()
+            )
         } else {
             format!("{} alone", p.name())
         };
@@ -280,8 +288,8 @@ fn candidates(
     let centroid = |point: &dyn Fn(usize) -> Vector3<f64>| {
         cables.iter().map(|&i| point(i)).sum::<Vector3<f64>>() / cables.len().max(1) as f64
     };
-    let anchor = |i: usize| robot.cables[i].anchor_m;
-    let attach = |i: usize| robot.cables[i].attachment_m;
+    let anchor = |i: usize| robot.cables()[i].anchor_m;
+    let attach = |i: usize| robot.cables()[i].attachment_m;
     let (ca, cb) = (centroid(&anchor), centroid(&attach));
     for ax in 0..3 {
         let e = Vector3::ith(ax, 1.0);
@@ -299,7 +307,12 @@ fn candidates(
             });
         }
         for (kind, what, point, c) in [
-            (ParamKind::Anchor as fn(usize) -> ParamKind, "anchors", &anchor as &dyn Fn(usize) -> Vector3<f64>, ca),
+            (
+                ParamKind::Anchor as fn(usize) -> ParamKind,
+                "anchors",
+                &anchor as &dyn Fn(usize) -> Vector3<f64>,
+                ca,
+            ),
             (ParamKind::Attachment, "attachments", &attach, cb),
         ] {
             if let Some(t) = rigid(kind, point, &shift) {

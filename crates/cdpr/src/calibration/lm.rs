@@ -12,32 +12,20 @@
 //! every measurement, warm-started at the current predicted poses.
 
 use nalgebra::{DMatrix, DVector};
-use serde::Serialize;
 
 use super::residuals::{EvalFailure, Evaluation, Problem};
 use super::Measurement;
 
-/// Outcome of the identification.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum CalibrationStatus {
-    /// The cost stopped decreasing (relative decrease below the tolerance).
-    Converged,
-    /// The iteration cap was reached; the parameters are the best found.
-    MaxIterations,
-    /// No step decreased the cost any more although the tolerance was not met (e.g. a
-    /// trial model whose forward problem fails for some measurement in every direction).
-    Stalled,
-}
-
-impl CalibrationStatus {
-    /// `converged`, `max_iterations`, `stalled`.
-    pub fn name(self) -> &'static str {
-        match self {
-            CalibrationStatus::Converged => "converged",
-            CalibrationStatus::MaxIterations => "max_iterations",
-            CalibrationStatus::Stalled => "stalled",
-        }
+crate::named_enum! {
+    /// Outcome of the identification.
+    pub enum CalibrationStatus: "calibration status", success = Converged {
+        /// The cost stopped decreasing (see [`super::CalibrationSettings::tolerance`]).
+        Converged = "converged",
+        /// The iteration cap was reached; the parameters are the best found.
+        MaxIterations = "max_iterations",
+        /// No step decreased the cost any more although the tolerance was not met (e.g. a
+        /// trial model whose forward problem fails for some measurement in every direction).
+        NotProgressing = "not_progressing",
     }
 }
 
@@ -67,7 +55,10 @@ pub(super) fn fit(
     let mut status = CalibrationStatus::MaxIterations;
     let mut last_failure = None;
     let reduced = |ev: &Evaluation| -> DMatrix<f64> {
-        let mut j = ev.jacobian.clone().expect("evaluations in the fit carry a Jacobian");
+        let mut j = ev
+            .jacobian
+            .clone()
+            .expect("evaluations in the fit carry a Jacobian");
         for (k, mut c) in j.column_iter_mut().enumerate() {
             c /= scale[k];
         }
@@ -147,7 +138,7 @@ pub(super) fn fit(
         mu *= nu;
         nu *= 2.0;
         if !mu.is_finite() || mu > 1e30 {
-            status = CalibrationStatus::Stalled;
+            status = CalibrationStatus::NotProgressing;
             break;
         }
     }

@@ -244,7 +244,8 @@ pub fn calibrate(
 ) -> Result<Calibration, CalibrationError> {
     check_settings(settings)?;
     for (index, m) in measurements.iter().enumerate() {
-        check_measurement(robot, m).map_err(|reason| CalibrationError::Measurement { index, reason })?;
+        check_measurement(robot, m)
+            .map_err(|reason| CalibrationError::Measurement { index, reason })?;
     }
     let layout = Layout::new(robot, &settings.groups, settings.cables.as_deref()).map_err(|e| {
         CalibrationError::Settings {
@@ -297,7 +298,8 @@ pub fn calibrate(
     let jac0 = start.jacobian.as_ref().expect("evaluated with a Jacobian");
     let analysis = identify::analyse(jac0, settings.rank_tolerance);
     let per_cable = cable_summary(robot, &meas, &start);
-    let unidentifiable = identify::name_null_space(&analysis, robot, &layout, &per_cable, settings.cable_model);
+    let unidentifiable =
+        identify::name_null_space(&analysis, robot, &layout, &per_cable, settings.cable_model);
     let before = errors(&meas, &start.poses);
     let fit = lm::fit(
         &problem,
@@ -308,7 +310,11 @@ pub fn calibrate(
         settings.max_iterations,
         settings.tolerance,
     );
-    let jac = fit.eval.jacobian.as_ref().expect("evaluated with a Jacobian");
+    let jac = fit
+        .eval
+        .jacobian
+        .as_ref()
+        .expect("evaluated with a Jacobian");
     let final_analysis = identify::analyse(jac, settings.rank_tolerance);
     let identified = analysis.range.ncols();
     let dof = (fit.eval.residual.len() as f64 - identified as f64).max(1.0);
@@ -354,9 +360,7 @@ pub fn calibrate(
             None => format!("{} after {} iterations", fit.status.name(), fit.iterations),
         }),
     };
-    let mut groups = settings.groups.clone();
-    groups.sort();
-    groups.dedup();
+    let groups = ParamGroup::normalised(&settings.groups);
     let report = CalibrationReport {
         status: fit.status,
         message,
@@ -459,7 +463,7 @@ fn check_measurement(robot: &Robot, m: &Measurement) -> Result<(), String> {
 
 fn default_weight(robot: &Robot) -> f64 {
     let r = robot
-        .cables
+        .cables()
         .iter()
         .map(|c| c.attachment_m.norm())
         .fold(0.0, f64::max);
@@ -514,7 +518,7 @@ fn cable_summary(
     let count = meas.len().max(1) as f64;
     (0..robot.cable_count())
         .map(|i| {
-            let c = &robot.cables[i];
+            let c = &robot.cables()[i];
             let mut u = Vector3::zeros();
             let (mut t, mut l) = (0.0, 0.0);
             for (j, m) in meas.iter().enumerate() {

@@ -6,54 +6,35 @@
 //! `ln(value / nominal)` for the axial stiffness `EA` and the linear density (positive by
 //! construction, and relative: a 10 % error is 0.095 whatever the cable).
 
-use serde::Serialize;
-
 use crate::model::{Robot, RobotSpec};
 
-/// A group of per-cable parameters (`--params`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ParamGroup {
-    /// Anchor `a_i` in B: 3 per cable, m.
-    Anchors,
-    /// Attachment `b_i` in E: 3 per cable, m.
-    Attachments,
-    /// Winch zero offset `length_offset_m`: 1 per cable, m.
-    LengthOffsets,
-    /// Axial stiffness `EA`: 1 per cable, N (written back as `youngs_modulus_pa` with the
-    /// cable's diameter kept).
-    AxialStiffness,
-    /// Mass per unstrained metre: 1 per cable, kg/m (`linear_density_kg_per_m`).
-    LinearDensity,
+crate::named_enum! {
+    /// A group of per-cable parameters (`--params`).
+    pub enum ParamGroup: "parameter group" {
+        /// Anchor `a_i` in B: 3 per cable, m.
+        Anchors = "anchors",
+        /// Attachment `b_i` in E: 3 per cable, m.
+        Attachments = "attachments",
+        /// Winch zero offset `length_offset_m`: 1 per cable, m.
+        LengthOffsets = "length-offsets",
+        /// Axial stiffness `EA`: 1 per cable, N (written back as `youngs_modulus_pa` with the
+        /// cable's diameter kept).
+        AxialStiffness = "axial-stiffness",
+        /// Mass per unstrained metre: 1 per cable, kg/m (`linear_density_kg_per_m`).
+        LinearDensity = "linear-density",
+    }
 }
 
 impl ParamGroup {
-    /// All groups.
-    pub const ALL: [ParamGroup; 5] = [
-        ParamGroup::Anchors,
-        ParamGroup::Attachments,
-        ParamGroup::LengthOffsets,
-        ParamGroup::AxialStiffness,
-        ParamGroup::LinearDensity,
-    ];
-
     /// The default of `--params`: anchors and length offsets.
     pub const DEFAULT: [ParamGroup; 2] = [ParamGroup::Anchors, ParamGroup::LengthOffsets];
 
-    /// `anchors`, `attachments`, `length-offsets`, `axial-stiffness`, `linear-density`.
-    pub fn name(self) -> &'static str {
-        match self {
-            ParamGroup::Anchors => "anchors",
-            ParamGroup::Attachments => "attachments",
-            ParamGroup::LengthOffsets => "length-offsets",
-            ParamGroup::AxialStiffness => "axial-stiffness",
-            ParamGroup::LinearDensity => "linear-density",
-        }
-    }
-
-    /// Parses a group name (see [`ParamGroup::name`]).
-    pub fn from_name(name: &str) -> Option<ParamGroup> {
-        ParamGroup::ALL.into_iter().find(|g| g.name() == name)
+    /// `groups` in the order of [`ParamGroup::ALL`], each once.
+    pub fn normalised(groups: &[ParamGroup]) -> Vec<ParamGroup> {
+        ParamGroup::ALL
+            .into_iter()
+            .filter(|g| groups.contains(g))
+            .collect()
     }
 }
 
@@ -137,7 +118,10 @@ impl std::fmt::Display for LayoutError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             LayoutError::CableIndex { cable, count } => {
-                write!(f, "cable {cable} does not exist (the robot has {count} cables)")
+                write!(
+                    f,
+                    "cable {cable} does not exist (the robot has {count} cables)"
+                )
             }
             LayoutError::NoModulus { cable } => write!(
                 f,
@@ -167,16 +151,14 @@ impl Layout {
         let m = robot.cable_count();
         let all: Vec<usize> = (0..m).collect();
         let cables = cables.unwrap_or(&all);
-        let mut groups = groups.to_vec();
-        groups.sort();
-        groups.dedup();
+        let groups = ParamGroup::normalised(groups);
         let mut chosen: Vec<usize> = cables.to_vec();
         chosen.sort_unstable();
         chosen.dedup();
         let mut params = Vec::new();
         let mut by_cable = vec![Vec::new(); m];
         for &i in &chosen {
-            let Some(c) = robot.cables.get(i) else {
+            let Some(c) = robot.cables().get(i) else {
                 return Err(LayoutError::CableIndex { cable: i, count: m });
             };
             for &g in &groups {
@@ -204,10 +186,9 @@ impl Layout {
                             .ok_or(LayoutError::NoModulus { cable: i })?;
                         push(ParamKind::AxialStiffness, ea)
                     }
-                    ParamGroup::LinearDensity => push(
-                        ParamKind::LinearDensity,
-                        c.props.linear_density_kg_per_m,
-                    ),
+                    ParamGroup::LinearDensity => {
+                        push(ParamKind::LinearDensity, c.props.linear_density_kg_per_m)
+                    }
                 }
             }
         }
@@ -235,7 +216,7 @@ impl Layout {
                 ParamKind::Attachment(k) => c.attachment_m[k] = v,
                 ParamKind::LengthOffset => c.length_offset_m = Some(v),
                 ParamKind::AxialStiffness => {
-                    let area = robot.cables[p.cable].props.area_m2();
+                    let area = robot.cables()[p.cable].props.area_m2();
                     c.youngs_modulus_pa = Some(v / area);
                 }
                 ParamKind::LinearDensity => c.linear_density_kg_per_m = Some(v),

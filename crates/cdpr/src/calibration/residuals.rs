@@ -69,7 +69,7 @@ impl Problem<'_> {
 
     /// Residuals rows per measurement.
     pub(super) fn rows(&self) -> usize {
-        self.nominal.motion.rows().len()
+        self.nominal.motion().rows().len()
     }
 
     /// Predicts every measurement at `theta`, each solve started from `guesses[j]`.
@@ -121,7 +121,9 @@ impl Problem<'_> {
             residual.rows_mut(j * n, n).copy_from(&res);
             if let Some(jac) = jacobian.as_mut() {
                 let dq = match self.model {
-                    CableModel::Straight => straight_pose_derivative(&robot, &sol.pose, self.layout),
+                    CableModel::Straight => {
+                        straight_pose_derivative(&robot, &sol.pose, self.layout)
+                    }
                     _ => equilibrium_pose_derivative(
                         &robot,
                         &solvers,
@@ -156,7 +158,7 @@ fn straight_fk(
     lengths_m: &[f64],
     guess: &Pose,
 ) -> Result<SagFkSolution, crate::PoseError> {
-    let true_lengths: Vec<f64> = (lengths_m.iter().zip(&robot.cables))
+    let true_lengths: Vec<f64> = (lengths_m.iter().zip(robot.cables()))
         .map(|(l, c)| l + c.length_offset_m)
         .collect();
     let settings = FkSettings {
@@ -184,7 +186,7 @@ pub(super) fn pose_residual(
     meas: &Pose,
     weight_m: f64,
 ) -> (DVector<f64>, DMatrix<f64>) {
-    let rows = robot.motion.rows();
+    let rows = robot.motion().rows();
     let n = rows.len();
     let mut res = DVector::zeros(n);
     let mut d = DMatrix::zeros(n, n);
@@ -192,7 +194,10 @@ pub(super) fn pose_residual(
     let (dth, dth_da) = if full {
         let err = pred.rotation() * meas.rotation().inverse();
         let phi = err.scaled_axis();
-        (phi, left_jacobian_inverse(&phi) * euler_rate_matrix(&pred.angles_rad))
+        (
+            phi,
+            left_jacobian_inverse(&phi) * euler_rate_matrix(&pred.angles_rad),
+        )
     } else {
         (pred.angles_rad - meas.angles_rad, Matrix3::identity())
     };

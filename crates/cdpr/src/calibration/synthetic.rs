@@ -88,14 +88,14 @@ pub fn perturbed_robot(robot: &Robot, p: &Perturbation, seed: u64) -> RobotSpec 
     let mut g = Gauss(SplitMix64::new(seed));
     let mut spec = robot.spec().clone();
     for (i, c) in spec.cables.iter_mut().enumerate() {
-        let props = robot.cables[i].props;
+        let props = robot.cables()[i].props;
         for k in 0..3 {
             c.anchor_m[k] += g.uniform(p.anchor_m);
         }
         for k in 0..3 {
             c.attachment_m[k] += g.uniform(p.attachment_m);
         }
-        c.length_offset_m = Some(robot.cables[i].length_offset_m + g.uniform(p.length_offset_m));
+        c.length_offset_m = Some(robot.cables()[i].length_offset_m + g.uniform(p.length_offset_m));
         let ea = g.uniform(p.axial_stiffness);
         if let Some(e) = props.youngs_modulus_pa {
             c.youngs_modulus_pa = Some(e * (1.0 + ea));
@@ -157,7 +157,7 @@ pub fn measurements(
         if fk.status != FkStatus::Converged {
             continue;
         }
-        let rows = truth.motion.rows();
+        let rows = truth.motion().rows();
         let mut q = fk.pose.to_array();
         for k in 0..3 {
             if rows.contains(&k) {

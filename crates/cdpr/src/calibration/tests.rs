@@ -84,13 +84,23 @@ fn check(model: CableModel, groups: &[ParamGroup], size: f64) {
     let jac = ev.jacobian.unwrap();
     let mut worst: f64 = 0.0;
     for k in 0..layout.len() {
-        let h = if layout.params[k].kind.is_relative() { 3e-3 } else { 1e-6 };
+        let h = if layout.params[k].kind.is_relative() {
+            3e-3
+        } else {
+            1e-6
+        };
         let mut tp = theta.clone();
         let mut tm = theta.clone();
         tp[k] += h;
         tm[k] -= h;
-        let rp = problem.evaluate(&tp, &refs, &ev.poses, false).unwrap().residual;
-        let rm = problem.evaluate(&tm, &refs, &ev.poses, false).unwrap().residual;
+        let rp = problem
+            .evaluate(&tp, &refs, &ev.poses, false)
+            .unwrap()
+            .residual;
+        let rm = problem
+            .evaluate(&tm, &refs, &ev.poses, false)
+            .unwrap()
+            .residual;
         let fd = (rp - rm) / (2.0 * h);
         let col = jac.column(k);
         let err = (&fd - col).amax() / fd.amax().max(col.amax()).max(1e-12);
@@ -116,7 +126,11 @@ fn sagging_jacobian_matches_differences_of_the_forward_problem() {
 fn catenary_and_elastic_jacobians_match() {
     // Small moves: these cables are exactly as long as the IK made them, and an
     // inextensible or massless cable leaves little room before it cannot reach or goes slack.
-    let groups = [ParamGroup::Anchors, ParamGroup::LinearDensity, ParamGroup::LengthOffsets];
+    let groups = [
+        ParamGroup::Anchors,
+        ParamGroup::LinearDensity,
+        ParamGroup::LengthOffsets,
+    ];
     check(CableModel::Catenary, &groups, 1e-5);
     let groups = [ParamGroup::Attachments, ParamGroup::AxialStiffness];
     check(CableModel::Elastic, &groups, 1e-5);

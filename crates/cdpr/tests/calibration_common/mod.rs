@@ -68,8 +68,10 @@ pub fn as_built(
 
 /// The true value of a reported parameter (by its name).
 pub fn true_value(truth: &Robot, name: &str) -> f64 {
-    let i: usize = name["cables[".len()..name.find(']').unwrap()].parse().unwrap();
-    let c = &truth.cables[i];
+    let i: usize = name["cables[".len()..name.find(']').unwrap()]
+        .parse()
+        .unwrap();
+    let c = &truth.cables()[i];
     let field = &name[name.find("].").unwrap() + 2..];
     let axis = |s: &str| match s {
         "x" => 0,

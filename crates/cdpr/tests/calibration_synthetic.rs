@@ -1,83 +1,207 @@
-//! Calibration on synthetic measurements (issue #23): a perturbed robot (anchors ±5 mm,
-//! offsets ±20 mm, EA ±10 %) measured with noise through the sagging forward problem.
-//! The sag-aware calibration recovers the parameters within their noise-propagated
-//! standard deviations and predicts held-out poses to the noise level; a straight-cable
-//! calibration of the same data is biased.
+//! Calibration on synthetic measurements (issue #23): a robot as built (anchors ±5 mm,
+//! offsets ±20 mm, EA ±10 % from its drawing) measured with noise (0.1 mm per position
+//! component, 0.2 mrad per rotation component) through the sagging forward problem.
+//!
+//! * The sag-aware calibration recovers every parameter within its noise-propagated
+//!   standard deviation: the normalised errors `(estimate − truth)/std` have an RMS near 1
+//!   (the standard deviations are honest, neither optimistic nor padded) and none exceeds
+//!   4.5; the calibrated model predicts held-out poses to the noise level.
+//! * A straight-cable calibration of the same data is biased: its held-out error stays at
+//!   millimetres and its estimates sit many standard deviations from the truth.
 
 mod calibration_common;
 
 use calibration_common::*;
 use cdpr::cable::CableModel;
 use cdpr::calibration::synthetic::{Noise, Perturbation};
-use cdpr::calibration::{calibrate, CalibrationSettings, CalibrationStatus, ParamGroup};
+use cdpr::calibration::{
+    calibrate, Calibration, CalibrationSettings, CalibrationStatus, Measurement, ParamGroup,
+};
 use cdpr::model::builtin;
+use cdpr::Robot;
+use cdpr_testkit::{feasible_poses, random_robot, Rng, RobotShape};
 
-#[test]
-fn explore_tho8() {
-    let nominal = builtin("tho8").unwrap();
-    let poses = box_poses(60, 1.2, (0.6, 1.6), 0.06, 30.0, 1);
-    let noise = Noise::default();
-    let (truth, meas) = as_built(&nominal, &Perturbation::default(), &poses, &noise, 7);
-    eprintln!("{} measurements", meas.len());
+/// Tracker noise matched to the residual weighting: 0.1 mm per position component and
+/// `0.1 mm / ℓ` per rotation component (`ℓ` the robot's default orientation weight), so every
+/// weighted residual has the same variance and `σ̂` estimates 0.1 mm.
+fn noise_for(robot: &Robot) -> Noise {
+    let l = robot
+        .cables()
+        .iter()
+        .map(|c| c.attachment_m.norm())
+        .fold(0.0, f64::max);
+    Noise {
+        position_m: 1e-4,
+        orientation_rad: 1e-4 / l,
+    }
+}
+
+/// `√3 σ_p`: the RMS of a noisy 3-D position about the truth.
+fn noise_rms_m(noise: &Noise) -> f64 {
+    3f64.sqrt() * noise.position_m
+}
+
+fn run(
+    robot: &Robot,
+    meas: &[Measurement],
+    groups: &[ParamGroup],
+    model: CableModel,
+) -> Calibration {
     let settings = CalibrationSettings {
+        groups: groups.to_vec(),
+        cable_model: model,
         holdout_fraction: 0.25,
         ..CalibrationSettings::default()
     };
-    let t = std::time::Instant::now();
-    let cal = calibrate(&nominal, &meas, &settings).unwrap();
-    eprintln!("{:?}", t.elapsed());
-    eprintln!("{}", serde_json::to_string_pretty(&cal.report).unwrap());
-    let z = normalised_errors(&cal, &truth);
-    for (n, zz, e) in &z {
-        eprintln!("{n}: z {zz:.2} err {e:.2e}");
-    }
-    assert_eq!(cal.report.status, CalibrationStatus::Converged);
-    let _ = (ParamGroup::ALL, CableModel::Straight);
+    calibrate(robot, meas, &settings).unwrap()
+}
+
+/// The estimates are within their standard deviations and the held-out poses are
+/// predicted to the noise level.
+fn assert_recovered(cal: &Calibration, truth: &Robot, noise: &Noise, what: &str) {
+    let r = &cal.report;
+    assert_eq!(
+        r.status,
+        CalibrationStatus::Converged,
+        "{what}: {:?}",
+        r.message
+    );
+    assert!(
+        r.unidentifiable.is_empty(),
+        "{what}: {:?}",
+        r.unidentifiable
+    );
+    assert_eq!(r.identified, r.parameter_count);
+    let z = normalised_errors(cal, truth);
+    let zs: Vec<f64> = z.iter().map(|(_, z, _)| *z).collect();
+    let (rms, max) = rms_max(&zs);
+    let worst = z
+        .iter()
+        .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+        .unwrap();
+    assert!(
+        (0.5..1.6).contains(&rms) && max < 4.5,
+        "{what}: normalised errors rms {rms:.2}, max {max:.2} ({worst:?})"
+    );
+    // σ̂ estimates the noise (per residual component).
+    assert!(
+        (0.8 * noise.position_m..1.25 * noise.position_m).contains(&r.noise_std_m),
+        "{what}: σ̂ = {:e}",
+        r.noise_std_m
+    );
+    let h = r.holdout.as_ref().unwrap();
+    assert_eq!(h.failed, 0);
+    let level = noise_rms_m(noise);
+    assert!(
+        h.rms_position_m.after < 1.3 * level,
+        "{what}: held-out rms {:.4} mm vs noise {:.4} mm",
+        h.rms_position_m.after * 1e3,
+        level * 1e3
+    );
+    assert!(
+        h.rms_position_m.before > 20.0 * level,
+        "{what}: the nominal model was already good"
+    );
 }
 
 #[test]
-fn explore_fk_speed() {
-    use cdpr::kinematics::{forward_kinematics, FkSettings};
-    use cdpr::sag::{sagging_fk, SagFkSettings};
-    use cdpr::statics::Load;
+fn tho8_anchors_attachments_offsets_and_stiffness_are_recovered() {
     let nominal = builtin("tho8").unwrap();
-    let poses = box_poses(60, 1.2, (0.6, 1.6), 0.06, 30.0, 1);
-    let (truth, meas) = as_built(
+    let poses = box_poses(80, 1.2, (0.6, 1.6), 0.06, 40.0, 1);
+    let noise = noise_for(&nominal);
+    let (truth, meas) = as_built(&nominal, &Perturbation::default(), &poses, &noise, 7);
+    assert_eq!(meas.len(), 80);
+    let groups = [
+        ParamGroup::Anchors,
+        ParamGroup::Attachments,
+        ParamGroup::LengthOffsets,
+        ParamGroup::AxialStiffness,
+    ];
+    let cal = run(&nominal, &meas, &groups, CableModel::ElasticCatenary);
+    assert_eq!(cal.report.parameter_count, 64);
+    assert_recovered(&cal, &truth, &noise, "tho8");
+    // The calibrated file loads to the calibrated robot, and has the estimates in it.
+    let back = Robot::from_toml(&cal.spec.to_toml(), "calibrated.toml").unwrap();
+    assert_eq!(back, cal.robot);
+    for p in &cal.report.parameters {
+        assert!((true_value(&back, &p.name) - p.value).abs() <= 1e-9 * p.value.abs().max(1.0));
+    }
+}
+
+#[test]
+fn large16_anchors_and_offsets_are_recovered_and_straight_cables_are_biased() {
+    let nominal = builtin("large16").unwrap();
+    let poses = box_poses(60, 4.0, (1.0, 4.0), 0.05, 50.0, 2);
+    let noise = noise_for(&nominal);
+    let (truth, meas) = as_built(&nominal, &Perturbation::default(), &poses, &noise, 11);
+    assert_eq!(meas.len(), 60);
+    let sag = run(
         &nominal,
-        &Perturbation::default(),
-        &poses,
-        &Noise::default(),
-        7,
+        &meas,
+        &ParamGroup::DEFAULT,
+        CableModel::ElasticCatenary,
     );
-    let t = std::time::Instant::now();
-    let mut it = 0;
-    for m in &meas {
-        let s = sagging_fk(
-            &truth,
-            CableModel::ElasticCatenary,
-            &m.lengths_m,
-            &Load::default(),
-            Some(&m.pose),
-            &SagFkSettings::default(),
-        )
-        .unwrap();
-        it += s.iterations;
-    }
+    assert_recovered(&sag, &truth, &noise, "large16");
+
+    // The same data, calibrated with straight cables: the sag is folded into wrong
+    // geometry. The held-out error stays at millimetres, the residuals are far above the
+    // noise, and the estimates are off by centimetres — many times the standard deviations
+    // of the sag-aware estimates (the straight fit's own standard deviations are inflated
+    // by its misfit).
+    let straight = run(&nominal, &meas, &ParamGroup::DEFAULT, CableModel::Straight);
+    let hs = straight.report.holdout.as_ref().unwrap();
+    let hg = sag.report.holdout.as_ref().unwrap();
+    let errors: Vec<f64> = normalised_errors(&straight, &truth)
+        .iter()
+        .map(|x| x.2)
+        .collect();
+    let sag_std: Vec<f64> = sag.report.parameters.iter().map(|p| p.std).collect();
+    let (erms, emax) = rms_max(&errors);
+    let zmax = errors
+        .iter()
+        .zip(&sag_std)
+        .map(|(e, s)| (e / s).abs())
+        .fold(0.0, f64::max);
     eprintln!(
-        "sagging fk {:?} per call, {} newton its avg",
-        t.elapsed() / meas.len() as u32,
-        it as f64 / meas.len() as f64
+        "large16 held-out rms: straight {:.3} mm, sag-aware {:.3} mm; straight σ̂ {:.3} mm; \
+         straight estimates off by {:.1} mm rms, {:.1} mm max = {zmax:.0} sag-aware σ",
+        hs.rms_position_m.after * 1e3,
+        hg.rms_position_m.after * 1e3,
+        straight.report.noise_std_m * 1e3,
+        erms * 1e3,
+        emax * 1e3
     );
-    let t = std::time::Instant::now();
-    let mut it = 0;
-    for m in &meas {
-        let s = forward_kinematics(&truth, &m.lengths_m, Some(&m.pose), &FkSettings::default())
-            .unwrap();
-        it += s.iterations;
-    }
-    eprintln!(
-        "straight fk {:?} per call, {} its avg",
-        t.elapsed() / meas.len() as u32,
-        it as f64 / meas.len() as f64
-    );
+    // Measured: straight 6.7 mm held-out rms (sag-aware 0.16 mm), σ̂ ≈ 4 mm, estimates up to
+    // 114 mm off.
+    assert!(hs.rms_position_m.after > 20.0 * hg.rms_position_m.after);
+    assert!(hs.rms_position_m.after > 3e-3);
+    assert!(straight.report.noise_std_m > 10.0 * noise.position_m);
+    assert!(emax > 0.05 && zmax > 50.0);
+}
+
+#[test]
+fn a_random_robot_is_recovered() {
+    // The first random suspended robot (seeded) whose drawing gives 50 feasible poses.
+    let mut rng = Rng::new(2024);
+    let (nominal, poses) = loop {
+        let robot = random_robot(&mut rng, RobotShape::Suspended, 8);
+        if robot.cables().iter().any(|c| c.props.tension_min_n < 1.0) {
+            continue; // sagging models need a positive minimum tension (SPEC §7.1)
+        }
+        let poses = feasible_poses(&robot, &mut rng, 50, 5000);
+        if poses.len() == 50 {
+            break (robot, poses);
+        }
+    };
+    let poses: Vec<_> = poses.into_iter().map(|p| (p, 0.0)).collect();
+    let noise = noise_for(&nominal);
+    let (truth, meas) = as_built(&nominal, &Perturbation::default(), &poses, &noise, 5);
+    assert!(meas.len() >= 40, "{} measurements", meas.len());
+    let groups = [
+        ParamGroup::Anchors,
+        ParamGroup::LengthOffsets,
+        ParamGroup::AxialStiffness,
+    ];
+    let cal = run(&nominal, &meas, &groups, CableModel::ElasticCatenary);
+    assert_recovered(&cal, &truth, &noise, "random robot");
 }

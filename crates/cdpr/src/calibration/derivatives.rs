@@ -25,24 +25,48 @@
 
 use std::ops::AddAssign;
 
-use nalgebra::{DMatrix, Matrix3, Matrix6, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector3, Vector6};
 
 use super::params::{Layout, ParamKind};
 use crate::cable::{CablePlane, CableSolution, CableSolver, CableStatus};
+use crate::statics::{external_wrench, Load};
 use crate::trajectory::euler_rate_matrix;
 use crate::{Pose, Robot};
 
-/// `dq/dθ` (pattern rows × parameters) at the equilibrium `pose` of a sagging or elastic
-/// model whose cables are `cables` (solved by `solvers` at that pose) and parameter
-/// values `theta`; `None` if a cable has no sensitivity or `∂R/∂q` is singular.
-pub(super) fn equilibrium_pose_derivative(
+/// The equilibrium residual `R` at `pose` (pattern rows; N, N·m), `∂R/∂q` (n × n) and
+/// `∂R/∂θ` (n × parameters) for the cables `cables` (solved by `solvers` at that pose)
+/// under `load`; `None` if a cable is unsolved or has no sensitivity.
+pub(super) struct EquilibriumJacobians {
+    pub residual: DVector<f64>,
+    pub d_pose: DMatrix<f64>,
+    pub d_params: DMatrix<f64>,
+}
+
+impl EquilibriumJacobians {
+    /// `dq/dθ = −(∂R/∂q)⁻¹ ∂R/∂θ`; `None` if `∂R/∂q` is singular.
+    pub(super) fn pose_derivative(&self) -> Option<DMatrix<f64>> {
+        let sol = self.d_pose.clone().lu().solve(&(-&self.d_params))?;
+        sol.iter().all(|v| v.is_finite()).then_some(sol)
+    }
+
+    /// The Newton step `−(∂R/∂q)⁻¹ R` from this pose towards the equilibrium.
+    pub(super) fn newton_step(&self) -> Option<DVector<f64>> {
+        let sol = self.d_pose.clone().lu().solve(&(-&self.residual))?;
+        sol.iter().all(|v| v.is_finite()).then_some(sol)
+    }
+}
+
+/// See [`EquilibriumJacobians`].
+#[allow(clippy::too_many_arguments)]
+pub(super) fn equilibrium_jacobians(
     robot: &Robot,
     solvers: &[CableSolver],
     pose: &Pose,
     cables: &[CableSolution],
+    load: &Load,
     layout: &Layout,
     theta: &[f64],
-) -> Option<DMatrix<f64>> {
+) -> Option<EquilibriumJacobians> {
     let rot = pose.rotation();
     let rm = *rot.matrix();
     let e = euler_rate_matrix(&pose.angles_rad);
@@ -50,6 +74,7 @@ pub(super) fn equilibrium_pose_derivative(
     let np = layout.len();
     let mut dq = Matrix6::<f64>::zeros();
     let mut dp = DMatrix::<f64>::zeros(6, np);
+    let mut total: Vector6<f64> = external_wrench(robot, &rot, load);
     let put = |dp: &mut DMatrix<f64>, col: usize, df: &Vector3<f64>, dm: &Vector3<f64>| {
         for r in 0..3 {
             dp[(r, col)] += df[r];
@@ -70,6 +95,11 @@ pub(super) fn equilibrium_pose_derivative(
         let sens = solvers[i].sensitivity(sol)?;
         let (k, f_l) = plane.force_jacobian(sol.h_n, &sens);
         let f = plane.force_on_platform(sol.h_n, sol.v_n);
+        let mom = rb.cross(&f);
+        for r in 0..3 {
+            total[r] += f[r];
+            total[r + 3] += mom[r];
+        }
         let rbx = rb.cross_matrix();
         dq.fixed_view_mut::<3, 3>(0, 0).add_assign(&k);
         dq.fixed_view_mut::<3, 3>(3, 0).add_assign(&(rbx * k));
@@ -129,11 +159,11 @@ pub(super) fn equilibrium_pose_derivative(
     }
     let rows = robot.motion().rows();
     let n = rows.len();
-    let a = DMatrix::from_fn(n, n, |x, y| dq[(rows[x], rows[y])]);
-    let b = DMatrix::from_fn(n, np, |x, y| dp[(rows[x], y)]);
-    let lu = a.lu();
-    let sol = lu.solve(&(-b))?;
-    sol.iter().all(|v| v.is_finite()).then_some(sol)
+    Some(EquilibriumJacobians {
+        residual: DVector::from_fn(n, |x, _| total[rows[x]]),
+        d_pose: DMatrix::from_fn(n, n, |x, y| dq[(rows[x], rows[y])]),
+        d_params: DMatrix::from_fn(n, np, |x, y| dp[(rows[x], y)]),
+    })
 }
 
 /// `dq/dθ` (pattern rows × parameters) of the straight-cable forward kinematics at `pose`

@@ -8,13 +8,18 @@
 //! `J_φᵀ J_φ` is diagonal, the squared singular values, so Marquardt's scaling damps every
 //! direction relative to its own curvature); `μ` follows the gain ratio `ρ` (actual over
 //! predicted decrease): `μ ← μ/30` when `ρ > 3/4`, `2μ` when `ρ < 1/4`, `μ ← μν, ν ← 2ν`
-//! when the step is rejected. Every trial re-solves the forward problem of
-//! every measurement, warm-started at the current predicted poses.
+//! when the step is rejected. A trust radius `δ` bounds the largest change of any parameter
+//! per step (m, or the log of `EA` and density; μ is raised until the step fits): on a
+//! robot whose measurements leave a direction weakly determined, the first Gauss–Newton
+//! step from the drawing can otherwise move anchors by decimetres into models where some
+//! measurement has no equilibrium. `δ` starts at [`super::CalibrationSettings::initial_step`],
+//! grows ×4 (to at least four times the step) after a good step (`ρ > 3/4`), halves after a
+//! poor one and becomes half the step after a rejection. Every trial re-solves the forward problem of
+//! every measurement, warm-started at its predicted pose to first order, `q + (∂q/∂θ) δθ`.
 
 use nalgebra::{DMatrix, DVector};
 
-use super::residuals::{EvalFailure, Evaluation, Problem};
-use super::Measurement;
+use super::residuals::{EvalFailure, Evaluation};
 
 crate::named_enum! {
     /// Outcome of the identification.
@@ -39,18 +44,27 @@ pub(super) struct Fit {
     pub last_failure: Option<EvalFailure>,
 }
 
-/// Minimises `½‖r(θ)‖²` from `θ = 0` whose evaluation is `start` (with its Jacobian).
+/// The model evaluation a fit minimises: residuals (and Jacobian) at `θ`, each
+/// measurement's solve started from the given poses.
+pub(super) type Evaluate<'a> =
+    dyn Fn(&[f64], &[crate::Pose]) -> Result<Evaluation, EvalFailure> + 'a;
+
+/// Minimises `½‖r(θ)‖²` from `theta` whose evaluation is `start` (with its Jacobian).
+/// `radius` is the initial step bound (largest change of any `θ_k`, m or log units).
+#[allow(clippy::too_many_arguments)]
 pub(super) fn fit(
-    problem: &Problem,
-    measurements: &[&Measurement],
+    evaluate: &Evaluate,
+    rows: &[usize],
+    theta: Vec<f64>,
     start: Evaluation,
     scale: &DVector<f64>,
     range: &DMatrix<f64>,
     max_iterations: usize,
     tolerance: f64,
+    radius: f64,
 ) -> Fit {
     let np = scale.len();
-    let mut theta = vec![0.0; np];
+    let mut theta = theta;
     let mut eval = start;
     let mut status = CalibrationStatus::MaxIterations;
     let mut last_failure = None;
@@ -69,8 +83,7 @@ pub(super) fn fit(
     let r = range.ncols();
     // Residual degrees of freedom: cost / dof ≈ σ̂²/2.
     let dof = (eval.residual.len() as f64 - r as f64).max(1.0);
-    let mut mu = 1e-3;
-    let mut nu = 2.0;
+    let (mut mu, mut nu, mut delta) = (1e-3, 2.0, radius);
     let mut iterations = 0;
     if r == 0 {
         status = CalibrationStatus::Converged;
@@ -83,23 +96,33 @@ pub(super) fn fit(
             status = CalibrationStatus::Converged;
             break;
         }
-        let mut damped = a.clone();
-        for k in 0..r {
-            damped[(k, k)] += mu * a[(k, k)].max(1e-300);
+        // The damped step, with μ raised until no parameter moves by more than δ.
+        let mut step = None;
+        for _ in 0..40 {
+            let mut damped = a.clone();
+            for k in 0..r {
+                damped[(k, k)] += mu * a[(k, k)].max(1e-300);
+            }
+            if let Some(chol) = damped.cholesky() {
+                let dphi = chol.solve(&(-&g));
+                let dtheta = (range * &dphi).component_div(scale);
+                if dtheta.amax() <= delta {
+                    step = Some((dphi, dtheta));
+                    break;
+                }
+            }
+            mu = (4.0 * mu).max(1e-12);
         }
-        let Some(chol) = damped.cholesky() else {
-            mu *= nu;
-            nu *= 2.0;
-            continue;
+        let Some((dphi, dtheta)) = step else {
+            status = CalibrationStatus::NotProgressing;
+            break;
         };
-        let dphi = chol.solve(&(-&g));
         let predicted = -(g.dot(&dphi) + 0.5 * dphi.dot(&(&a * &dphi)));
-        let dtheta_eq = range * &dphi;
-        let trial: Vec<f64> = (0..np)
-            .map(|k| theta[k] + dtheta_eq[k] / scale[k])
-            .collect();
-        let step_small = dtheta_eq.norm() <= 1e-12 * (1.0 + equilibrated_norm(&theta, scale));
-        match problem.evaluate(&trial, measurements, &eval.poses, true) {
+        let trial: Vec<f64> = (0..np).map(|k| theta[k] + dtheta[k]).collect();
+        let size = dtheta.amax();
+        let step_small = size <= 1e-13 * (1.0 + theta.iter().fold(0.0, |m: f64, t| m.max(t.abs())));
+        let guesses = eval.predict(rows, &dtheta);
+        match evaluate(&trial, &guesses) {
             Ok(ev) => {
                 let new_cost = 0.5 * ev.residual.norm_squared();
                 let rho = if predicted > 0.0 {
@@ -113,13 +136,13 @@ pub(super) fn fit(
                     eval = ev;
                     jphi = reduced(&eval);
                     cost = new_cost;
-                    mu *= if rho > 0.75 {
-                        1.0 / 30.0
+                    if rho > 0.75 {
+                        mu /= 30.0;
+                        delta = delta.max(4.0 * size);
                     } else if rho < 0.25 {
-                        2.0
-                    } else {
-                        1.0
-                    };
+                        mu *= 2.0;
+                        delta = 0.5 * delta.max(size);
+                    }
                     nu = 2.0;
                     if decrease <= tolerance * cost / dof || step_small {
                         status = CalibrationStatus::Converged;
@@ -135,9 +158,11 @@ pub(super) fn fit(
             }
             Err(e) => last_failure = Some(e),
         }
+        // Rejected: a shorter, more damped step.
         mu *= nu;
         nu *= 2.0;
-        if !mu.is_finite() || mu > 1e30 {
+        delta = 0.5 * size;
+        if !mu.is_finite() || mu > 1e30 || delta < 1e-14 {
             status = CalibrationStatus::NotProgressing;
             break;
         }
@@ -149,15 +174,6 @@ pub(super) fn fit(
         status,
         last_failure,
     }
-}
-
-fn equilibrated_norm(theta: &[f64], scale: &DVector<f64>) -> f64 {
-    theta
-        .iter()
-        .zip(scale.iter())
-        .map(|(t, s)| (t * s) * (t * s))
-        .sum::<f64>()
-        .sqrt()
 }
 
 /// `σ̂² (J_φᵀ J_φ)⁻¹` mapped back to `θ`: the covariance of the estimate, zero along the

@@ -19,13 +19,12 @@
 
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
-use super::derivatives::{equilibrium_pose_derivative, straight_pose_derivative};
+use super::derivatives::{equilibrium_jacobians, straight_pose_derivative};
 use super::params::Layout;
 use super::Measurement;
-use crate::cable::CableModel;
+use crate::cable::{CableModel, CablePlane, CableSolver, CableStatus};
 use crate::kinematics::{forward_kinematics, FkSettings, FkStatus};
 use crate::sag::{cable_solvers, sagging_fk, SagFkSettings, SagFkSolution};
-use crate::statics::Load;
 use crate::trajectory::euler_rate_matrix;
 use crate::{Pose, Robot};
 
@@ -40,6 +39,32 @@ pub(super) struct Evaluation {
     pub residual: DVector<f64>,
     /// `∂residual/∂θ` (rows × parameters), when asked for.
     pub jacobian: Option<DMatrix<f64>>,
+    /// `∂q/∂θ` of the pattern's pose components (same rows), with the Jacobian: predicts
+    /// the poses of the next trial model, the warm starts of its forward solves.
+    pub pose_jacobian: Option<DMatrix<f64>>,
+}
+
+impl Evaluation {
+    /// The poses to first order at `θ + δθ`: `q + (∂q/∂θ) δθ` (the current poses without a
+    /// pose Jacobian, or where the prediction is not a valid pose).
+    pub(super) fn predict(&self, rows: &[usize], dtheta: &DVector<f64>) -> Vec<Pose> {
+        let Some(pj) = &self.pose_jacobian else {
+            return self.poses.clone();
+        };
+        let dq = pj * dtheta;
+        let n = rows.len();
+        self.poses
+            .iter()
+            .enumerate()
+            .map(|(j, p)| {
+                let mut q = p.to_array();
+                for (a, &k) in rows.iter().enumerate() {
+                    q[k] += dq[j * n + a];
+                }
+                Pose::from_slice(&q).unwrap_or(*p)
+            })
+            .collect()
+    }
 }
 
 /// Why a candidate model cannot be evaluated.
@@ -73,12 +98,145 @@ impl Problem<'_> {
     }
 
     /// Predicts every measurement at `theta`, each solve started from `guesses[j]`.
+    ///
+    /// [`Evaluation::predict`] of the last evaluation gives the best guesses for a nearby
+    /// `theta`.
     pub(super) fn evaluate(
         &self,
         theta: &[f64],
         measurements: &[&Measurement],
         guesses: &[Pose],
         with_jacobian: bool,
+    ) -> Result<Evaluation, EvalFailure> {
+        self.evaluate_with(
+            theta,
+            measurements,
+            with_jacobian,
+            &|robot, solvers, j, meas| {
+                let load = meas.load();
+                // From the warm start; if that fails (a trial model far from the last one),
+                // from the measured pose. (Never from a default start: with slack-prone heavy
+                // cables it may settle in another equilibrium than the measured one.)
+                let solve = |guess: Option<&Pose>| match (self.model, guess) {
+                    (CableModel::Straight, Some(g)) => straight_fk(robot, &meas.lengths_m, g),
+                    (model, g) => sagging_fk(robot, model, &meas.lengths_m, &load, g, &self.fk),
+                };
+                // An equilibrium to within 1e-9 of the weight is one, whatever status the Newton
+                // iteration ended with (it reports `singular` when it stalls at round-off with a
+                // step above its step tolerance, as it may on a poorly conditioned pose).
+                let weight_n =
+                    (robot.platform().mass_kg + meas.payload_kg) * robot.gravity_m_s2().norm();
+                let usable = |s: &SagFkSolution| {
+                    s.status == FkStatus::Converged || s.residual <= 1e-9 * weight_n.max(1.0)
+                };
+                let mut sol = solve(Some(&guesses[j])).map_err(|e| e.to_string())?;
+                if !usable(&sol) {
+                    if let Ok(s) = solve(Some(&meas.pose)) {
+                        sol = s;
+                    }
+                }
+                if !usable(&sol) {
+                    return Err(format!(
+                        "forward problem {} (residual {:.3e})",
+                        sol.status.name(),
+                        sol.residual
+                    ));
+                }
+                let dq = if !with_jacobian {
+                    None
+                } else if self.model == CableModel::Straight {
+                    straight_pose_derivative(robot, &sol.pose, self.layout)
+                } else {
+                    equilibrium_jacobians(
+                        robot,
+                        solvers,
+                        &sol.pose,
+                        &sol.cables,
+                        &load,
+                        self.layout,
+                        theta,
+                    )
+                    .and_then(|e| e.pose_derivative())
+                };
+                Ok((
+                    sol.pose,
+                    sol.cables.iter().map(|c| c.tension_n).collect(),
+                    dq,
+                ))
+            },
+        )
+    }
+
+    /// The first stage: each measurement's pose predicted by one Newton step of the forward
+    /// problem from the *measured* pose, `q̂ = q_meas − (∂R/∂q)⁻¹ R(q_meas)` (`R` the force
+    /// and moment the cables and the load leave on the platform held there). To first order
+    /// this is the forward solution, and it needs no forward solve: no fold, no lost
+    /// equilibrium in a model far from the truth, since the measured pose is a physical
+    /// one. `∂q̂/∂θ ≈ −(∂R/∂q)⁻¹ ∂R/∂θ` (Gauss–Newton level: the change of `∂R/∂q` enters
+    /// multiplied by `R`). Where the cables are stiff and the drawing far off, `R` is large
+    /// and this predictor poor; the caller then keeps the drawing as the start. Sagging and
+    /// elastic models only.
+    pub(super) fn evaluate_linearized(
+        &self,
+        theta: &[f64],
+        measurements: &[&Measurement],
+    ) -> Result<Evaluation, EvalFailure> {
+        self.evaluate_with(theta, measurements, true, &|robot, solvers, _, meas| {
+            let pose = &meas.pose;
+            let rot = pose.rotation();
+            let up = CablePlane::up(robot.gravity_m_s2()).ok_or("gravity is not finite")?;
+            let mut cables = Vec::with_capacity(robot.cable_count());
+            for (i, c) in robot.cables().iter().enumerate() {
+                let point = pose.position_m + rot * c.attachment_m;
+                let plane = CablePlane::with_up(&c.anchor_m, &point, &up)
+                    .ok_or_else(|| format!("cable {i} has no cable plane at the measured pose"))?;
+                let l0 = meas.lengths_m[i] + c.length_offset_m;
+                let sol = solvers[i].solve_length(plane.x_m, plane.z_m, l0);
+                if !matches!(sol.status, CableStatus::Converged | CableStatus::Slack) {
+                    return Err(format!(
+                        "cable {i}: {} at the measured pose",
+                        sol.status.name()
+                    ));
+                }
+                cables.push(sol);
+            }
+            let eq = equilibrium_jacobians(
+                robot,
+                solvers,
+                pose,
+                &cables,
+                &meas.load(),
+                self.layout,
+                theta,
+            )
+            .ok_or("a cable has no sensitivity at the measured pose")?;
+            let step = eq
+                .newton_step()
+                .ok_or("the equilibrium is singular at the measured pose")?;
+            let mut q = pose.to_array();
+            for (a, &k) in robot.motion().rows().iter().enumerate() {
+                q[k] += step[a];
+            }
+            let predicted = Pose::from_slice(&q).map_err(|e| e.to_string())?;
+            let tensions = cables.iter().map(|c| c.tension_n).collect();
+            Ok((predicted, tensions, eq.pose_derivative()))
+        })
+    }
+
+    /// The loop shared by both evaluations: `predict(robot, solvers, j, measurement)` gives
+    /// the predicted pose, the cable tensions and (with the Jacobian) `∂q/∂θ`.
+    #[allow(clippy::type_complexity)]
+    fn evaluate_with(
+        &self,
+        theta: &[f64],
+        measurements: &[&Measurement],
+        with_jacobian: bool,
+        predict: &dyn Fn(
+            &Robot,
+            &[CableSolver],
+            usize,
+            &Measurement,
+        ) -> Result<(Pose, Vec<f64>, Option<DMatrix<f64>>), String>,
     ) -> Result<Evaluation, EvalFailure> {
         let robot = self.robot(theta).map_err(|reason| EvalFailure {
             index: usize::MAX,
@@ -89,61 +247,30 @@ impl Problem<'_> {
         let count = measurements.len();
         let mut residual = DVector::zeros(n * count);
         let mut jacobian = with_jacobian.then(|| DMatrix::zeros(n * count, self.layout.len()));
+        let mut pose_jacobian = jacobian.clone();
         let mut poses = Vec::with_capacity(count);
         let mut tensions_n = Vec::with_capacity(count);
         for (j, meas) in measurements.iter().enumerate() {
             let fail = |reason: String| EvalFailure { index: j, reason };
-            let load = Load {
-                payload_kg: meas.payload_kg,
-                wrench: [0.0; 6],
-            };
-            let sol = if self.model == CableModel::Straight {
-                straight_fk(&robot, &meas.lengths_m, &guesses[j])
-            } else {
-                sagging_fk(
-                    &robot,
-                    self.model,
-                    &meas.lengths_m,
-                    &load,
-                    Some(&guesses[j]),
-                    &self.fk,
-                )
-            }
-            .map_err(|e| fail(e.to_string()))?;
-            if sol.status != FkStatus::Converged {
-                return Err(fail(format!(
-                    "forward problem {} (residual {:.3e})",
-                    sol.status.name(),
-                    sol.residual
-                )));
-            }
-            let (res, dres_dq) = pose_residual(&robot, &sol.pose, &meas.pose, self.weight_m);
+            let (pose, tensions, dq) = predict(&robot, &solvers, j, meas).map_err(fail)?;
+            let (res, dres_dq) = pose_residual(&robot, &pose, &meas.pose, self.weight_m);
             residual.rows_mut(j * n, n).copy_from(&res);
-            if let Some(jac) = jacobian.as_mut() {
-                let dq = match self.model {
-                    CableModel::Straight => {
-                        straight_pose_derivative(&robot, &sol.pose, self.layout)
-                    }
-                    _ => equilibrium_pose_derivative(
-                        &robot,
-                        &solvers,
-                        &sol.pose,
-                        &sol.cables,
-                        self.layout,
-                        theta,
-                    ),
-                }
-                .ok_or_else(|| fail("the equilibrium is singular at the predicted pose".into()))?;
-                jac.rows_mut(j * n, n).copy_from(&(dres_dq * dq));
+            if let (Some(jac), Some(pj)) = (jacobian.as_mut(), pose_jacobian.as_mut()) {
+                let dq = dq.ok_or_else(|| {
+                    fail("the equilibrium is singular at the predicted pose".into())
+                })?;
+                jac.rows_mut(j * n, n).copy_from(&(dres_dq * &dq));
+                pj.rows_mut(j * n, n).copy_from(&dq);
             }
-            tensions_n.push(sol.cables.iter().map(|c| c.tension_n).collect());
-            poses.push(sol.pose);
+            tensions_n.push(tensions);
+            poses.push(pose);
         }
         Ok(Evaluation {
             poses,
             tensions_n,
             residual,
             jacobian,
+            pose_jacobian,
         })
     }
 }

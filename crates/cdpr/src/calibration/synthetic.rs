@@ -4,8 +4,11 @@
 //!
 //! The robot is operated in a tensioned state, as a lab teaching poses does: at each
 //! desired pose the winches are commanded with the *true* robot's coupled sag IK
-//! (elastic catenary; QPA with `τ_ref = τ_min` at even and `τ_ref = mid` at odd poses, so
-//! every cable's tension varies between measurements), reported as winch commands (true
+//! (elastic catenary; QPA with `τ_ref = τ_min + 20 % of the range` at even and `τ_ref =
+//! mid` at odd poses: a pretension well above `τ_min`, as a lab commands, so no cable is
+//! near slack, and every cable's tension varies between measurements; a cable held at
+//! `τ_min` by stiff neighbours goes slack for a fraction of a millimetre of length error,
+//! which makes its measured poses hypersensitive), reported as winch commands (true
 //! unstrained length − true offset). The platform then settles where the true robot's
 //! forward problem puts it under the measurement's payload, and the "tracker" adds
 //! Gaussian noise: on each position component, and as a rotation vector `δθ` with
@@ -120,7 +123,12 @@ pub fn measurements(
     let mut out = Vec::with_capacity(poses.len());
     for (j, (pose, payload_kg)) in poses.iter().enumerate() {
         let reference = if j % 2 == 0 {
-            TensionReference::Min
+            let (lo, hi) = (truth.tension_min_n(), truth.tension_max_n());
+            TensionReference::Given(
+                (0..lo.len())
+                    .map(|i| lo[i] + 0.2 * (hi[i] - lo[i]))
+                    .collect(),
+            )
         } else {
             TensionReference::Mid
         };

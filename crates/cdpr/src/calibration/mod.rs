@@ -361,13 +361,6 @@ pub fn calibrate(
         }
     };
     let meas = select(&fit_idx);
-    if std::env::var("CAL_DEBUG").is_ok() {
-        eprintln!(
-            "DEBUG stage1 its {stage1_iterations}, stage2 start rms {:e} from stage1 {}",
-            (start.residual.norm_squared() / start.residual.len() as f64).sqrt(),
-            theta_start == theta1
-        );
-    }
     let analysis = identify::analyse(
         start.jacobian.as_ref().expect("evaluated with a Jacobian"),
         settings.rank_tolerance,

@@ -111,6 +111,15 @@ pub(super) fn analyse(jac: &DMatrix<f64>, tol: f64) -> Analysis {
             }
         }
     }
+    // A column with no effect at all (a parameter the model does not use) stays exactly at
+    // the drawing's value: the identifiable directions have no component along it.
+    for (k, c) in jac.column_iter().enumerate() {
+        if c.norm() == 0.0 || c.norm().is_nan() {
+            for v in range_cols.iter_mut() {
+                v[k] = 0.0;
+            }
+        }
+    }
     let rank = range_cols.len();
     let smin = pairs.get(rank.saturating_sub(1)).map_or(0.0, |p| p.0);
     let to_matrix = |cols: &[DVector<f64>]| {

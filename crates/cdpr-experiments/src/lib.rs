@@ -5,6 +5,7 @@
 //! never prints or draws.
 
 mod accuracy;
+mod calibration;
 mod circles;
 mod data;
 pub mod sensitivity;
@@ -40,6 +41,9 @@ cdpr::named_enum! {
         /// Sensitivity study: which factor (cable, payload, tensions, frame size) drives sag and
         /// position error.
         Sensitivity = "sensitivity",
+        /// tho8 and large16 as built, measured with noise: held-out position error of the
+        /// nominal model, a straight-cable calibration and the sag-aware calibration.
+        Calibration = "calibration",
     }
 }
 
@@ -95,10 +99,11 @@ pub fn run(
         Scenario::Accuracy => accuracy::accuracy(models.icspa.clone(), progress),
         Scenario::Workspace => workspace::workspace(progress),
         Scenario::Sensitivity => sensitivity_report::sensitivity(progress),
+        Scenario::Calibration => calibration::calibration(progress),
     }?;
     let uses_models = !matches!(
         scenario,
-        Scenario::Accuracy | Scenario::Workspace | Scenario::Sensitivity
+        Scenario::Accuracy | Scenario::Workspace | Scenario::Sensitivity | Scenario::Calibration
     );
     if !models.missing.is_empty() && uses_models {
         section.text.push_str(&format!(

@@ -40,7 +40,10 @@ fn identical_poses_are_too_few() {
         }
     );
     let text = err.to_string();
-    assert!(text.contains("1 distinct") && text.contains("at least 6 distinct poses"), "{text}");
+    assert!(
+        text.contains("1 distinct") && text.contains("at least 6 distinct poses"),
+        "{text}"
+    );
 }
 
 #[test]
@@ -99,7 +102,10 @@ fn parameters_the_cable_model_ignores_are_named_and_kept() {
     // And they are not written into the file as if identified… they are written at the
     // nominal value, which keeps the model.
     for (c, n) in cal.robot.cables().iter().zip(nominal.cables()) {
-        assert_eq!(c.props.linear_density_kg_per_m, n.props.linear_density_kg_per_m);
+        assert_eq!(
+            c.props.linear_density_kg_per_m,
+            n.props.linear_density_kg_per_m
+        );
     }
 }
 
@@ -137,11 +143,17 @@ fn bad_measurements_name_the_measurement() {
     let (nominal, _, mut meas) = tho8_data(8);
     meas[3].lengths_m.pop();
     let err = calibrate(&nominal, &meas, &CalibrationSettings::default()).unwrap_err();
-    assert_eq!(err.to_string(), "measurement 3: 7 lengths for a robot with 8 cables");
+    assert_eq!(
+        err.to_string(),
+        "measurement 3: 7 lengths for a robot with 8 cables"
+    );
     let (_, _, mut meas) = tho8_data(8);
     meas[5].lengths_m[2] = -1.0;
     let err = calibrate(&nominal, &meas, &CalibrationSettings::default()).unwrap_err();
-    assert!(err.to_string().starts_with("measurement 5: l2 = -1"), "{err}");
+    assert!(
+        err.to_string().starts_with("measurement 5: l2 = -1"),
+        "{err}"
+    );
     let (_, _, mut meas) = tho8_data(8);
     meas[1].payload_kg = f64::NAN;
     assert!(calibrate(&nominal, &meas, &CalibrationSettings::default()).is_err());

@@ -15,8 +15,8 @@
 //!
 //! and `∂R/∂q` is the pose Jacobian of the forward problem (positions: `∂M_i/∂r = I`;
 //! angles: `∂M_i/∂α_j = e_j × R b_i`, `e_j` the columns of the Euler-rate matrix, plus the
-//! turn of the weight's moment). The log-parameterised `EA` and density enter through
-//! `dc/dθ = −c` and `dw/dθ = w`. Nothing here differentiates a whole forward solve.
+//! turn of the weight's moment). The material parameters enter through `dc/dθ = c₀`
+//! (`c = c₀(1 + θ)`) and `dw/dθ = w` (`w = w₀ e^θ`). Nothing here differentiates a whole forward solve.
 //!
 //! **Straight cables.** The forward kinematics is the least-squares fit of the chords to the
 //! lengths, `g_i(q, θ) = |a_i − r − R b_i| − (l_i + o_i)`; its stationarity `G_qᵀ g = 0`
@@ -65,7 +65,6 @@ pub(super) fn equilibrium_jacobians(
     cables: &[CableSolution],
     load: &Load,
     layout: &Layout,
-    theta: &[f64],
 ) -> Option<EquilibriumJacobians> {
     let rot = pose.rotation();
     let rm = *rot.matrix();
@@ -115,7 +114,7 @@ pub(super) fn equilibrium_jacobians(
         let in_plane = |d: nalgebra::Vector2<f64>| -(plane.x_hat * d[0] + plane.z_hat * d[1]);
         let ps = if layout.by_cable[i]
             .iter()
-            .any(|&p| layout.params[p].kind.is_relative())
+            .any(|&p| layout.params[p].kind.is_material())
         {
             Some(solvers[i].parameter_sensitivity(sol, &sens))
         } else {
@@ -123,7 +122,6 @@ pub(super) fn equilibrium_jacobians(
         };
         for &p in &layout.by_cable[i] {
             let param = &layout.params[p];
-            let scale = param.derivative(theta[p]);
             match param.kind {
                 ParamKind::Anchor(a) => {
                     let df = -k.column(a).into_owned();
@@ -136,8 +134,8 @@ pub(super) fn equilibrium_jacobians(
                 }
                 ParamKind::LengthOffset => put(&mut dp, p, &f_l, &rb.cross(&f_l)),
                 ParamKind::AxialStiffness => {
-                    // θ = ln EA, c = 1/EA: dc/dθ = −c = −1/EA = −1/scale.
-                    let df = in_plane(ps?.d_force_d_compliance) * (-1.0 / scale);
+                    // c = c₀ (1 + θ): dc/dθ = c₀ = 1/EA₀.
+                    let df = in_plane(ps?.d_force_d_compliance) / param.nominal;
                     put(&mut dp, p, &df, &rb.cross(&df));
                 }
                 ParamKind::LinearDensity => {

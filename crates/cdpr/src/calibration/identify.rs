@@ -49,23 +49,32 @@ pub(super) struct Analysis {
     pub condition: f64,
 }
 
-/// Analyses `jac` with relative threshold `tol`.
-pub(super) fn analyse(jac: &DMatrix<f64>, tol: f64) -> Analysis {
+/// Analyses `jac` with relative threshold `tol`. Only the `active` columns are analysed
+/// (the others are held fixed: no identifiable direction moves them). A column whose
+/// typical change (`typical[k]`: 1 cm, or 10 % for the log parameters) moves the residuals
+/// by less than a nanometre in all counts as no effect at all, however the other columns
+/// scale: such a parameter (a density the model ignores, the stiffness of a cable that is
+/// slack at every pose) is unidentifiable, and its column is not equilibrated into
+/// prominence.
+pub(super) fn analyse(jac: &DMatrix<f64>, tol: f64, active: &[bool], typical: &[f64]) -> Analysis {
     let np = jac.ncols();
+    let live: Vec<bool> = (0..np)
+        .map(|k| {
+            let n = jac.column(k).norm();
+            active[k] && n.is_finite() && n * typical[k] >= 1e-9
+        })
+        .collect();
     let scale = DVector::from_iterator(
         np,
-        jac.column_iter().map(|c| {
-            let n = c.norm();
-            if n > 0.0 && n.is_finite() {
-                n
-            } else {
-                1.0
-            }
-        }),
+        (0..np).map(|k| if live[k] { jac.column(k).norm() } else { 1.0 }),
     );
     let mut jn = jac.clone();
     for (k, mut c) in jn.column_iter_mut().enumerate() {
-        c /= scale[k];
+        if live[k] {
+            c /= scale[k];
+        } else {
+            c.fill(0.0);
+        }
     }
     // Right singular vectors of J_n from the eigen-decomposition-free route: SVD of J_n
     // (rows ≥ columns in any useful problem; with fewer rows the missing ones are null).
@@ -111,15 +120,28 @@ pub(super) fn analyse(jac: &DMatrix<f64>, tol: f64) -> Analysis {
             }
         }
     }
-    // A column with no effect at all (a parameter the model does not use) stays exactly at
-    // the drawing's value: the identifiable directions have no component along it.
-    for (k, c) in jac.column_iter().enumerate() {
-        if c.norm() == 0.0 || c.norm().is_nan() {
-            for v in range_cols.iter_mut() {
-                v[k] = 0.0;
-            }
+    // A column without effect (or held fixed) stays exactly where it is: the identifiable
+    // directions have no component along it. Held columns are not part of the null space.
+    for k in (0..np).filter(|&k| !live[k]) {
+        for v in range_cols.iter_mut() {
+            v[k] = 0.0;
         }
     }
+    let mut kept: Vec<DVector<f64>> = Vec::new();
+    for mut v in null_cols {
+        for k in (0..np).filter(|&k| !active[k]) {
+            v[k] = 0.0;
+        }
+        for b in &kept {
+            let d = b.dot(&v);
+            v -= b * d;
+        }
+        let nv = v.norm();
+        if nv > 1e-6 {
+            kept.push(v / nv);
+        }
+    }
+    let null_cols = kept;
     let rank = range_cols.len();
     let smin = pairs.get(rank.saturating_sub(1)).map_or(0.0, |p| p.0);
     let to_matrix = |cols: &[DVector<f64>]| {
@@ -359,12 +381,12 @@ fn candidates(
             });
         }
         if let (Some(o), Some(ea)) = (off, find(i, ParamKind::AxialStiffness)) {
-            // δ(ln EA) = 1 shortens the stretch τ L0 / EA by ≈ τ L0 / EA: an offset of the
-            // same size compensates it when τ does not change.
+            // δθ = 1 doubles the compliance: the stretch grows by τ L0 / EA; a shorter
+            // offset of the same size compensates it when τ does not change.
             let ea_n = layout.params[ea].nominal;
             let mut t = DVector::zeros(np);
             t[ea] = 1.0;
-            t[o] = tension * length / ea_n;
+            t[o] = -tension * length / ea_n;
             if t[o].is_finite() {
                 out.push(Candidate {
                     description: format!(

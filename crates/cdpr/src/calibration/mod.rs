@@ -21,18 +21,20 @@
 //! * Uncertainty: `Cov = σ̂² (JᵀJ)⁻¹` on the identifiable part at the solution, with
 //!   `σ̂² = ‖r‖² / (residuals − identified directions)`; rank and condition reported.
 
+mod checks;
 mod derivatives;
 mod identify;
 mod lm;
 mod params;
 mod residuals;
+mod stages;
+mod summary;
 pub mod synthetic;
 
 pub use identify::UnidentifiableDirection;
 pub use lm::CalibrationStatus;
 pub use params::ParamGroup;
 
-use nalgebra::Vector3;
 use serde::Serialize;
 use thiserror::Error;
 
@@ -40,7 +42,7 @@ use crate::cable::CableModel;
 use crate::sag::SagFkSettings;
 use crate::{Pose, Robot, RobotSpec};
 use params::Layout;
-use residuals::{pose_errors, Evaluation, Problem};
+use residuals::Problem;
 
 /// One measurement: what the winches were commanded and where the platform was measured.
 #[derive(Debug, Clone, PartialEq)]
@@ -86,7 +88,9 @@ pub struct CalibrationSettings {
     pub max_iterations: usize,
     /// Stop when an accepted step lowers the cost `½‖r‖²` by less than `tolerance · σ̂²/2`
     /// (`σ̂²` the residual variance): the step then moves the estimate by about
-    /// `√tolerance` standard deviations. Default 1e-4 (a hundredth of a standard deviation).
+    /// `√tolerance` standard deviations. Default 1e-3 (3 % of a standard deviation: a
+    /// weakly determined `EA` whose cost valley flattens towards an inextensible cable is
+    /// otherwise followed for dozens of iterations that change nothing measurable).
     pub tolerance: f64,
     /// Initial trust radius: the largest change of any parameter in the first step, m (the
     /// log of `EA` and density: 0.1 is 10 %). Default `∞`: the first Gauss–Newton step from
@@ -111,7 +115,7 @@ impl Default for CalibrationSettings {
             orientation_weight_m: None,
             holdout_fraction: 0.0,
             max_iterations: 60,
-            tolerance: 1e-4,
+            tolerance: 1e-3,
             initial_step: f64::INFINITY,
             rank_tolerance: 1e-7,
             fk: SagFkSettings::default(),
@@ -264,9 +268,9 @@ pub fn calibrate(
     measurements: &[Measurement],
     settings: &CalibrationSettings,
 ) -> Result<Calibration, CalibrationError> {
-    check_settings(settings)?;
+    checks::check_settings(settings)?;
     for (index, m) in measurements.iter().enumerate() {
-        check_measurement(robot, m)
+        checks::check_measurement(robot, m)
             .map_err(|reason| CalibrationError::Measurement { index, reason })?;
     }
     let layout = Layout::new(robot, &settings.groups, settings.cables.as_deref()).map_err(|e| {
@@ -277,7 +281,7 @@ pub fn calibrate(
     })?;
     let weight_m = settings
         .orientation_weight_m
-        .unwrap_or_else(|| default_weight(robot));
+        .unwrap_or_else(|| checks::default_weight(robot));
     let problem = Problem {
         nominal: robot,
         layout: &layout,
@@ -287,105 +291,27 @@ pub fn calibrate(
     };
     let f = settings.holdout_fraction;
     let held = |j: usize| ((j + 1) as f64 * f).floor() > (j as f64 * f).floor();
-    let mut fit_idx: Vec<usize> = (0..measurements.len()).filter(|&j| !held(j)).collect();
+    let fit_idx: Vec<usize> = (0..measurements.len()).filter(|&j| !held(j)).collect();
     let hold_idx: Vec<usize> = (0..measurements.len()).filter(|&j| held(j)).collect();
     let np = layout.len();
-    enough(measurements, &fit_idx, problem.rows(), np)?;
+    checks::enough(measurements, &fit_idx, problem.rows(), np)?;
 
-    let rows = robot.motion().rows();
-    let theta0 = vec![0.0; np];
+    let staged = stages::run(&problem, measurements, fit_idx, settings)?;
+    let fit = &staged.fit;
     let select =
         |idx: &[usize]| -> Vec<&Measurement> { idx.iter().map(|&j| &measurements[j]).collect() };
-
-    // Stage 1 (sagging and elastic models): the poses predicted by one Newton step from the
-    // measured ones (no forward solve) bring the model from the drawing near the estimate.
-    let mut theta1 = theta0.clone();
-    let mut stage1_iterations = 0;
-    if settings.cable_model != CableModel::Straight {
-        let meas = select(&fit_idx);
-        if let Ok(ev) = problem.evaluate_linearized(&theta0, &meas) {
-            let a = identify::analyse(
-                ev.jacobian.as_ref().expect("with a Jacobian"),
-                settings.rank_tolerance,
-            );
-            let eval = |t: &[f64], _: &[Pose]| problem.evaluate_linearized(t, &meas);
-            let f = lm::fit(
-                &eval,
-                rows,
-                theta0.clone(),
-                ev,
-                &a.scale,
-                &a.range,
-                settings.max_iterations,
-                settings.tolerance,
-                settings.initial_step,
-            );
-            stage1_iterations = f.iterations;
-            theta1 = f.theta;
-        }
-    }
-
-    // Stage 2: the pose residuals of the forward problem, from the first estimate or the
-    // drawing, whichever predicts the measured poses better; measurements whose forward
-    // problem has no solution there are left out.
-    let mut excluded = Vec::new();
-    let (theta_start, start) = loop {
-        let meas = select(&fit_idx);
-        let guesses: Vec<Pose> = meas.iter().map(|m| m.pose).collect();
-        let cost = |r: &Result<Evaluation, _>| match r {
-            Ok(e) => e.residual.norm_squared(),
-            Err(_) => f64::INFINITY,
-        };
-        let at1 = (stage1_iterations > 0).then(|| problem.evaluate(&theta1, &meas, &guesses, true));
-        let at0 = problem.evaluate(&theta0, &meas, &guesses, true);
-        let (theta_start, result) = match at1 {
-            Some(r1) if cost(&r1) <= cost(&at0) => (theta1.clone(), r1),
-            _ => (theta0.clone(), at0),
-        };
-        match result {
-            Ok(ev) => break (theta_start, ev),
-            Err(e) if e.index < fit_idx.len() => {
-                excluded.push(ExcludedMeasurement {
-                    index: fit_idx[e.index],
-                    reason: e.reason,
-                });
-                fit_idx.remove(e.index);
-                enough(measurements, &fit_idx, problem.rows(), np)?;
-            }
-            Err(e) => {
-                return Err(CalibrationError::Settings {
-                    field: "robot".into(),
-                    reason: e.reason,
-                })
-            }
-        }
-    };
-    let meas = select(&fit_idx);
-    let analysis = identify::analyse(
-        start.jacobian.as_ref().expect("evaluated with a Jacobian"),
-        settings.rank_tolerance,
-    );
-    let per_cable = cable_summary(robot, &meas, &start);
+    let meas = select(&staged.fit_idx);
+    let analysis = &staged.analysis;
+    let per_cable = summary::cable_summary(robot, &meas, &staged.start);
     let unidentifiable =
-        identify::name_null_space(&analysis, robot, &layout, &per_cable, settings.cable_model);
-    let eval = |t: &[f64], g: &[Pose]| problem.evaluate(t, &meas, g, true);
-    let fit = lm::fit(
-        &eval,
-        rows,
-        theta_start,
-        start,
-        &analysis.scale,
-        &analysis.range,
-        settings.max_iterations,
-        settings.tolerance,
-        settings.initial_step,
-    );
+        identify::name_null_space(analysis, robot, &layout, &per_cable, settings.cable_model);
     let jac = fit
         .eval
         .jacobian
         .as_ref()
         .expect("evaluated with a Jacobian");
-    let final_analysis = identify::analyse(jac, settings.rank_tolerance);
+    let typical: Vec<f64> = layout.params.iter().map(|p| p.typical()).collect();
+    let final_analysis = identify::analyse(jac, settings.rank_tolerance, &vec![true; np], &typical);
     let identified = analysis.range.ncols();
     let dof = (fit.eval.residual.len() as f64 - identified as f64).max(1.0);
     let sigma2 = fit.eval.residual.norm_squared() / dof;
@@ -412,8 +338,9 @@ pub fn calibrate(
             reason: e.to_string(),
         }
     })?;
-    let fit_errors = compare(&problem, &meas, &fit.theta);
-    let holdout = (!hold_idx.is_empty()).then(|| compare(&problem, &select(&hold_idx), &fit.theta));
+    let fit_errors = summary::compare(&problem, &meas, &fit.theta);
+    let holdout =
+        (!hold_idx.is_empty()).then(|| summary::compare(&problem, &select(&hold_idx), &fit.theta));
     let message = match fit.status {
         CalibrationStatus::Converged => None,
         _ => Some(match &fit.last_failure {
@@ -421,7 +348,10 @@ pub fn calibrate(
                 "{} after {} iterations; last rejected trial: measurement {}: {}",
                 fit.status.name(),
                 fit.iterations,
-                meas_index(&fit_idx, e.index),
+                staged
+                    .fit_idx
+                    .get(e.index)
+                    .map_or("?".into(), |j| j.to_string()),
                 e.reason
             ),
             None => format!("{} after {} iterations", fit.status.name(), fit.iterations),
@@ -439,13 +369,13 @@ pub fn calibrate(
         condition_number: final_analysis.condition,
         unidentifiable,
         orientation_weight_m: weight_m,
-        equilibrium_iterations: stage1_iterations,
-        iterations: fit.iterations,
+        equilibrium_iterations: staged.equilibrium_iterations,
+        iterations: staged.iterations,
         noise_std_m: sigma2.sqrt(),
         rms_residual_m: fit_errors.rms_position_m,
         fit: fit_errors,
         holdout,
-        excluded,
+        excluded: staged.excluded.clone(),
         parameters,
     };
     Ok(Calibration {
@@ -453,190 +383,6 @@ pub fn calibrate(
         robot: calibrated,
         report,
     })
-}
-
-fn meas_index(fit_idx: &[usize], k: usize) -> String {
-    fit_idx.get(k).map_or("?".into(), |j| j.to_string())
-}
-
-fn check_settings(s: &CalibrationSettings) -> Result<(), CalibrationError> {
-    let bad = |field: &str, reason: String| {
-        Err(CalibrationError::Settings {
-            field: field.into(),
-            reason,
-        })
-    };
-    if !(0.0..1.0).contains(&s.holdout_fraction) {
-        return bad(
-            "holdout_fraction",
-            format!("must be in [0, 1), got {}", s.holdout_fraction),
-        );
-    }
-    if let Some(w) = s.orientation_weight_m {
-        if !(w.is_finite() && w > 0.0) {
-            return bad("orientation_weight_m", format!("must be positive, got {w}"));
-        }
-    }
-    if s.groups.is_empty() {
-        return bad("groups", "no parameter group given".into());
-    }
-    if s.initial_step.is_nan() || s.initial_step <= 0.0 {
-        return bad(
-            "initial_step",
-            format!("must be positive, got {}", s.initial_step),
-        );
-    }
-    if !(s.rank_tolerance.is_finite() && s.rank_tolerance > 0.0 && s.rank_tolerance < 1.0) {
-        return bad(
-            "rank_tolerance",
-            format!("must be in (0, 1), got {}", s.rank_tolerance),
-        );
-    }
-    Ok(())
-}
-
-fn check_measurement(robot: &Robot, m: &Measurement) -> Result<(), String> {
-    if m.lengths_m.len() != robot.cable_count() {
-        return Err(format!(
-            "{} lengths for a robot with {} cables",
-            m.lengths_m.len(),
-            robot.cable_count()
-        ));
-    }
-    if let Some((i, l)) = m
-        .lengths_m
-        .iter()
-        .enumerate()
-        .find(|(_, l)| !(l.is_finite() && **l > 0.0))
-    {
-        return Err(format!("l{i} = {l} is not a positive length"));
-    }
-    if !(m.payload_kg.is_finite() && m.payload_kg >= 0.0) {
-        return Err(format!("payload_kg = {} must be ≥ 0", m.payload_kg));
-    }
-    m.pose.check_for(robot).map_err(|e| format!("pose: {e}"))
-}
-
-fn default_weight(robot: &Robot) -> f64 {
-    let r = robot
-        .cables()
-        .iter()
-        .map(|c| c.attachment_m.norm())
-        .fold(0.0, f64::max);
-    if r > 1e-3 {
-        r
-    } else {
-        0.1
-    }
-}
-
-/// Errors out unless the distinct fitting measurements give more residuals than parameters.
-fn enough(
-    all: &[Measurement],
-    idx: &[usize],
-    rows: usize,
-    parameters: usize,
-) -> Result<(), CalibrationError> {
-    let mut distinct: Vec<&Measurement> = Vec::new();
-    for &j in idx {
-        let m = &all[j];
-        let same = |o: &&Measurement| {
-            o.payload_kg == m.payload_kg
-                && o.lengths_m
-                    .iter()
-                    .zip(&m.lengths_m)
-                    .all(|(a, b)| (a - b).abs() <= 1e-9)
-        };
-        if !distinct.iter().any(same) {
-            distinct.push(m);
-        }
-    }
-    let residuals = distinct.len() * rows;
-    if residuals > parameters {
-        Ok(())
-    } else {
-        Err(CalibrationError::TooFewMeasurements {
-            distinct: distinct.len(),
-            residuals,
-            parameters,
-            needed: parameters / rows + 1,
-        })
-    }
-}
-
-/// Per cable: mean unit direction platform → anchor, mean tension and mean commanded length
-/// over the measurements at the nominal model.
-fn cable_summary(
-    robot: &Robot,
-    meas: &[&Measurement],
-    ev: &Evaluation,
-) -> Vec<(Vector3<f64>, f64, f64)> {
-    let count = meas.len().max(1) as f64;
-    (0..robot.cable_count())
-        .map(|i| {
-            let c = &robot.cables()[i];
-            let mut u = Vector3::zeros();
-            let (mut t, mut l) = (0.0, 0.0);
-            for (j, m) in meas.iter().enumerate() {
-                let p = ev.poses[j].position_m + ev.poses[j].rotation() * c.attachment_m;
-                u += (c.anchor_m - p).normalize();
-                t += ev.tensions_n[j].get(i).copied().unwrap_or(0.0);
-                l += m.lengths_m[i];
-            }
-            let n = u.norm();
-            (if n > 0.0 { u / n } else { u }, t / count, l / count)
-        })
-        .collect()
-}
-
-/// `(rms position, max position, rms orientation)` of predicted against measured poses.
-fn errors(meas: &[&Measurement], poses: &[Pose]) -> (f64, f64, f64) {
-    let (mut sp, mut mp, mut sr) = (0.0, 0.0_f64, 0.0);
-    for (m, p) in meas.iter().zip(poses) {
-        let (dp, dr) = pose_errors(p, &m.pose);
-        sp += dp * dp;
-        mp = mp.max(dp);
-        sr += dr * dr;
-    }
-    let n = meas.len().max(1) as f64;
-    ((sp / n).sqrt(), mp, (sr / n).sqrt())
-}
-
-/// Pose errors of `meas` with the nominal model and with the parameters `theta`, each
-/// forward problem started at the measured pose.
-fn compare(problem: &Problem, meas: &[&Measurement], theta: &[f64]) -> PoseErrors {
-    let zero = vec![0.0; theta.len()];
-    let mut before = Vec::new();
-    let mut after = Vec::new();
-    let mut ok = Vec::new();
-    for m in meas {
-        let one = [*m];
-        let guess = [m.pose];
-        let b = problem.evaluate(&zero, &one, &guess, false);
-        let a = problem.evaluate(theta, &one, &guess, false);
-        if let (Ok(b), Ok(a)) = (b, a) {
-            before.push(b.poses[0]);
-            after.push(a.poses[0]);
-            ok.push(*m);
-        }
-    }
-    let (b, a) = (errors(&ok, &before), errors(&ok, &after));
-    PoseErrors {
-        measurements: ok.len(),
-        failed: meas.len() - ok.len(),
-        rms_position_m: BeforeAfter {
-            before: b.0,
-            after: a.0,
-        },
-        max_position_m: BeforeAfter {
-            before: b.1,
-            after: a.1,
-        },
-        rms_orientation_rad: BeforeAfter {
-            before: b.2,
-            after: a.2,
-        },
-    }
 }
 
 #[cfg(test)]

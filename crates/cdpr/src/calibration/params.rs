@@ -2,9 +2,13 @@
 //! sees them and how they are written back into the robot file.
 //!
 //! Internally every parameter is a number `θ` that is 0 at the nominal model: the metre
-//! offset from the nominal value for anchor and attachment coordinates and length offsets,
-//! `ln(value / nominal)` for the axial stiffness `EA` and the linear density (positive by
-//! construction, and relative: a 10 % error is 0.095 whatever the cable).
+//! offset from the nominal value for anchor and attachment coordinates and length offsets;
+//! the relative change of the compliance `c = 1/EA` for the axial stiffness,
+//! `EA = EA₀/(1 + θ)` (the stretch `τ L0 c` is linear in it, so Gauss–Newton steps on a
+//! weakly determined `EA` are not thrown by the `1/EA` curvature; `θ ≤ −1`, a non-positive
+//! compliance, is an invalid model that the fit rejects); and `ln(ρ/ρ₀)` for the linear
+//! density (positive by construction). Both material parameters are relative: 0.1 is
+//! about 10 % whatever the cable.
 
 use crate::model::{Robot, RobotSpec};
 
@@ -47,15 +51,15 @@ pub(crate) enum ParamKind {
     Attachment(usize),
     /// Length offset, m.
     LengthOffset,
-    /// `EA`, N (log-parameterised).
+    /// `EA`, N (`θ` = relative change of the compliance).
     AxialStiffness,
-    /// Linear density, kg/m (log-parameterised).
+    /// Linear density, kg/m (`θ = ln(ρ/ρ₀)`).
     LinearDensity,
 }
 
 impl ParamKind {
-    /// Log-parameterised (`θ = ln(value/nominal)`)?
-    pub(crate) fn is_relative(self) -> bool {
+    /// A material parameter (relative `θ`), not a length?
+    pub(crate) fn is_material(self) -> bool {
         matches!(self, ParamKind::AxialStiffness | ParamKind::LinearDensity)
     }
 }
@@ -84,21 +88,30 @@ impl Param {
         }
     }
 
-    /// Physical value at `θ`.
+    /// Physical value at `θ` (an `EA` at `θ ≤ −1` is infinite or negative: invalid).
     pub(crate) fn value(&self, theta: f64) -> f64 {
-        if self.kind.is_relative() {
-            self.nominal * theta.exp()
+        match self.kind {
+            ParamKind::AxialStiffness => self.nominal / (1.0 + theta),
+            ParamKind::LinearDensity => self.nominal * theta.exp(),
+            _ => self.nominal + theta,
+        }
+    }
+
+    /// A typical change of `θ`: 1 cm, or 10 % for the material parameters.
+    pub(crate) fn typical(&self) -> f64 {
+        if self.kind.is_material() {
+            0.1
         } else {
-            self.nominal + theta
+            0.01
         }
     }
 
     /// `d value / d θ` at `θ`.
     pub(crate) fn derivative(&self, theta: f64) -> f64 {
-        if self.kind.is_relative() {
-            self.value(theta)
-        } else {
-            1.0
+        match self.kind {
+            ParamKind::AxialStiffness => -self.nominal / ((1.0 + theta) * (1.0 + theta)),
+            ParamKind::LinearDensity => self.value(theta),
+            _ => 1.0,
         }
     }
 }

@@ -154,7 +154,6 @@ impl Problem<'_> {
                         &sol.cables,
                         &load,
                         self.layout,
-                        theta,
                     )
                     .and_then(|e| e.pose_derivative())
                 };
@@ -200,16 +199,9 @@ impl Problem<'_> {
                 }
                 cables.push(sol);
             }
-            let eq = equilibrium_jacobians(
-                robot,
-                solvers,
-                pose,
-                &cables,
-                &meas.load(),
-                self.layout,
-                theta,
-            )
-            .ok_or("a cable has no sensitivity at the measured pose")?;
+            let eq =
+                equilibrium_jacobians(robot, solvers, pose, &cables, &meas.load(), self.layout)
+                    .ok_or("a cable has no sensitivity at the measured pose")?;
             let step = eq
                 .newton_step()
                 .ok_or("the equilibrium is singular at the measured pose")?;

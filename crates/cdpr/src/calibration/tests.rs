@@ -84,7 +84,7 @@ fn check(model: CableModel, groups: &[ParamGroup], size: f64) {
     let jac = ev.jacobian.unwrap();
     let mut worst: f64 = 0.0;
     for k in 0..layout.len() {
-        let h = if layout.params[k].kind.is_relative() {
+        let h = if layout.params[k].kind.is_material() {
             3e-3
         } else {
             1e-6

@@ -143,6 +143,9 @@ pub(crate) fn calibration(progress: &mut dyn FnMut(f64)) -> Result<Section, Mode
         (vec![], vec![], vec![], vec![], vec![]);
     let mut rows = Vec::new();
     let mut series = Vec::new();
+    // Per robot: (held-out RMS straight, held-out RMS sag-aware, worst anchor and offset
+    // errors of the straight calibration), mm.
+    let mut findings = Vec::new();
     let holdout = 0.25;
     let total = (CASES.len() * VARIANTS.len()) as f64;
     let mut done = 0.0;
@@ -199,6 +202,8 @@ pub(crate) fn calibration(progress: &mut dyn FnMut(f64)) -> Result<Section, Mode
                 )
             });
         }
+        let mut straight = (f64::NAN, f64::NAN, f64::NAN);
+        let mut sag = f64::NAN;
         for v in &VARIANTS {
             let settings = CalibrationSettings {
                 groups: v.groups.to_vec(),
@@ -219,6 +224,11 @@ pub(crate) fn calibration(progress: &mut dyn FnMut(f64)) -> Result<Section, Mode
                 worst_error(&cal, &truth, "anchor") * 1e3,
                 worst_error(&cal, &truth, "offset") * 1e3,
             );
+            if v.model == CableModel::Straight {
+                straight = (rms * 1e3, ea, eo);
+            } else if v.groups.len() == 3 {
+                sag = rms * 1e3;
+            }
             rob.push(case.robot.to_string());
             what.push(v.label.to_string());
             params.push(cal.report.parameter_count as f64);
@@ -253,6 +263,17 @@ pub(crate) fn calibration(progress: &mut dyn FnMut(f64)) -> Result<Section, Mode
             done += 1.0;
             progress(done / total);
         }
+        findings.push(format!(
+            "on {} the straight-cable calibration predicts the held-out poses to {:.2} mm RMS \
+             ({:.1}× the sag-aware {:.2} mm) and leaves anchors up to {:.1} mm and offsets up \
+             to {:.1} mm from the truth",
+            case.robot,
+            straight.0,
+            straight.0 / sag,
+            sag,
+            straight.1,
+            straight.2
+        ));
     }
     let mut table = Table::new("calibration");
     table.text("robot", rob);
@@ -278,14 +299,16 @@ pub(crate) fn calibration(progress: &mut dyn FnMut(f64)) -> Result<Section, Mode
          errors\" are the perturbation bounds.\n\n\
          | robot | model | parameters | status | held-out RMS (mm) | held-out max (mm) | worst \
          anchor error (mm) | worst offset error (mm) |\n|---|---|---|---|---|---|---|---|\n{}\n\n\
-         A straight-cable calibration folds the sag into wrong geometry: it fits the \
-         measured poses only to millimetres, predicts new ones no better, and moves anchors and \
-         offsets by centimetres away from the truth (on large16 more than the errors it set \
-         out to remove). The sag-aware calibration predicts the held-out poses to the noise \
-         level and recovers anchors and offsets to a few millimetres, within the standard \
-         deviations it reports; identifying EA as well changes little at this noise level \
-         (its effect, the stretch τL/EA, is a fraction of a millimetre here).\n",
-        rows.join("\n")
+         A straight-cable calibration folds the sag into wrong geometry: {}. The sag grows \
+         with the cable length, so the bias does: on the large robot the straight calibration \
+         moves the parameters further from the truth than the drawing was. The sag-aware \
+         calibration predicts the held-out poses to the noise level and recovers anchors and \
+         offsets to a millimetre or two, within the standard deviations it reports \
+         (`cdpr calibrate --report`); identifying EA as well changes little at this noise level \
+         (its effect, the stretch τ L0/EA, is a fraction of a millimetre here). Times: one core \
+         per calibration, including the held-out evaluation.\n",
+        rows.join("\n"),
+        findings.join("; ")
     );
     Ok(Section {
         heatmaps: Vec::new(),

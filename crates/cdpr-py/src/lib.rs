@@ -7,6 +7,7 @@
 //! `tests/test_cdpr.py` (run by `run_tests.sh`).
 
 mod arrays;
+mod calibrate;
 mod ik;
 mod parse;
 mod robot;
@@ -50,5 +51,6 @@ fn _cdpr(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<sag::SagResult>()?;
     m.add_class::<surrogate::Surrogate>()?;
     m.add_class::<workspace::WorkspaceResult>()?;
+    calibrate::register(m)?;
     Ok(())
 }

@@ -88,9 +88,7 @@ pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
     std::fs::write(&a.out, cal.spec.to_toml())
         .map_err(|e| usage(format!("--out {out}: cannot write: {e}")))?;
     if let Some(path) = &a.report {
-        let text = serde_json::to_string_pretty(&cal.report)
-            .map_err(|e| CliError::Internal(format!("report JSON: {e}")))?;
-        std::fs::write(path, text + "\n")
+        std::fs::write(path, cal.report.to_json() + "\n")
             .map_err(|e| usage(format!("--report {}: cannot write: {e}", path.display())))?;
     }
     print!("{}", summary(&cal.report));

@@ -251,6 +251,14 @@ pub struct CalibrationReport {
     pub parameters: Vec<ParameterEstimate>,
 }
 
+impl CalibrationReport {
+    /// The report as pretty-printed JSON (what `cdpr calibrate --report` writes; non-finite
+    /// numbers become `null`).
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a report always serialises")
+    }
+}
+
 /// The calibrated model and the report.
 #[derive(Debug, Clone)]
 pub struct Calibration {

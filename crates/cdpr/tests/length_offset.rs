@@ -3,9 +3,9 @@
 //! offset, and `fk` adds the offset back, so FK(IK(x)) = x whatever the offsets.
 
 use cdpr::cable::CableModel;
-use cdpr::ik::{IkSettings, IkSolver, IkStatus};
 use cdpr::kinematics::FkStatus;
 use cdpr::model::builtin;
+use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
 use cdpr::sag::{sagging_fk, CoupledSettings, Coupling, SagFkSettings};
 use cdpr::statics::Load;
 use cdpr::{Robot, RobotSpec};
@@ -59,13 +59,13 @@ fn non_finite_offset_is_rejected_naming_the_field() {
 }
 
 fn ik(robot: &Robot, model: CableModel, pose: &[f64; 6]) -> (Vec<f64>, Vec<f64>) {
-    let settings = IkSettings {
+    let settings = PipelineSettings {
         cable: model,
         coupling: Coupling::Coupled,
         coupled: CoupledSettings::default(),
-        ..IkSettings::default()
+        ..PipelineSettings::default()
     };
-    let mut solver = IkSolver::new(robot, settings);
+    let mut solver = Pipeline::new(robot, settings);
     let r = solver.solve(robot, pose);
     assert_eq!(r.status, IkStatus::Ok, "{:?}", r.message);
     let reported = r.cables.iter().map(|c| c.length_m).collect();

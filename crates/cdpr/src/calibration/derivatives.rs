@@ -29,8 +29,8 @@ use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector3, Vector6};
 
 use super::params::{Layout, ParamKind};
 use crate::cable::{CablePlane, CableSolution, CableSolver, CableStatus};
+use crate::kinematics::euler_rate_matrix;
 use crate::statics::{external_wrench, Load};
-use crate::trajectory::euler_rate_matrix;
 use crate::{Pose, Robot};
 
 /// The equilibrium residual `R` at `pose` (pattern rows; N, N·m), `∂R/∂q` (n × n) and

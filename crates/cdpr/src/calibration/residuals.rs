@@ -22,10 +22,11 @@ use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use super::derivatives::{equilibrium_jacobians, straight_pose_derivative};
 use super::params::Layout;
 use super::Measurement;
+use crate::cable::cable_solvers;
 use crate::cable::{CableModel, CablePlane, CableSolver, CableStatus};
+use crate::kinematics::euler_rate_matrix;
 use crate::kinematics::{forward_kinematics, FkSettings, FkStatus};
-use crate::sag::{cable_solvers, sagging_fk, SagFkSettings, SagFkSolution};
-use crate::trajectory::euler_rate_matrix;
+use crate::sag::{sagging_fk, SagFkSettings, SagFkSolution};
 use crate::{Pose, Robot};
 
 /// Predicted poses, stacked weighted residuals and (optionally) their Jacobian.

@@ -18,8 +18,8 @@ use anfis::SplitMix64;
 
 use super::Measurement;
 use crate::cable::CableModel;
-use crate::ik::{IkSettings, IkSolver, IkStatus};
 use crate::kinematics::FkStatus;
+use crate::pipeline::{IkStatus, Pipeline, PipelineSettings};
 use crate::sag::{sagging_fk, CoupledSettings, Coupling, SagFkSettings};
 use crate::statics::Load;
 use crate::tension::{TensionMethod, TensionReference, TensionSettings};
@@ -136,7 +136,7 @@ pub fn measurements(
             payload_kg: *payload_kg,
             wrench: [0.0; 6],
         };
-        let settings = IkSettings {
+        let settings = PipelineSettings {
             tension: TensionSettings {
                 method: TensionMethod::Qpa,
                 reference,
@@ -145,9 +145,9 @@ pub fn measurements(
             coupling: Coupling::Coupled,
             coupled: CoupledSettings::default(),
             load,
-            ..IkSettings::default()
+            ..PipelineSettings::default()
         };
-        let report = IkSolver::new(truth, settings).solve(truth, &pose.to_array());
+        let report = Pipeline::new(truth, settings).solve(truth, &pose.to_array());
         if report.status != IkStatus::Ok {
             continue;
         }

@@ -6,8 +6,8 @@ use super::residuals::Problem;
 use super::synthetic::{measurements, perturbed_robot, Noise, Perturbation};
 use super::{Measurement, ParamGroup};
 use crate::cable::CableModel;
-use crate::ik::{IkSettings, IkSolver, IkStatus};
 use crate::model::builtin;
+use crate::pipeline::{IkStatus, Pipeline, PipelineSettings};
 use crate::sag::{Coupling, SagFkSettings};
 use crate::statics::Load;
 use crate::{Pose, Robot};
@@ -41,13 +41,13 @@ fn data(model: CableModel) -> (Robot, Vec<Measurement>) {
                 payload_kg: *payload_kg,
                 wrench: [0.0; 6],
             };
-            let settings = IkSettings {
+            let settings = PipelineSettings {
                 cable: model,
                 coupling: Coupling::Coupled,
                 load,
-                ..IkSettings::default()
+                ..PipelineSettings::default()
             };
-            let r = IkSolver::new(&nominal, settings).solve(&nominal, &pose.to_array());
+            let r = Pipeline::new(&nominal, settings).solve(&nominal, &pose.to_array());
             assert_eq!(r.status, IkStatus::Ok, "{:?}", r.message);
             Measurement {
                 lengths_m: r.cables.iter().map(|c| c.length_m).collect(),

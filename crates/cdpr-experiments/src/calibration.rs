@@ -232,7 +232,7 @@ pub(crate) fn calibration(progress: &mut dyn FnMut(f64)) -> Result<Section, Mode
             rob.push(case.robot.to_string());
             what.push(v.label.to_string());
             params.push(cal.report.parameter_count as f64);
-            iters.push((cal.report.equilibrium_iterations + cal.report.iterations) as f64);
+            iters.push(cal.report.iterations as f64);
             secs.push(elapsed);
             fit_rms.push(cal.report.fit.rms_position_m.after * 1e3);
             held_rms.push(rms * 1e3);

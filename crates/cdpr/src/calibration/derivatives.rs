@@ -25,20 +25,19 @@
 
 use std::ops::AddAssign;
 
-use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector3, Vector6};
+use nalgebra::{DMatrix, Matrix3, Matrix6, Vector3};
 
 use super::params::{Layout, ParamKind};
 use crate::cable::{CablePlane, CableSolution, CableSolver, CableStatus};
 use crate::kinematics::euler_rate_matrix;
-use crate::statics::{external_wrench, Load};
 use crate::{Pose, Robot};
 
-/// The equilibrium residual `R` at `pose` (pattern rows; N, N·m), `∂R/∂q` (n × n) and
-/// `∂R/∂θ` (n × parameters) for the cables `cables` (solved by `solvers` at that pose)
-/// under `load`; `None` if a cable is unsolved or has no sensitivity.
+/// The derivatives of the equilibrium residual `R` (pattern rows; N, N·m) at a pose:
+/// `∂R/∂q` (n × n) and `∂R/∂θ` (n × parameters).
 pub(super) struct EquilibriumJacobians {
-    pub residual: DVector<f64>,
+    /// `∂R/∂q`.
     pub d_pose: DMatrix<f64>,
+    /// `∂R/∂θ`.
     pub d_params: DMatrix<f64>,
 }
 
@@ -48,22 +47,16 @@ impl EquilibriumJacobians {
         let sol = self.d_pose.clone().lu().solve(&(-&self.d_params))?;
         sol.iter().all(|v| v.is_finite()).then_some(sol)
     }
-
-    /// The Newton step `−(∂R/∂q)⁻¹ R` from this pose towards the equilibrium.
-    pub(super) fn newton_step(&self) -> Option<DVector<f64>> {
-        let sol = self.d_pose.clone().lu().solve(&(-&self.residual))?;
-        sol.iter().all(|v| v.is_finite()).then_some(sol)
-    }
 }
 
-/// See [`EquilibriumJacobians`].
-#[allow(clippy::too_many_arguments)]
+/// [`EquilibriumJacobians`] for the cables `cables` (solved by `solvers` at `pose`);
+/// `None` if a cable is unsolved or has no sensitivity. (The load does not enter: a payload
+/// at the platform origin has no moment arm, and the platform weight's turn is included.)
 pub(super) fn equilibrium_jacobians(
     robot: &Robot,
     solvers: &[CableSolver],
     pose: &Pose,
     cables: &[CableSolution],
-    load: &Load,
     layout: &Layout,
 ) -> Option<EquilibriumJacobians> {
     let rot = pose.rotation();
@@ -73,7 +66,6 @@ pub(super) fn equilibrium_jacobians(
     let np = layout.len();
     let mut dq = Matrix6::<f64>::zeros();
     let mut dp = DMatrix::<f64>::zeros(6, np);
-    let mut total: Vector6<f64> = external_wrench(robot, &rot, load);
     let put = |dp: &mut DMatrix<f64>, col: usize, df: &Vector3<f64>, dm: &Vector3<f64>| {
         for r in 0..3 {
             dp[(r, col)] += df[r];
@@ -94,11 +86,6 @@ pub(super) fn equilibrium_jacobians(
         let sens = solvers[i].sensitivity(sol)?;
         let (k, f_l) = plane.force_jacobian(sol.h_n, &sens);
         let f = plane.force_on_platform(sol.h_n, sol.v_n);
-        let mom = rb.cross(&f);
-        for r in 0..3 {
-            total[r] += f[r];
-            total[r + 3] += mom[r];
-        }
         let rbx = rb.cross_matrix();
         dq.fixed_view_mut::<3, 3>(0, 0).add_assign(&k);
         dq.fixed_view_mut::<3, 3>(3, 0).add_assign(&(rbx * k));
@@ -158,7 +145,6 @@ pub(super) fn equilibrium_jacobians(
     let rows = robot.motion().rows();
     let n = rows.len();
     Some(EquilibriumJacobians {
-        residual: DVector::from_fn(n, |x, _| total[rows[x]]),
         d_pose: DMatrix::from_fn(n, n, |x, y| dq[(rows[x], rows[y])]),
         d_params: DMatrix::from_fn(n, np, |x, y| dp[(rows[x], y)]),
     })

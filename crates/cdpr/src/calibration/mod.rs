@@ -24,6 +24,7 @@
 mod checks;
 mod derivatives;
 mod identify;
+mod inverse;
 mod lm;
 mod params;
 mod residuals;
@@ -230,10 +231,7 @@ pub struct CalibrationReport {
     pub unidentifiable: Vec<UnidentifiableDirection>,
     /// `ℓ`, m (orientation residual weight).
     pub orientation_weight_m: f64,
-    /// Levenberg–Marquardt iterations of the first stage (the equilibrium error at the
-    /// measured poses; 0 for straight cables).
-    pub equilibrium_iterations: usize,
-    /// Levenberg–Marquardt iterations on the pose residuals.
+    /// Levenberg–Marquardt iterations (geometric stage and all-parameter stage together).
     pub iterations: usize,
     /// Noise level estimated from the final residuals, `σ̂`, m.
     pub noise_std_m: f64,
@@ -377,7 +375,6 @@ pub fn calibrate(
         condition_number: final_analysis.condition,
         unidentifiable,
         orientation_weight_m: weight_m,
-        equilibrium_iterations: staged.equilibrium_iterations,
         iterations: staged.iterations,
         noise_std_m: sigma2.sqrt(),
         rms_residual_m: fit_errors.rms_position_m,

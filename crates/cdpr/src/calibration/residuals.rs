@@ -22,10 +22,8 @@ use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use super::derivatives::{equilibrium_jacobians, straight_pose_derivative};
 use super::params::Layout;
 use super::Measurement;
-use crate::cable::cable_solvers;
-use crate::cable::{CableModel, CablePlane, CableSolver, CableStatus};
-use crate::kinematics::euler_rate_matrix;
-use crate::kinematics::{forward_kinematics, FkSettings, FkStatus};
+use crate::cable::{cable_solvers, CableModel, CableSolver};
+use crate::kinematics::{euler_rate_matrix, forward_kinematics, FkSettings, FkStatus};
 use crate::sag::{sagging_fk, SagFkSettings, SagFkSolution};
 use crate::{Pose, Robot};
 
@@ -109,128 +107,6 @@ impl Problem<'_> {
         guesses: &[Pose],
         with_jacobian: bool,
     ) -> Result<Evaluation, EvalFailure> {
-        self.evaluate_with(
-            theta,
-            measurements,
-            with_jacobian,
-            &|robot, solvers, j, meas| {
-                let load = meas.load();
-                // From the warm start; if that fails (a trial model far from the last one),
-                // from the measured pose. (Never from a default start: with slack-prone heavy
-                // cables it may settle in another equilibrium than the measured one.)
-                let solve = |guess: Option<&Pose>| match (self.model, guess) {
-                    (CableModel::Straight, Some(g)) => straight_fk(robot, &meas.lengths_m, g),
-                    (model, g) => sagging_fk(robot, model, &meas.lengths_m, &load, g, &self.fk),
-                };
-                // An equilibrium to within 1e-9 of the weight is one, whatever status the Newton
-                // iteration ended with (it reports `singular` when it stalls at round-off with a
-                // step above its step tolerance, as it may on a poorly conditioned pose).
-                let weight_n =
-                    (robot.platform().mass_kg + meas.payload_kg) * robot.gravity_m_s2().norm();
-                let usable = |s: &SagFkSolution| {
-                    s.status == FkStatus::Converged || s.residual <= 1e-9 * weight_n.max(1.0)
-                };
-                let mut sol = solve(Some(&guesses[j])).map_err(|e| e.to_string())?;
-                if !usable(&sol) {
-                    if let Ok(s) = solve(Some(&meas.pose)) {
-                        sol = s;
-                    }
-                }
-                if !usable(&sol) {
-                    return Err(format!(
-                        "forward problem {} (residual {:.3e})",
-                        sol.status.name(),
-                        sol.residual
-                    ));
-                }
-                let dq = if !with_jacobian {
-                    None
-                } else if self.model == CableModel::Straight {
-                    straight_pose_derivative(robot, &sol.pose, self.layout)
-                } else {
-                    equilibrium_jacobians(
-                        robot,
-                        solvers,
-                        &sol.pose,
-                        &sol.cables,
-                        &load,
-                        self.layout,
-                    )
-                    .and_then(|e| e.pose_derivative())
-                };
-                Ok((
-                    sol.pose,
-                    sol.cables.iter().map(|c| c.tension_n).collect(),
-                    dq,
-                ))
-            },
-        )
-    }
-
-    /// The first stage: each measurement's pose predicted by one Newton step of the forward
-    /// problem from the *measured* pose, `q̂ = q_meas − (∂R/∂q)⁻¹ R(q_meas)` (`R` the force
-    /// and moment the cables and the load leave on the platform held there). To first order
-    /// this is the forward solution, and it needs no forward solve: no fold, no lost
-    /// equilibrium in a model far from the truth, since the measured pose is a physical
-    /// one. `∂q̂/∂θ ≈ −(∂R/∂q)⁻¹ ∂R/∂θ` (Gauss–Newton level: the change of `∂R/∂q` enters
-    /// multiplied by `R`). Where the cables are stiff and the drawing far off, `R` is large
-    /// and this predictor poor; the caller then keeps the drawing as the start. Sagging and
-    /// elastic models only.
-    pub(super) fn evaluate_linearized(
-        &self,
-        theta: &[f64],
-        measurements: &[&Measurement],
-    ) -> Result<Evaluation, EvalFailure> {
-        self.evaluate_with(theta, measurements, true, &|robot, solvers, _, meas| {
-            let pose = &meas.pose;
-            let rot = pose.rotation();
-            let up = CablePlane::up(robot.gravity_m_s2()).ok_or("gravity is not finite")?;
-            let mut cables = Vec::with_capacity(robot.cable_count());
-            for (i, c) in robot.cables().iter().enumerate() {
-                let point = pose.position_m + rot * c.attachment_m;
-                let plane = CablePlane::with_up(&c.anchor_m, &point, &up)
-                    .ok_or_else(|| format!("cable {i} has no cable plane at the measured pose"))?;
-                let l0 = meas.lengths_m[i] + c.length_offset_m;
-                let sol = solvers[i].solve_length(plane.x_m, plane.z_m, l0);
-                if !matches!(sol.status, CableStatus::Converged | CableStatus::Slack) {
-                    return Err(format!(
-                        "cable {i}: {} at the measured pose",
-                        sol.status.name()
-                    ));
-                }
-                cables.push(sol);
-            }
-            let eq =
-                equilibrium_jacobians(robot, solvers, pose, &cables, &meas.load(), self.layout)
-                    .ok_or("a cable has no sensitivity at the measured pose")?;
-            let step = eq
-                .newton_step()
-                .ok_or("the equilibrium is singular at the measured pose")?;
-            let mut q = pose.to_array();
-            for (a, &k) in robot.motion().rows().iter().enumerate() {
-                q[k] += step[a];
-            }
-            let predicted = Pose::from_slice(&q).map_err(|e| e.to_string())?;
-            let tensions = cables.iter().map(|c| c.tension_n).collect();
-            Ok((predicted, tensions, eq.pose_derivative()))
-        })
-    }
-
-    /// The loop shared by both evaluations: `predict(robot, solvers, j, measurement)` gives
-    /// the predicted pose, the cable tensions and (with the Jacobian) `∂q/∂θ`.
-    #[allow(clippy::type_complexity)]
-    fn evaluate_with(
-        &self,
-        theta: &[f64],
-        measurements: &[&Measurement],
-        with_jacobian: bool,
-        predict: &dyn Fn(
-            &Robot,
-            &[CableSolver],
-            usize,
-            &Measurement,
-        ) -> Result<(Pose, Vec<f64>, Option<DMatrix<f64>>), String>,
-    ) -> Result<Evaluation, EvalFailure> {
         let robot = self.robot(theta).map_err(|reason| EvalFailure {
             index: usize::MAX,
             reason,
@@ -245,7 +121,9 @@ impl Problem<'_> {
         let mut tensions_n = Vec::with_capacity(count);
         for (j, meas) in measurements.iter().enumerate() {
             let fail = |reason: String| EvalFailure { index: j, reason };
-            let (pose, tensions, dq) = predict(&robot, &solvers, j, meas).map_err(fail)?;
+            let (pose, tensions, dq) = self
+                .predict(&robot, &solvers, meas, &guesses[j], with_jacobian)
+                .map_err(fail)?;
             let (res, dres_dq) = pose_residual(&robot, &pose, &meas.pose, self.weight_m);
             residual.rows_mut(j * n, n).copy_from(&res);
             if let (Some(jac), Some(pj)) = (jacobian.as_mut(), pose_jacobian.as_mut()) {
@@ -265,6 +143,56 @@ impl Problem<'_> {
             jacobian,
             pose_jacobian,
         })
+    }
+
+    /// One measurement's predicted pose (the forward problem of `robot`, started from
+    /// `guess`), the cable tensions and (with the Jacobian) `∂q/∂θ`.
+    fn predict(
+        &self,
+        robot: &Robot,
+        solvers: &[CableSolver],
+        meas: &Measurement,
+        guess: &Pose,
+        with_jacobian: bool,
+    ) -> Result<(Pose, Vec<f64>, Option<DMatrix<f64>>), String> {
+        let load = meas.load();
+        // From the warm start; if that fails (a trial model far from the last one), from the
+        // measured pose. (Never from a default start: with slack-prone heavy cables it may
+        // settle in another equilibrium than the measured one.)
+        let solve = |guess: &Pose| match self.model {
+            CableModel::Straight => straight_fk(robot, &meas.lengths_m, guess),
+            model => sagging_fk(robot, model, &meas.lengths_m, &load, Some(guess), &self.fk),
+        };
+        // An equilibrium to within 1e-9 of the weight is one, whatever status the Newton
+        // iteration ended with (it reports `singular` when it stalls at round-off with a step
+        // above its step tolerance, as it may on a poorly conditioned pose).
+        let weight_n = (robot.platform().mass_kg + meas.payload_kg) * robot.gravity_m_s2().norm();
+        let usable = |s: &SagFkSolution| {
+            s.status == FkStatus::Converged || s.residual <= 1e-9 * weight_n.max(1.0)
+        };
+        let mut sol = solve(guess).map_err(|e| e.to_string())?;
+        if !usable(&sol) {
+            if let Ok(s) = solve(&meas.pose) {
+                sol = s;
+            }
+        }
+        if !usable(&sol) {
+            return Err(format!(
+                "forward problem {} (residual {:.3e})",
+                sol.status.name(),
+                sol.residual
+            ));
+        }
+        let dq = if !with_jacobian {
+            None
+        } else if self.model == CableModel::Straight {
+            straight_pose_derivative(robot, &sol.pose, self.layout)
+        } else {
+            equilibrium_jacobians(robot, solvers, &sol.pose, &sol.cables, self.layout)
+                .and_then(|e| e.pose_derivative())
+        };
+        let tensions = sol.cables.iter().map(|c| c.tension_n).collect();
+        Ok((sol.pose, tensions, dq))
     }
 }
 

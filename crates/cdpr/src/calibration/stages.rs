@@ -1,14 +1,14 @@
 //! The order of the fits, from the drawing to the estimate.
 //!
-//! 1. **Equilibrium stage** (sagging and elastic models; geometric parameters): the poses
-//!    one Newton step from the measured ones ([`Problem::evaluate_linearized`]) — no
-//!    forward solve, so no lost equilibrium in a model far from the truth. It brings a
-//!    drawing whose errors leave cables slack or overloaded at the measured poses near the
-//!    estimate; where it does not help (stiff cables, drawing far off), the drawing stays
-//!    the start: the better of the two, judged by the pose residuals, starts stage 2.
+//! 1. **Start** ([`super::inverse`]): the drawing, or the inverse-problem start (cable by
+//!    cable, the geometry that makes the commanded lengths match the measured poses), the
+//!    one whose forward problem fails for the fewest measurements, then the one with the
+//!    smaller pose residuals. A drawing whose offsets are centimetres off leaves stiff
+//!    cables slack or overloaded by kilonewtons at the measured poses, and the forward
+//!    problem of some measurements then has no equilibrium near them; the inverse start
+//!    needs no forward solve. Measurements that still fail are left out (and reported).
 //! 2. **Pose residuals, geometric parameters** (anchors, attachments, offsets): the forward
-//!    problem of every measurement. Measurements whose forward problem has no solution at
-//!    the start are left out (and reported).
+//!    problem of every measurement.
 //! 3. **Pose residuals, all parameters** (adding `EA` and density): from the geometric
 //!    estimate, where the cables carry the tensions they carry on the robot — at the drawing
 //!    a cable the wrong offsets leave slack shows no stiffness at all, and its `EA` looks
@@ -21,7 +21,6 @@ use super::identify::{self, Analysis};
 use super::lm::{self, Fit};
 use super::residuals::{Evaluation, Problem};
 use super::{CalibrationError, CalibrationSettings, ExcludedMeasurement, Measurement};
-use crate::cable::CableModel;
 use crate::Pose;
 
 /// What the stages leave.
@@ -32,9 +31,7 @@ pub(super) struct Staged {
     pub analysis: Analysis,
     /// The last stage's starting evaluation (for naming the null space).
     pub start: Evaluation,
-    /// Iterations of the equilibrium stage.
-    pub equilibrium_iterations: usize,
-    /// Iterations of the pose-residual stages.
+    /// Iterations of all stages.
     pub iterations: usize,
     /// Measurements left out.
     pub excluded: Vec<ExcludedMeasurement>,
@@ -79,64 +76,49 @@ pub(super) fn run(
         )
     };
 
-    // 1. The equilibrium stage.
     let theta0 = vec![0.0; np];
-    let mut theta1 = None;
-    let mut equilibrium_iterations = 0;
-    if problem.model != CableModel::Straight {
-        let meas = select(&fit_idx);
-        if let Ok(ev) = problem.evaluate_linearized(&theta0, &meas) {
-            let jac = ev.jacobian.as_ref().expect("with a Jacobian");
-            let a = identify::analyse(jac, settings.rank_tolerance, stages[0], &typical);
-            let evaluate = |t: &[f64], _: &[Pose]| problem.evaluate_linearized(t, &meas);
-            let f = fit(&evaluate, theta0.clone(), ev, &a);
-            equilibrium_iterations = f.iterations;
-            theta1 = Some(f.theta);
-        }
-    }
 
-    // 2. The start of the pose-residual stages: the better of the drawing and stage 1.
-    let mut excluded = Vec::new();
-    let (mut theta, mut start) = loop {
-        let meas = select(&fit_idx);
-        let guesses: Vec<Pose> = meas.iter().map(|m| m.pose).collect();
-        let cost = |r: &Result<Evaluation, _>| match r {
-            Ok(e) => e.residual.norm_squared(),
-            Err(_) => f64::INFINITY,
-        };
-        let at0 = problem.evaluate(&theta0, &meas, &guesses, true);
-        let (theta, result) = match &theta1 {
-            Some(t1) => {
-                let at1 = problem.evaluate(t1, &meas, &guesses, true);
-                if cost(&at1) <= cost(&at0) {
-                    (t1.clone(), at1)
-                } else {
-                    (theta0.clone(), at0)
-                }
-            }
-            None => (theta0.clone(), at0),
-        };
-        match result {
-            Ok(ev) => break (theta, ev),
-            Err(e) if e.index < fit_idx.len() => {
-                excluded.push(ExcludedMeasurement {
-                    index: fit_idx[e.index],
-                    reason: e.reason,
-                });
-                fit_idx.remove(e.index);
-                super::checks::enough(all, &fit_idx, problem.rows(), np)?;
-            }
-            Err(e) => {
-                return Err(CalibrationError::Settings {
-                    field: "robot".into(),
-                    reason: e.reason,
-                })
-            }
-        }
-    };
-
-    // 3. The pose-residual stages.
+    // 1. The start: of the drawing and the inverse-problem start, the one whose forward
+    //    problem fails for the fewest measurements, then the one with the smaller pose
+    //    residuals. The measurements that fail there are left out.
     let meas = select(&fit_idx);
+    let mut candidates = vec![theta0];
+    candidates.extend(super::inverse::start(
+        problem.nominal,
+        layout,
+        problem.model,
+        &meas,
+    ));
+    let (theta, failures) = candidates
+        .into_iter()
+        .map(|t| {
+            let (failures, cost) = assess(problem, &meas, &t);
+            (t, failures, cost)
+        })
+        .min_by(|a, b| a.1.len().cmp(&b.1.len()).then(a.2.total_cmp(&b.2)))
+        .map(|(t, f, _)| (t, f))
+        .expect("at least the drawing");
+    let mut excluded = Vec::new();
+    for (k, reason) in failures.into_iter().rev() {
+        excluded.push(ExcludedMeasurement {
+            index: fit_idx[k],
+            reason,
+        });
+        fit_idx.remove(k);
+    }
+    excluded.reverse();
+    super::checks::enough(all, &fit_idx, problem.rows(), np)?;
+    let meas = select(&fit_idx);
+    let guesses: Vec<Pose> = meas.iter().map(|m| m.pose).collect();
+    let mut theta = theta;
+    let mut start = problem
+        .evaluate(&theta, &meas, &guesses, true)
+        .map_err(|e| CalibrationError::Settings {
+            field: "robot".into(),
+            reason: e.reason,
+        })?;
+
+    // 2. The pose-residual stages.
     let evaluate = |t: &[f64], g: &[Pose]| problem.evaluate(t, &meas, g, true);
     let mut iterations = 0;
     for (k, active) in stages.iter().enumerate() {
@@ -149,7 +131,6 @@ pub(super) fn run(
                 fit: f,
                 analysis: a,
                 start,
-                equilibrium_iterations,
                 iterations,
                 excluded,
                 fit_idx,
@@ -160,4 +141,18 @@ pub(super) fn run(
         start = f.eval;
     }
     unreachable!("the last stage returns")
+}
+
+/// The measurements (positions in `meas`, with the reason) whose forward problem fails at
+/// `theta`, and the cost `‖r‖²` of the others (each started from its measured pose).
+fn assess(problem: &Problem, meas: &[&Measurement], theta: &[f64]) -> (Vec<(usize, String)>, f64) {
+    let mut failures = Vec::new();
+    let mut cost = 0.0;
+    for (k, m) in meas.iter().enumerate() {
+        match problem.evaluate(theta, &[*m], &[m.pose], false) {
+            Ok(ev) => cost += ev.residual.norm_squared(),
+            Err(e) => failures.push((k, e.reason)),
+        }
+    }
+    (failures, cost)
 }

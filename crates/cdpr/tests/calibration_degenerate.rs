@@ -138,6 +138,101 @@ fn one_orientation_only_leaves_anchors_and_attachments_together_weak() {
     assert!(cal.report.condition_number > 1e3);
 }
 
+/// `spec` with every anchor and attachment moved by `t`.
+fn shifted(robot: &Robot, t: [f64; 3]) -> Robot {
+    let mut spec = robot.spec().clone();
+    for c in &mut spec.cables {
+        for k in 0..3 {
+            c.anchor_m[k] += t[k];
+            c.attachment_m[k] += t[k];
+        }
+    }
+    Robot::from_spec(spec, "shifted").unwrap()
+}
+
+#[test]
+fn anchors_moved_with_their_attachments_are_named_and_fixed() {
+    // camera4 only translates: moving a cable's anchor and attachment by the same vector
+    // changes none of its chords, so the data cannot tell; nor, summed over the cables, a
+    // common translation of the robot's frame against the tracker's.
+    let nominal = builtin("camera4").unwrap();
+    let poses = box_poses(30, 2.0, (1.0, 3.0), 0.0, 2.0, 5);
+    let noise = Noise {
+        position_m: 1e-4,
+        orientation_rad: 0.0,
+    };
+    let perturbation = Perturbation {
+        attachment_m: 0.005,
+        axial_stiffness: 0.0,
+        ..Perturbation::default()
+    };
+    let (truth, meas) = as_built(&nominal, &perturbation, &poses, &noise, 13);
+    assert_eq!(meas.len(), 30);
+    let settings = CalibrationSettings {
+        groups: vec![
+            ParamGroup::Anchors,
+            ParamGroup::Attachments,
+            ParamGroup::LengthOffsets,
+        ],
+        ..CalibrationSettings::default()
+    };
+    let cal = calibrate(&nominal, &meas, &settings).unwrap();
+    let r = &cal.report;
+    assert_eq!(r.status, CalibrationStatus::Converged, "{:?}", r.message);
+    // Per cable, the anchor and the attachment moved together: 12 directions, named.
+    assert_eq!((r.parameter_count, r.identified), (28, 16));
+    let names: Vec<&str> = r
+        .unidentifiable
+        .iter()
+        .map(|d| d.description.as_str())
+        .collect();
+    let expected: Vec<String> = (0..4)
+        .flat_map(|i| {
+            ["x", "y", "z"]
+                .map(|a| format!("cable {i}: anchor and attachment moved together along {a}"))
+        })
+        .collect();
+    assert_eq!(names, expected);
+    // Identified: each cable's anchor relative to its attachment (split evenly between the
+    // two, the sum kept at the drawing's, so its standard deviation is twice the anchor's),
+    // and the offsets.
+    let std = |name: String| r.parameters.iter().find(|p| p.name == name).unwrap().std;
+    for (i, (c, t)) in cal.robot.cables().iter().zip(truth.cables()).enumerate() {
+        let err = (c.anchor_m - c.attachment_m) - (t.anchor_m - t.attachment_m);
+        for (k, a) in ["x", "y", "z"].iter().enumerate() {
+            let z = err[k] / (2.0 * std(format!("cables[{i}].anchor_m.{a}")));
+            assert!(
+                z.abs() < 4.5,
+                "cable {i}: (a − b).{a} off by {:e} m = {z:.2} std",
+                err[k]
+            );
+        }
+    }
+    for (name, z, _) in normalised_errors(&cal, &truth) {
+        if name.contains("length_offset_m") {
+            assert!(z.abs() < 4.5, "{name}: {z:.2} std");
+        }
+    }
+    // Fixed, not fitted: from a drawing moved along the null space, the estimate moves by
+    // exactly as much (the data pull it nowhere along those directions).
+    let t = [0.01, -0.02, 0.015];
+    let moved = calibrate(&shifted(&nominal, t), &meas, &settings).unwrap();
+    for (a, b) in moved.report.parameters.iter().zip(&r.parameters) {
+        let k = match b.name.chars().last() {
+            Some('x') => 0,
+            Some('y') => 1,
+            _ => 2,
+        };
+        let expected = if b.name.contains("_m.") { t[k] } else { 0.0 };
+        let d = a.value - b.value;
+        assert!(
+            (d - expected).abs() < 1e-6,
+            "{}: moved {d:e}, expected {expected:e}",
+            b.name
+        );
+    }
+}
+
 #[test]
 fn bad_measurements_name_the_measurement() {
     let (nominal, _, mut meas) = tho8_data(8);

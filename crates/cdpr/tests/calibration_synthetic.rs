@@ -79,6 +79,18 @@ fn assert_recovered(cal: &Calibration, truth: &Robot, noise: &Noise, what: &str)
         .iter()
         .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
         .unwrap();
+    let h = r.holdout.as_ref().unwrap();
+    eprintln!(
+        "{what}: {} parameters, normalised errors rms {rms:.2} max {max:.2} ({}); σ̂ {:.4} mm; \
+         held-out rms {:.4} mm (nominal {:.2} mm, noise {:.4} mm); {} iterations",
+        r.parameter_count,
+        worst.0,
+        r.noise_std_m * 1e3,
+        h.rms_position_m.after * 1e3,
+        h.rms_position_m.before * 1e3,
+        noise_rms_m(noise) * 1e3,
+        r.iterations
+    );
     assert!(
         (0.5..1.6).contains(&rms) && max < 4.5,
         "{what}: normalised errors rms {rms:.2}, max {max:.2} ({worst:?})"
@@ -89,7 +101,6 @@ fn assert_recovered(cal: &Calibration, truth: &Robot, noise: &Noise, what: &str)
         "{what}: σ̂ = {:e}",
         r.noise_std_m
     );
-    let h = r.holdout.as_ref().unwrap();
     assert_eq!(h.failed, 0);
     let level = noise_rms_m(noise);
     assert!(
@@ -171,8 +182,8 @@ fn large16_anchors_and_offsets_are_recovered_and_straight_cables_are_biased() {
         erms * 1e3,
         emax * 1e3
     );
-    // Measured: straight 6.7 mm held-out rms (sag-aware 0.16 mm), σ̂ ≈ 4 mm, estimates up to
-    // 114 mm off.
+    // Measured: straight 6.7 mm held-out rms (sag-aware 0.16 mm), σ̂ 3.2 mm (the noise is
+    // 0.1 mm), estimates 56 mm rms and up to 114 mm off (93 sag-aware standard deviations).
     assert!(hs.rms_position_m.after > 20.0 * hg.rms_position_m.after);
     assert!(hs.rms_position_m.after > 3e-3);
     assert!(straight.report.noise_std_m > 10.0 * noise.position_m);

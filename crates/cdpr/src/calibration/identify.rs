@@ -12,7 +12,8 @@
 //! `N` ≥ 99 %): a single parameter (e.g. a density the cable model ignores), a common
 //! translation or rotation of all anchors (the robot's frame against the measurement
 //! frame), of all attachments (the platform frame against the tracked one), or of both
-//! together, an anchor moved along its cable together with
+//! together, a cable's anchor and attachment moved together (a platform that never turns),
+//! an anchor moved along its cable together with
 //! its length offset, a cable's `EA` against its offset (a cable whose tension never
 //! changes). Whatever part of `N` the dictionary does not explain is reported by its
 //! largest components.
@@ -302,6 +303,27 @@ fn candidates(
     let cables: Vec<usize> = (0..robot.cable_count())
         .filter(|&i| !layout.by_cable[i].is_empty())
         .collect();
+    // A cable's anchor and attachment moved together: no change of its chord while the
+    // platform keeps its orientation (the translational patterns), so the finer naming
+    // comes before the common translations it adds up to.
+    for &i in &cables {
+        for (ax, name) in AXES.iter().enumerate() {
+            if let (Some(a), Some(b)) = (
+                find(i, ParamKind::Anchor(ax)),
+                find(i, ParamKind::Attachment(ax)),
+            ) {
+                let mut t = DVector::zeros(np);
+                t[a] = 1.0;
+                t[b] = 1.0;
+                out.push(Candidate {
+                    description: format!(
+                        "cable {i}: anchor and attachment moved together along {name}"
+                    ),
+                    theta: t,
+                });
+            }
+        }
+    }
     // Rigid motions of a group of points (anchors in B, attachments in E).
     let rigid = |kind: fn(usize) -> ParamKind,
                  point: &dyn Fn(usize) -> Vector3<f64>,

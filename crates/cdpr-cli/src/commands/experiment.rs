@@ -17,7 +17,7 @@ use crate::output::num;
 #[derive(Debug, Args)]
 pub struct ExperimentArgs {
     /// A scenario (fig4-21, fig4-27, large16-circle, table4-8, accuracy, workspace,
-    /// sensitivity) or `all`.
+    /// sensitivity, calibration) or `all`.
     pub name: String,
     /// Output folder (created if missing).
     #[arg(long)]

@@ -1,7 +1,7 @@
 //! The analytic residual Jacobian against central differences of whole forward solves
 //! (the independent reference; the calibration itself never differentiates a solve).
 
-use super::params::Layout;
+use super::params::{Layout, ParamKind};
 use super::residuals::Problem;
 use super::synthetic::{measurements, perturbed_robot, Noise, Perturbation};
 use super::{Measurement, ParamGroup};
@@ -134,4 +134,71 @@ fn catenary_and_elastic_jacobians_match() {
     check(CableModel::Catenary, &groups, 1e-5);
     let groups = [ParamGroup::Attachments, ParamGroup::AxialStiffness];
     check(CableModel::Elastic, &groups, 1e-5);
+}
+
+/// The inverse-problem start (no forward solve) on noise-free tho8 data: worst anchor and
+/// offset error with the sagging model's corrections and with none (straight chords).
+fn inverse_start_errors(model: CableModel) -> (f64, f64) {
+    let nominal = builtin("tho8").unwrap();
+    let truth = Robot::from_spec(
+        perturbed_robot(&nominal, &Perturbation::default(), 5),
+        "truth",
+    )
+    .unwrap();
+    let poses: Vec<(Pose, f64)> = (0..30)
+        .map(|j| {
+            let t = j as f64 / 30.0 * std::f64::consts::TAU;
+            let q = [
+                1.1 * (3.0 * t).cos(),
+                1.1 * (2.0 * t).sin(),
+                1.1 + 0.45 * (5.0 * t).sin(),
+                0.05 * (7.0 * t).sin(),
+                0.05 * (4.0 * t).cos(),
+                0.05 * (6.0 * t).sin(),
+            ];
+            (
+                Pose::from_slice(&q).unwrap(),
+                if j % 3 == 2 { 30.0 } else { 0.0 },
+            )
+        })
+        .collect();
+    let noise = Noise {
+        position_m: 0.0,
+        orientation_rad: 0.0,
+    };
+    let meas = measurements(&truth, &poses, &noise, 6);
+    assert_eq!(meas.len(), 30);
+    let refs: Vec<&Measurement> = meas.iter().collect();
+    let layout = Layout::new(
+        &nominal,
+        &[ParamGroup::Anchors, ParamGroup::LengthOffsets],
+        None,
+    )
+    .unwrap();
+    let theta = super::inverse::start(&nominal, &layout, model, &refs).unwrap();
+    let (mut anchor, mut offset) = (0.0_f64, 0.0_f64);
+    for (p, t) in layout.params.iter().zip(&theta) {
+        let c = &truth.cables()[p.cable];
+        match p.kind {
+            ParamKind::Anchor(k) => anchor = anchor.max((p.value(*t) - c.anchor_m[k]).abs()),
+            _ => offset = offset.max((p.value(*t) - c.length_offset_m).abs()),
+        }
+    }
+    (anchor, offset)
+}
+
+#[test]
+fn inverse_start_lands_near_the_truth() {
+    let (anchor, offset) = inverse_start_errors(CableModel::ElasticCatenary);
+    let (anchor_s, offset_s) = inverse_start_errors(CableModel::Straight);
+    eprintln!(
+        "inverse start: anchors {:.3} mm, offsets {:.3} mm off (straight chords: {:.3} mm, \
+         {:.3} mm; the drawing: up to 5 mm, 20 mm)",
+        anchor * 1e3,
+        offset * 1e3,
+        anchor_s * 1e3,
+        offset_s * 1e3
+    );
+    assert!(anchor < 1e-3 && offset < 1e-3, "{anchor:e} {offset:e}");
+    assert!(offset_s > 3.0 * offset);
 }

@@ -138,13 +138,13 @@ fn one_orientation_only_leaves_anchors_and_attachments_together_weak() {
     assert!(cal.report.condition_number > 1e3);
 }
 
-/// `spec` with every anchor and attachment moved by `t`.
+/// `robot` with every anchor and attachment moved by `t`.
 fn shifted(robot: &Robot, t: [f64; 3]) -> Robot {
     let mut spec = robot.spec().clone();
     for c in &mut spec.cables {
-        for k in 0..3 {
-            c.anchor_m[k] += t[k];
-            c.attachment_m[k] += t[k];
+        for (k, d) in t.iter().enumerate() {
+            c.anchor_m[k] += d;
+            c.attachment_m[k] += d;
         }
     }
     Robot::from_spec(spec, "shifted").unwrap()

@@ -82,7 +82,7 @@ pub(super) fn equilibrium_jacobians(
             return None;
         }
         let rb = rot * c.attachment_m;
-        let plane = CablePlane::new(&c.anchor_m, &(pose.position_m + rb), &robot.gravity_m_s2())?;
+        let plane = CablePlane::new(&c.anchor_m, &(pose.position_m + rb), robot.gravity_m_s2())?;
         let sens = solvers[i].sensitivity(sol)?;
         let (k, f_l) = plane.force_jacobian(sol.h_n, &sens);
         let f = plane.force_on_platform(sol.h_n, sol.v_n);

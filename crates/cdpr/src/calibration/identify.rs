@@ -344,7 +344,7 @@ fn candidates(
     let anchor = |i: usize| robot.cables()[i].anchor_m;
     let attach = |i: usize| robot.cables()[i].attachment_m;
     let (ca, cb) = (centroid(&anchor), centroid(&attach));
-    for ax in 0..3 {
+    for (ax, axis) in AXES.iter().enumerate() {
         let e = Vector3::ith(ax, 1.0);
         let shift = |_: Vector3<f64>| e;
         let both = rigid(ParamKind::Anchor, &anchor, &shift)
@@ -353,8 +353,7 @@ fn candidates(
         if let Some(t) = both {
             out.push(Candidate {
                 description: format!(
-                    "common translation of all anchors and attachments along {}",
-                    AXES[ax]
+                    "common translation of all anchors and attachments along {axis}"
                 ),
                 theta: t,
             });
@@ -370,15 +369,14 @@ fn candidates(
         ] {
             if let Some(t) = rigid(kind, point, &shift) {
                 out.push(Candidate {
-                    description: format!("common translation of all {what} along {}", AXES[ax]),
+                    description: format!("common translation of all {what} along {axis}"),
                     theta: t,
                 });
             }
             if let Some(t) = rigid(kind, point, &|p| e.cross(&(p - c))) {
                 out.push(Candidate {
                     description: format!(
-                        "common rotation of all {what} about their centroid's {} axis",
-                        AXES[ax]
+                        "common rotation of all {what} about their centroid's {axis} axis"
                     ),
                     theta: t,
                 });

@@ -75,6 +75,9 @@ pub(super) struct EvalFailure {
     pub reason: String,
 }
 
+/// One measurement's predicted pose, its cable tensions and (with the Jacobian) `∂q/∂θ`.
+type Prediction = (Pose, Vec<f64>, Option<DMatrix<f64>>);
+
 /// The problem data shared by every evaluation.
 pub(super) struct Problem<'a> {
     pub nominal: &'a Robot,
@@ -154,7 +157,7 @@ impl Problem<'_> {
         meas: &Measurement,
         guess: &Pose,
         with_jacobian: bool,
-    ) -> Result<(Pose, Vec<f64>, Option<DMatrix<f64>>), String> {
+    ) -> Result<Prediction, String> {
         let load = meas.load();
         // From the warm start; if that fails (a trial model far from the last one), from the
         // measured pose. (Never from a default start: with slack-prone heavy cables it may

@@ -167,9 +167,9 @@ pub fn measurements(
         }
         let rows = truth.motion().rows();
         let mut q = fk.pose.to_array();
-        for k in 0..3 {
+        for (k, x) in q.iter_mut().enumerate().take(3) {
             if rows.contains(&k) {
-                q[k] += noise.position_m * g.normal();
+                *x += noise.position_m * g.normal();
             }
         }
         let measured = if rows.len() == 6 {
@@ -178,9 +178,9 @@ pub fn measurements(
             let (rx, ry, rz) = r.euler_angles();
             [q[0], q[1], q[2], rx, ry, rz]
         } else {
-            for k in 3..6 {
+            for (k, x) in q.iter_mut().enumerate().skip(3) {
                 if rows.contains(&k) {
-                    q[k] += noise.orientation_rad * g.normal();
+                    *x += noise.orientation_rad * g.normal();
                 }
             }
             q

@@ -4,9 +4,11 @@
 use std::io::Write;
 use std::process::{Command, Output};
 
-use cdpr::calibration::synthetic::{measurements, perturbed_robot, Noise, Perturbation};
+use cdpr::calibration::synthetic::{
+    lissajous_poses, measurements, perturbed_robot, Noise, Perturbation,
+};
 use cdpr::model::builtin;
-use cdpr::{Pose, Robot};
+use cdpr::Robot;
 
 fn cdpr(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_cdpr"))
@@ -47,23 +49,7 @@ fn measurements_csv(n: usize) -> String {
         "truth",
     )
     .unwrap();
-    let poses: Vec<(Pose, f64)> = (0..n)
-        .map(|j| {
-            let t = j as f64 / n as f64 * std::f64::consts::TAU;
-            let q = [
-                1.0 * (3.0 * t).cos(),
-                1.0 * (2.0 * t).sin(),
-                1.1 + 0.4 * (5.0 * t).sin(),
-                0.05 * (7.0 * t).sin(),
-                0.05 * (4.0 * t).cos(),
-                0.05 * (6.0 * t).sin(),
-            ];
-            (
-                Pose::from_slice(&q).unwrap(),
-                if j % 3 == 2 { 20.0 } else { 0.0 },
-            )
-        })
-        .collect();
+    let poses = lissajous_poses(n, 1.0, (1.1, 0.4), 0.05, 20.0);
     let noise = Noise {
         position_m: 1e-4,
         orientation_rad: 2e-4,

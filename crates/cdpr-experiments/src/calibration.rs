@@ -158,15 +158,7 @@ pub(crate) fn calibration(progress: &mut dyn FnMut(f64)) -> Result<Section, Mode
             perturbed_robot(&nominal, &Perturbation::default(), 100 + ci as u64),
             "as built",
         )?;
-        let radius = nominal
-            .cables()
-            .iter()
-            .map(|c| c.attachment_m.norm())
-            .fold(0.0, f64::max);
-        let noise = Noise {
-            position_m: 1e-4,
-            orientation_rad: 1e-4 / radius,
-        };
+        let noise = Noise::matched(&nominal, 1e-4);
         let meas = measurements(&truth, &poses(case, 80), &noise, 200 + ci as u64);
         let held: Vec<&Measurement> = meas
             .iter()

@@ -5,10 +5,12 @@
 
 use std::hint::black_box;
 
-use cdpr::calibration::synthetic::{measurements, perturbed_robot, Noise, Perturbation};
+use cdpr::calibration::synthetic::{
+    lissajous_poses, measurements, perturbed_robot, Noise, Perturbation,
+};
 use cdpr::calibration::{calibrate, CalibrationSettings, CalibrationStatus, ParamGroup};
 use cdpr::model::builtin;
-use cdpr::{Pose, Robot};
+use cdpr::Robot;
 use criterion::{criterion_group, criterion_main, Criterion};
 
 fn bench(c: &mut Criterion) {
@@ -19,23 +21,7 @@ fn bench(c: &mut Criterion) {
     )
     .unwrap();
     // 60 poses of a Lissajous sweep of the workspace, every third with a 30 kg payload.
-    let poses: Vec<(Pose, f64)> = (0..60)
-        .map(|j| {
-            let t = j as f64 / 60.0 * std::f64::consts::TAU;
-            let q = [
-                1.1 * (3.0 * t).cos(),
-                1.1 * (2.0 * t).sin(),
-                1.1 + 0.45 * (5.0 * t).sin(),
-                0.05 * (7.0 * t).sin(),
-                0.05 * (4.0 * t).cos(),
-                0.05 * (6.0 * t).sin(),
-            ];
-            (
-                Pose::from_slice(&q).unwrap(),
-                if j % 3 == 2 { 30.0 } else { 0.0 },
-            )
-        })
-        .collect();
+    let poses = lissajous_poses(60, 1.1, (1.1, 0.45), 0.05, 30.0);
     let noise = Noise {
         position_m: 1e-4,
         orientation_rad: 2e-4,

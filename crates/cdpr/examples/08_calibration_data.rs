@@ -10,9 +10,11 @@
 
 use std::fmt::Write as _;
 
-use cdpr::calibration::synthetic::{measurements, perturbed_robot, Noise, Perturbation};
+use cdpr::calibration::synthetic::{
+    lissajous_poses, measurements, perturbed_robot, Noise, Perturbation,
+};
 use cdpr::model::builtin;
-use cdpr::{Pose, Robot};
+use cdpr::Robot;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -38,32 +40,8 @@ fn main() {
     }
     let half = 0.25 * (hi[0] - lo[0]);
     let top = hi[2];
-    let poses: Vec<(Pose, f64)> = (0..n)
-        .map(|j| {
-            let t = j as f64 / n as f64 * std::f64::consts::TAU;
-            let q = [
-                half * (3.0 * t).cos(),
-                half * (2.0 * t).sin(),
-                top * (0.3 + 0.12 * (5.0 * t).sin()),
-                0.05 * (7.0 * t).sin(),
-                0.05 * (4.0 * t).cos(),
-                0.05 * (6.0 * t).sin(),
-            ];
-            (
-                Pose::from_slice(&q).expect("finite"),
-                if j % 3 == 2 { 30.0 } else { 0.0 },
-            )
-        })
-        .collect();
-    let radius = nominal
-        .cables()
-        .iter()
-        .map(|c| c.attachment_m.norm())
-        .fold(0.0, f64::max);
-    let noise = Noise {
-        position_m: 1e-4,
-        orientation_rad: 1e-4 / radius,
-    };
+    let poses = lissajous_poses(n, half, (0.3 * top, 0.12 * top), 0.05, 30.0);
+    let noise = Noise::matched(&nominal, 1e-4);
     let meas = measurements(&truth, &poses, &noise, seed + 1);
     let m = nominal.cable_count();
     let mut text = String::new();

@@ -21,19 +21,10 @@ use cdpr::model::builtin;
 use cdpr::Robot;
 use cdpr_testkit::{feasible_poses, random_robot, Rng, RobotShape};
 
-/// Tracker noise matched to the residual weighting: 0.1 mm per position component and
-/// `0.1 mm / ℓ` per rotation component (`ℓ` the robot's default orientation weight), so every
-/// weighted residual has the same variance and `σ̂` estimates 0.1 mm.
+/// Tracker noise matched to the residual weighting (0.1 mm per position component, 0.1 mm/ℓ
+/// per rotation component), so `σ̂` estimates 0.1 mm.
 fn noise_for(robot: &Robot) -> Noise {
-    let l = robot
-        .cables()
-        .iter()
-        .map(|c| c.attachment_m.norm())
-        .fold(0.0, f64::max);
-    Noise {
-        position_m: 1e-4,
-        orientation_rad: 1e-4 / l,
-    }
+    Noise::matched(robot, 1e-4)
 }
 
 /// `√3 σ_p`: the RMS of a noisy 3-D position about the truth.

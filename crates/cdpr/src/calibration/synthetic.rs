@@ -71,6 +71,46 @@ impl Default for Noise {
     }
 }
 
+impl Noise {
+    /// `position_m` per position component and `position_m / ℓ` per rotation component (`ℓ`
+    /// the robot's default orientation weight, its largest attachment radius): every weighted
+    /// residual of [`super::calibrate`] then has the same variance, `position_m²`.
+    pub fn matched(robot: &Robot, position_m: f64) -> Noise {
+        Noise {
+            position_m,
+            orientation_rad: position_m / super::checks::default_weight(robot),
+        }
+    }
+}
+
+/// `n` desired poses on a Lissajous sweep, `t = 2πj/n`: `x = half_m cos 3t`,
+/// `y = half_m sin 2t`, `z = z_m.0 + z_m.1 sin 5t` (centre, amplitude), the angles
+/// `angle_rad · (sin 7t, cos 4t, sin 6t)`; every third pose with a payload of `payload_kg`.
+/// Non-finite poses are left out.
+pub fn lissajous_poses(
+    n: usize,
+    half_m: f64,
+    z_m: (f64, f64),
+    angle_rad: f64,
+    payload_kg: f64,
+) -> Vec<(Pose, f64)> {
+    (0..n)
+        .filter_map(|j| {
+            let t = j as f64 / n as f64 * std::f64::consts::TAU;
+            let q = [
+                half_m * (3.0 * t).cos(),
+                half_m * (2.0 * t).sin(),
+                z_m.0 + z_m.1 * (5.0 * t).sin(),
+                angle_rad * (7.0 * t).sin(),
+                angle_rad * (4.0 * t).cos(),
+                angle_rad * (6.0 * t).sin(),
+            ];
+            let payload = if j % 3 == 2 { payload_kg } else { 0.0 };
+            Some((Pose::from_slice(&q).ok()?, payload))
+        })
+        .collect()
+}
+
 /// Gaussian samples by Box–Muller.
 struct Gauss(SplitMix64);
 

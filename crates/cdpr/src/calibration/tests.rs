@@ -3,7 +3,7 @@
 
 use super::params::{Layout, ParamKind};
 use super::residuals::Problem;
-use super::synthetic::{measurements, perturbed_robot, Noise, Perturbation};
+use super::synthetic::{lissajous_poses, measurements, perturbed_robot, Noise, Perturbation};
 use super::{Measurement, ParamGroup};
 use crate::cable::CableModel;
 use crate::model::builtin;
@@ -145,23 +145,7 @@ fn inverse_start_errors(model: CableModel) -> (f64, f64) {
         "truth",
     )
     .unwrap();
-    let poses: Vec<(Pose, f64)> = (0..30)
-        .map(|j| {
-            let t = j as f64 / 30.0 * std::f64::consts::TAU;
-            let q = [
-                1.1 * (3.0 * t).cos(),
-                1.1 * (2.0 * t).sin(),
-                1.1 + 0.45 * (5.0 * t).sin(),
-                0.05 * (7.0 * t).sin(),
-                0.05 * (4.0 * t).cos(),
-                0.05 * (6.0 * t).sin(),
-            ];
-            (
-                Pose::from_slice(&q).unwrap(),
-                if j % 3 == 2 { 30.0 } else { 0.0 },
-            )
-        })
-        .collect();
+    let poses = lissajous_poses(30, 1.1, (1.1, 0.45), 0.05, 30.0);
     let noise = Noise {
         position_m: 0.0,
         orientation_rad: 0.0,

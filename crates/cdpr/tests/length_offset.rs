@@ -90,28 +90,16 @@ fn ik_subtracts_and_fk_adds_the_offset() {
             assert!((true_l0[k] - plain[k]).abs() < 1e-12);
             assert!((cmd[k] - (plain[k] - c.length_offset_m)).abs() < 1e-12);
         }
-        let fk = sagging_fk(
-            &robot,
-            model,
-            &cmd,
-            &Load::default(),
-            None,
-            &SagFkSettings::default(),
-        )
-        .unwrap();
+        let fk_of = |r: &Robot| {
+            let settings = SagFkSettings::default();
+            sagging_fk(r, model, &cmd, &Load::default(), None, &settings).unwrap()
+        };
+        let fk = fk_of(&robot);
         assert_eq!(fk.status, FkStatus::Converged);
         let err = (fk.pose.position_m - nalgebra::Vector3::new(pose[0], pose[1], pose[2])).norm();
         assert!(err < 1e-9, "{model:?}: FK(IK(x)) off by {err:e} m");
         // The nominal robot given the same commands lands elsewhere (cm-scale offsets).
-        let off = sagging_fk(
-            &nominal,
-            model,
-            &cmd,
-            &Load::default(),
-            None,
-            &SagFkSettings::default(),
-        )
-        .unwrap();
+        let off = fk_of(&nominal);
         let miss = (off.pose.position_m - fk.pose.position_m).norm();
         assert!(
             miss > 1e-3,

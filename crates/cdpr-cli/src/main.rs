@@ -71,6 +71,8 @@ enum Command {
     Eval(commands::eval::EvalArgs),
     /// Join the outputs of `--shard 1/n … n/n` into the whole run's output.
     Merge(commands::merge::MergeArgs),
+    /// Identify anchors, attachments, winch offsets and cable stiffness from measured poses.
+    Calibrate(commands::calibrate::CalibrateArgs),
 }
 
 fn run(cli: Cli) -> Result<(), CliError> {
@@ -94,6 +96,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Predict(a) => commands::predict::run(&a),
         Command::Eval(a) => commands::eval::run(&a),
         Command::Merge(a) => commands::merge::run(&a),
+        Command::Calibrate(a) => commands::calibrate::run(&a),
     }
 }
 

@@ -5,6 +5,7 @@
 //! never prints or draws.
 
 mod accuracy;
+mod calibration;
 mod circles;
 mod data;
 mod pulleys;
@@ -48,6 +49,9 @@ cdpr::named_enum! {
         /// tho8 and large16, x–y slices: stiffness and lowest natural frequency, straight
         /// elastic vs sagging cables, deflection under the thesis's 800 N load (SPEC §7.5).
         Stiffness = "stiffness",
+        /// tho8 and large16 as built, measured with noise: held-out position error of the
+        /// nominal model, a straight-cable calibration and the sag-aware calibration.
+        Calibration = "calibration",
     }
 }
 
@@ -105,6 +109,7 @@ pub fn run(
         Scenario::Sensitivity => sensitivity_report::sensitivity(progress),
         Scenario::Pulleys => pulleys::pulleys(progress),
         Scenario::Stiffness => stiffness::stiffness(progress),
+        Scenario::Calibration => calibration::calibration(progress),
     }?;
     let uses_models = !matches!(
         scenario,
@@ -113,6 +118,7 @@ pub fn run(
             | Scenario::Sensitivity
             | Scenario::Pulleys
             | Scenario::Stiffness
+            | Scenario::Calibration
     );
     if !models.missing.is_empty() && uses_models {
         section.text.push_str(&format!(

@@ -8,6 +8,7 @@
 
 mod args;
 mod arrays;
+mod calibrate;
 mod dataset;
 mod fk;
 mod ik;
@@ -57,5 +58,6 @@ fn _cdpr(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<surrogate::Surrogate>()?;
     m.add_class::<workspace::WorkspaceResult>()?;
     stiffness::register(m)?;
+    calibrate::register(m)?;
     Ok(())
 }

@@ -63,7 +63,7 @@ pub use dogleg::{DoglegSettings, DoglegSolution, DoglegStatus, DoglegSystem};
 pub use plane::CablePlane;
 pub use pulley::{PulleyCable, PulleySensitivity, PulleySolution};
 pub use sag_model::{cable_solvers, ExactSag, SagInputs, SagModel, SagScratch};
-pub use sensitivity::CableSensitivity;
+pub use sensitivity::{CableSensitivity, ParameterSensitivity};
 pub use trda::{LengthSystem, TensionBatch, TensionSystem};
 
 use nalgebra::{Vector2, Vector3};

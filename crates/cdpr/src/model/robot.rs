@@ -51,6 +51,9 @@ pub struct Cable {
     /// The guide pulley at the anchor, if any (SPEC §7.3; `anchor_m` is then its entry
     /// point `A`).
     pub pulley: Option<Pulley>,
+    /// Winch zero offset, m: true unstrained length = commanded length + this
+    /// (`length_offset_m`, default 0; SPEC §7.6).
+    pub length_offset_m: f64,
 }
 
 /// The rigid moving platform.

@@ -90,11 +90,14 @@ pub(super) fn validate(spec: RobotSpec, file: &str) -> Result<Robot, ModelError>
             None => None,
             Some(p) => Some(resolve_pulley(&cx, i, p, &anchor, &attachment)?),
         };
+        let length_offset_m = c.length_offset_m.unwrap_or(0.0);
+        cx.finite(&field("length_offset_m"), &[length_offset_m])?;
         cables.push(Cable {
             anchor_m: anchor,
             attachment_m: attachment,
             props,
             pulley,
+            length_offset_m,
         });
     }
     let winch = match &spec.winch {

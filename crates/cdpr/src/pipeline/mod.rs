@@ -352,7 +352,7 @@ impl Pipeline {
         if !coupled {
             residual = equilibrium_residual(robot, &self.ik.rb, &self.forces, &w6);
         }
-        self.finish_report(report, status, message, residual);
+        self.finish_report(robot, report, status, message, residual);
     }
 
     fn start_report(&mut self, pose: &[f64], report: &mut IkReport) {
@@ -567,6 +567,7 @@ impl Pipeline {
 
     fn finish_report(
         &self,
+        robot: &Robot,
         report: &mut IkReport,
         status: IkStatus,
         message: Option<String>,
@@ -584,7 +585,11 @@ impl Pipeline {
                 } else {
                     self.ik.chord_m[i]
                 },
-                length_m: c.length_m,
+                // The winch command: the model's unstrained length minus the cable's zero
+                // offset (`length_offset_m`, SPEC §7.6; true length = command + offset).
+                // The only place the offset enters the pipeline: `cable_solutions()` keep
+                // the true unstrained lengths.
+                length_m: c.length_m - robot.cables()[i].length_offset_m,
                 arc_length_m: c.arc_length_m,
                 sag_correction_m: c.sag_correction_m,
                 elongation_m: c.elongation_m,

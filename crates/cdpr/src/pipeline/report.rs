@@ -28,7 +28,8 @@ pub struct CableReport {
     pub index: usize,
     /// Straight distance anchor (or tangent point) → platform point, m.
     pub chord_m: f64,
-    /// Unstrained length the winch pays out, m.
+    /// The joint command: the unstrained length the winch pays out, minus the cable's
+    /// `length_offset_m` (so `elongation_m` = arc − command − offset), m.
     pub length_m: f64,
     /// Strained arc length, m.
     pub arc_length_m: f64,

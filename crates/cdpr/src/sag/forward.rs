@@ -149,9 +149,11 @@ impl Evaluator<'_> {
     }
 }
 
-/// Solves the sagging forward problem for unstrained `lengths_m` under `load`, from `guess`
-/// (default: the straight-cable forward kinematics of the lengths, from its default start;
-/// see [`SagFkSolver`]). Allocates its scratch: along a trajectory use a [`SagFkSolver`].
+/// Solves the sagging forward problem for the winch commands `lengths_m` under `load`, from
+/// `guess` (default: the straight-cable forward kinematics of the lengths, from its default
+/// start; see [`SagFkSolver`]). Each cable's true unstrained length is its command plus its
+/// `length_offset_m` (SPEC §7.6; the reported [`SagFkSolution::cables`] carry the true
+/// lengths). Allocates its scratch: along a trajectory use a [`SagFkSolver`].
 pub fn sagging_fk(
     robot: &Robot,
     model: CableModel,
@@ -233,7 +235,8 @@ impl SagFkSolver {
         self
     }
 
-    /// Solves for `lengths_m` under `load` (see the type docs and [`sagging_fk`]).
+    /// Solves for the winch commands `lengths_m` under `load` (see the type docs and
+    /// [`sagging_fk`]; the cables' `length_offset_m` are added here).
     pub fn solve(
         &mut self,
         robot: &Robot,
@@ -242,6 +245,16 @@ impl SagFkSolver {
         guess: Option<&Pose>,
         settings: &SagFkSettings,
     ) -> Result<SagFkSolution, PoseError> {
+        let true_lengths: Vec<f64>;
+        let offset = robot.cables().iter().any(|c| c.length_offset_m != 0.0);
+        let lengths_m = if offset && lengths_m.len() == robot.cable_count() {
+            true_lengths = (lengths_m.iter().zip(robot.cables()))
+                .map(|(l, c)| l + c.length_offset_m)
+                .collect();
+            &true_lengths[..]
+        } else {
+            lengths_m
+        };
         let model = self.model;
         // The joint Newton has no pulley physics: cables over guide pulleys (SPEC §7.3) take
         // the eliminating method, whose per-cable solve goes over the pulley.

@@ -55,10 +55,13 @@ impl CablePlant {
         for (i, c) in robot.cables().iter().enumerate() {
             let rb = rot * c.attachment_m;
             let point = state.position_m + rb;
+            // `lengths_m` are winch commands: the true unstrained length adds the cable's
+            // zero offset (SPEC §7.6), as `sagging_fk` does for the quasi-static plant.
+            let l0 = lengths_m[i] + c.length_offset_m;
             let (sol, plane) = match &c.pulley {
                 None => {
                     let plane = CablePlane::new(&c.anchor_m, &point, robot.gravity_m_s2())?;
-                    let (x, z, l) = (plane.x_m, plane.z_m, lengths_m[i]);
+                    let (x, z, l) = (plane.x_m, plane.z_m, l0);
                     let sol = match &self.warm[i] {
                         Some(w) => self.solvers[i].solve_length_warm(x, z, l, w),
                         None => self.solvers[i].solve_length(x, z, l),
@@ -73,7 +76,7 @@ impl CablePlant {
                         up: CablePlane::up(robot.gravity_m_s2())?,
                     };
                     let warm = self.pulley_warm[i].as_ref();
-                    let s = pulley::solve_length(&cable, &point, lengths_m[i], warm);
+                    let s = pulley::solve_length(&cable, &point, l0, warm);
                     if s.status.is_converged() {
                         self.pulley_warm[i] = Some(s);
                     }

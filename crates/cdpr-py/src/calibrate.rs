@@ -17,7 +17,11 @@ use cdpr::Pose;
 
 use crate::arrays::{table, FloatsLike};
 use crate::robot::Robot;
-use crate::{error, parse};
+use crate::args::req;
+use crate::error;
+
+/// The measurements argument of `Robot.calibrate`.
+const MEASUREMENTS: cdpr::request::Opt = cdpr::request::Opt::new("measurements");
 
 /// `params`: `"anchors,length-offsets"` or a sequence of group names.
 fn groups(ob: &Bound<'_, PyAny>) -> PyResult<Vec<ParamGroup>> {
@@ -56,7 +60,7 @@ pub fn calibrate(
     let cols = measurements.shape().get(1).copied().unwrap_or(0);
     let with_payload = cols == m + 7;
     let width = if with_payload { m + 7 } else { m + 6 };
-    let (values, n) = table(&measurements, width, "measurements")?;
+    let (values, n) = table(&measurements, width, MEASUREMENTS)?;
     let mut rows = Vec::with_capacity(n);
     for (j, v) in values.chunks(width).enumerate() {
         let pose = Pose::from_slice(&v[m..m + 6])
@@ -73,7 +77,7 @@ pub fn calibrate(
             None => ParamGroup::DEFAULT.to_vec(),
         },
         cables: only_cables,
-        cable_model: parse::cable_model(cable).map_err(error)?,
+        cable_model: cdpr::request::cable_model(cable).map_err(req)?,
         orientation_weight_m,
         holdout_fraction,
         ..CalibrationSettings::default()

@@ -183,22 +183,27 @@ fn large16_anchors_and_offsets_are_recovered_and_straight_cables_are_biased() {
 
 #[test]
 fn a_random_robot_is_recovered() {
-    // The first random suspended robot (seeded) whose drawing gives 50 feasible poses.
+    // The first random suspended robot (seeded) whose drawing gives 50 feasible poses, at
+    // 40 or more of which the robot as built rests in a stable equilibrium (a measured pose
+    // is a stable one: the sagging forward problem reports an unstable equilibrium as
+    // `unstable`, and random attachments often give one that can tip).
     let mut rng = Rng::new(2024);
-    let (nominal, poses) = loop {
+    let (nominal, truth, meas, noise) = loop {
         let robot = random_robot(&mut rng, RobotShape::Suspended, 8);
         if robot.cables().iter().any(|c| c.props.tension_min_n < 1.0) {
             continue; // sagging models need a positive minimum tension (SPEC §7.1)
         }
         let poses = feasible_poses(&robot, &mut rng, 50, 5000);
-        if poses.len() == 50 {
-            break (robot, poses);
+        if poses.len() < 50 {
+            continue;
+        }
+        let poses: Vec<_> = poses.into_iter().map(|p| (p, 0.0)).collect();
+        let noise = noise_for(&robot);
+        let (truth, meas) = as_built(&robot, &Perturbation::default(), &poses, &noise, 5);
+        if meas.len() >= 40 {
+            break (robot, truth, meas, noise);
         }
     };
-    let poses: Vec<_> = poses.into_iter().map(|p| (p, 0.0)).collect();
-    let noise = noise_for(&nominal);
-    let (truth, meas) = as_built(&nominal, &Perturbation::default(), &poses, &noise, 5);
-    assert!(meas.len() >= 40, "{} measurements", meas.len());
     let groups = [
         ParamGroup::Anchors,
         ParamGroup::LengthOffsets,

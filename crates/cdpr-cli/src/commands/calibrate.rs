@@ -51,7 +51,7 @@ pub struct CalibrateArgs {
 /// Runs the calibration, writes the model and the report, prints a summary.
 pub fn run(a: &CalibrateArgs) -> Result<(), CliError> {
     let robot = cdpr::model::load_robot(&a.robot)?;
-    let cable_model = super::ik::parse_cable(&a.cable)?;
+    let cable_model = cdpr::request::cable_model(&a.cable)?;
     let groups = parse_groups(&a.params)?;
     let cables = match &a.only_cables {
         None => None,

@@ -643,6 +643,7 @@ fn convert(
                 tension_min_n: Some(c.force_min_n.max(raise)),
                 tension_max_n: Some(c.force_max_n),
                 pulley: None,
+                length_offset_m: None,
             };
             (spec, c.name.clone())
         })

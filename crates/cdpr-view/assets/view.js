@@ -36,10 +36,41 @@ const cableValue = (node, i, field) => data.cable[NF * (node * M + i) + FIELD[fi
 const endPoint = (node, i, out) =>
   out.set(data.end[3 * (node * M + i)], data.end[3 * (node * M + i) + 1], data.end[3 * (node * M + i) + 2]);
 const anchors = meta.cables.map((c) => new THREE.Vector3(...c.anchor_m));
+//#if pulleys (blocks resolved by page.rs: only in pages of robots with guide pulleys)
+// Guide pulleys (SPEC §7.3; crates/cdpr-view/src/pulley.rs). Per node and cable the array
+// `pulley` holds the swivel û (3), the tangent angle φ and the free span's unstrained length
+// (NaN: no pulley, or no platform point). Pulley i at a node is the circle
+// p(θ) = c + r (cos θ û + sin θ e), c = A + r û, in the plane span(û, e): the cable enters at
+// the anchor A = p(π), wraps the pulley to the tangent point C = p(φ), and its free span (the
+// `curve` array, in chord coordinates relative to C) runs from C to the platform point.
+const PF = 5;
+const pulleyData = A.pulley ? f32(A.pulley) : new Float32Array(0);
+const pulleys = meta.cables.map((c) => c.pulley && { r: c.pulley.radius_m, e: new THREE.Vector3(...c.pulley.axis) });
+// The swivel û of cable i's pulley at `node`, into `out`; false without pulley or geometry.
+function swivel(node, i, out) {
+  const o = PF * (node * M + i);
+  if (!pulleys[i] || !Number.isFinite(pulleyData[o])) return false;
+  out.set(pulleyData[o], pulleyData[o + 1], pulleyData[o + 2]);
+  return true;
+}
+const tangentAngle = (node, i) => pulleyData[PF * (node * M + i) + 3];
+// p(θ) on cable i's pulley swivelled to û.
+const circlePoint = (i, u, theta, out) => out.copy(anchors[i])
+  .addScaledVector(u, pulleys[i].r * (1 + Math.cos(theta))).addScaledVector(pulleys[i].e, pulleys[i].r * Math.sin(theta));
+const pulleyU = new THREE.Vector3();
+// Where the drawn chord starts: the tangent point C on the cable's pulley, else the anchor.
+const chordStart = (node, i, out) =>
+  (swivel(node, i, pulleyU) ? circlePoint(i, pulleyU, tangentAngle(node, i), out) : out.copy(anchors[i]));
+// The wrapped arc r (π − φ) of cable i at `node`, m (NaN without pulley).
+const wrapLength = (node, i) => (swivel(node, i, pulleyU) ? pulleys[i].r * (Math.PI - tangentAngle(node, i)) : NaN);
+// Unstrained length of the drawn curve: the free span's over a pulley, else the cable's.
+const curveLength = (node, i) => (pulleys[i] ? pulleyData[PF * (node * M + i) + 4] : cableValue(node, i, 'length_m'));
+//#else
 // Where the drawn chord starts. Pulley hook (issue #16): with `meta.cables[i].pulley` and a
 // per-node `pulley` array, this becomes the tangent point C on the pulley, and
 // `pulleyArc(node, i)` draws the wrapped arc c + r (cos θ û + sin θ e), θ ∈ [φ, π].
 const chordStart = (node, i, out) => out.copy(anchors[i]);
+//#end
 
 // ---- colours ----------------------------------------------------------------------------
 const RAMP = [[0, 0x2166ac], [0.35, 0x1a9850], [0.7, 0xf4a100], [1, 0xc0002a]];
@@ -103,7 +134,12 @@ function dots(points, radius, colour) {
   points.forEach((p, k) => mesh.setMatrixAt(k, new THREE.Matrix4().makeTranslation(p.x, p.y, p.z)));
   return mesh;
 }
+//#if pulleys
+// Anchors without pulley as dots (over a pulley the pulley is drawn: a dot would hide it).
+if (pulleys.some((p) => !p)) scene.add(dots(anchors.filter((_, i) => !pulleys[i]), 0.007 * size, 0x303030));
+//#else
 scene.add(dots(anchors, 0.007 * size, 0x303030));
+//#end
 
 // Platform: a box over the attachments (in E) with the attachment points.
 const platform = new THREE.Group();
@@ -124,7 +160,12 @@ scene.add(platform);
 
 // Cables: tubes of K rings × R vertices, all in one mesh (one buffer update and one draw
 // call per frame), updated in place; cable i owns vertices [i K R, (i + 1) K R).
+//#if pulleys
+// No thicker than a quarter of the smallest pulley's radius, so that the wraps show.
+const R = 6, tubeRadius = Math.min(0.0035 * size, 0.25 * Math.min(...pulleys.filter(Boolean).map((p) => p.r))), VC = K * R;
+//#else
 const R = 6, tubeRadius = 0.0035 * size, VC = K * R;
+//#end
 const tubeGeometry = new THREE.BufferGeometry();
 tubeGeometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(3 * M * VC), 3));
 tubeGeometry.setAttribute('color', new THREE.BufferAttribute(new Float32Array(3 * M * VC), 3));
@@ -144,6 +185,78 @@ tubeGeometry.setAttribute('color', new THREE.BufferAttribute(new Float32Array(3 
   scene.add(mesh);
 }
 const tubes = meta.cables.map(() => ({ points: Array.from({ length: K }, () => new THREE.Vector3()) }));
+//#if pulleys
+
+// Pulleys: per pulley a disc of radius r in the pulley plane (normal û × e), placed per node;
+// the wrapped arcs A → C: tubes of NA rings × R vertices, all in one mesh (pulley j of
+// `pulleyCables` owns vertices [j NA R, (j + 1) NA R)).
+const NA = 12, VA = NA * R, PULLEY_COLOUR = new THREE.Color(0x8a8a8a);
+const pulleyCables = pulleys.flatMap((p, i) => (p ? [i] : []));
+const discs = pulleyCables.map((i) => {
+  const r = pulleys[i].r;
+  const disc = new THREE.Mesh(new THREE.CylinderGeometry(r, r, 1.6 * tubeRadius, 48),
+    new THREE.MeshLambertMaterial({ color: PULLEY_COLOUR }));
+  disc.matrixAutoUpdate = false;
+  scene.add(disc);
+  return disc;
+});
+const arcGeometry = new THREE.BufferGeometry();
+arcGeometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(3 * pulleyCables.length * VA), 3));
+arcGeometry.setAttribute('color', new THREE.BufferAttribute(new Float32Array(3 * pulleyCables.length * VA), 3));
+{
+  const index = [];
+  for (let j = 0; j < pulleyCables.length; j++) {
+    for (let k = 0; k + 1 < NA; k++) {
+      for (let q = 0; q < R; q++) {
+        const a = j * VA + k * R + q, b = j * VA + k * R + (q + 1) % R, c = a + R, d = b + R;
+        index.push(a, c, b, b, c, d);
+      }
+    }
+  }
+  arcGeometry.setIndex(index);
+  const mesh = new THREE.Mesh(arcGeometry, new THREE.MeshBasicMaterial({ vertexColors: true }));
+  mesh.frustumCulled = false;
+  scene.add(mesh);
+}
+const arcs = pulleyCables.map(() => Array.from({ length: NA }, () => new THREE.Vector3()));
+// Places the discs and the arcs at the current node: arc point k at θ = π + (φ − π) k/(NA − 1),
+// its ring in the plane of the radius (cos θ û + sin θ e) and the disc's normal; coloured by the
+// tension on the pulley, the free span's anchor-end tension.
+function updatePulleys() {
+  const node = state.node, u = new THREE.Vector3(), n = new THREE.Vector3(), z = new THREE.Vector3();
+  const rho = new THREE.Vector3(), pos = arcGeometry.attributes.position.array, col = arcGeometry.attributes.color.array;
+  pulleyCables.forEach((i, j) => {
+    const ok = swivel(node, i, u);
+    discs[j].visible = ok;
+    if (!ok) {
+      pos.fill(0, 3 * j * VA, 3 * (j + 1) * VA);
+      return;
+    }
+    const { r, e } = pulleys[i];
+    n.copy(u).cross(e).normalize();
+    z.copy(u).cross(n);
+    discs[j].matrix.makeBasis(u, n, z).setPosition(tmp.q.copy(anchors[i]).addScaledVector(u, r));
+    discs[j].matrixWorldNeedsUpdate = true;
+    const phi = tangentAngle(node, i);
+    tensionColour(i, cableValue(node, i, 'tension_anchor_n'), tmp.col);
+    for (let k = 0; k < NA; k++) {
+      const th = Math.PI + ((phi - Math.PI) * k) / (NA - 1);
+      const p = circlePoint(i, u, th, arcs[j][k]);
+      rho.copy(u).multiplyScalar(Math.cos(th)).addScaledVector(e, Math.sin(th));
+      for (let q = 0; q < R; q++) {
+        const a = (2 * Math.PI * q) / R, cs = Math.cos(a) * tubeRadius, sn = Math.sin(a) * tubeRadius;
+        const o = 3 * (j * VA + k * R + q);
+        pos[o] = p.x + cs * rho.x + sn * n.x;
+        pos[o + 1] = p.y + cs * rho.y + sn * n.y;
+        pos[o + 2] = p.z + cs * rho.z + sn * n.z;
+        col[o] = tmp.col.r; col[o + 1] = tmp.col.g; col[o + 2] = tmp.col.b;
+      }
+    }
+  });
+  arcGeometry.attributes.position.needsUpdate = true;
+  arcGeometry.attributes.color.needsUpdate = true;
+}
+//#end
 
 // Path of the platform origin (trajectories).
 // At most ~1000 vertices: every step-th node and the last (a 10,000-vertex line costs
@@ -197,7 +310,11 @@ function updateTube(i) {
   if (b.lengthSq() < 1e-18 * Math.max(chord.lengthSq(), 1e-30)) b.set(1, 0, 0).cross(chord);
   if (b.lengthSq() === 0) b.set(0, 1, 0);
   b.normalize();
+//#if pulleys
+  const H = cableValue(node, i, 'H_n'), V = cableValue(node, i, 'V_n'), L0 = curveLength(node, i);
+//#else
   const H = cableValue(node, i, 'H_n'), V = cableValue(node, i, 'V_n'), L0 = cableValue(node, i, 'length_m');
+//#end
   const w = meta.cables[i].weight_per_m_n;
   const solved = Number.isFinite(H); // numbers are stored only for drawn curves
   for (let k = 0; k < K; k++) {
@@ -396,7 +513,12 @@ function cableText(node, i) {
   return [
     `cable ${i} — ${status}`,
     `unstrained length  ${fmt(v('length_m'), 'm', 4)}`,
+//#if pulleys
+    ...(pulleys[i] ? [`wrap on pulley     ${fmt(1000 * wrapLength(node, i), 'mm', 3)}`, `free span (chord)  ${fmt(chord, 'm', 4)}`]
+      : [`chord              ${fmt(chord, 'm', 4)}`]),
+//#else
     `chord              ${fmt(chord, 'm', 4)}`,
+//#end
     `sag (arc − chord)  ${fmt(1000 * v('sag_correction_m'), 'mm', 3)}`,
     `max deflection     ${fmt(1000 * v('max_deflection_m'), 'mm', 2)}`,
     `tension platform   ${fmt(v('tension_n'), 'N', 1)}`,
@@ -415,7 +537,11 @@ function cableText(node, i) {
     `<div class="bar" style="background:linear-gradient(to right,${stops.join(',')})"></div>` +
     '<div class="ends"><span>τ<sub>min</sub></span><span>τ<sub>max</sub></span></div>' +
     sw(BELOW, 'below τ<sub>min</sub>') + sw(ABOVE, 'above τ<sub>max</sub>') +
+//#if pulleys
+    sw(UNSOLVED, 'no curve (not solved): chord') + sw(PULLEY_COLOUR, 'guide pulley (to scale: zoom in)');
+//#else
     sw(UNSOLVED, 'no curve (not solved): chord');
+//#end
 }
 
 // ---- render loop ------------------------------------------------------------------------
@@ -463,6 +589,9 @@ function frame(now) {
   if (state.dirty) {
     if (sharp) { renderer.setPixelRatio(DPR * playback.scale); sharp = false; }
     for (let i = 0; i < M; i++) updateTube(i);
+//#if pulleys
+    updatePulleys();
+//#end
     tubeGeometry.attributes.position.needsUpdate = true;
     tubeGeometry.attributes.color.needsUpdate = true;
     updatePlatform();
@@ -514,4 +643,15 @@ window.cdprView = {
     return [r.left + x, r.top + y];
   },
   cableText,
+//#if pulleys
+  // Cable i's pulley at the current node (null without one): swivel û, tangent angle φ,
+  // radius, axis e; point k (0…arcPoints − 1, A → C) of its drawn wrapped arc.
+  pulley: (i) => (swivel(state.node, i, pulleyU)
+    ? { swivel: pulleyU.toArray(), phi: tangentAngle(state.node, i), radius: pulleys[i].r, axis: pulleys[i].e.toArray() }
+    : null),
+  arcPoints: NA,
+  arcPoint: (i, k) => arcs[pulleyCables.indexOf(i)][k].toArray(),
+  // Aims the camera at world point `target` from `radius` m away.
+  lookAt: (target, radius) => { orbit.target.set(...target); orbit.radius = radius; placeCamera(); },
+//#end
 };

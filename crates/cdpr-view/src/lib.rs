@@ -18,17 +18,27 @@
 //! | `cable` | n × m × 7 | [`CABLE_FIELDS`]: `L0`, sag, max deflection, `τ`, `τ_a`, `H`, `V` |
 //! | `cable_status` | n × m | cable status code ([`SceneMeta::cable_status_names`]) |
 //! | `node_status` | n | `ok`, `infeasible`, `error` |
+//! | `pulley` | n × m × 5 | [`PULLEY_FIELDS`]: swivel `û`, tangent angle `φ`, span `L0` (robots with pulleys only) |
 //!
-//! Pulleys (issue #16) are not modelled yet; [`CableMeta::pulley`] and a per-node `pulley`
-//! array are the hook.
+//! **Guide pulleys** (SPEC §7.3, [`pulley`]): a cable over a pulley ([`CableMeta::pulley`])
+//! is solved over it by the library, given its platform-end tension; the page draws the
+//! pulley (a disc of radius `r` in its plane `span(û, e)`, swivelling per node), the wrapped
+//! arc from the entry point `A` to the tangent point `C`, and the free span from `C`, whose
+//! `(t, δ)` are chord coordinates relative to `C`. `length_m` is then the whole unstrained
+//! length from `A`, `sag_correction_m`, `max_deflection_m` and the tensions the free span's;
+//! the tooltip adds the wrap `r (π − φ)`. A robot without pulleys gets the page it got
+//! before pulleys were drawn, byte for byte: no `pulley` array, and the view script without
+//! its pulley parts ([`page`]).
 
 #![warn(missing_docs)]
 
 mod encode;
 pub mod page;
+pub mod pulley;
 pub mod scene;
 
 pub use encode::{base64, base64_f32};
+pub use pulley::{circle_point, PulleyMeta, PULLEY_FIELDS};
 pub use scene::{
     chord_normal, exaggerated, CableMeta, NodeInput, Scene, SceneBuilder, SceneLabels, SceneMeta,
     SceneSettings, SceneSummary, CABLE_FIELDS, NOT_SOLVED,

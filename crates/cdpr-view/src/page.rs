@@ -1,5 +1,16 @@
 //! The HTML page: a template with the scene JSON, three.js (as text, imported from a blob
 //! URL at load time) and the view script, all inline — one file that works offline.
+//!
+//! The view script `assets/view.js` holds the drawing of guide pulleys in blocks
+//!
+//! ```text
+//! //#if pulleys …      lines only in pages of robots with pulleys
+//! //#else …            (optional) lines only in pages of robots without
+//! //#end
+//! ```
+//!
+//! which [`view_script`] resolves (no nesting; the marker lines themselves are dropped): a
+//! robot without pulleys gets exactly the script it got before pulleys were drawn.
 
 use crate::Scene;
 
@@ -21,6 +32,7 @@ pub fn html(scene: &Scene) -> String {
         &scene.meta().labels.title
     });
     let scene_json = scene.to_json();
+    let pulleys = scene.meta().cables.iter().any(|c| c.pulley.is_some());
     fill(
         TEMPLATE,
         &[
@@ -28,9 +40,35 @@ pub fn html(scene: &Scene) -> String {
             ("CSS", CSS),
             ("SCENE", &scene_json),
             ("THREE", THREE_JS),
-            ("VIEW_JS", VIEW_JS),
+            ("VIEW_JS", &view_script(pulleys)),
         ],
     )
+}
+
+/// The view script for a scene with or without guide pulleys: `view.js` with its `//#if
+/// pulleys` blocks resolved (module docs).
+pub fn view_script(pulleys: bool) -> String {
+    #[derive(PartialEq)]
+    enum Part {
+        Both,
+        Pulleys,
+        NoPulleys,
+    }
+    let mut part = Part::Both;
+    let mut out = String::with_capacity(VIEW_JS.len());
+    for line in VIEW_JS.split_inclusive('\n') {
+        let marker = line.trim_start();
+        if marker.starts_with("//#if pulleys") {
+            part = Part::Pulleys;
+        } else if marker.starts_with("//#else") {
+            part = Part::NoPulleys;
+        } else if marker.starts_with("//#end") {
+            part = Part::Both;
+        } else if part == Part::Both || (part == Part::Pulleys) == pulleys {
+            out.push_str(line);
+        }
+    }
+    out
 }
 
 /// `page` (from [`html`]) inside an `<iframe srcdoc>` of the given height, to embed the view
@@ -101,6 +139,38 @@ mod tests {
             assert!(!lower.contains("<!--"), "{name} contains <!--");
         }
         assert!(THREE_JS.contains(&format!("const t=\"{}\"", &THREE_VERSION[2..5])));
+    }
+
+    #[test]
+    fn pulley_blocks_are_balanced_and_resolved() {
+        // Every block opens with `//#if pulleys`, has at most one `//#else`, and closes.
+        let mut open = None;
+        for (k, line) in VIEW_JS.lines().enumerate() {
+            let m = line.trim_start();
+            if m.starts_with("//#if") {
+                assert!(m.starts_with("//#if pulleys"), "line {}: {m}", k + 1);
+                assert!(open.is_none(), "line {}: nested block", k + 1);
+                open = Some(false);
+            } else if m.starts_with("//#else") {
+                assert_eq!(open, Some(false), "line {}: stray or second #else", k + 1);
+                open = Some(true);
+            } else if m.starts_with("//#end") {
+                assert!(open.is_some(), "line {}: #end without #if", k + 1);
+                open = None;
+            } else {
+                assert!(!m.starts_with("//#"), "line {}: unknown marker {m}", k + 1);
+            }
+        }
+        assert!(open.is_none(), "unclosed block");
+        let (with, without) = (view_script(true), view_script(false));
+        for s in [&with, &without] {
+            assert!(!s.contains("//#"), "a marker is left");
+        }
+        assert!(with.contains("pulleyData") && !without.contains("pulleyData"));
+        assert!(
+            without.contains("Pulley hook (issue #16)"),
+            "the old script"
+        );
     }
 
     #[test]

@@ -13,16 +13,21 @@
 //!
 //! and the page draws `p(s) = a + t c + s δ n̂` for the sag exaggeration `s` (1×…1000×):
 //! the deviation from the chord scaled by `s` ([`exaggerated`]).
+//!
+//! A cable over a guide pulley is solved over it ([`crate::pulley`]), and its free span is
+//! stored the same way with the tangent point `C` in place of `a`.
 
 use nalgebra::{Vector2, Vector3};
 use serde::Serialize;
 
 use cdpr::cable::cable_solvers;
+use cdpr::cable::pulley::{solve_tension_at, PulleyCable};
 use cdpr::cable::{CableModel, CablePlane, CableSolution, CableSolver, CableStatus};
 use cdpr::pipeline::IkStatus;
 use cdpr::{Pose, Robot, StraightIk};
 
 use crate::encode::{base64, base64_f32};
+use crate::pulley::{solved_fields, straight_fields, PulleyMeta};
 use crate::ViewError;
 
 /// Numbers stored per cable and node, in this order ([`Scene::cable_values`]).
@@ -97,12 +102,10 @@ pub struct CableMeta {
     /// Weight per unstrained metre in the drawn model, N/m (0 for massless models): the
     /// page's tension along the cable is `√(H² + (V − w (L0 − s))²)` at arc coordinate `s`.
     pub weight_per_m_n: f64,
-    /// Guiding pulley (issue #16, SPEC §7.3). Always `null` until the model has pulleys.
-    /// Hook: `{radius_m, axis}` here, plus a per-node array `pulley` of `m × 7` floats
-    /// (centre `c` (3), in-plane unit `û` (3), tangent angle `φ`); the page then draws the
-    /// wrapped arc `c + r (cos θ û + sin θ e)`, `θ ∈ [φ, π]`, and starts the chord at the
-    /// tangent point `C` instead of the anchor (`chordStart` in `view.js`).
-    pub pulley: Option<()>,
+    /// Guide pulley (SPEC §7.3; `anchor_m` is then its entry point), `null` without one:
+    /// with the per-node array `pulley` ([`crate::pulley`]) the page draws the pulley, the
+    /// wrapped arc and the free span from the tangent point `C`.
+    pub pulley: Option<PulleyMeta>,
 }
 
 /// The scene description the page reads (`<script id="cdpr-scene" type="application/json">`).
@@ -146,7 +149,8 @@ pub struct SceneMeta {
     /// Base64 arrays (little-endian): `time_s` (n f32, absent if untimed), `pose` (n × 6
     /// f32), `end_m` (n × m × 3 f32, platform points `M_i`), `curve` (n × m × (K − 2) × 2
     /// f32, interior points as `(t, δ)`), `cable` (n × m × 7 f32, [`CABLE_FIELDS`]),
-    /// `cable_status` (n × m u8), `node_status` (n u8).
+    /// `cable_status` (n × m u8), `node_status` (n u8); with pulleys also `pulley` (n × m ×
+    /// 5 f32, [`crate::PULLEY_FIELDS`]).
     pub arrays: Arrays,
 }
 
@@ -168,6 +172,10 @@ pub struct Arrays {
     pub cable_status: String,
     /// Node status codes.
     pub node_status: String,
+    /// Per cable over a pulley: swivel, tangent angle, span length ([`crate::PULLEY_FIELDS`]);
+    /// absent for a robot without pulleys.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pulley: Option<String>,
 }
 
 /// Largest deflection seen, and the counts the command reports.
@@ -198,6 +206,8 @@ pub struct Scene {
     cable: Vec<f32>,
     cable_status: Vec<u8>,
     node_status: Vec<u8>,
+    /// [`crate::PULLEY_FIELDS`] per node and cable (robots with pulleys only).
+    pulley: Option<Vec<f32>>,
     summary: SceneSummary,
 }
 
@@ -273,6 +283,7 @@ impl<'r> SceneBuilder<'r> {
                 cable: Vec::new(),
                 cable_status: Vec::new(),
                 node_status: Vec::new(),
+                pulley: robot.has_pulleys().then(Vec::new),
                 summary: SceneSummary::default(),
             },
         })
@@ -338,6 +349,41 @@ impl<'r> SceneBuilder<'r> {
     /// Solves and stores cable `i` of node `node` ending at `end` with platform-end tension
     /// `tension` (NaN: not solved).
     fn cable(&mut self, i: usize, node: usize, end: &Vector3<f64>, tension: f64) {
+        let d = if self.robot.cables()[i].pulley.is_some() {
+            self.over_pulley(i, end, tension)
+        } else {
+            self.from_anchor(i, end, tension)
+        };
+        let (c, n) = (end - d.start, chord_normal(&d.start, end, &self.up));
+        let s = &mut self.scene;
+        s.end_m.extend(end.iter().map(|&x| x as f32));
+        for k in 1..self.k - 1 {
+            let (t, delta) = match &d.plane {
+                Some(plane) => {
+                    let rel = plane.to_base(&self.samples[k]) - d.start;
+                    (rel.dot(&c) / c.norm_squared(), rel.dot(&n))
+                }
+                None => (k as f64 / (self.k - 1) as f64, 0.0),
+            };
+            s.curve.push(t as f32);
+            s.curve.push(delta as f32);
+        }
+        s.cable.extend(d.values.iter().map(|&x| x as f32));
+        s.cable_status.push(d.status);
+        if let Some(p) = &mut s.pulley {
+            p.extend(d.pulley.iter().map(|&x| x as f32));
+        }
+        if d.plane.is_none() {
+            s.summary.unsolved_cables += 1;
+        } else if d.values[2] > s.summary.max_deflection_m {
+            s.summary.max_deflection_m = d.values[2];
+            s.summary.max_deflection_cable = i;
+            s.summary.max_deflection_node = node;
+        }
+    }
+
+    /// Cable `i` from its anchor (no pulley).
+    fn from_anchor(&mut self, i: usize, end: &Vector3<f64>, tension: f64) -> Drawn {
         let anchor = self.robot.cables()[i].anchor_m;
         let plane = if tension.is_finite() {
             CablePlane::with_up(&anchor, end, &self.up)
@@ -346,40 +392,69 @@ impl<'r> SceneBuilder<'r> {
         };
         let sol = plane.map(|p| self.solvers[i].solve_tension(p.x_m, p.z_m, tension));
         // The plane of a curve that can be drawn (solved, finite samples in `self.samples`).
-        let drawn = match (&plane, &sol) {
+        let drawn = match (plane, &sol) {
             (Some(plane), Some(sol)) if sample(&self.solvers[i], sol, &mut self.samples) => {
                 Some(plane)
             }
             _ => None,
         };
-        let (c, n) = (end - anchor, chord_normal(&anchor, end, &self.up));
-        let s = &mut self.scene;
-        s.end_m.extend(end.iter().map(|&x| x as f32));
-        for k in 1..self.k - 1 {
-            let (t, d) = match drawn {
-                Some(plane) => {
-                    let rel = plane.to_base(&self.samples[k]) - anchor;
-                    (rel.dot(&c) / c.norm_squared(), rel.dot(&n))
-                }
-                None => (k as f64 / (self.k - 1) as f64, 0.0),
-            };
-            s.curve.push(t as f32);
-            s.curve.push(d as f32);
+        Drawn {
+            start: anchor,
+            // Numbers only for a drawn curve (a failed solve's last iterate means nothing).
+            values: match (&sol, &drawn) {
+                (Some(sol), Some(_)) => cable_values(sol),
+                _ => [f64::NAN; 7],
+            },
+            plane: drawn,
+            status: sol.map_or(NOT_SOLVED, |sol| cable_status_code(sol.status)),
+            pulley: [f64::NAN; 5],
         }
-        // Numbers only for a drawn curve (a failed solve's last iterate means nothing).
-        let values = match (&sol, &drawn) {
-            (Some(sol), Some(_)) => cable_values(sol),
-            _ => [f64::NAN; 7],
+    }
+
+    /// Cable `i` over its pulley: the library's solution over the pulley for `tension`
+    /// (its free span's plane starts at the tangent point `C`); not drawn, the straight
+    /// pulley geometry's chord from its `C`.
+    fn over_pulley(&mut self, i: usize, end: &Vector3<f64>, tension: f64) -> Drawn {
+        let spec = &self.robot.cables()[i];
+        // The straight IK's geometry is this node's only if the node has platform points.
+        let geometry = self.ik.pulley_geometry[i].filter(|_| end.iter().all(|x| x.is_finite()));
+        let (Some(pulley), Some(g)) = (&spec.pulley, geometry) else {
+            return Drawn {
+                start: spec.anchor_m,
+                plane: None,
+                status: NOT_SOLVED,
+                values: [f64::NAN; 7],
+                pulley: [f64::NAN; 5],
+            };
         };
-        s.cable.extend(values.iter().map(|&x| x as f32));
-        s.cable_status
-            .push(sol.map_or(NOT_SOLVED, |sol| cable_status_code(sol.status)));
-        if drawn.is_none() {
-            s.summary.unsolved_cables += 1;
-        } else if values[2] > s.summary.max_deflection_m {
-            s.summary.max_deflection_m = values[2];
-            s.summary.max_deflection_cable = i;
-            s.summary.max_deflection_node = node;
+        let straight = Drawn {
+            start: g.tangent_point_m,
+            plane: None,
+            status: NOT_SOLVED,
+            values: [f64::NAN; 7],
+            pulley: straight_fields(&g),
+        };
+        if !tension.is_finite() {
+            return straight;
+        }
+        let cable = PulleyCable {
+            solver: &self.solvers[i],
+            pulley,
+            entry_m: spec.anchor_m,
+            up: self.up,
+        };
+        let sol = solve_tension_at(&cable, end, &g, tension, None);
+        let status = cable_status_code(sol.status);
+        if sample(&self.solvers[i], &sol.span, &mut self.samples) {
+            Drawn {
+                start: sol.plane.anchor_m,
+                plane: Some(sol.plane),
+                status,
+                values: cable_values(&sol.cable()),
+                pulley: solved_fields(&sol),
+            }
+        } else {
+            Drawn { status, ..straight }
         }
     }
 
@@ -399,9 +474,25 @@ impl<'r> SceneBuilder<'r> {
             cable: base64_f32(&s.cable),
             cable_status: base64(&s.cable_status),
             node_status: base64(&s.node_status),
+            pulley: s.pulley.as_deref().map(base64_f32),
         };
         self.scene
     }
+}
+
+/// One cable of a node, solved for drawing.
+struct Drawn {
+    /// Where the drawn chord starts: the anchor, or the tangent point `C` on its pulley.
+    start: Vector3<f64>,
+    /// The plane of the drawn curve (origin at `start`; its samples in
+    /// [`SceneBuilder::samples`]); `None`: drawn as the chord.
+    plane: Option<CablePlane>,
+    /// Cable status code.
+    status: u8,
+    /// [`CABLE_FIELDS`] (NaN unless drawn).
+    values: [f64; 7],
+    /// [`crate::PULLEY_FIELDS`] (NaN without pulley).
+    pulley: [f64; 5],
 }
 
 /// Samples the curve of a solved cable into `out`; `false` if the solution cannot be drawn
@@ -469,7 +560,7 @@ fn meta(
                 tension_min_n: c.props.tension_min_n,
                 tension_max_n: c.props.tension_max_n,
                 weight_per_m_n: s.model.effective(&s.params).0,
-                pulley: None,
+                pulley: c.pulley.as_ref().map(PulleyMeta::from),
             })
             .collect(),
         nodes: 0,
@@ -486,6 +577,7 @@ fn meta(
             cable: String::new(),
             cable_status: String::new(),
             node_status: String::new(),
+            pulley: None,
         },
     }
 }

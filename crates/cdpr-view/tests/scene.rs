@@ -3,7 +3,8 @@
 //! the library's catenary point; the exaggeration scales only the deviation from the chord;
 //! bad nodes become statuses; the page is one self-contained file.
 
-use base64::Engine;
+mod common;
+
 use nalgebra::Vector3;
 
 use cdpr::cable::cable_solvers;
@@ -13,55 +14,10 @@ use cdpr::tension::{TensionReference, TensionSettings};
 use cdpr::{Robot, StraightIk};
 use cdpr_testkit::{feasible_poses, random_robot, Rng, RobotShape};
 use cdpr_view::{
-    exaggerated, page, NodeInput, Scene, SceneBuilder, SceneLabels, SceneSettings, ViewError,
-    NOT_SOLVED,
+    exaggerated, page, NodeInput, SceneBuilder, SceneLabels, SceneSettings, ViewError, NOT_SOLVED,
 };
 
-fn bytes(b64: &str) -> Vec<u8> {
-    base64::engine::general_purpose::STANDARD
-        .decode(b64)
-        .expect("valid base64")
-}
-
-fn f32s(b64: &str) -> Vec<f64> {
-    bytes(b64)
-        .chunks_exact(4)
-        .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]) as f64)
-        .collect()
-}
-
-/// The decoded arrays of a scene.
-struct Decoded {
-    pose: Vec<f64>,
-    end: Vec<f64>,
-    curve: Vec<f64>,
-    cable: Vec<f64>,
-    cable_status: Vec<u8>,
-    node_status: Vec<u8>,
-}
-
-fn decode(scene: &Scene) -> Decoded {
-    let a = &scene.meta().arrays;
-    Decoded {
-        pose: f32s(&a.pose),
-        end: f32s(&a.end_m),
-        curve: f32s(&a.curve),
-        cable: f32s(&a.cable),
-        cable_status: bytes(&a.cable_status),
-        node_status: bytes(&a.node_status),
-    }
-}
-
-/// The in-plane upward normal of the chord, computed here independently of the crate.
-fn normal(a: &Vector3<f64>, m: &Vector3<f64>, up: &Vector3<f64>) -> Vector3<f64> {
-    let c = (m - a).normalize();
-    let n = up - c * up.dot(&c);
-    if n.norm() < 1e-12 {
-        Vector3::zeros()
-    } else {
-        n.normalize()
-    }
-}
+use common::{decode, normal, Decoded};
 
 /// Rebuilt point k (1..K−1) of cable i at node j at exaggeration s.
 fn rebuilt(
@@ -73,14 +29,9 @@ fn rebuilt(
     k: usize,
     s: f64,
 ) -> Vector3<f64> {
-    let m = robot.cable_count();
-    let a = robot.cables()[i].anchor_m;
-    let e = 3 * (j * m + i);
-    let end = Vector3::new(d.end[e], d.end[e + 1], d.end[e + 2]);
     let up = CablePlane::up(robot.gravity_m_s2()).unwrap();
-    let at = 2 * ((k_pts - 2) * (j * m + i) + (k - 1));
-    let (t, delta) = (d.curve[at], d.curve[at + 1]);
-    a + (end - a) * t + normal(&a, &end, &up) * (s * delta)
+    let a = robot.cables()[i].anchor_m;
+    d.point(robot.cable_count(), k_pts, j, i, k, &a, &up, s)
 }
 
 /// The library's curve of cable i for platform point `end` and tension `tau`.

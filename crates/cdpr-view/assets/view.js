@@ -187,14 +187,15 @@ tubeGeometry.setAttribute('color', new THREE.BufferAttribute(new Float32Array(3 
 const tubes = meta.cables.map(() => ({ points: Array.from({ length: K }, () => new THREE.Vector3()) }));
 //#if pulleys
 
-// Pulleys: per pulley a disc of radius r in the pulley plane (normal û × e), placed per node;
-// the wrapped arcs A → C: tubes of NA rings × R vertices, all in one mesh (pulley j of
-// `pulleyCables` owns vertices [j NA R, (j + 1) NA R)).
-const NA = 12, VA = NA * R, PULLEY_COLOUR = new THREE.Color(0x8a8a8a);
+// Pulleys: per pulley a disc in the pulley plane (normal û × e), placed per node, under the
+// cable's centre line at radius r; per cable a tube of 1 + NA rings × R vertices: a lead-in
+// of 4 r along the swivel axis into the entry point A, then the wrapped arc A → C (all in one
+// mesh; pulley j of `pulleyCables` owns vertices [j VA, (j + 1) VA)).
+const NA = 12, VA = (NA + 1) * R, PULLEY_COLOUR = new THREE.Color(0x8a8a8a);
 const pulleyCables = pulleys.flatMap((p, i) => (p ? [i] : []));
 const discs = pulleyCables.map((i) => {
   const r = pulleys[i].r;
-  const disc = new THREE.Mesh(new THREE.CylinderGeometry(r, r, 1.6 * tubeRadius, 48),
+  const disc = new THREE.Mesh(new THREE.CylinderGeometry(r - tubeRadius, r - tubeRadius, 1.6 * tubeRadius, 48),
     new THREE.MeshLambertMaterial({ color: PULLEY_COLOUR }));
   disc.matrixAutoUpdate = false;
   scene.add(disc);
@@ -206,7 +207,7 @@ arcGeometry.setAttribute('color', new THREE.BufferAttribute(new Float32Array(3 *
 {
   const index = [];
   for (let j = 0; j < pulleyCables.length; j++) {
-    for (let k = 0; k + 1 < NA; k++) {
+    for (let k = 0; k < NA; k++) {
       for (let q = 0; q < R; q++) {
         const a = j * VA + k * R + q, b = j * VA + k * R + (q + 1) % R, c = a + R, d = b + R;
         index.push(a, c, b, b, c, d);
@@ -218,13 +219,16 @@ arcGeometry.setAttribute('color', new THREE.BufferAttribute(new Float32Array(3 *
   mesh.frustumCulled = false;
   scene.add(mesh);
 }
-const arcs = pulleyCables.map(() => Array.from({ length: NA }, () => new THREE.Vector3()));
+// Per pulley cable: the lead-in's start, then the arc's NA points.
+const arcs = pulleyCables.map(() => Array.from({ length: NA + 1 }, () => new THREE.Vector3()));
 // Places the discs and the arcs at the current node: arc point k at θ = π + (φ − π) k/(NA − 1),
-// its ring in the plane of the radius (cos θ û + sin θ e) and the disc's normal; coloured by the
-// tension on the pulley, the free span's anchor-end tension.
+// its ring in the plane of the radius (cos θ û + sin θ e) and the disc's normal (the lead-in's
+// ring as the entry point's, θ = π); coloured by the tension on the pulley, the free span's
+// anchor-end tension.
+const pv = { u: new THREE.Vector3(), n: new THREE.Vector3(), z: new THREE.Vector3(), rho: new THREE.Vector3() };
 function updatePulleys() {
-  const node = state.node, u = new THREE.Vector3(), n = new THREE.Vector3(), z = new THREE.Vector3();
-  const rho = new THREE.Vector3(), pos = arcGeometry.attributes.position.array, col = arcGeometry.attributes.color.array;
+  const node = state.node, { u, n, z, rho } = pv;
+  const pos = arcGeometry.attributes.position.array, col = arcGeometry.attributes.color.array;
   pulleyCables.forEach((i, j) => {
     const ok = swivel(node, i, u);
     discs[j].visible = ok;
@@ -239,9 +243,9 @@ function updatePulleys() {
     discs[j].matrixWorldNeedsUpdate = true;
     const phi = tangentAngle(node, i);
     tensionColour(i, cableValue(node, i, 'tension_anchor_n'), tmp.col);
-    for (let k = 0; k < NA; k++) {
-      const th = Math.PI + ((phi - Math.PI) * k) / (NA - 1);
-      const p = circlePoint(i, u, th, arcs[j][k]);
+    for (let k = 0; k <= NA; k++) {
+      const th = k === 0 ? Math.PI : Math.PI + ((phi - Math.PI) * (k - 1)) / (NA - 1);
+      const p = k === 0 ? arcs[j][0].copy(anchors[i]).addScaledVector(e, -4 * r) : circlePoint(i, u, th, arcs[j][k]);
       rho.copy(u).multiplyScalar(Math.cos(th)).addScaledVector(e, Math.sin(th));
       for (let q = 0; q < R; q++) {
         const a = (2 * Math.PI * q) / R, cs = Math.cos(a) * tubeRadius, sn = Math.sin(a) * tubeRadius;
@@ -650,7 +654,7 @@ window.cdprView = {
     ? { swivel: pulleyU.toArray(), phi: tangentAngle(state.node, i), radius: pulleys[i].r, axis: pulleys[i].e.toArray() }
     : null),
   arcPoints: NA,
-  arcPoint: (i, k) => arcs[pulleyCables.indexOf(i)][k].toArray(),
+  arcPoint: (i, k) => arcs[pulleyCables.indexOf(i)][k + 1].toArray(),
   // Aims the camera at world point `target` from `radius` m away.
   lookAt: (target, radius) => { orbit.target.set(...target); orbit.radius = radius; placeCamera(); },
 //#end

@@ -4,10 +4,13 @@
 //   VIEW_POSE   a one-pose page           VIEW_TRAJ  a page from a trajectory file
 //   VIEW_BIG    a 10,000-node page        VIEW_SHOT  where to write the screenshot (PNG)
 //   VIEW_REPORT the report.html of `cdpr experiment large16-circle` (embeds a view)
+//   VIEW_PULLEYS      a one-pose page of tho8-pulleys (guide pulleys, tilted swivel axes)
+//   VIEW_PULLEYS_IK   `cdpr ik --format json` of that pose     VIEW_PULLEYS_TRAJ  a circle of it
+//   VIEW_PULLEYS_SHOT where to write the screenshot of a pulley (PNG)
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdtempSync, rmSync, statSync } from 'node:fs';
+import { mkdtempSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
 import { loadavg, tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { chromium } from 'playwright-core';
@@ -337,6 +340,124 @@ test('10,000-node trajectory plays at ≥ 30 frames/s', async () => {
     `page ready ${loadMs} ms after navigation; load average ${load}`);
   assert.ok(best.n1 !== best.n0, 'not playing');
   assert.ok(best.fps >= 30, `${best.fps.toFixed(1)} frames/s < 30`);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+// Per cable over a pulley at the current node, in world coordinates: the entry point A, the
+// pulley centre c = A + r û, the tangent point C = c + r (cos φ û + sin φ e), the pulley plane's
+// normal û × e, the circle's tangent at C (sin φ û − cos φ e), and the drawn cable and arc.
+async function pulleyGeometry(page) {
+  return page.evaluate(() => {
+    const v = window.cdprView, K = v.meta.curve_points;
+    const add = (a, b, s = 1) => a.map((x, d) => x + s * b[d]);
+    return v.meta.cables.map((c, i) => {
+      const p = v.pulley(i);
+      if (!p) return null;
+      const { swivel: u, phi, radius: r, axis: e } = p;
+      const centre = add(c.anchor_m, u, r);
+      return {
+        a: c.anchor_m, centre, r, phi, u, e,
+        C: add(add(centre, u, r * Math.cos(phi)), e, r * Math.sin(phi)),
+        normal: [u[1] * e[2] - u[2] * e[1], u[2] * e[0] - u[0] * e[2], u[0] * e[1] - u[1] * e[0]],
+        tangent: u.map((x, d) => Math.sin(phi) * x - Math.cos(phi) * e[d]),
+        // Drawn ends; the first segment at 1× (the sag exaggeration turns it off the tangent).
+        first: v.cablePoint(i, 0), second: v.curvePoint(v.node, i, 1, 1), drawn: v.cablePoint(i, 1),
+        last: v.cablePoint(i, K - 1), att: v.attachmentWorld(i),
+        arc: Array.from({ length: v.arcPoints }, (_, k) => v.arcPoint(i, k)),
+        text: v.cableText(v.node, i),
+      };
+    });
+  });
+}
+const dist = (a, b) => Math.hypot(...a.map((x, d) => x - b[d]));
+const dot = (a, b) => a.reduce((s, x, d) => s + x * b[d], 0);
+
+// The drawn cable i over its pulley: it starts at C, on the circle through A in the pulley
+// plane, leaves it along the circle's tangent, and its wrapped arc runs on the circle from A to C.
+function checkPulley(g, i) {
+  assert.ok(g, `cable ${i}: no pulley`);
+  assert.ok(Math.abs(Math.hypot(...g.u) - 1) < 1e-5 && Math.abs(dot(g.u, g.e)) < 1e-5, `cable ${i}: swivel`);
+  assert.ok(dist(g.first, g.C) < 1e-5, `cable ${i}: starts at ${g.first}, not at C ${g.C}`);
+  assert.ok(dist(g.first, g.a) > 1e-4 || g.phi > Math.PI - 1e-3, `cable ${i}: starts at the anchor`);
+  assert.ok(Math.abs(dist(g.C, g.centre) - g.r) < 1e-6 && Math.abs(dot(g.C.map((x, d) => x - g.centre[d]), g.normal)) < 1e-6,
+    `cable ${i}: C off the pulley circle`);
+  assert.ok(dist(g.last, g.att) < 1e-5, `cable ${i}: ends at ${g.last}, not at its attachment ${g.att}`);
+  const s = g.second.map((x, d) => x - g.first[d]), sn = Math.hypot(...s);
+  const angle = Math.acos(Math.min(1, dot(s, g.tangent) / sn));
+  assert.ok(angle < 0.01, `cable ${i}: leaves C at ${angle} rad from the pulley's tangent`);
+  assert.ok(dist(g.arc[0], g.a) < 1e-6 && dist(g.arc.at(-1), g.C) < 1e-6, `cable ${i}: the arc runs A → C`);
+  for (const p of g.arc) {
+    const q = p.map((x, d) => x - g.centre[d]);
+    assert.ok(Math.abs(Math.hypot(...q) - g.r) < 1e-6 && Math.abs(dot(q, g.normal)) < 1e-6, `cable ${i}: arc off the circle`);
+  }
+}
+
+test('pulley page: first frame, cables start at their pulleys, tooltip has the wraps, pulley drawn', async () => {
+  const { page, errors } = await open(env('VIEW_PULLEYS'));
+  const geo = await pulleyGeometry(page);
+  assert.equal(geo.length, 8);
+  geo.forEach(checkPulley);
+  // The tooltip's numbers are the IK's (`cdpr ik` of the same pose): unstrained length from the
+  // entry point, wrap on the pulley, free span as the chord.
+  const ik = JSON.parse(readFileSync(env('VIEW_PULLEYS_IK'), 'utf8'));
+  for (const [i, g] of geo.entries()) {
+    const c = ik.cables[i];
+    const num = (key) => Number(new RegExp(`${key}\\s+([0-9.]+)`).exec(g.text)?.[1]);
+    assert.ok(Math.abs(num('wrap on pulley') / 1000 - c.wrap_m) < 1e-6, `cable ${i}: wrap ${num('wrap on pulley')} mm vs ik ${c.wrap_m} m`);
+    assert.ok(Math.abs(num('free span \\(chord\\)') - c.chord_m) < 1e-4, `cable ${i}: chord in ${g.text} vs ik ${c.chord_m}`);
+    assert.ok(Math.abs(num('unstrained length') - c.length_m) < 1e-4, `cable ${i}: length vs ik ${c.length_m}`);
+    assert.ok(c.wrap_m > 1e-3, `cable ${i}: the wraps are there (${c.wrap_m} m)`);
+  }
+  // The whole robot drawn: the platform and each cable's middle.
+  const pts = await drawnPoints(page);
+  const targets = [pts.platform, ...pts.cables].filter((p) => p.visible);
+  assert.ok(targets.length >= 7, `only ${targets.length} of the platform and cable middles on the canvas`);
+  (await pixels(await page.screenshot(), targets.map((p) => p.q))).forEach((c, k) => assert.ok(differs(c), `not drawn at ${targets[k].q}: ${c}`));
+  // Zoomed onto cable 0's pulley: the disc, the wrapped arc and the span leaving it are drawn.
+  const g = geo[0];
+  const f = await page.evaluate(() => window.cdprView.frames);
+  await page.evaluate(({ centre, r }) => window.cdprView.lookAt(centre, 10 * r), g);
+  await page.waitForFunction((f) => window.cdprView.frames > f, f);
+  await page.waitForFunction(() => window.cdprView.sharp, null, { timeout: 10_000 });
+  // 3 r along the drawn span's first segment.
+  const spanPoint = g.C.map((x, d) => x + (3 * g.r * (g.drawn[d] - x)) / dist(g.drawn, g.C));
+  // The disc's face, a point of it off the cable's side: c − 0.5 r (cos θ û + sin θ e) at θ = φ/2 + π/2.
+  const th = 0.5 * (g.phi + Math.PI);
+  const face = g.centre.map((x, d) => x - 0.5 * g.r * (Math.cos(th) * g.u[d] + Math.sin(th) * g.e[d]));
+  const probe = await page.evaluate(({ pts }) => pts.map((p) => window.cdprView.project(p)),
+    { pts: [g.centre, face, g.arc[g.arc.length >> 1], spanPoint] });
+  const shot = await page.screenshot();
+  writeFileSync(env('VIEW_PULLEYS_SHOT'), shot);
+  const rgb = await pixels(shot, [...probe, [VIEWPORT.width - 8, 8]]);
+  assert.ok(!differs(rgb.pop()), 'the empty corner is not background');
+  ['pulley centre', 'pulley face', 'wrapped arc', 'span at C'].forEach((what, k) => assert.ok(differs(rgb[k]), `${what} not drawn at ${probe[k]}: ${rgb[k]}`));
+  // The disc is grey; the arc has the cable's colour (a tension colour, not grey).
+  const grey = (c) => Math.max(...c) - Math.min(...c) < 12;
+  assert.ok(grey(rgb[1]), `pulley face not grey: ${rgb[1]}`);
+  assert.ok(!grey(rgb[2]), `wrapped arc grey: ${rgb[2]}`);
+  const legend = await page.textContent('#legend');
+  assert.ok(legend.includes('guide pulley'), legend);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('pulley circle: the pulleys swivel per node and the cables follow, no console error', async () => {
+  const { page, errors } = await open(env('VIEW_PULLEYS_TRAJ'));
+  const g0 = await pulleyGeometry(page);
+  g0.forEach(checkPulley);
+  const f = await page.evaluate(() => window.cdprView.frames);
+  await page.evaluate(() => window.cdprView.setNode(Math.round(window.cdprView.meta.nodes / 3)));
+  await page.waitForFunction((f) => window.cdprView.frames > f, f);
+  const g1 = await pulleyGeometry(page);
+  g1.forEach(checkPulley);
+  const turned = g0.map((g, i) => Math.acos(Math.min(1, dot(g.u, g1[i].u))));
+  assert.ok(Math.max(...turned) > 0.1, `the swivels hardly turned: ${turned}`);
+  // Plays without error.
+  await page.click('#play');
+  await page.waitForFunction(() => window.cdprView.node > Math.round(window.cdprView.meta.nodes / 3) + 5, null, { timeout: 10_000 });
+  await page.click('#play');
+  (await pulleyGeometry(page)).forEach(checkPulley);
   assert.deepEqual(errors, []);
   await page.close();
 });

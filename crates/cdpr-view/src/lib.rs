@@ -22,9 +22,11 @@
 //!
 //! **Guide pulleys** (SPEC §7.3, [`pulley`]): a cable over a pulley ([`CableMeta::pulley`])
 //! is solved over it by the library, given its platform-end tension; the page draws the
-//! pulley (a disc of radius `r` in its plane `span(û, e)`, swivelling per node), the wrapped
-//! arc from the entry point `A` to the tangent point `C`, and the free span from `C`, whose
-//! `(t, δ)` are chord coordinates relative to `C`. `length_m` is then the whole unstrained
+//! pulley (a disc in its plane `span(û, e)`, under the cable's centre line at radius `r`,
+//! swivelling per node), a lead-in of `4 r` along the swivel axis into the entry point `A`,
+//! the wrapped arc from `A` to the tangent point `C`, and the free span from `C`, whose
+//! `(t, δ)` are chord coordinates relative to `C`; cables no thicker than a quarter of the
+//! smallest pulley radius. `length_m` is then the whole unstrained
 //! length from `A`, `sag_correction_m`, `max_deflection_m` and the tensions the free span's;
 //! the tooltip adds the wrap `r (π − φ)`. A robot without pulleys gets the page it got
 //! before pulleys were drawn, byte for byte: no `pulley` array, and the view script without

@@ -1,5 +1,6 @@
 //! `cdpr view ROBOT (--pose … | --trajectory FILE.jsonl | --path …) --out scene.html`: a
-//! self-contained 3D page of the robot with its cables' computed curves (crate `cdpr-view`).
+//! self-contained 3D page of the robot with its cables' computed curves (crate `cdpr-view`;
+//! cables over guide pulleys are drawn over their pulleys).
 
 use std::path::{Path, PathBuf};
 

@@ -352,7 +352,7 @@ impl<'r> SceneBuilder<'r> {
         let d = if self.robot.cables()[i].pulley.is_some() {
             self.over_pulley(i, end, tension)
         } else {
-            self.from_anchor(i, end, tension)
+            self.without_pulley(i, end, tension)
         };
         let (c, n) = (end - d.start, chord_normal(&d.start, end, &self.up));
         let s = &mut self.scene;
@@ -383,7 +383,7 @@ impl<'r> SceneBuilder<'r> {
     }
 
     /// Cable `i` from its anchor (no pulley).
-    fn from_anchor(&mut self, i: usize, end: &Vector3<f64>, tension: f64) -> Drawn {
+    fn without_pulley(&mut self, i: usize, end: &Vector3<f64>, tension: f64) -> Drawn {
         let anchor = self.robot.cables()[i].anchor_m;
         let plane = if tension.is_finite() {
             CablePlane::with_up(&anchor, end, &self.up)

@@ -45,6 +45,9 @@ fn ik_settings(model: CableModel) -> PipelineSettings {
     }
 }
 
+/// A node's IK: status, platform-end tensions, unstrained lengths.
+type IkNode = (IkStatus, Vec<f64>, Vec<f64>);
+
 /// The scene of `poses` with the IK's tensions (QPA, mid reference), `k_pts` points per curve;
 /// also the IK's `(status, tensions, unstrained lengths)` per node.
 fn scene_of(
@@ -52,7 +55,7 @@ fn scene_of(
     poses: &[[f64; 6]],
     model: CableModel,
     k_pts: usize,
-) -> (Scene, Vec<(IkStatus, Vec<f64>, Vec<f64>)>) {
+) -> (Scene, Vec<IkNode>) {
     let mut ik = Pipeline::new(robot, ik_settings(model));
     let mut b = SceneBuilder::new(
         robot,

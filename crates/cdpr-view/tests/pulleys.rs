@@ -13,8 +13,8 @@ use nalgebra::Vector3;
 use cdpr::cable::pulley::{solve_tension, PulleyCable, PulleySolution};
 use cdpr::cable::{cable_solvers, CableModel, CablePlane};
 use cdpr::kinematics::pulley::pulley_geometry;
-use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
-use cdpr::tension::{TensionReference, TensionSettings};
+use cdpr::pipeline::{IkStatus, Pipeline};
+use cdpr::tension::TensionReference;
 use cdpr::{Pose, Robot, StraightIk};
 use cdpr_testkit::{
     feasible_poses, random_robot_spec, with_random_pulleys, PulleyAxes, Rng, RobotShape,
@@ -23,7 +23,7 @@ use cdpr_view::{
     circle_point, NodeInput, Scene, SceneBuilder, SceneLabels, SceneSettings, NOT_SOLVED,
 };
 
-use common::decode;
+use common::{decode, ik_scene, ik_settings, IkNode};
 
 fn example(name: &str) -> Robot {
     let path = format!(
@@ -33,53 +33,14 @@ fn example(name: &str) -> Robot {
     cdpr::model::load_robot(&path).unwrap()
 }
 
-/// The IK of the scenes: QPA tensions about the mid reference, decoupled sag IK with `model`.
-fn ik_settings(model: CableModel) -> PipelineSettings {
-    PipelineSettings {
-        cable: model,
-        tension: TensionSettings {
-            reference: TensionReference::Mid,
-            ..TensionSettings::default()
-        },
-        ..PipelineSettings::default()
-    }
-}
-
-/// A node's IK: status, platform-end tensions, unstrained lengths.
-type IkNode = (IkStatus, Vec<f64>, Vec<f64>);
-
-/// The scene of `poses` with the IK's tensions (QPA, mid reference), `k_pts` points per curve;
-/// also the IK's `(status, tensions, unstrained lengths)` per node.
+/// The scene of `poses` with the IK's tensions (QPA, mid reference), `k_pts` points per curve.
 fn scene_of(
     robot: &Robot,
     poses: &[[f64; 6]],
     model: CableModel,
     k_pts: usize,
 ) -> (Scene, Vec<IkNode>) {
-    let mut ik = Pipeline::new(robot, ik_settings(model));
-    let mut b = SceneBuilder::new(
-        robot,
-        model,
-        SceneSettings {
-            curve_points: k_pts,
-        },
-    )
-    .unwrap();
-    let mut out = Vec::new();
-    for p in poses {
-        let r = ik.solve(robot, p);
-        let t = ik.tension_solution().tensions_n.clone();
-        b.push(&NodeInput {
-            time_s: None,
-            pose: *p,
-            tensions_n: &t,
-            status: r.status,
-            message: r.message.as_deref(),
-        });
-        let lengths = ik.cable_solutions().iter().map(|c| c.length_m).collect();
-        out.push((r.status, t, lengths));
-    }
-    (b.finish(SceneLabels::default()), out)
+    ik_scene(robot, poses, model, TensionReference::Mid, k_pts)
 }
 
 /// The library's solution of cable i over its pulley to `end` at platform-end tension `tau`.
@@ -265,7 +226,10 @@ fn spans_start_on_the_pulley_and_are_the_library_span_on_random_robots() {
                 c.pulley = None;
             }
             let robot = Robot::from_spec(spec, "random.toml").unwrap();
-            let mut ik = Pipeline::new(&robot, ik_settings(CableModel::ElasticCatenary));
+            let mut ik = Pipeline::new(
+                &robot,
+                ik_settings(CableModel::ElasticCatenary, TensionReference::Mid),
+            );
             let poses: Vec<[f64; 6]> = feasible_poses(&robot, &mut rng, 2, 400)
                 .iter()
                 .map(|p| p.to_array())

@@ -9,15 +9,15 @@ use nalgebra::Vector3;
 
 use cdpr::cable::cable_solvers;
 use cdpr::cable::{CableModel, CablePlane};
-use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
-use cdpr::tension::{TensionReference, TensionSettings};
+use cdpr::pipeline::IkStatus;
+use cdpr::tension::TensionReference;
 use cdpr::{Robot, StraightIk};
 use cdpr_testkit::{feasible_poses, random_robot, Rng, RobotShape};
 use cdpr_view::{
     exaggerated, page, NodeInput, SceneBuilder, SceneLabels, SceneSettings, ViewError, NOT_SOLVED,
 };
 
-use common::{decode, normal, Decoded};
+use common::{decode, ik_scene, normal, Decoded};
 
 /// Rebuilt point k (1..K−1) of cable i at node j at exaggeration s.
 fn rebuilt(
@@ -64,38 +64,7 @@ fn check_robot(
     reference: TensionReference,
 ) -> f64 {
     let k_pts = 17;
-    let settings = PipelineSettings {
-        cable: model,
-        tension: TensionSettings {
-            reference,
-            ..TensionSettings::default()
-        },
-        ..PipelineSettings::default()
-    };
-    let mut ik = Pipeline::new(robot, settings);
-    let mut builder = SceneBuilder::new(
-        robot,
-        model,
-        SceneSettings {
-            curve_points: k_pts,
-        },
-    )
-    .unwrap();
-    let mut tensions = Vec::new();
-    for p in poses {
-        let r = ik.solve(robot, p);
-        let t = ik.tension_solution().tensions_n.clone();
-        builder.push(&NodeInput {
-            time_s: None,
-            pose: *p,
-            tensions_n: &t,
-            status: r.status,
-            message: r.message.as_deref(),
-        });
-        let lengths: Vec<f64> = ik.cable_solutions().iter().map(|c| c.length_m).collect();
-        tensions.push((r.status, t, lengths));
-    }
-    let scene = builder.finish(SceneLabels::default());
+    let (scene, tensions) = ik_scene(robot, poses, model, reference, k_pts);
     let d = decode(&scene);
     let m = robot.cable_count();
     let mut straight = StraightIk::new(robot);

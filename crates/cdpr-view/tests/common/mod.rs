@@ -5,7 +5,11 @@
 use base64::Engine;
 use nalgebra::Vector3;
 
-use cdpr_view::Scene;
+use cdpr::cable::CableModel;
+use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
+use cdpr::tension::{TensionReference, TensionSettings};
+use cdpr::Robot;
+use cdpr_view::{NodeInput, Scene, SceneBuilder, SceneLabels, SceneSettings};
 
 pub fn bytes(b64: &str) -> Vec<u8> {
     base64::engine::general_purpose::STANDARD
@@ -91,5 +95,51 @@ impl Decoded {
     /// The 5 pulley numbers (swivel, φ, span length) of cable i at node j.
     pub fn pulley(&self, m: usize, j: usize, i: usize) -> &[f64] {
         &self.pulley[5 * (j * m + i)..5 * (j * m + i) + 5]
+    }
+}
+
+/// A node's IK: status, platform-end tensions, unstrained lengths.
+pub type IkNode = (IkStatus, Vec<f64>, Vec<f64>);
+
+/// The scene of `poses` drawn with `model` (`k_pts` points per curve) with the tensions of
+/// the decoupled IK with `model` (QPA about `reference`), and the IK of each node.
+pub fn ik_scene(
+    robot: &Robot,
+    poses: &[[f64; 6]],
+    model: CableModel,
+    reference: TensionReference,
+    k_pts: usize,
+) -> (Scene, Vec<IkNode>) {
+    let mut ik = Pipeline::new(robot, ik_settings(model, reference));
+    let settings = SceneSettings {
+        curve_points: k_pts,
+    };
+    let mut b = SceneBuilder::new(robot, model, settings).unwrap();
+    let mut out = Vec::new();
+    for p in poses {
+        let r = ik.solve(robot, p);
+        let t = ik.tension_solution().tensions_n.clone();
+        b.push(&NodeInput {
+            time_s: None,
+            pose: *p,
+            tensions_n: &t,
+            status: r.status,
+            message: r.message.as_deref(),
+        });
+        let lengths = ik.cable_solutions().iter().map(|c| c.length_m).collect();
+        out.push((r.status, t, lengths));
+    }
+    (b.finish(SceneLabels::default()), out)
+}
+
+/// Decoupled IK with `model`, QPA tensions about `reference`.
+pub fn ik_settings(model: CableModel, reference: TensionReference) -> PipelineSettings {
+    PipelineSettings {
+        cable: model,
+        tension: TensionSettings {
+            reference,
+            ..TensionSettings::default()
+        },
+        ..PipelineSettings::default()
     }
 }

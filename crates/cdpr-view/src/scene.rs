@@ -419,21 +419,9 @@ impl<'r> SceneBuilder<'r> {
         // The straight IK's geometry is this node's only if the node has platform points.
         let geometry = self.ik.pulley_geometry[i].filter(|_| end.iter().all(|x| x.is_finite()));
         let (Some(pulley), Some(g)) = (&spec.pulley, geometry) else {
-            return Drawn {
-                start: spec.anchor_m,
-                plane: None,
-                status: NOT_SOLVED,
-                values: [f64::NAN; 7],
-                pulley: [f64::NAN; 5],
-            };
+            return Drawn::chord(spec.anchor_m, [f64::NAN; 5]);
         };
-        let straight = Drawn {
-            start: g.tangent_point_m,
-            plane: None,
-            status: NOT_SOLVED,
-            values: [f64::NAN; 7],
-            pulley: straight_fields(&g),
-        };
+        let straight = Drawn::chord(g.tangent_point_m, straight_fields(&g));
         if !tension.is_finite() {
             return straight;
         }
@@ -484,8 +472,8 @@ impl<'r> SceneBuilder<'r> {
 struct Drawn {
     /// Where the drawn chord starts: the anchor, or the tangent point `C` on its pulley.
     start: Vector3<f64>,
-    /// The plane of the drawn curve (origin at `start`; its samples in
-    /// [`SceneBuilder::samples`]); `None`: drawn as the chord.
+    /// The plane of the drawn curve (origin at `start`; its samples in the builder's
+    /// `samples`); `None`: drawn as the chord.
     plane: Option<CablePlane>,
     /// Cable status code.
     status: u8,
@@ -493,6 +481,19 @@ struct Drawn {
     values: [f64; 7],
     /// [`crate::PULLEY_FIELDS`] (NaN without pulley).
     pulley: [f64; 5],
+}
+
+impl Drawn {
+    /// A cable not solved, drawn as its chord from `start`.
+    fn chord(start: Vector3<f64>, pulley: [f64; 5]) -> Drawn {
+        Drawn {
+            start,
+            plane: None,
+            status: NOT_SOLVED,
+            values: [f64::NAN; 7],
+            pulley,
+        }
+    }
 }
 
 /// Samples the curve of a solved cable into `out`; `false` if the solution cannot be drawn

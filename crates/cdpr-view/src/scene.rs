@@ -30,7 +30,7 @@ use crate::encode::{base64, base64_f32};
 use crate::pulley::{solved_fields, straight_fields, PulleyMeta};
 use crate::ViewError;
 
-/// Numbers stored per cable and node, in this order ([`Scene::cable_values`]).
+/// Numbers stored per cable and node, in this order (the `cable` array, [`SceneMeta::arrays`]).
 pub const CABLE_FIELDS: [&str; 7] = [
     "length_m",
     "sag_correction_m",

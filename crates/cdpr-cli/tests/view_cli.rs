@@ -397,3 +397,36 @@ fn experiment_report_embeds_the_large16_circle_view() {
     let worst = check_curves(&scene, &robot, CableModel::Catenary);
     assert!(worst > 0.05, "large16 cables sag by centimetres: {worst}");
 }
+
+/// A robot with guide pulleys: the page carries each pulley and, per cable, the swivel and
+/// tangent angle of the IK's solution over it — the wrap `r (π − φ)` the page shows and the
+/// whole unstrained length are what `cdpr ik` reports for the same pose.
+#[test]
+fn pulley_robot_page_has_the_iks_wraps_and_lengths() {
+    let robot = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/robots/tho8-pulleys.toml"
+    );
+    let pose = "0.3,0.2,1.2,0,0,0.05";
+    let scene = view(&[robot, "--pose", pose], &path("pulleys.html"));
+    let o = cdpr(&[
+        "ik", robot, "--pose", pose, "--cable", "catenary", "--format", "json",
+    ]);
+    assert!(o.status.success());
+    let ik: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let pulley = f32s(&scene["arrays"]["pulley"]);
+    let cable = f32s(&scene["arrays"]["cable"]);
+    assert_eq!(pulley.len(), 5 * 8);
+    for i in 0..8 {
+        let r = scene["cables"][i]["pulley"]["radius_m"].as_f64().unwrap();
+        assert_eq!(r, 0.03);
+        let wrap = r * (std::f64::consts::PI - pulley[5 * i + 3]);
+        let want = &ik["cables"][i];
+        assert!(
+            (wrap - want["wrap_m"].as_f64().unwrap()).abs() < 1e-7,
+            "cable {i}: wrap {wrap}"
+        );
+        let l0 = want["length_m"].as_f64().unwrap();
+        assert!((cable[7 * i] - l0).abs() < 1e-6 * l0, "cable {i}: length");
+    }
+}

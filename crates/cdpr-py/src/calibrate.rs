@@ -15,10 +15,10 @@ use cdpr::calibration::{
 };
 use cdpr::Pose;
 
-use crate::arrays::{table, FloatsLike};
-use crate::robot::Robot;
 use crate::args::req;
+use crate::arrays::{table, FloatsLike};
 use crate::error;
+use crate::robot::Robot;
 
 /// The measurements argument of `Robot.calibrate`.
 const MEASUREMENTS: cdpr::request::Opt = cdpr::request::Opt::new("measurements");

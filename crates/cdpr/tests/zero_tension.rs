@@ -243,3 +243,63 @@ fn random_robots_with_zero_minimum_tension() {
     assert_eq!(robots, 6, "not enough random robots with feasible poses");
     assert!(zero_total > 0, "no pose put a cable at 0 N");
 }
+
+/// Cables over guide pulleys (SPEC §7.3) at exactly 0 N: straight and elastic ones are slack
+/// and the pose `ok` (the pulley's closed form takes τ = 0), sagging ones `infeasible` with
+/// the reason — on tho8 with pulleys and `tension_min_n = 0`, decoupled and coupled.
+#[test]
+fn pulleyed_cables_at_zero_tension() {
+    let text = include_str!("../../../examples/robots/tho8-pulleys.toml");
+    let robot = zero_min(
+        Robot::from_toml(text, "tho8-pulleys.toml")
+            .unwrap()
+            .spec()
+            .clone(),
+    );
+    assert!(robot.has_pulleys());
+    let mut rng = Rng::new(77);
+    let poses = feasible_poses(&robot, &mut rng, 40, 4000);
+    assert!(poses.len() >= 20);
+    let mut zeros = 0;
+    for model in CableModel::ALL {
+        for coupling in [Coupling::Decoupled, Coupling::Coupled] {
+            let settings = PipelineSettings {
+                tension: TensionSettings {
+                    method: TensionMethod::Dsa,
+                    reference: TensionReference::Min,
+                },
+                cable: model,
+                coupling,
+                ..PipelineSettings::default()
+            };
+            let mut pipeline = Pipeline::new(&robot, settings);
+            for p in &poses {
+                let r = pipeline.solve(&robot, &p.to_array());
+                let at_zero = r.cables.iter().filter(|c| c.tension_n == 0.0).count();
+                if model.is_heavy() {
+                    if at_zero > 0 || r.status != IkStatus::Ok {
+                        assert_eq!(r.status, IkStatus::Infeasible, "{model} {coupling}: {r:?}");
+                        assert!(
+                            r.message.as_deref().unwrap_or("").contains("cable"),
+                            "{r:?}"
+                        );
+                    }
+                } else {
+                    assert_eq!(
+                        r.status,
+                        IkStatus::Ok,
+                        "{model} {coupling}: {:?}",
+                        r.message
+                    );
+                    zeros += at_zero;
+                    for c in r.cables.iter().filter(|c| c.tension_n == 0.0) {
+                        // Slack: the whole length is the wrap plus the free span.
+                        let wrap = c.wrap_m.unwrap();
+                        assert!((c.length_m - (wrap + c.chord_m)).abs() < 1e-9, "{c:?}");
+                    }
+                }
+            }
+        }
+    }
+    assert!(zeros > 20, "{zeros} cables at 0 N");
+}

@@ -214,7 +214,7 @@ pub fn solve_tension_at(
     tension_n: f64,
     warm: Option<&PulleySolution>,
 ) -> PulleySolution {
-    if !(tension_n.is_finite() && tension_n > 0.0) {
+    if !(tension_n.is_finite() && tension_n >= 0.0) {
         return PulleySolution::failed(cable.solver, CableStatus::InvalidInput, false);
     }
     solve_from(cable, point_m, geometry, Given::Tension(tension_n), warm)
@@ -238,14 +238,17 @@ fn solve(
     warm: Option<&PulleySolution>,
 ) -> PulleySolution {
     let solver = cable.solver;
-    let value = match given {
-        Given::Tension(t) | Given::Length(t) => t,
+    // A tension of exactly 0 N is a slack massless cable (SPEC §7.1); `solve_from` refuses
+    // it for a sagging one, which cannot hang at 0 N.
+    let value_ok = match given {
+        Given::Tension(t) => t.is_finite() && t >= 0.0,
+        Given::Length(l) => l.is_finite() && l > 0.0,
     };
     let finite = point
         .iter()
         .chain(cable.entry_m.iter())
         .chain(cable.up.iter());
-    if !(value.is_finite() && value > 0.0 && finite.into_iter().all(|x| x.is_finite())) {
+    if !(value_ok && finite.into_iter().all(|x| x.is_finite())) {
         return PulleySolution::failed(solver, CableStatus::InvalidInput, false);
     }
     let geometry = match pulley_geometry(cable.pulley, &cable.entry_m, point) {
@@ -268,6 +271,9 @@ fn solve_from(
     let (w, c) = solver.model.effective(&solver.params);
     if w == 0.0 {
         return massless(cable, point, geometry, given, c);
+    }
+    if given == Given::Tension(0.0) {
+        return PulleySolution::failed(solver, CableStatus::InvalidInput, false);
     }
     if matches!(given, Given::Length(l) if c == 0.0 && l <= geometry.length_m()) {
         // The straight path over the pulley is the shortest: an inextensible cable this

@@ -1,21 +1,31 @@
-//! Robot-level sag benchmarks (issue 3 item 7, SPEC §6): decoupled sag IK per pose (8 cables,
-//! tho8 and large16), coupled sag IK per pose, sagging forward kinematics per pose.
+//! Robot-level sag benchmarks (issue 3 item 7, #19, #15.2, SPEC §6): decoupled sag IK per
+//! pose (tho8 and large16), coupled sag IK per pose (cold: 64 poses around a circle, each
+//! solved afresh; `_warm`: a 1000-pose trajectory, each pose started from the previous one),
+//! sagging forward kinematics per pose (cold from the default start; `_warm`: the plant
+//! along the 1000-pose trajectory, started from the previous pose) and the straight forward
+//! kinematics from the default start.
 
 use std::hint::black_box;
 
 use cdpr::cable::CableModel;
+use cdpr::kinematics::{forward_kinematics, FkSettings};
 use cdpr::model::builtin;
 use cdpr::pipeline::{Pipeline, PipelineSettings};
-use cdpr::sag::{sagging_fk, CoupledSettings, Coupling, SagFkSettings};
+use cdpr::sag::{CoupledSettings, Coupling, SagFkSettings, SagFkSolver};
 use cdpr::statics::Load;
 use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
 use criterion::{criterion_group, criterion_main, Criterion};
 
 /// 64 poses on a circle with a small wobble: the reference trajectory of the thesis' figures.
 fn poses(radius: f64, z: f64) -> Vec<[f64; 6]> {
-    (0..64)
+    trajectory(radius, z, 64)
+}
+
+/// `n` poses on the circle of [`poses`] (closed: the last is next to the first).
+fn trajectory(radius: f64, z: f64, n: usize) -> Vec<[f64; 6]> {
+    (0..n)
         .map(|k| {
-            let a = 2.0 * std::f64::consts::PI * k as f64 / 64.0;
+            let a = 2.0 * std::f64::consts::PI * k as f64 / n as f64;
             [
                 radius * a.cos(),
                 radius * a.sin(),
@@ -85,9 +95,32 @@ fn bench_ik(c: &mut Criterion) {
                 CableModel::Catenary,
                 Coupling::Coupled,
             ),
+            (
+                "coupled_elastic_catenary_qpa",
+                TensionMethod::Qpa,
+                CableModel::ElasticCatenary,
+                Coupling::Coupled,
+            ),
+            (
+                "coupled_catenary_qpa_warm",
+                TensionMethod::Qpa,
+                CableModel::Catenary,
+                Coupling::Coupled,
+            ),
+            (
+                "coupled_catenary_dsa_warm",
+                TensionMethod::Dsa,
+                CableModel::Catenary,
+                Coupling::Coupled,
+            ),
         ] {
             let mut s = settings(method, cable, coupling);
             s.warm_start = label.ends_with("_warm");
+            let ps = if s.warm_start {
+                trajectory(radius, z, 1000)
+            } else {
+                ps.clone()
+            };
             let mut solver = Pipeline::new(&robot, s);
             let mut report = solver.solve(&robot, &ps[0]);
             let mut k = 0;
@@ -103,42 +136,68 @@ fn bench_ik(c: &mut Criterion) {
     g.finish();
 }
 
+/// Unstrained lengths of the coupled (exact) IK at `poses`.
+fn coupled_lengths(robot: &cdpr::Robot, model: CableModel, poses: &[[f64; 6]]) -> Vec<Vec<f64>> {
+    let mut solver = Pipeline::new(
+        robot,
+        settings(TensionMethod::Qpa, model, Coupling::Coupled),
+    );
+    poses
+        .iter()
+        .map(|p| {
+            (solver.solve(robot, p).cables.iter())
+                .map(|c| c.length_m)
+                .collect()
+        })
+        .collect()
+}
+
 fn bench_fk(c: &mut Criterion) {
     let mut g = c.benchmark_group("sagging_fk_per_pose");
     g.sample_size(20);
     let robot = builtin("tho8").unwrap();
     let ps = poses(1.0, 1.0);
+    let path = trajectory(1.0, 1.0, 1000);
+    let fk = SagFkSettings::default();
     for model in [CableModel::Catenary, CableModel::ElasticCatenary] {
-        let mut solver = Pipeline::new(
-            &robot,
-            settings(TensionMethod::Qpa, model, Coupling::Coupled),
-        );
-        let lengths: Vec<Vec<f64>> = ps
-            .iter()
-            .map(|p| {
-                solver
-                    .solve(&robot, p)
-                    .cables
-                    .iter()
-                    .map(|c| c.length_m)
-                    .collect()
-            })
-            .collect();
+        let lengths = coupled_lengths(&robot, model, &ps);
+        let mut solver = SagFkSolver::new(&robot, model);
         let mut k = 0;
         g.bench_function(format!("tho8/{}", model.name()), |b| {
             b.iter(|| {
                 k = (k + 1) % lengths.len();
-                black_box(
-                    sagging_fk(
-                        &robot,
-                        model,
-                        &lengths[k],
-                        &Load::default(),
-                        None,
-                        &SagFkSettings::default(),
-                    )
-                    .unwrap(),
-                )
+                let load = Load::default();
+                black_box(solver.solve(&robot, &lengths[k], &load, None, &fk).unwrap())
+            })
+        });
+        let lengths = coupled_lengths(&robot, model, &path);
+        let mut solver = SagFkSolver::new(&robot, model).with_warm_start(true);
+        let load = Load::default();
+        let mut pose = solver
+            .solve(&robot, &lengths[0], &load, None, &fk)
+            .unwrap()
+            .pose;
+        let mut k = 0;
+        g.bench_function(format!("tho8/{}_warm", model.name()), |b| {
+            b.iter(|| {
+                k = (k + 1) % lengths.len();
+                let s = solver.solve(&robot, &lengths[k], &load, Some(&pose), &fk);
+                pose = s.unwrap().pose;
+                black_box(pose)
+            })
+        });
+    }
+    g.finish();
+    let mut g = c.benchmark_group("straight_fk_per_pose");
+    for (robot_name, radius, z) in [("tho8", 1.0, 1.0), ("large16", 2.5, 2.0)] {
+        let robot = builtin(robot_name).unwrap();
+        let lengths = coupled_lengths(&robot, CableModel::Straight, &poses(radius, z));
+        let mut k = 0;
+        g.bench_function(format!("{robot_name}/default_start"), |b| {
+            b.iter(|| {
+                k = (k + 1) % lengths.len();
+                let fk = FkSettings::default();
+                black_box(forward_kinematics(&robot, &lengths[k], None, &fk).unwrap())
             })
         });
     }

@@ -266,6 +266,13 @@ fn cholesky_solve(a: &[[f64; 6]; 6], b: &[f64; 6], n: usize, rel: f64) -> Option
     Some(x)
 }
 
+/// A run ends after this many accepted steps in a row that decrease the cost by less than
+/// [`STALL_DECREASE`] of itself (a solution decreases it quadratically).
+const STALLED_STEPS: usize = 3;
+
+/// See [`STALLED_STEPS`].
+const STALL_DECREASE: f64 = 1e-9;
+
 /// One Levenberg–Marquardt run from `start`: the pose, its status (converged, max
 /// iterations or singular), largest residual and iterations.
 fn solve_from(
@@ -280,7 +287,11 @@ fn solve_from(
     let mut cur = normal_equations(robot, &q, lengths);
     let mut lambda = 1e-3;
     let mut iterations = 0;
-    while iterations < settings.max_iterations {
+    // Accepted steps in a row that left the cost practically unchanged: a local minimum
+    // with a positive residual (e.g. the root of the linear estimate on the wrong side of
+    // the anchors) ends the run instead of spending the iteration cap on it.
+    let mut stalled = 0;
+    while iterations < settings.max_iterations && stalled < STALLED_STEPS {
         if cur.max_residual <= settings.tolerance_m {
             return (q, FkStatus::Converged, cur.max_residual, iterations);
         }
@@ -305,6 +316,11 @@ fn solve_from(
             }
             let next = normal_equations(robot, &trial, lengths);
             if trial.iter().all(|v| v.is_finite()) && next.cost <= cur.cost {
+                if cur.cost - next.cost <= STALL_DECREASE * cur.cost {
+                    stalled += 1;
+                } else {
+                    stalled = 0;
+                }
                 q = trial;
                 cur = next;
                 lambda = (lambda * 0.2).max(1e-12);

@@ -35,6 +35,10 @@ use crate::statics::{external_wrench, reduce_wrench, Load};
 use crate::tension::{TensionProblem, TensionSettings, TensionSolution, TensionSolver};
 use crate::{Pose, PoseError, Robot, StraightIk};
 
+/// Length residual, relative to the mean length, at which the straight forward kinematics
+/// that starts the sagging solve stops (its lengths are the sagging cables' `L0`).
+const STRAIGHT_START_TOLERANCE: f64 = 1e-4;
+
 /// Settings of [`sagging_fk`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SagFkSettings {
@@ -242,7 +246,19 @@ impl SagFkSolver {
                 }
             }
         }
-        let straight = forward_kinematics(robot, lengths_m, guess, &FkSettings::default())?;
+        // Unstrained lengths of sagging (or stretched) cables are not chord lengths: no
+        // pose fits them exactly, and the straight solve is only the start — a pose whose
+        // chords match them to a few millimetres (a few steps) is as good as the
+        // least-squares fit (dozens).
+        let start_fk = match model {
+            CableModel::Straight => FkSettings::default(),
+            _ => FkSettings {
+                tolerance_m: STRAIGHT_START_TOLERANCE
+                    * (lengths_m.iter().sum::<f64>() / lengths_m.len().max(1) as f64),
+                ..FkSettings::default()
+            },
+        };
+        let straight = forward_kinematics(robot, lengths_m, guess, &start_fk)?;
         if model == CableModel::Straight {
             return Ok(self.straight(robot, load, straight));
         }
@@ -260,11 +276,18 @@ impl SagFkSolver {
             };
             let mut stable: Vec<(joint::Converged, Vec<CableSolution>)> = Vec::new();
             let mut unstable = None;
-            for start in &poses {
+            for (k, start) in poses.iter().enumerate() {
                 for stiff in [false, true] {
-                    let Some(hv) = self.start_forces(robot, load, start, stiff) else {
+                    // The straight solution's alternative (e.g. the mirror image above a
+                    // suspended robot's anchors) only where straight cables within the
+                    // bounds could hold the load there: no sagging equilibrium is near a
+                    // pose the cables cannot hold at all.
+                    let Some((hv, feasible)) = self.start_forces(robot, load, start, stiff) else {
                         continue;
                     };
+                    if k > 0 && !feasible {
+                        break;
+                    }
                     let mut q = start.to_array();
                     let mut hv = hv;
                     let mut it = 0;
@@ -426,15 +449,15 @@ impl SagFkSolver {
     /// Cable forces to start Newton from at `pose`: the load's tension distribution on the
     /// straight structure matrix (qpa, as low as possible above a floor of a tenth of the
     /// load per cable — `stiff`: the whole load per cable —, within the robot's bounds if
-    /// it can be), each cable's physical guess at its tension. `None` if the pose has no
-    /// straight kinematics.
+    /// it can be), each cable's physical guess at its tension, and whether that
+    /// distribution exists. `None` if the pose has no straight kinematics.
     fn start_forces(
         &mut self,
         robot: &Robot,
         load: &Load,
         pose: &Pose,
         stiff: bool,
-    ) -> Option<Vec<(f64, f64)>> {
+    ) -> Option<(Vec<(f64, f64)>, bool)> {
         let m = robot.cable_count();
         self.ik.compute(robot, pose).ok()?;
         let w6 = external_wrench(robot, &self.ik.rotation, load);
@@ -467,7 +490,7 @@ impl SagFkSolver {
             let st = self.solvers[i].cold_start_state(plane.x_m, plane.z_m, tau);
             out.push((st.h_n, st.v_n));
         }
-        Some(out)
+        Some((out, feasible))
     }
 
     /// Straight cables: the geometric solution; of two poses that fit, the one whose load

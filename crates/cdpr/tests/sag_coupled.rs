@@ -52,7 +52,7 @@ fn pose_data(robot: &Robot, model: CableModel, pose: &Pose) -> Option<PoseData> 
     let mut ik = StraightIk::new(robot);
     ik.compute(robot, pose).ok()?;
     let planes = (robot.cables().iter().enumerate())
-        .map(|(i, c)| CablePlane::new(&c.anchor_m, &ik.platform_point_m[i], &robot.gravity_m_s2()))
+        .map(|(i, c)| CablePlane::new(&c.anchor_m, &ik.platform_point_m[i], robot.gravity_m_s2()))
         .collect::<Option<Vec<_>>>()?;
     let w6 = external_wrench(robot, &ik.rotation, &Load::default());
     let mut wrench = vec![0.0; robot.dof()];

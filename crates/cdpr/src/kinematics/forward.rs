@@ -238,7 +238,7 @@ fn cholesky_solve(a: &[[f64; 6]; 6], b: &[f64; 6], n: usize, rel: f64) -> Option
                 s -= l[i][k] * l[j][k];
             }
             if i == j {
-                if !(s > rel * dmax) {
+                if s.partial_cmp(&(rel * dmax)) != Some(std::cmp::Ordering::Greater) {
                     return None;
                 }
                 l[i][i] = s.sqrt();

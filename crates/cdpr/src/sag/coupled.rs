@@ -622,9 +622,7 @@ impl CoupledSolver {
                 return CoupledStatus::MaxIterations;
             }
             self.iterations += 1;
-            for i in 0..n {
-                self.rhs[i] = e[i];
-            }
+            self.rhs[..n].copy_from_slice(&e[..n]);
             for (k, lane) in self.lanes.iter().enumerate() {
                 for i in 0..n {
                     self.structure[(i, k)] = lane.gt[i];

@@ -18,6 +18,9 @@
 //! and the step solves `(I − ∂T/∂τ) δ = T(τ) − τ`. Trial points stay within the bounds; a
 //! step is accepted when `‖F‖₂` decreases.
 
+// Dense kernels over fixed arrays read more clearly with index loops.
+#![allow(clippy::needless_range_loop)]
+
 use nalgebra::{DMatrix, DVector};
 
 use super::kkt::{solve_dense, Kind, Vect, NMAX};

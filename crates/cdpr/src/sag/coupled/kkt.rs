@@ -455,7 +455,7 @@ pub(super) fn solve_dense(a: &mut [[f64; NMAX]; NMAX], b: &mut Vect, n: usize) -
                 p = r;
             }
         }
-        if !(best > tol) {
+        if best.partial_cmp(&tol) != Some(std::cmp::Ordering::Greater) {
             return false;
         }
         a.swap(col, p);

@@ -123,6 +123,9 @@ impl Evaluator<'_> {
     }
 }
 
+/// A rest pose and its cables' `(H, V)`.
+type RestPose = ([f64; 6], Vec<(f64, f64)>);
+
 /// The descent from `start` (an unstable equilibrium, first along its most negative
 /// stiffness direction `direction`, in that sense; or any pose): a stable equilibrium's pose (to a force residual
 /// of `tolerance_n`) and its cables' forces, or `None`.
@@ -137,7 +140,7 @@ pub(super) fn descend(
     tolerance_n: f64,
     settings: &SagFkSettings,
     iterations: &mut usize,
-) -> Option<([f64; 6], Vec<(f64, f64)>)> {
+) -> Option<RestPose> {
     let rows = robot.motion().rows();
     let mut ev = Evaluator {
         robot,

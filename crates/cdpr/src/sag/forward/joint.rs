@@ -240,7 +240,9 @@ impl Joint {
             let residual = Vector2::new(e.x - plane.x_m, e.y - plane.z_m);
             let ehv = Matrix2::new(j[(0, 0)], j[(0, 1)], j[(1, 0)], j[(1, 1)]);
             let det = ehv.determinant();
-            if !(det.abs() > 1e-12 * ehv.norm_squared()) {
+            if det.abs().partial_cmp(&(1e-12 * ehv.norm_squared()))
+                != Some(std::cmp::Ordering::Greater)
+            {
                 return None;
             }
             let stiffness = ehv.try_inverse()?;

@@ -12,7 +12,7 @@ mod forward;
 pub mod pulley;
 
 pub use forward::{
-    default_guess, default_starts, forward_kinematics, FkSettings, FkSolution, FkStatus,
+    default_guess, default_starts, forward_kinematics, local_fit, FkSettings, FkSolution, FkStatus,
 };
 
 use nalgebra::{DMatrix, Matrix3, Rotation3, Vector3};

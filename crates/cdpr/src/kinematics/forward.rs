@@ -481,6 +481,20 @@ fn same(a: &[f64; 6], b: &[f64; 6], settings: &FkSettings) -> bool {
         .all(|(x, y)| (x - y).abs() <= settings.distinct_m)
 }
 
+/// The local least-squares fit from `start` alone (one Levenberg–Marquardt run, no restarts):
+/// for a caller that knows which side it wants, e.g. the sagging forward problem, whose
+/// lengths fit no straight pose exactly. `lengths_m` must have one entry per cable.
+pub fn local_fit(
+    robot: &Robot,
+    lengths_m: &[f64],
+    start: &Pose,
+    settings: &FkSettings,
+) -> FkSolution {
+    let (q, status, residual, iterations) =
+        solve_from(robot, lengths_m, &start.to_array(), settings);
+    solution(q, status, residual, iterations, None)
+}
+
 fn solution(
     q: [f64; 6],
     status: FkStatus,

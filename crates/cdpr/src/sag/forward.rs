@@ -30,7 +30,9 @@ use crate::cable::cable_solvers;
 use crate::cable::pulley::{self, PulleyCable, PulleySolution};
 use crate::cable::{CableModel, CablePlane, CableSolution, CableSolver, CableState, CableStatus};
 use crate::kinematics::euler_rate_matrix;
-use crate::kinematics::{forward_kinematics, FkSettings, FkSolution, FkStatus};
+use crate::kinematics::{
+    default_starts, forward_kinematics, local_fit, FkSettings, FkSolution, FkStatus,
+};
 use crate::statics::{external_wrench, reduce_wrench, Load};
 use crate::tension::{TensionProblem, TensionSettings, TensionSolution, TensionSolver};
 use crate::{Pose, PoseError, Robot, StraightIk};
@@ -309,7 +311,23 @@ impl SagFkSolver {
             };
             let mut stable: Vec<(joint::Converged, Vec<CableSolution>)> = Vec::new();
             let mut unstable = None;
-            for (k, start) in poses.iter().enumerate() {
+            // Second round, only without a guess and when the first found no stable
+            // equilibrium: the local straight fits from each default start of the straight
+            // problem (SPEC §7.2). The straight least-squares fit can sit on the wrong side — a
+            // suspended robot's mirror image above the anchors fits sagging lengths better
+            // than the true pose near the floor (large16 at z = 1 m).
+            let roots: Vec<Pose> = if guess.is_none() {
+                (default_starts(robot, lengths_m).into_iter().flatten())
+                    .map(|root| local_fit(robot, lengths_m, &root, &FkSettings::default()).pose)
+                    .collect()
+            } else {
+                Vec::new()
+            };
+            let starts = (poses.iter().map(|p| (false, p))).chain(roots.iter().map(|p| (true, p)));
+            for (k, (second, start)) in starts.enumerate() {
+                if second && !stable.is_empty() {
+                    break;
+                }
                 for stiff in [false, true] {
                     // The straight solution's alternative (e.g. the mirror image above a
                     // suspended robot's anchors) only where straight cables within the

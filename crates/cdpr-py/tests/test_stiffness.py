@@ -46,13 +46,13 @@ def test_shapes_statuses_and_compliance():
     assert planar.stiffness_matrix.shape == (1, 3, 3)
 
 
-def test_bad_options_raise_the_cli_message():
+def test_bad_options_raise_the_shared_parser_message():
     robot = cdpr.Robot.load("tho8")
     with pytest.raises(cdpr.Error, match="rigid"):
         cdpr.stiffness(robot, [0, 0, 1, 0, 0, 0], cable="straight")
-    with pytest.raises(cdpr.Error, match="--coupling"):
+    with pytest.raises(cdpr.Error, match="coupling="):
         cdpr.stiffness(robot, [0, 0, 1, 0, 0, 0], coupling="loose")
-    with pytest.raises(cdpr.Error, match="--wrench"):
+    with pytest.raises(cdpr.Error, match="wrench="):
         cdpr.stiffness(robot, [0, 0, 1, 0, 0, 0], wrench=[1, 2])
 
 

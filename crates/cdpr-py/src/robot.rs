@@ -208,10 +208,10 @@ impl Robot {
     ///
     /// `cable="straight"` solves the geometric problem; a sagging model lets the platform
     /// settle in static equilibrium under the cables' end forces and the load (SPEC §3.5).
-    /// `guess` is the initial pose (default: below the centroid of the anchors): `(6,)`, or
-    /// `(N, 6)` one per row. For `(N, m)` lengths the results gain a leading `N` axis and a
-    /// row that cannot be solved (a NaN length, a guess outside the motion pattern) has
-    /// status `"error"` and a message instead of raising.
+    /// `guess` is the initial pose (default: a closed-form estimate from the lengths, SPEC
+    /// §7.2): `(6,)`, or `(N, 6)` one per row. For `(N, m)` lengths the results gain a
+    /// leading `N` axis and a row that cannot be solved (a NaN length, a guess outside the
+    /// motion pattern) has status `"error"` and a message instead of raising.
     #[pyo3(signature = (lengths, cable = "straight", guess = None, payload_kg = 0.0, wrench = None))]
     fn fk(
         &self,

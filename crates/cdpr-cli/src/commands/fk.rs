@@ -19,7 +19,8 @@ pub struct FkArgs {
     /// Cable lengths, one per cable, m.
     #[arg(long, allow_hyphen_values = true, value_name = "L0,L1,…")]
     pub lengths: String,
-    /// Initial pose x,y,z,rx,ry,rz (default: below the centroid of the anchors).
+    /// Initial pose x,y,z,rx,ry,rz (default: a closed-form estimate from the lengths, both
+    /// of its roots, then restarts; SPEC §7.2).
     #[arg(long, allow_hyphen_values = true, value_name = "x,y,z,rx,ry,rz")]
     pub guess: Option<String>,
     /// Cable model: straight (geometric) | elastic | catenary | elastic-catenary (the platform

@@ -105,8 +105,8 @@ class Robot:
         ``N`` axis and a row that cannot be solved has status ``"error"``).
 
         A sagging ``cable`` model lets the platform settle under the cables' end forces and
-        the load. ``guess``: initial pose ``(6,)`` (default: below the centroid of the
-        anchors), or ``(N, 6)`` one per row.
+        the load. ``guess``: initial pose ``(6,)`` (default: a closed-form estimate from the
+        lengths, SPEC §7.2), or ``(N, 6)`` one per row.
         """
     def cspa_dataset(
         self,

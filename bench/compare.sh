@@ -164,12 +164,114 @@ if [ -n "$MODEL" ] && [ -x "$ROOT/target/release/cdpr" ]; then
     fi
 fi
 
+# Coupled sag IK and sagging FK against pipeline.py's fsolve formulations (sag_reference.py),
+# on the first SAG_COUNT poses (SciPy's coupled IK costs ~0.1 s a pose, its FK ~0.4 s).
+#   coupled IK, dsa, catenary and elastic catenary: `pipeline.py coupled` on the subset;
+#     `cdpr ik --coupling coupled` with RAYON_NUM_THREADS=1, timed end to end on all COUNT
+#     poses (one thread, process start included: the per-pose figure is wall / COUNT), its
+#     first SAG_COUNT rows compared row by row (lengths ≤ 1e-9 relative, tensions ≤ 1e-6 N);
+#   sagging FK, elastic catenary: the lengths of the first FK_COUNT ok rows of the Rust
+#     coupled elastic-catenary IK; `pipeline.py fk` (fsolve from the IK pose + FK_PERTURBATION)
+#     against `cdpr fk --cable elastic-catenary --format json` per row (default start);
+#     poses ≤ 1e-9 m / rad, tensions ≤ 1e-6 N. The per-row `cdpr fk` process is not timed:
+#     the Rust FK time per pose is the criterion median of `cargo bench -p cdpr --bench sag
+#     sagging_fk_per_pose/tho8/elastic-catenary` (its own 64 cold poses; FK_BENCH=0 skips).
+SAG_COUNT="${SAG_COUNT:-$((COUNT < 200 ? COUNT : 200))}"
+FK_COUNT="${FK_COUNT:-$((SAG_COUNT < 100 ? SAG_COUNT : 100))}"
+FK_BENCH="${FK_BENCH:-1}"
+SPOSES="$OUT/poses-$ROBOT-sag.csv"
+head -n "$((SAG_COUNT + 1))" "$POSES" >"$SPOSES"
+SAG_JSON="$OUT/sag-rows-$ROBOT.json"
+echo "{}" >"$SAG_JSON"
+sag_row() {  # sag_row KEY JSON: adds one entry to SAG_JSON
+    "$PY" - "$SAG_JSON" "$1" "$2" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1])); d[sys.argv[2]] = json.loads(sys.argv[3])
+json.dump(d, open(sys.argv[1], "w"), indent=2)
+PY
+}
+for CABLE in catenary elastic-catenary; do
+    PYC="$OUT/python-coupled-$CABLE-$ROBOT.jsonl"
+    RSC="$OUT/rust-coupled-$CABLE-$ROBOT.jsonl"
+    LOAD_A=$(load)
+    "$PY" "$REF/pipeline.py" coupled --robot "$ROBOT" --poses "$SPOSES" --tension dsa \
+        --cable "$CABLE" --out "$PYC" 2>"$PYC.summary.json" ||
+        { echo "compare.sh: pipeline.py coupled failed: $(cat "$PYC.summary.json")" >&2; status=1; continue; }
+    echo "python coupled $CABLE ($SAG_COUNT poses, load $LOAD_A → $(load)): $(cat "$PYC.summary.json")"
+    [ -x "$ROOT/target/release/cdpr" ] || continue
+    coupled_ik() {
+        RAYON_NUM_THREADS=1 "$ROOT/target/release/cdpr" ik "$ROBOT" --poses "$POSES" \
+            --tension dsa --coupling coupled --cable "$CABLE" --format jsonl >"$RSC"
+    }
+    walls=()
+    for ((k = 0; k < 3; k++)); do
+        rm -f "$RSC"; sync
+        timed RC coupled_ik || { echo "compare.sh: cdpr ik --coupling coupled failed" >&2; status=1; break; }
+        walls+=("$RC_S")
+    done
+    RC_S=$(printf '%s\n' "${walls[@]}" | sort -g | sed -n 2p)
+    echo "rust coupled $CABLE, $COUNT poses, one thread, wall s: ${walls[*]} (median $RC_S; load $(load))"
+    head -n "$SAG_COUNT" "$RSC" >"$RSC.subset"
+    "$PY" "$REF/compare_results.py" "$RSC.subset" "$PYC" --out "$OUT/compare-coupled-$CABLE-$ROBOT.json" ||
+        status=1
+    sag_row "coupled-$CABLE" "$("$PY" - "$PYC.summary.json" "$OUT/compare-coupled-$CABLE-$ROBOT.json" "$RC_S" "$COUNT" "$LOAD_A → $(load)" <<'PY'
+import json, sys
+py, cmp = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+print(json.dumps({"python_median_us": py["median_us"], "python_poses": py["poses"],
+                  "rust_us": float(sys.argv[3]) / int(sys.argv[4]) * 1e6, "compare": cmp,
+                  "load": sys.argv[5]}))
+PY
+)"
+done
+
+RSE="$OUT/rust-coupled-elastic-catenary-$ROBOT.jsonl.subset"
+if [ -f "$RSE" ] && [ -x "$ROOT/target/release/cdpr" ]; then
+    FKIN="$OUT/fk-lengths-$ROBOT.jsonl"
+    grep '"status":"ok"' "$RSE" | head -n "$FK_COUNT" >"$FKIN" || true
+    PYF="$OUT/python-fk-$ROBOT.jsonl" RSF="$OUT/rust-fk-$ROBOT.jsonl"
+    LOAD_A=$(load)
+    "$PY" "$REF/pipeline.py" fk --robot "$ROBOT" --lengths "$FKIN" --cable elastic-catenary \
+        --out "$PYF" 2>"$PYF.summary.json" || status=1
+    echo "python sagging FK ($(wc -l <"$FKIN") rows, load $LOAD_A → $(load)): $(cat "$PYF.summary.json")"
+    "$PY" - "$FKIN" >"$OUT/fk-lengths-$ROBOT.txt" <<'PY'
+import json, sys
+for line in open(sys.argv[1]):
+    print(",".join(repr(c["length_m"]) for c in json.loads(line)["cables"]))
+PY
+    : >"$RSF"
+    while read -r LENGTHS; do
+        "$ROOT/target/release/cdpr" fk "$ROBOT" --lengths "$LENGTHS" --cable elastic-catenary \
+            --format json | tr -d ' \n' >>"$RSF" && echo >>"$RSF"
+    done <"$OUT/fk-lengths-$ROBOT.txt"
+    "$PY" "$REF/compare_results.py" --kind fk "$RSF" "$PYF" --out "$OUT/compare-fk-$ROBOT.json" ||
+        status=1
+    FK_US=null
+    if [ "$FK_BENCH" = 1 ] && [ "$ROBOT" = tho8 ]; then
+        (cd "$ROOT" && cargo bench -q -p cdpr --bench sag -- --measurement-time 2 \
+            --warm-up-time 1 'sagging_fk_per_pose/tho8/elastic-catenary$' >/dev/null 2>&1) &&
+        FK_US=$(find "$ROOT/target/criterion/sagging_fk_per_pose" -path '*elastic-catenary/new/estimates.json' \
+            -newer "$FKIN" -print0 | xargs -0 -r "$PY" -c '
+import json, sys
+print(json.load(open(sys.argv[1]))["median"]["point_estimate"] / 1e3)') || FK_US=null
+        [ -n "$FK_US" ] || FK_US=null
+    fi
+    sag_row fk-elastic-catenary "$("$PY" - "$PYF.summary.json" "$OUT/compare-fk-$ROBOT.json" "$FK_US" "$LOAD_A → $(load)" <<'PY'
+import json, sys
+py, cmp = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+print(json.dumps({"python_median_us": py["median_us"], "python_poses": py["poses"],
+                  "rust_us": json.loads(sys.argv[3]), "compare": cmp, "load": sys.argv[4]}))
+PY
+)"
+    echo "rust sagging FK per pose (criterion median, cargo bench --bench sag): $FK_US µs"
+fi
+
 "$PY" - "$OUT/kernels-$ROBOT.json" "$RUST_KERNELS" "$PY_SUMMARY" "$COUNT" "$PY_S" "$PY_CPU" \
     "$RUST_S" "$RUST_CPU" "$THREADS" "$LOAD_PY_BEFORE → $LOAD_PY_AFTER" \
-    "$LOAD_RS_BEFORE → $LOAD_RS_AFTER" "$(load)" "$OUT/compare-$ROBOT.md" "$ICSPA_CHECK" <<'PY'
+    "$LOAD_RS_BEFORE → $LOAD_RS_AFTER" "$(load)" "$OUT/compare-$ROBOT.md" "$ICSPA_CHECK" \
+    "$SAG_JSON" <<'PY'
 import json, math, os, sys
 (pyk, rsk, pys, count, py_s, py_cpu, rs_s, rs_cpu, threads, load_py, load_rs, load_now,
- md, icspa_check) = sys.argv[1:]
+ md, icspa_check, sag_json) = sys.argv[1:]
 count = int(count)
 py = json.load(open(pyk))
 try:
@@ -210,6 +312,23 @@ rows += [
     ("batch, end to end, CPU (user + sys) per pose", float(py_cpu) / count * 1e6,
      rs_cpu / count * 1e6),
 ]
+try:
+    sag = json.load(open(sag_json))
+except (OSError, ValueError):
+    sag = {}
+for key, label in (("coupled-catenary", "coupled sag IK (DSA + catenary)"),
+                   ("coupled-elastic-catenary", "coupled sag IK (DSA + elastic catenary)")):
+    if key in sag:
+        rows.append((f"{label}, per pose: SciPy fixed point (median of "
+                     f"{sag[key]['python_poses']}) vs `cdpr ik --coupling coupled` end to end, "
+                     f"one thread, wall / {count}", sag[key]["python_median_us"],
+                     sag[key]["rust_us"]))
+if "fk-elastic-catenary" in sag:
+    rows.append((f"sagging FK (elastic catenary), per pose: SciPy fsolve (median of "
+                 f"{sag['fk-elastic-catenary']['python_poses']}) vs criterion median "
+                 "(`cargo bench --bench sag`, tho8, cold)",
+                 sag["fk-elastic-catenary"]["python_median_us"],
+                 sag["fk-elastic-catenary"]["rust_us"]))
 lines = ["| kernel | SciPy | Rust | SciPy / Rust |", "|---|---:|---:|---:|"]
 for name, a, b in rows:
     ratio = (f"{a / b:,.0f}×" if a / b >= 10 else f"{a / b:.2g}×") \
@@ -237,6 +356,25 @@ try:
                  f"({'ok' if chk['ok'] else 'DISAGREE'}, tolerance {chk['tol_m']:g} m).")
 except (OSError, ValueError, KeyError):
     pass
+for key in ("coupled-catenary", "coupled-elastic-catenary"):
+    if key in sag:
+        c = sag[key]["compare"]
+        lines.append(f"Agreement, {key} (first {c['rows_python']} rows, load {sag[key]['load']}):"
+                     f" both ok {c['both_ok']}, status mismatches {c['status_mismatch']}, "
+                     f"tension mismatches {c['tension_mismatch']}, length mismatches "
+                     f"{c['length_mismatch']}; max |ΔL|/L {c['max_rel_length_diff']:.2g}, "
+                     f"max |ΔL| {c['max_abs_length_diff_m']:.2g} m, max |Δτ| "
+                     f"{c['max_tension_diff_n']:.2g} N.")
+if "fk-elastic-catenary" in sag:
+    c = sag["fk-elastic-catenary"]["compare"]
+    lines.append(f"Agreement, sagging FK (elastic catenary, the lengths of the coupled IK, "
+                 f"load {sag['fk-elastic-catenary']['load']}): {c['rows_python']} rows, both "
+                 f"ok {c['both_ok']}, status mismatches {c['status_mismatch']}, pose "
+                 f"mismatches {c['pose_mismatch']}; max |Δr| {c['max_position_diff_m']:.2g} m,"
+                 f" max |Δangle| {c['max_angle_diff_rad']:.2g} rad, max |Δτ| "
+                 f"{c['max_tension_diff_n']:.2g} N; distance from the IK pose: cdpr "
+                 f"{c['max_rust_from_ik_pose_m']:.2g} m, SciPy "
+                 f"{c['max_python_from_ik_pose_m']:.2g} m.")
 text = "\n".join(lines)
 print(text)
 open(md, "w").write(text + "\n")

@@ -1197,6 +1197,74 @@ def _cmd_icspa_check(args) -> int:
     return 0 if result["ok"] else 1
 
 
+def _ea(robot_name_or_path, robot):
+    """EA per cable (``E·π d²/4``) from the robot's material(s)."""
+    from sag_reference import axial_stiffness_n
+    if robot_name_or_path in BUILTIN_ROBOTS:
+        spec = BUILTIN_ROBOTS[robot_name_or_path]
+    else:
+        import tomllib
+        with open(robot_name_or_path, "rb") as f:
+            spec = tomllib.load(f)
+    cab = [{**spec.get("cable", {}), **c} for c in spec["cables"]]
+    e = [float(c["youngs_modulus_pa"]) if "youngs_modulus_pa" in c
+         else MATERIALS[c["material"]]["youngs_modulus_pa"] for c in cab]
+    return axial_stiffness_n(robot, e)
+
+
+def _run_rows(rows, solve, out_path, extra):
+    """Solves each row, writes one JSON line per row, prints the timing summary."""
+    out = open(out_path, "w") if out_path else sys.stdout
+    ok, times = 0, []
+    c0 = time.process_time()
+    t0 = time.perf_counter()
+    try:
+        for row in rows:
+            t = time.perf_counter()
+            report = solve(row)
+            times.append(time.perf_counter() - t)
+            ok += report["status"] == "ok"
+            out.write(json.dumps(report) + "\n")
+    finally:
+        if out is not sys.stdout:
+            out.close()
+    total, cpu, n = time.perf_counter() - t0, time.process_time() - c0, max(len(rows), 1)
+    print(json.dumps({**extra, "poses": len(rows), "ok": ok, "total_s": total,
+                      "per_pose_us": total / n * 1e6,
+                      "median_us": statistics.median(times) * 1e6 if times else None,
+                      "cpu_s": cpu, "cpu_per_pose_us": cpu / n * 1e6}), file=sys.stderr)
+    return 0
+
+
+def _cmd_coupled(args) -> int:
+    from sag_reference import coupled_sag_ik
+    robot = load_robot(args.robot)
+    ea = _ea(args.robot, robot) if args.cable == "elastic-catenary" else None
+    return _run_rows([p.tolist() for p in read_poses(args.poses)],
+                     lambda pose: coupled_sag_ik(robot, pose, args.tension, ea), args.out,
+                     {"robot": robot.name, "tension_method": args.tension,
+                      "cable_model": args.cable, "coupling": "coupled"})
+
+
+def _cmd_fk(args) -> int:
+    from sag_reference import FK_PERTURBATION, sagging_fk
+    robot = load_robot(args.robot)
+    ea = _ea(args.robot, robot) if args.cable == "elastic-catenary" else None
+    with open(args.lengths) as f:
+        rows = [json.loads(line) for line in f if line.strip()]
+    rows = [r for r in rows if r.get("status") == "ok"]
+
+    def solve(r):
+        start = np.asarray(r["pose"]) + np.asarray(FK_PERTURBATION)
+        rep = sagging_fk(robot, [c["length_m"] for c in r["cables"]], start, ea)
+        rep["ik_pose"] = r["pose"]
+        rep["lengths_m"] = [c["length_m"] for c in r["cables"]]
+        return rep
+
+    return _run_rows(rows, solve, args.out, {"robot": robot.name, "cable_model": args.cable,
+                                             "start": "IK pose + FK_PERTURBATION"})
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -1214,6 +1282,22 @@ def main(argv=None) -> int:
     b.add_argument("--out", help="JSONL output (default: stdout)")
     b.add_argument("--tension", default="dsa", choices=sorted(TENSION_METHODS))
     b.set_defaults(func=_cmd_batch)
+    cp = sub.add_parser("coupled", help="coupled sag IK (fixed point of the tension method "
+                                         "on A_cat(τ), fsolve per cable) per pose, JSONL")
+    cp.add_argument("--poses", required=True, help="CSV with header x,y,z,rx,ry,rz")
+    cp.add_argument("--robot", default="tho8", help="built-in name or robot .toml")
+    cp.add_argument("--out", help="JSONL output (default: stdout)")
+    cp.add_argument("--tension", default="dsa", choices=sorted(TENSION_METHODS))
+    cp.add_argument("--cable", default="catenary", choices=["catenary", "elastic-catenary"])
+    cp.set_defaults(func=_cmd_coupled)
+    fk = sub.add_parser("fk", help="sagging FK (fsolve on the platform equilibrium) for the "
+                                   "lengths of each ok row of a `cdpr ik` JSONL, JSONL")
+    fk.add_argument("--lengths", required=True, help="JSONL of `cdpr ik` (length_m, pose)")
+    fk.add_argument("--robot", default="tho8", help="built-in name or robot .toml")
+    fk.add_argument("--out", help="JSONL output (default: stdout)")
+    fk.add_argument("--cable", default="elastic-catenary",
+                    choices=["catenary", "elastic-catenary"])
+    fk.set_defaults(func=_cmd_fk)
     c = sub.add_parser("icspa-check", help="ICSPA predictions against `cdpr ik --cable "
                                            "icspa:FILE --format jsonl` output")
     c.add_argument("--robot", default="tho8", help="built-in name or robot .toml")

@@ -25,6 +25,8 @@ sys.path.insert(0, str(HERE))
 
 import make_poses  # noqa: E402
 import pipeline as P  # noqa: E402
+import compare_results as C  # noqa: E402
+import sag_reference as S  # noqa: E402
 
 TOL_EQUILIBRIUM_N = 1e-6
 TOL_FSOLVE = 1e-10
@@ -683,6 +685,98 @@ def test_command_line_batch_and_kernels():
             assert k["kernels"]["icspa_cable"]["samples"] == 6
             assert 0.0 < k["counts"]["max_icspa_sag_correction_m"] < 2e-3
             assert k["method"]["icspa_cable"].startswith("IcspaModel")
+
+
+# ----------------------------------------------------------------------------------------
+# Coupled sag IK and sagging FK (sag_reference.py)
+# ----------------------------------------------------------------------------------------
+
+def _tho8_ea():
+    robot = P.load_robot("tho8")
+    return robot, S.axial_stiffness_n(robot, [P.MATERIALS["steel"]["youngs_modulus_pa"]] * 8)
+
+
+def test_elastic_cable_jacobian_and_limits():
+    robot, ea = _tho8_ea()
+    w = float(robot.weight_n_per_m[0])
+    args = (150.0, 4.0, -3.0, w, float(ea[0]))
+    X = [119.0, -91.0, 5.0]
+    J = np.array(S._jacobian(X, *args))
+    for k in range(3):
+        h = 1e-6 * max(1.0, abs(X[k]))
+        xp, xm = list(X), list(X)
+        xp[k] += h
+        xm[k] -= h
+        fd = (np.array(S._residual(xp, *args)) - np.array(S._residual(xm, *args))) / (2 * h)
+        assert np.allclose(J[:, k], fd, rtol=1e-6, atol=1e-9), (k, J[:, k], fd)
+    H, V, L0, res = S.solve_cable(*args)
+    assert res <= TOL_FSOLVE
+    cat = P.solve_catenary(150.0, 4.0, -3.0, w)
+    # stretch: L0 ≈ L (1 − τ̄/EA); a huge EA gives the inextensible catenary
+    assert 0.0 < cat.length_m - L0 < 2.0 * cat.length_m * 160.0 / ea[0]
+    H2, V2, L2, _ = S.solve_cable(150.0, 4.0, -3.0, w, 1e18)
+    assert abs(L2 - cat.length_m) <= 1e-12 * cat.length_m and abs(H2 - cat.H) <= 1e-7
+    # the given-length inverse recovers (H, V)
+    h, v, r = S.solve_cable_length(L0, 4.0, -3.0, w, float(ea[0]))
+    assert r <= TOL_FSOLVE and abs(h - H) <= 1e-6 and abs(v - V) <= 1e-6
+
+
+def test_coupled_sag_ik_is_the_fixed_point():
+    robot, ea = _tho8_ea()
+    for pose in ([0.1, 0.2, 1.0, 0.05, -0.03, 0.1], [-0.6, 0.4, 0.5, 0.0, 0.08, -0.1]):
+        for cable_ea in (None, ea):
+            rep = S.coupled_sag_ik(robot, pose, "dsa", cable_ea)
+            assert rep["status"] == "ok", rep
+            assert rep["equilibrium_residual"] <= 1e-8
+            assert rep["equilibrium_residual"] < 1e-6 * P.sag_ik(robot, pose)[
+                "equilibrium_residual"]
+            tau = np.array([c["tension_n"] for c in rep["cables"]])
+            assert np.all(tau >= robot.tension_min_n - 1e-9)
+            assert all(c["tension_anchor_n"] <= robot.tension_max_n[c["index"]] + 1e-9
+                       for c in rep["cables"])
+            # T(τ*) = τ*: the method on the frozen A_cat(τ*) returns τ*
+            ik = P.straight_ik(robot, pose)
+            eav = np.full(8, math.inf) if cable_ea is None else cable_ea
+            cab = S._cables_at(robot, ik, tau, eav)
+            d = S._forces(cab) / tau[:, None]
+            A = np.vstack((d.T, np.cross(ik.rb, d).T))
+            again = P.dsa(A, P.gravity_wrench(robot, ik.rotation), robot.tension_min_n,
+                          robot.tension_max_n)
+            assert np.max(np.abs(again.tensions_n - tau)) <= 1e-7
+    # massless cables: the coupled IK is the straight DSA
+    light = P.Robot(**{**robot.__dict__, "weight_n_per_m": robot.weight_n_per_m * 1e-9})
+    pose = [0.1, 0.2, 1.0, 0.05, -0.03, 0.1]
+    ik = P.straight_ik(light, pose)
+    straight = P.dsa(ik.structure, P.gravity_wrench(light, ik.rotation), light.tension_min_n,
+                     light.tension_max_n)
+    rep = S.coupled_sag_ik(light, pose)
+    assert np.max(np.abs(np.array([c["tension_n"] for c in rep["cables"]])
+                         - straight.tensions_n)) <= 1e-5
+
+
+def test_sagging_fk_returns_the_ik_pose():
+    robot, ea = _tho8_ea()
+    pose = np.array([0.1, 0.2, 1.0, 0.05, -0.03, 0.1])
+    rep = S.coupled_sag_ik(robot, pose.tolist(), "dsa", ea)
+    lengths = [c["length_m"] for c in rep["cables"]]
+    fk = S.sagging_fk(robot, lengths, pose + np.array(S.FK_PERTURBATION), ea)
+    assert fk["status"] == "ok" and fk["residual"] <= 1e-8
+    assert np.max(np.abs(np.array(fk["pose"]) - pose)) <= 1e-9
+    assert max(abs(a["tension_n"] - b["tension_n"])
+               for a, b in zip(fk["cables"], rep["cables"])) <= 1e-6
+    # 1 mm longer cables: the platform hangs lower
+    fk2 = S.sagging_fk(robot, [v + 1e-3 for v in lengths], pose, ea)
+    assert fk2["status"] == "ok" and fk2["pose"][2] < pose[2] - 5e-4
+
+
+def test_compare_fk_flags_differences():
+    row = {"pose": [0.0, 0.0, 1.0, 0.0, 0.0, 0.0], "status": "ok",
+           "cables": [{"index": 0, "tension_n": 100.0}]}
+    rust = dict(row, status="converged")
+    assert C.compare_fk([rust], [row])["ok"]
+    moved = dict(row, pose=[0.0, 0.0, 1.0 + 1e-6, 0.0, 0.0, 0.0])
+    assert C.compare_fk([rust], [moved])["pose_mismatch"] == 1
+    assert C.compare_fk([dict(row, status="not_converged")], [row])["status_mismatch"] == 1
 
 
 if __name__ == "__main__":

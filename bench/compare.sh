@@ -13,7 +13,10 @@
 # RUNS (runs of the Rust batch, default 5: one lasts ~0.1 s, so a single run is at the
 # mercy of a neighbour's burst; the median wall and CPU times are reported, every run
 # printed), MODEL (ICSPA model JSON, default models/icspa.json if it exists, else n/a),
-# OUT (results folder, default bench/out). Steps:
+# OUT (results folder, default bench/out), SAG_COUNT (poses of the coupled-IK rows, default
+# min(COUNT, 200): SciPy's fixed point takes ~0.1 s a pose), FK_COUNT (rows of the sagging-FK
+# comparison, default min(SAG_COUNT, 100): ~0.4 s a pose in SciPy), FK_BENCH (1: the Rust FK
+# time from `cargo bench --bench sag`, tho8 only; 0: skipped). Steps:
 #   1. bench/reference/setup.sh          – the pinned numpy/scipy venv (network only here)
 #   2. make_poses.py                      – the deterministic pose set (and its first
 #                                           KERNEL_COUNT rows for the kernel timings)
@@ -29,8 +32,11 @@
 #      on the same poses: per-kernel medians (ICSPA per cable with MODEL); with MODEL, also
 #      `cdpr ik --cable icspa:MODEL` on the kernel poses against `pipeline.py icspa-check`
 #      (the two ICSPA predictions must agree per cable to ≤ 1e-12 m)
-#   7. one table (stdout and OUT/compare-ROBOT.md): SciPy, Rust and the ratio per kernel and
-#      for the batch, with the load average.
+#   7. coupled sag IK (dsa; catenary and elastic catenary) and sagging FK (elastic catenary)
+#      against bench/reference/sag_reference.py (fsolve), row by row (details below)
+#   8. one table (stdout and OUT/compare-ROBOT.md): SciPy, Rust and the ratio per kernel, for
+#      the batch, the coupled IK and the sagging FK, with the load average and the largest
+#      row-by-row differences.
 # Exit status: 0 when both ran and agree; 1 when the Rust side is missing or disagrees.
 set -euo pipefail
 

@@ -215,6 +215,7 @@ for CABLE in catenary elastic-catenary; do
         timed RC coupled_ik || { echo "compare.sh: cdpr ik --coupling coupled failed" >&2; status=1; break; }
         walls+=("$RC_S")
     done
+    [ "${#walls[@]}" = 3 ] || continue
     RC_S=$(printf '%s\n' "${walls[@]}" | sort -g | sed -n 2p)
     echo "rust coupled $CABLE, $COUNT poses, one thread, wall s: ${walls[*]} (median $RC_S; load $(load))"
     head -n "$SAG_COUNT" "$RSC" >"$RSC.subset"
@@ -247,7 +248,8 @@ PY
     : >"$RSF"
     while read -r LENGTHS; do
         "$ROOT/target/release/cdpr" fk "$ROBOT" --lengths "$LENGTHS" --cable elastic-catenary \
-            --format json | tr -d ' \n' >>"$RSF" && echo >>"$RSF"
+            --format json | tr -d ' \n' >>"$RSF" || echo -n '{"status":"cli_error"}' >>"$RSF"
+        echo >>"$RSF"
     done <"$OUT/fk-lengths-$ROBOT.txt"
     "$PY" "$REF/compare_results.py" --kind fk "$RSF" "$PYF" --out "$OUT/compare-fk-$ROBOT.json" ||
         status=1

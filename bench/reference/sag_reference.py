@@ -41,8 +41,11 @@ from pipeline import (TENSION_METHODS, Robot, cable_plane, catenary_guess, caten
 COUPLED_TOL_N = 1e-9
 #: Iteration cap of the fixed point (a status, not an exception, when reached).
 COUPLED_MAX_ITER = 200
-#: Offset added to the IK pose to start the FK: x, y, z (m), rx, ry, rz (rad).
-FK_PERTURBATION = (0.004, -0.003, 0.005, 0.002, -0.002, 0.003)
+#: Offset added to the IK pose to start the FK: x, y, z (m), rx, ry, rz (rad). Larger
+#: offsets make fsolve stall on some tho8 poses (the stiff steel cables go slack or taut by
+#: mm): measured on 100 coupled-IK poses, (4, −3, 5 mm; 2, −2, 3 mrad) left 4 not converged,
+#: (2, −1.5, 2.5 mm; 1, −1, 1.5 mrad) 1, this one none.
+FK_PERTURBATION = (0.001, -0.001, 0.001, 0.001, -0.001, 0.001)
 
 
 def axial_stiffness_n(robot: Robot, material_modulus_pa: Sequence[float]) -> np.ndarray:
@@ -175,7 +178,8 @@ def coupled_sag_ik(robot: Robot, pose: Sequence[float], tension: str = "dsa",
 
 
 def sagging_fk(robot: Robot, lengths_m: Sequence[float], start: Sequence[float],
-               ea: Optional[np.ndarray] = None, xtol: float = 1e-13) -> dict:
+               ea: Optional[np.ndarray] = None, xtol: float = 1e-13,
+               factor: float = 100.0) -> dict:
     """Sagging forward problem: the pose where the platform hangs in equilibrium on cables
     of unstrained lengths ``lengths_m`` (``fsolve`` from ``start``; module docstring).
 
@@ -210,7 +214,8 @@ def sagging_fk(robot: Robot, lengths_m: Sequence[float], start: Sequence[float],
                                      np.cross(ik.rotation @ robot.com_m,
                                               robot.mass_kg * robot.gravity))))[rows]
 
-    q, info, _ier, _msg = fsolve(equilibrium, base[rows], full_output=True, xtol=xtol)
+    q, info, _ier, _msg = fsolve(equilibrium, base[rows], full_output=True, xtol=xtol,
+                                 factor=factor)
     pose = base.copy()
     pose[rows] = q
     resid = float(np.linalg.norm(equilibrium(q)))

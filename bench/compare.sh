@@ -14,8 +14,8 @@
 # mercy of a neighbour's burst; the median wall and CPU times are reported, every run
 # printed), MODEL (ICSPA model JSON, default models/icspa.json if it exists, else n/a),
 # OUT (results folder, default bench/out), SAG_COUNT (poses of the coupled-IK rows, default
-# min(COUNT, 200): SciPy's fixed point takes ~0.1 s a pose), FK_COUNT (rows of the sagging-FK
-# comparison, default min(SAG_COUNT, 100): ~0.4 s a pose in SciPy), FK_BENCH (1: the Rust FK
+# min(COUNT, 200): SciPy's fixed point takes ~30 ms a pose), FK_COUNT (rows of the sagging-FK
+# comparison, default min(SAG_COUNT, 100): ~0.1 s a pose in SciPy), FK_BENCH (1: the Rust FK
 # time from `cargo bench --bench sag`, tho8 only; 0: skipped). Steps:
 #   1. bench/reference/setup.sh          – the pinned numpy/scipy venv (network only here)
 #   2. make_poses.py                      – the deterministic pose set (and its first
@@ -171,7 +171,7 @@ if [ -n "$MODEL" ] && [ -x "$ROOT/target/release/cdpr" ]; then
 fi
 
 # Coupled sag IK and sagging FK against pipeline.py's fsolve formulations (sag_reference.py),
-# on the first SAG_COUNT poses (SciPy's coupled IK costs ~0.1 s a pose, its FK ~0.4 s).
+# on the first SAG_COUNT poses (SciPy's coupled IK costs ~30 ms a pose, its FK ~0.1 s).
 #   coupled IK, dsa, catenary and elastic catenary: `pipeline.py coupled` on the subset;
 #     `cdpr ik --coupling coupled` with RAYON_NUM_THREADS=1, timed end to end on all COUNT
 #     poses (one thread, process start included: the per-pose figure is wall / COUNT), its

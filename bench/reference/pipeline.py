@@ -1265,6 +1265,14 @@ def _cmd_fk(args) -> int:
                                              "start": "IK pose + FK_PERTURBATION"})
 
 
+def _pose_rows_args(p) -> None:
+    """The options of the per-pose JSONL commands (`batch`, `coupled`)."""
+    p.add_argument("--poses", required=True, help="CSV with header x,y,z,rx,ry,rz")
+    p.add_argument("--robot", default="tho8", help="built-in name or robot .toml")
+    p.add_argument("--out", help="JSONL output (default: stdout)")
+    p.add_argument("--tension", default="dsa", choices=sorted(TENSION_METHODS))
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -1277,17 +1285,11 @@ def main(argv=None) -> int:
     k.add_argument("--warmup", type=int, default=20, help="poses run before timing")
     k.set_defaults(func=_cmd_kernels)
     b = sub.add_parser("batch", help="decoupled sag IK (tension + catenary) per pose, JSONL")
-    b.add_argument("--poses", required=True, help="CSV with header x,y,z,rx,ry,rz")
-    b.add_argument("--robot", default="tho8", help="built-in name or robot .toml")
-    b.add_argument("--out", help="JSONL output (default: stdout)")
-    b.add_argument("--tension", default="dsa", choices=sorted(TENSION_METHODS))
+    _pose_rows_args(b)
     b.set_defaults(func=_cmd_batch)
     cp = sub.add_parser("coupled", help="coupled sag IK (fixed point of the tension method "
                                          "on A_cat(τ), fsolve per cable) per pose, JSONL")
-    cp.add_argument("--poses", required=True, help="CSV with header x,y,z,rx,ry,rz")
-    cp.add_argument("--robot", default="tho8", help="built-in name or robot .toml")
-    cp.add_argument("--out", help="JSONL output (default: stdout)")
-    cp.add_argument("--tension", default="dsa", choices=sorted(TENSION_METHODS))
+    _pose_rows_args(cp)
     cp.add_argument("--cable", default="catenary", choices=["catenary", "elastic-catenary"])
     cp.set_defaults(func=_cmd_coupled)
     fk = sub.add_parser("fk", help="sagging FK (fsolve on the platform equilibrium) for the "

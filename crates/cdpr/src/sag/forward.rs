@@ -112,29 +112,18 @@ impl Evaluator<'_> {
         let mut cables = Vec::with_capacity(self.lengths.len());
         for (i, c) in self.robot.cables().iter().enumerate() {
             let point = &self.ik.platform_point_m[i];
-            let (sol, plane) = match &c.pulley {
-                None => {
-                    let plane = CablePlane::new(&c.anchor_m, point, self.robot.gravity_m_s2())?;
-                    let (x, z, l) = (plane.x_m, plane.z_m, self.lengths[i]);
-                    let sol = match &self.warm[i] {
-                        Some(s) => self.solvers[i].solve_length_warm(x, z, l, s),
-                        None => self.solvers[i].solve_length(x, z, l),
-                    };
-                    (sol, plane)
-                }
-                Some(p) => {
-                    let cable = PulleyCable {
-                        solver: &self.solvers[i],
-                        pulley: p,
-                        entry_m: c.anchor_m,
-                        up: CablePlane::up(self.robot.gravity_m_s2())?,
-                    };
-                    let warm = self.pulley_warm[i].as_ref();
-                    let s = pulley::solve_length(&cable, point, self.lengths[i], warm);
-                    self.pulleys[i] = Some(s);
-                    (s.cable(), s.plane)
-                }
-            };
+            let (sol, plane, over) = pulley::solve_cable_length(
+                c,
+                &self.solvers[i],
+                point,
+                self.lengths[i],
+                self.robot.gravity_m_s2(),
+                self.warm[i].as_ref(),
+                self.pulley_warm[i].as_ref(),
+            )?;
+            if over.is_some() {
+                self.pulleys[i] = over;
+            }
             let f: Vector3<f64> = match sol.status {
                 CableStatus::Converged => plane.force_on_platform(sol.h_n, sol.v_n),
                 CableStatus::Slack => Vector3::zeros(),

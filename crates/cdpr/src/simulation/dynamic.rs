@@ -7,8 +7,8 @@ use super::{
     SimulationSettings,
 };
 use crate::cable::cable_solvers;
-use crate::cable::pulley::{self, PulleyCable, PulleySolution};
-use crate::cable::{CableModel, CablePlane, CableSolver, CableState, CableStatus};
+use crate::cable::pulley::{self, PulleySolution};
+use crate::cable::{CableModel, CableSolver, CableState, CableStatus};
 use crate::control::{WinchReference, WinchState};
 use crate::dynamics::{PlatformState, RigidBody};
 use crate::kinematics::FkStatus;
@@ -58,31 +58,18 @@ impl CablePlant {
             // `lengths_m` are winch commands: the true unstrained length adds the cable's
             // zero offset (SPEC §7.6), as `sagging_fk` does for the quasi-static plant.
             let l0 = lengths_m[i] + c.length_offset_m;
-            let (sol, plane) = match &c.pulley {
-                None => {
-                    let plane = CablePlane::new(&c.anchor_m, &point, robot.gravity_m_s2())?;
-                    let (x, z, l) = (plane.x_m, plane.z_m, l0);
-                    let sol = match &self.warm[i] {
-                        Some(w) => self.solvers[i].solve_length_warm(x, z, l, w),
-                        None => self.solvers[i].solve_length(x, z, l),
-                    };
-                    (sol, plane)
-                }
-                Some(p) => {
-                    let cable = PulleyCable {
-                        solver: &self.solvers[i],
-                        pulley: p,
-                        entry_m: c.anchor_m,
-                        up: CablePlane::up(robot.gravity_m_s2())?,
-                    };
-                    let warm = self.pulley_warm[i].as_ref();
-                    let s = pulley::solve_length(&cable, &point, l0, warm);
-                    if s.status.is_converged() {
-                        self.pulley_warm[i] = Some(s);
-                    }
-                    (s.cable(), s.plane)
-                }
-            };
+            let (sol, plane, over) = pulley::solve_cable_length(
+                c,
+                &self.solvers[i],
+                &point,
+                l0,
+                robot.gravity_m_s2(),
+                self.warm[i].as_ref(),
+                self.pulley_warm[i].as_ref(),
+            )?;
+            if let Some(s) = over.filter(|s| s.status.is_converged()) {
+                self.pulley_warm[i] = Some(s);
+            }
             let f: Vector3<f64> = match sol.status {
                 CableStatus::Converged => {
                     self.warm[i] = Some(sol.state());

@@ -83,7 +83,7 @@ pub use sensitivity::{sensitivity, PulleySensitivity};
 
 use nalgebra::{Vector3, Vector4};
 
-use super::{CablePlane, CableSolution, CableSolver, CableStatus};
+use super::{CablePlane, CableSolution, CableSolver, CableState, CableStatus};
 use crate::kinematics::pulley::{pulley_geometry, PulleyGeometry};
 use crate::model::Pulley;
 /// A cable over its pulley, solved (see the module docs).
@@ -229,6 +229,44 @@ pub fn solve_length(
     warm: Option<&PulleySolution>,
 ) -> PulleySolution {
     solve(cable, point_m, Given::Length(length_m), warm)
+}
+
+/// A robot's cable `cable` (its anchor, or its pulley's entry point) reaching `point_m` with
+/// whole unstrained length `length_m`: over its guide pulley if it has one ([`solve_length`],
+/// from `pulley_warm`), else the plain given-length solve from the anchor (from `warm`). The
+/// span's solution, its cable plane and, over a pulley, the pulley solution; `None` when the
+/// cable has no plane (a zero chord, non-finite numbers, a zero gravity). What the forward
+/// problem and the dynamic plant evaluate per cable.
+pub fn solve_cable_length(
+    cable: &crate::model::Cable,
+    solver: &CableSolver,
+    point_m: &Vector3<f64>,
+    length_m: f64,
+    gravity_m_s2: &Vector3<f64>,
+    warm: Option<&CableState>,
+    pulley_warm: Option<&PulleySolution>,
+) -> Option<(CableSolution, CablePlane, Option<PulleySolution>)> {
+    match &cable.pulley {
+        None => {
+            let plane = CablePlane::new(&cable.anchor_m, point_m, gravity_m_s2)?;
+            let (x, z) = (plane.x_m, plane.z_m);
+            let sol = match warm {
+                Some(w) => solver.solve_length_warm(x, z, length_m, w),
+                None => solver.solve_length(x, z, length_m),
+            };
+            Some((sol, plane, None))
+        }
+        Some(p) => {
+            let over = PulleyCable {
+                solver,
+                pulley: p,
+                entry_m: cable.anchor_m,
+                up: CablePlane::up(gravity_m_s2)?,
+            };
+            let s = solve_length(&over, point_m, length_m, pulley_warm);
+            Some((s.cable(), s.plane, Some(s)))
+        }
+    }
 }
 
 fn solve(

@@ -408,7 +408,7 @@ impl Pipeline {
         for (i, c) in robot.cables().iter().enumerate() {
             let tau = self.solution.tensions_n[i];
             let solver = &self.exact.solvers()[i];
-            let Some(p) = &c.pulley else {
+            let Some(cable) = PulleyCable::of(c, solver, up) else {
                 let (x, z) = (self.planes[i].x_m, self.planes[i].z_m);
                 let prev = &self.cables[i];
                 self.cables[i] = if warm && prev.status.is_converged() {
@@ -417,12 +417,6 @@ impl Pipeline {
                     solver.solve_tension(x, z, tau)
                 };
                 continue;
-            };
-            let cable = PulleyCable {
-                solver,
-                pulley: p,
-                entry_m: c.anchor_m,
-                up,
             };
             let start = self.pulleys[i].as_ref().filter(|_| warm);
             let point = &self.ik.platform_point_m[i];

@@ -34,6 +34,7 @@ use std::ops::AddAssign;
 
 use nalgebra::{Matrix3, Matrix6, Rotation3, Vector3, Vector6};
 
+use crate::cable::pulley::{self, PulleyCable, PulleySolution};
 use crate::cable::{CablePlane, CableSolution, CableSolver, CableStatus};
 use crate::Robot;
 
@@ -77,6 +78,25 @@ impl CablePull {
             }
             _ => None,
         }
+    }
+
+    /// The pull of a cable over its guide pulley at the platform point `point_m`, from its
+    /// solution there ([`crate::cable::pulley::sensitivity`]: the tangent point and the swivel
+    /// move with the point): slack for a [`CableStatus::Slack`] solution, `None` when it is
+    /// not converged or has no sensitivity.
+    pub fn over_pulley(
+        cable: &PulleyCable,
+        point_m: &Vector3<f64>,
+        solution: &PulleySolution,
+    ) -> Option<CablePull> {
+        if solution.status == CableStatus::Slack {
+            return Some(CablePull::slack());
+        }
+        let k = pulley::sensitivity(cable, point_m, solution)?;
+        Some(CablePull {
+            force_n: (solution.plane).force_on_platform(solution.span.h_n, solution.span.v_n),
+            d_force_d_point: k.d_force_d_point,
+        })
     }
 }
 

@@ -731,21 +731,10 @@ fn analytic_jacobian(
         let sol = cables.get(i)?;
         let rb = rot * c.attachment_m;
         let pull = match (&c.pulley, pulleys.get(i).copied().flatten()) {
-            (Some(p), Some(ps)) => {
-                let cable = PulleyCable {
-                    solver: &ev.solvers[i],
-                    pulley: p,
-                    entry_m: c.anchor_m,
-                    up: CablePlane::up(robot.gravity_m_s2())?,
-                };
-                let point = pose.position_m + rb;
-                match ps.status {
-                    CableStatus::Slack => CablePull::slack(),
-                    _ => CablePull {
-                        force_n: ps.plane.force_on_platform(ps.span.h_n, ps.span.v_n),
-                        d_force_d_point: pulley::sensitivity(&cable, &point, &ps)?.d_force_d_point,
-                    },
-                }
+            (Some(_), Some(ps)) => {
+                let up = CablePlane::up(robot.gravity_m_s2())?;
+                let cable = PulleyCable::of(c, &ev.solvers[i], up)?;
+                CablePull::over_pulley(&cable, &(pose.position_m + rb), &ps)?
             }
             (Some(_), None) => return None,
             _ => {

@@ -48,7 +48,7 @@
 use nalgebra::{Matrix6, Vector3, Vector6};
 
 use super::equilibrium::{CablePull, WrenchJacobian};
-use crate::cable::pulley::{self, PulleyCable, PulleySolution};
+use crate::cable::pulley::{PulleyCable, PulleySolution};
 use crate::cable::{CablePlane, CableSolution, CableSolver, CableStatus};
 use crate::model::Motion;
 use crate::{Pose, Robot};
@@ -104,29 +104,20 @@ pub fn tangent_stiffness<'a>(
                 StiffnessIssue::Cable { cable: i, status }
             }
         };
-        let pull = if let Some(p) = &c.pulley {
+        let pull = if c.pulley.is_some() {
             let ps = pulley(i).ok_or(StiffnessIssue::Cable {
                 cable: i,
                 status: sol.status,
             })?;
             let up = up.ok_or(StiffnessIssue::Geometry { cable: i })?;
-            let cable = PulleyCable {
-                solver: &solvers[i],
-                pulley: p,
-                entry_m: c.anchor_m,
-                up,
-            };
-            if ps.status == CableStatus::Slack
-                || (ps.status == CableStatus::Converged && ps.span.tension_n == 0.0)
-            {
+            let cable = PulleyCable::of(c, &solvers[i], up).ok_or(StiffnessIssue::Cable {
+                cable: i,
+                status: ps.status,
+            })?;
+            if ps.status == CableStatus::Converged && ps.span.tension_n == 0.0 {
                 CablePull::slack()
             } else {
-                let k =
-                    pulley::sensitivity(&cable, &point, ps).ok_or_else(|| unusable(ps.status))?;
-                CablePull {
-                    force_n: ps.plane.force_on_platform(ps.span.h_n, ps.span.v_n),
-                    d_force_d_point: k.d_force_d_point,
-                }
+                CablePull::over_pulley(&cable, &point, ps).ok_or_else(|| unusable(ps.status))?
             }
         } else {
             let plane = up

@@ -187,6 +187,23 @@ pub struct PulleyCable<'a> {
     pub up: Vector3<f64>,
 }
 
+impl<'a> PulleyCable<'a> {
+    /// The robot's cable `cable` over its pulley with model `solver`, `up` the unit vertical;
+    /// `None` for a cable without a pulley.
+    pub fn of(
+        cable: &'a crate::model::Cable,
+        solver: &'a CableSolver,
+        up: Vector3<f64>,
+    ) -> Option<PulleyCable<'a>> {
+        Some(PulleyCable {
+            solver,
+            pulley: cable.pulley.as_ref()?,
+            entry_m: cable.anchor_m,
+            up,
+        })
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Given {
     Tension(f64),
@@ -246,27 +263,18 @@ pub fn solve_cable_length(
     warm: Option<&CableState>,
     pulley_warm: Option<&PulleySolution>,
 ) -> Option<(CableSolution, CablePlane, Option<PulleySolution>)> {
-    match &cable.pulley {
-        None => {
-            let plane = CablePlane::new(&cable.anchor_m, point_m, gravity_m_s2)?;
-            let (x, z) = (plane.x_m, plane.z_m);
-            let sol = match warm {
-                Some(w) => solver.solve_length_warm(x, z, length_m, w),
-                None => solver.solve_length(x, z, length_m),
-            };
-            Some((sol, plane, None))
-        }
-        Some(p) => {
-            let over = PulleyCable {
-                solver,
-                pulley: p,
-                entry_m: cable.anchor_m,
-                up: CablePlane::up(gravity_m_s2)?,
-            };
-            let s = solve_length(&over, point_m, length_m, pulley_warm);
-            Some((s.cable(), s.plane, Some(s)))
-        }
+    if cable.pulley.is_some() {
+        let over = PulleyCable::of(cable, solver, CablePlane::up(gravity_m_s2)?)?;
+        let s = solve_length(&over, point_m, length_m, pulley_warm);
+        return Some((s.cable(), s.plane, Some(s)));
     }
+    let plane = CablePlane::new(&cable.anchor_m, point_m, gravity_m_s2)?;
+    let (x, z) = (plane.x_m, plane.z_m);
+    let sol = match warm {
+        Some(w) => solver.solve_length_warm(x, z, length_m, w),
+        None => solver.solve_length(x, z, length_m),
+    };
+    Some((sol, plane, None))
 }
 
 fn solve(

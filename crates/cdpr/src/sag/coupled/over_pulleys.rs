@@ -87,7 +87,7 @@ impl OverPulleys {
             outcome.iterations = it;
             // Catenaries at the current tensions → A_cat(τ).
             for i in 0..m {
-                let (sol, plane) = match &robot.cables()[i].pulley {
+                let (sol, plane) = match PulleyCable::of(&robot.cables()[i], &p.solvers[i], up) {
                     None => {
                         let (x, z) = (p.planes[i].x_m, p.planes[i].z_m);
                         let sol = match &warm {
@@ -96,13 +96,7 @@ impl OverPulleys {
                         };
                         (sol, p.planes[i])
                     }
-                    Some(pulley) => {
-                        let cable = PulleyCable {
-                            solver: &p.solvers[i],
-                            pulley,
-                            entry_m: robot.cables()[i].anchor_m,
-                            up,
-                        };
+                    Some(cable) => {
                         let point = &p.ik.platform_point_m[i];
                         let s =
                             pulley::solve_tension(&cable, point, tau[i], self.pulleys[i].as_ref());

@@ -17,6 +17,8 @@
 
 #![warn(missing_docs)]
 
+pub mod alloc;
+
 use cdpr::kinematics::Pose;
 use cdpr::statics::{external_wrench, reduce_wrench, Load};
 use cdpr::tension::{

@@ -3,9 +3,6 @@
 //! 64 tho8 poses, and around the whole `StiffnessSolver::stiffness` (coupled sag IK included)
 //! once its buffers exist.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
 use cdpr::cable::{cable_solvers, CableModel, CableSolution};
 use cdpr::dynamics::RigidBody;
 use cdpr::model::builtin;
@@ -16,35 +13,10 @@ use cdpr::sag::stiffness::{
 use cdpr::statics::Load;
 use cdpr::stiffness::{StiffnessSettings, StiffnessSolver};
 use cdpr::Pose;
-
-struct Counting;
-
-thread_local! {
-    /// Allocations made by this thread only: the test harness's own threads allocate too,
-    /// and a process-wide counter made this test flaky.
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn allocations() -> usize {
-    ALLOCATIONS.with(Cell::get)
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+use cdpr_testkit::alloc::{allocations, CountingAlloc};
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAlloc = CountingAlloc;
 
 fn poses() -> Vec<[f64; 6]> {
     (0..64)

@@ -6,9 +6,6 @@
 //! warm-started IK with qpa + catenary, speed limit, answer). The CLI's JSON parse and write
 //! are measured by the CLI's own unit test (`commands::stream` tests).
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
 use cdpr::cable::CableModel;
 use cdpr::pipeline::PipelineSettings;
 use cdpr::sag::{CoupledSettings, Coupling};
@@ -17,33 +14,10 @@ use cdpr::stream::{
     StreamStatus,
 };
 use cdpr::tension::{TensionMethod, TensionSettings};
-
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+use cdpr_testkit::alloc::{allocations, CountingAlloc};
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations() -> usize {
-    ALLOCATIONS.with(|c| c.get())
-}
+static GLOBAL: CountingAlloc = CountingAlloc;
 
 fn controller(cable: CableModel, method: TensionMethod) -> StreamController {
     let robot = cdpr::model::builtin("tho8").unwrap();

@@ -1,44 +1,16 @@
 //! `TensionSolver::solve` allocates nothing after construction (house rule 5): a counting
 //! global allocator around a 126-pose tho8 trajectory, for every method.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
 use cdpr::statics::{external_wrench, reduce_wrench, Load};
 use cdpr::tension::{
     TensionMethod, TensionProblem, TensionReference, TensionSettings, TensionSolution,
     TensionSolver, TensionStatus,
 };
 use cdpr::{Pose, StraightIk};
-
-struct Counting;
-
-thread_local! {
-    /// Allocations made by this thread only: the test harness's own threads allocate too,
-    /// and a process-wide counter made this test flaky.
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn allocations() -> usize {
-    ALLOCATIONS.with(Cell::get)
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+use cdpr_testkit::alloc::{allocations, CountingAlloc};
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAlloc = CountingAlloc;
 
 #[test]
 fn solve_does_not_allocate() {

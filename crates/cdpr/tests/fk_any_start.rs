@@ -8,7 +8,7 @@
 use cdpr::cable::CableModel;
 use cdpr::kinematics::{forward_kinematics, FkSettings, FkStatus};
 use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
-use cdpr::sag::{is_stable_equilibrium, sagging_fk, Coupling, SagFkSettings};
+use cdpr::sag::{is_stable_equilibrium, sagging_fk, Coupling, SagFkSettings, SagFkSolution};
 use cdpr::statics::Load;
 use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
 use cdpr::{Pose, Robot, StraightIk};
@@ -93,19 +93,32 @@ fn straight_fk_from_the_default_start_finds_the_pose_on_random_robots() {
     assert!(exact as f64 >= 0.999 * total as f64, "{exact} of {total}");
 }
 
-/// Round-trip counts of one population: poses, exact (≤ 1e-9), `converged` elsewhere.
+/// Round-trip counts of one population: poses, exact (`converged` within 1e-9), `ambiguous`
+/// with the pose as one of its two equilibria, `converged` elsewhere.
 #[derive(Debug, Default)]
 struct Counts {
     poses: usize,
     exact: usize,
+    ambiguous: usize,
     elsewhere: usize,
 }
 
 impl Counts {
-    fn add(&mut self, converged: bool, err: f64) {
+    fn add(&mut self, fk: &SagFkSolution, pose: &Pose) {
+        let err = error(&fk.pose, pose);
         self.poses += 1;
-        self.exact += usize::from(converged && err <= 1e-9);
-        self.elsewhere += usize::from(converged && err > 1e-9);
+        match fk.status {
+            FkStatus::Converged if err <= 1e-9 => self.exact += 1,
+            FkStatus::Converged => self.elsewhere += 1,
+            FkStatus::Ambiguous => {
+                let other = fk
+                    .alternative
+                    .as_ref()
+                    .map_or(f64::INFINITY, |a| error(a, pose));
+                self.ambiguous += usize::from(err.min(other) <= 1e-9);
+            }
+            _ => {}
+        }
     }
 }
 
@@ -170,9 +183,29 @@ fn sagging_fk_from_the_default_start_finds_the_pose_on_random_robots() {
                 *statuses.entry(fk.status.name()).or_insert(0) += 1;
                 let err = error(&fk.pose, pose);
                 let converged = fk.status == FkStatus::Converged;
-                all.add(converged, err);
+                if fk.status == FkStatus::Ambiguous {
+                    // Both poses are stable equilibria of the lengths: Newton started at the
+                    // other stays there.
+                    let other = fk.alternative.expect("ambiguous carries the other pose");
+                    assert!(error(&other, &fk.pose) > 1e-6);
+                    assert_eq!(
+                        is_stable_equilibrium(&robot, model, &lengths, &load, &other),
+                        Some(true)
+                    );
+                    let again = SagFkSettings::default();
+                    let at = sagging_fk(&robot, model, &lengths, &load, Some(&other), &again);
+                    let at = at.unwrap();
+                    // (`singular` where the lengths pin it down less than `indeterminate_m`.)
+                    assert!(
+                        matches!(at.status, FkStatus::Converged | FkStatus::Singular),
+                        "{:?}",
+                        at.status
+                    );
+                    assert!(error(&at.pose, &other) <= 1e-9, "{:?}", at.pose);
+                }
+                all.add(&fk, pose);
                 if slack <= 0.2 {
-                    taut.add(converged, err);
+                    taut.add(&fk, pose);
                 }
                 if converged && err > 1e-9 {
                     println!(
@@ -187,15 +220,15 @@ fn sagging_fk_from_the_default_start_finds_the_pose_on_random_robots() {
         "all {all:?}; taut {taut:?}; statuses {statuses:?}; {unstable} unstable IK poses skipped"
     );
     assert!(all.poses >= 500 && taut.poses >= 350, "{all:?} {taut:?}");
-    // Measured (seed 16): all 469 of 511 exact (92 %), 16 converged elsewhere; taut 396 of
-    // 404 (98 %). (Before the second round of starts from the straight problem's own default
-    // roots — which fixed large16 near the floor, where the straight fit is the mirror image
-    // above the anchors — 467 exact and 11 elsewhere: the second round finds a stable
-    // equilibrium in 7 more cases, 2 of them the IK's.) The misses are lengths with several equilibria (each one
-    // checked: residual ~1e-9 N at both poses): Newton from the straight pose ends at one of
-    // them, the descent off an unstable one at the nearer stable rest pose — not always the
-    // IK's. Short of issue #15's ≥ 99.9 % with no wrong `converged`; a regression guard.
-    assert!(all.exact as f64 >= 0.9 * all.poses as f64, "{all:?}");
-    assert!(taut.exact as f64 >= 0.97 * taut.poses as f64, "{taut:?}");
-    assert!(all.elsewhere * 30 <= all.poses, "{all:?}");
+    // Measured (seed 16): of 511 poses, 483 exact and 12 `ambiguous` with the pose as one of
+    // the two equilibria (97 % returned), 6 converged elsewhere, 10 other statuses; taut 396
+    // exact + 6 ambiguous of 404 (99.5 %), 2 elsewhere. (Before every default start was
+    // tried: 469 exact, 16 elsewhere.) The misses are lengths with several stable
+    // equilibria (each one checked: residual ~1e-9 N at both poses, e.g. one with some
+    // cables hanging nearly slack) of which the starts find one, not the IK's. Short of issue
+    // #15's ≥ 99.9 % with no wrong `converged`; a regression guard.
+    let returned = |c: &Counts| (c.exact + c.ambiguous) as f64;
+    assert!(returned(&all) >= 0.96 * all.poses as f64, "{all:?}");
+    assert!(returned(&taut) >= 0.985 * taut.poses as f64, "{taut:?}");
+    assert!(all.elsewhere * 60 <= all.poses, "{all:?}");
 }

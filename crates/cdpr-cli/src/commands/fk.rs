@@ -46,6 +46,9 @@ pub struct FkReport {
     residual: f64,
     iterations: usize,
     cable_model: String,
+    /// Status `ambiguous`: the other pose that fits the lengths.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    alternative_pose: Option<[f64; 6]>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     cables: Vec<FkCable>,
 }
@@ -85,6 +88,7 @@ pub fn run(a: &FkArgs) -> Result<(), CliError> {
         residual: sol.residual,
         iterations: sol.iterations,
         cable_model: a.cable.clone(),
+        alternative_pose: sol.alternative.map(|p| p.to_array()),
         cables: sol
             .cables
             .iter()
@@ -124,13 +128,17 @@ impl Report for FkReport {
     }
 
     fn table(&self) -> String {
-        format!(
+        let mut t = format!(
             "pose ({})\nstatus {}  residual {:.3e}  iterations {}  cable {}\n",
             pose_text(&self.pose),
             self.status,
             self.residual,
             self.iterations,
             self.cable_model
-        )
+        );
+        if let Some(other) = &self.alternative_pose {
+            t.push_str(&format!("also fits: pose ({})\n", pose_text(other)));
+        }
+        t
     }
 }

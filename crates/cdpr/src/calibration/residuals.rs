@@ -226,6 +226,7 @@ fn straight_fk(
         residual: sol.residual_m,
         iterations: sol.iterations,
         cables: Vec::new(),
+        alternative: None,
     })
 }
 

@@ -41,6 +41,10 @@ use crate::{Pose, PoseError, Robot, StraightIk};
 /// that starts the sagging solve stops (its lengths are the sagging cables' `L0`).
 const STRAIGHT_START_TOLERANCE: f64 = 1e-4;
 
+/// The tension bound, N, of "could straight cables hold the load here at all" (SPEC's largest
+/// allowed `tension_max_n`).
+const MAX_TENSION_N: f64 = 1e9;
+
 /// Settings of [`sagging_fk`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SagFkSettings {
@@ -86,6 +90,18 @@ pub struct SagFkSolution {
     pub iterations: usize,
     /// Each cable at the final pose (H, V, tensions, sag quantities).
     pub cables: Vec<CableSolution>,
+    /// [`FkStatus::Ambiguous`]: another pose that fits the lengths (for sagging cables,
+    /// another stable equilibrium; for straight cables, the geometric solution's other
+    /// root whose load the cables can hold as well).
+    pub alternative: Option<Pose>,
+}
+
+/// How far apart two poses are: the largest position difference, m, or rotation-matrix
+/// entry difference (≈ the angle between them, rad; Euler angles that differ by 2π, or
+/// that name one rotation in two ways, are the same pose).
+fn pose_gap(a: &Pose, b: &Pose) -> f64 {
+    let dp = (a.position_m - b.position_m).amax();
+    dp.max((a.rotation().matrix() - b.rotation().matrix()).amax())
 }
 
 struct Evaluator<'a> {
@@ -168,8 +184,11 @@ pub fn sagging_fk(
 /// tension distribution of the load at the lowest tensions above a floor of a tenth of the
 /// load per cable, and each cable's physical guess at its tension), Newton's method on the
 /// pose and all cable forces together (`joint.rs`: one evaluation of each cable per step).
-/// When the straight solution is ambiguous, from both poses; a sagging equilibrium at both
-/// is [`FkStatus::Ambiguous`]. A heavy model whose joint Newton does not converge, and the
+/// Without a guess, also from the straight solution's alternative, from each root of the
+/// closed-form estimate and from its local straight fit (starts within 1 cm of an earlier
+/// one skipped, and those where no cable pulls against gravity): sagging cables' lengths can
+/// have several stable equilibria, and two distinct ones are [`FkStatus::Ambiguous`]
+/// ([`SagFkSolution::alternative`] holds the second). A heavy model whose joint Newton does not converge, and the
 /// massless elastic model (whose cables may be slack), use the eliminating method: each
 /// cable's given-length solve at every trial pose, damped Newton on the equilibrium alone
 /// (robust, ~10× slower). Massless straight cables are the geometric forward kinematics;
@@ -300,32 +319,46 @@ impl SagFkSolver {
             };
             let mut stable: Vec<(joint::Converged, Vec<CableSolution>)> = Vec::new();
             let mut unstable = None;
-            // Second round, only without a guess and when the first found no stable
-            // equilibrium: the local straight fits from each default start of the straight
-            // problem (SPEC §7.2). The straight least-squares fit can sit on the wrong side — a
+            // Without a guess, also from each default start of the straight problem (SPEC
+            // §7.2) and its local straight fit: lengths of sagging cables can have several
+            // stable equilibria (e.g. one where some cables hang nearly slack), each start
+            // finds the one whose basin it is in, and two distinct ones are
+            // [`FkStatus::Ambiguous`]. The closed-form estimate is the better start where the
+            // cables sag much (the straight least-squares fit of lengths far longer than the
+            // chords drifts by up to metres); the straight fit can sit on the wrong side — a
             // suspended robot's mirror image above the anchors fits sagging lengths better
             // than the true pose near the floor (large16 at z = 1 m).
             let roots: Vec<Pose> = if guess.is_none() {
                 (default_starts(robot, lengths_m).into_iter().flatten())
-                    .map(|root| local_fit(robot, lengths_m, &root, &FkSettings::default()).pose)
+                    .flat_map(|root| {
+                        let fit = local_fit(robot, lengths_m, &root, &FkSettings::default());
+                        [root, fit.pose]
+                    })
                     .collect()
             } else {
                 Vec::new()
             };
-            let starts = (poses.iter().map(|p| (false, p))).chain(roots.iter().map(|p| (true, p)));
-            for (k, (second, start)) in starts.enumerate() {
-                if second && !stable.is_empty() {
-                    break;
+            // Each start but the first (the straight pose, or the guess) is tried only where
+            // straight cables could hold the load at all (e.g. not the mirror image above a
+            // suspended robot's anchors): no sagging equilibrium is near such a pose.
+            let mut starts: Vec<&Pose> = Vec::with_capacity(poses.len() + roots.len());
+            for p in poses.iter().chain(&roots) {
+                // A start within a centimetre (or 0.01 rad) of an earlier one is in its basin.
+                if starts.iter().all(|s| pose_gap(s, p) > 1e-2) {
+                    starts.push(p);
                 }
+            }
+            for (k, start) in starts.into_iter().enumerate() {
                 for stiff in [false, true] {
-                    // The straight solution's alternative (e.g. the mirror image above a
-                    // suspended robot's anchors) only where straight cables within the
-                    // bounds could hold the load there: no sagging equilibrium is near a
-                    // pose the cables cannot hold at all.
-                    let Some((hv, feasible)) = self.start_forces(robot, load, start, stiff) else {
+                    let Some((hv, holds, pulls_up)) = self.start_forces(robot, load, start, stiff)
+                    else {
                         continue;
                     };
-                    if k > 0 && !feasible {
+                    // Where straight cables cannot hold the load, one try without the stiff
+                    // retry, and none where no cable pulls up at all (the mirror image above a
+                    // suspended robot's anchors: Newton would walk metres at `max_step` per
+                    // step to end where the other starts end).
+                    if k > 0 && !holds && (stiff || !pulls_up) {
                         break;
                     }
                     let mut q = start.to_array();
@@ -353,11 +386,10 @@ impl SagFkSolver {
                         unstable.get_or_insert((c, cables));
                         continue;
                     }
-                    let distinct = stable.iter().all(|(f, _)| {
-                        let (a, b) = (f.pose.to_array(), c.pose.to_array());
-                        a.iter().zip(&b).any(|(x, y)| (x - y).abs() > 1e-6)
-                    });
-                    if distinct {
+                    if stable
+                        .iter()
+                        .all(|(f, _)| pose_gap(&f.pose, &c.pose) > 1e-6)
+                    {
                         stable.push((c, cables));
                     }
                     break;
@@ -398,25 +430,22 @@ impl SagFkSolver {
                         .solve(robot, solvers, lengths_m, load, &q, &hv, settings, &mut it);
                     iterations += it;
                     if let Some(c) = out.filter(|c| c.stable()) {
-                        let distinct = stable.iter().all(|(f, _)| {
-                            let (a, b) = (f.pose.to_array(), c.pose.to_array());
-                            a.iter().zip(&b).any(|(x, y)| (x - y).abs() > 1e-6)
-                        });
-                        if distinct {
+                        if stable
+                            .iter()
+                            .all(|(f, _)| pose_gap(&f.pose, &c.pose) > 1e-6)
+                        {
                             let cables = self.joint.cables(&self.solvers, lengths_m, it);
                             stable.push((c, cables));
                         }
                     }
                 }
                 // The nearer rest pose first.
-                let gap = |c: &joint::Converged| {
-                    let p = c.pose.to_array();
-                    p.iter()
-                        .zip(&from)
-                        .fold(0.0_f64, |a, (x, y)| a.max((x - y).abs()))
-                };
-                stable.sort_by(|a, b| gap(&a.0).total_cmp(&gap(&b.0)));
+                let from = Pose::from_slice(&from).unwrap_or(poses[0]);
+                stable.sort_by(|a, b| {
+                    pose_gap(&a.0.pose, &from).total_cmp(&pose_gap(&b.0.pose, &from))
+                });
             }
+            let alternative = stable.get(1).map(|(c, _)| c.pose);
             let pick = match (stable.len(), unstable) {
                 (0, Some(u)) => Some((u, FkStatus::Unstable)),
                 (0, None) => None,
@@ -441,6 +470,7 @@ impl SagFkSolver {
                     residual: c.residual_n,
                     iterations,
                     cables,
+                    alternative: alternative.filter(|_| status == FkStatus::Ambiguous),
                 });
             }
         }
@@ -483,21 +513,23 @@ impl SagFkSolver {
             residual: c.residual_n,
             iterations: c.iterations,
             cables,
+            alternative: None,
         }
     }
 
     /// Cable forces to start Newton from at `pose`: the load's tension distribution on the
     /// straight structure matrix (qpa, as low as possible above a floor of a tenth of the
     /// load per cable — `stiff`: the whole load per cable —, within the robot's bounds if
-    /// it can be), each cable's physical guess at its tension, and whether that
-    /// distribution exists. `None` if the pose has no straight kinematics.
+    /// it can be), each cable's physical guess at its tension, whether straight cables
+    /// could hold the load there at all (pulling, whatever the bounds), and whether some
+    /// cable pulls against gravity. `None` if the pose has no straight kinematics.
     fn start_forces(
         &mut self,
         robot: &Robot,
         load: &Load,
         pose: &Pose,
         stiff: bool,
-    ) -> Option<(Vec<(f64, f64)>, bool)> {
+    ) -> Option<(Vec<(f64, f64)>, bool, bool)> {
         let m = robot.cable_count();
         self.ik.compute(robot, pose).ok()?;
         let w6 = external_wrench(robot, &self.ik.rotation, load);
@@ -518,6 +550,19 @@ impl SagFkSolver {
         self.tension.reset_warm_start();
         self.tension.solve(&problem, &mut self.solution);
         let feasible = self.solution.status == crate::tension::TensionStatus::Feasible;
+        let holds = feasible || {
+            let (zero, unbounded) = (vec![0.0; m], vec![MAX_TENSION_N; m]);
+            let problem = TensionProblem {
+                structure: &self.ik.structure,
+                wrench: &self.wrench,
+                tension_min_n: &zero,
+                tension_max_n: &unbounded,
+            };
+            let mut any = TensionSolution::new(m);
+            self.tension.reset_warm_start();
+            self.tension.solve(&problem, &mut any);
+            any.status == crate::tension::TensionStatus::Feasible
+        };
         let up = CablePlane::up(robot.gravity_m_s2())?;
         let mut out = Vec::with_capacity(m);
         for (i, c) in robot.cables().iter().enumerate() {
@@ -530,7 +575,9 @@ impl SagFkSolver {
             let st = self.solvers[i].cold_start_state(plane.x_m, plane.z_m, tau);
             out.push((st.h_n, st.v_n));
         }
-        Some((out, feasible))
+        let pulls_up = (robot.cables().iter().zip(&self.ik.platform_point_m))
+            .any(|(c, p)| (c.anchor_m - p).dot(&up) > 0.0);
+        Some((out, holds, pulls_up))
     }
 
     /// Straight cables: the geometric solution; of two poses that fit, the one whose load
@@ -568,6 +615,7 @@ impl SagFkSolver {
             residual: fk.residual_m,
             iterations: fk.iterations,
             cables: Vec::new(),
+            alternative: fk.alternative.filter(|_| status == FkStatus::Ambiguous),
         }
     }
 }
@@ -696,6 +744,7 @@ fn eliminated(
         residual: r.norm(),
         iterations,
         cables,
+        alternative: None,
     }
 }
 
@@ -706,6 +755,7 @@ fn failed(start: Pose, robot: &Robot) -> SagFkSolution {
         residual: f64::NAN,
         iterations: 0,
         cables: Vec::with_capacity(robot.cable_count()),
+        alternative: None,
     }
 }
 

@@ -23,8 +23,9 @@ pub struct FkSolution {
     /// `[x, y, z, rx, ry, rz]`, m and rad: `(6,)` or `(N, 6)` (NaN in rows with an error).
     #[pyo3(get)]
     pose: Py<PyAny>,
-    /// `converged`, `max_iterations` or `singular` (`error` in a batch row that could not
-    /// be solved): a str or a `(N,)` array.
+    /// `converged`, `ambiguous` (two poses fit the lengths; `cdpr fk` prints the other as
+    /// `alternative_pose`), `max_iterations`, `singular` or `unstable` (`error` in a batch row
+    /// that could not be solved): a str or a `(N,)` array.
     #[pyo3(get)]
     status: Py<PyAny>,
     /// None, or per row why its status is `error` (None where it was solved).

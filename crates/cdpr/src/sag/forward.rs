@@ -96,6 +96,16 @@ pub struct SagFkSolution {
     pub alternative: Option<Pose>,
 }
 
+/// Cable forces to start the joint Newton from ([`SagFkSolver::start_forces`]).
+struct StartForces {
+    /// Every cable's `(H, V)`.
+    forces: Vec<(f64, f64)>,
+    /// Whether straight cables could hold the load at the start at all.
+    holds: bool,
+    /// Whether some cable pulls against gravity there.
+    pulls_up: bool,
+}
+
 /// How far apart two poses are: the largest position difference, m, or rotation-matrix
 /// entry difference (≈ the angle between them, rad; Euler angles that differ by 2π, or
 /// that name one rotation in two ways, are the same pose).
@@ -350,7 +360,11 @@ impl SagFkSolver {
             }
             for (k, start) in starts.into_iter().enumerate() {
                 for stiff in [false, true] {
-                    let Some((hv, holds, pulls_up)) = self.start_forces(robot, load, start, stiff)
+                    let Some(StartForces {
+                        forces: hv,
+                        holds,
+                        pulls_up,
+                    }) = self.start_forces(robot, load, start, stiff)
                     else {
                         continue;
                     };
@@ -529,7 +543,7 @@ impl SagFkSolver {
         load: &Load,
         pose: &Pose,
         stiff: bool,
-    ) -> Option<(Vec<(f64, f64)>, bool, bool)> {
+    ) -> Option<StartForces> {
         let m = robot.cable_count();
         self.ik.compute(robot, pose).ok()?;
         let w6 = external_wrench(robot, &self.ik.rotation, load);
@@ -577,7 +591,11 @@ impl SagFkSolver {
         }
         let pulls_up = (robot.cables().iter().zip(&self.ik.platform_point_m))
             .any(|(c, p)| (c.anchor_m - p).dot(&up) > 0.0);
-        Some((out, holds, pulls_up))
+        Some(StartForces {
+            forces: out,
+            holds,
+            pulls_up,
+        })
     }
 
     /// Straight cables: the geometric solution; of two poses that fit, the one whose load

@@ -359,6 +359,10 @@ impl SagFkSolver {
                 }
             }
             for (k, start) in starts.into_iter().enumerate() {
+                // A start within a centimetre of a rest pose already found is in its basin.
+                if stable.iter().any(|(c, _)| pose_gap(&c.pose, start) <= 1e-2) {
+                    continue;
+                }
                 for stiff in [false, true] {
                     let Some(StartForces {
                         forces: hv,

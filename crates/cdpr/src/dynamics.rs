@@ -153,9 +153,13 @@ impl RigidBody {
         velocity: &Vector6<f64>,
         total_wrench: &Vector6<f64>,
     ) -> Option<Vector6<f64>> {
+        let rhs6 = total_wrench - self.coriolis(rotation, velocity);
+        if motion == Motion::Spatial6 {
+            // The whole matrix: the same factorisation on the stack.
+            return Some(self.mass_matrix(rotation).cholesky()?.solve(&rhs6));
+        }
         let rows = motion.rows();
         let mr = reduce_matrix(motion, &self.mass_matrix(rotation));
-        let rhs6 = total_wrench - self.coriolis(rotation, velocity);
         let rhs = nalgebra::DVector::from_iterator(rows.len(), rows.iter().map(|&k| rhs6[k]));
         let sol = mr.cholesky()?.solve(&rhs);
         let mut out = Vector6::zeros();
@@ -226,7 +230,29 @@ impl RigidBody {
         dt: f64,
         wrench: &mut dyn FnMut(f64, &PlatformState) -> Vector6<f64>,
     ) -> Option<PlatformState> {
+        let first = wrench(t, state);
+        self.rk4_step_from(motion, state, &first, t, dt, wrench)
+    }
+
+    /// [`RigidBody::rk4_step`] given the first stage's wrench `first = wrench(t, state)`
+    /// (e.g. the wrench a caller evaluated at the end of the previous step): three more
+    /// evaluations instead of four.
+    pub fn rk4_step_from(
+        &self,
+        motion: Motion,
+        state: &PlatformState,
+        first: &Vector6<f64>,
+        t: f64,
+        dt: f64,
+        wrench: &mut dyn FnMut(f64, &PlatformState) -> Vector6<f64>,
+    ) -> Option<PlatformState> {
         let q0 = *state.orientation.quaternion();
+        let derivative = |q: Quaternion<f64>, v: Vector6<f64>, w: &Vector6<f64>, rot: Rotation3<f64>| {
+            let a = self.acceleration_in_pattern(motion, &rot, &v, w)?;
+            let omega = Vector3::new(v[3], v[4], v[5]);
+            let qd = Quaternion::from_parts(0.0, omega) * q * 0.5;
+            Some((Vector3::new(v[0], v[1], v[2]), qd, a))
+        };
         let mut rate =
             |t: f64, r: Vector3<f64>, q: Quaternion<f64>, v: Vector6<f64>| -> Option<StateRate> {
                 let s = PlatformState {
@@ -235,13 +261,10 @@ impl RigidBody {
                     velocity: v,
                 };
                 let w = wrench(t, &s);
-                let a = self.acceleration_in_pattern(motion, &s.rotation(), &v, &w)?;
-                let omega = Vector3::new(v[3], v[4], v[5]);
-                let qd = Quaternion::from_parts(0.0, omega) * q * 0.5;
-                Some((Vector3::new(v[0], v[1], v[2]), qd, a))
+                derivative(q, v, &w, s.rotation())
             };
         let (r0, v0, h) = (state.position_m, state.velocity, dt / 2.0);
-        let k1 = rate(t, r0, q0, v0)?;
+        let k1: StateRate = derivative(q0, v0, first, state.rotation())?;
         let k2 = rate(t + h, r0 + k1.0 * h, q0 + k1.1 * h, v0 + k1.2 * h)?;
         let k3 = rate(t + h, r0 + k2.0 * h, q0 + k2.1 * h, v0 + k2.2 * h)?;
         let k4 = rate(t + dt, r0 + k3.0 * dt, q0 + k3.1 * dt, v0 + k3.2 * dt)?;

@@ -161,7 +161,13 @@ fn summary_line(r: &SimulationReport, seconds: f64) -> String {
         s.nodes,
         seconds,
         if r.steps > 0 {
-            format!(", {} steps of {} ms", r.steps, r.step_s * 1e3)
+            let simulated_s = r.steps as f64 * r.step_s;
+            format!(
+                ", {} steps of {} ms, real-time factor {:.0}×",
+                r.steps,
+                r.step_s * 1e3,
+                simulated_s / seconds
+            )
         } else {
             String::new()
         }

@@ -299,6 +299,31 @@ impl CableSolution {
     }
 }
 
+/// The end forces of a cable of given length ([`CableSolver::solve_length_forces`]): what a
+/// dynamic plant needs of a solve, without the sag quantities of a [`CableSolution`].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CableEndForces {
+    /// Horizontal tension component `H`, N.
+    pub h_n: f64,
+    /// Vertical tension component at the platform end `V`, N.
+    pub v_n: f64,
+    /// Tension at the platform end, N.
+    pub tension_n: f64,
+    /// Tension at the anchor end, N.
+    pub tension_anchor_n: f64,
+}
+
+impl CableEndForces {
+    /// The warm start of the next solve.
+    pub fn state(&self, length_m: f64) -> CableState {
+        CableState {
+            h_n: self.h_n,
+            v_n: self.v_n,
+            length_m,
+        }
+    }
+}
+
 /// Settings of the cable solvers.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct CableSettings {
@@ -438,6 +463,39 @@ impl CableSolver {
             self,
             trda::solve_length(self, x_m, z_m, length_m, trda::Start::Previous(previous)),
         )
+    }
+
+    /// The end forces of [`CableSolver::solve_length_warm`] (of [`CableSolver::solve_length`]
+    /// without `guess`), for time integration: from a nearby `guess` (the previous step's)
+    /// a heavy cable takes plain Newton steps on the same equations to the same tolerance,
+    /// skipping the trust region and the sag quantities; anything else (massless or vertical
+    /// cables, a guess that does not converge, bad input) goes through the full solve.
+    /// `Err` with the full solve's status where it did not converge (e.g.
+    /// [`CableStatus::Slack`]).
+    pub fn solve_length_forces(
+        &self,
+        x_m: f64,
+        z_m: f64,
+        length_m: f64,
+        guess: Option<&CableState>,
+    ) -> Result<CableEndForces, CableStatus> {
+        if let Some(f) = guess.and_then(|g| trda::length_newton(self, x_m, z_m, length_m, g)) {
+            return Ok(f);
+        }
+        let sol = match guess {
+            Some(g) => self.solve_length_warm(x_m, z_m, length_m, g),
+            None => self.solve_length(x_m, z_m, length_m),
+        };
+        if sol.status.is_converged() {
+            Ok(CableEndForces {
+                h_n: sol.h_n,
+                v_n: sol.v_n,
+                tension_n: sol.tension_n,
+                tension_anchor_n: sol.tension_anchor_n,
+            })
+        } else {
+            Err(sol.status)
+        }
     }
 
     /// The state a cold given-tension solve of a heavy cable starts from (see

@@ -25,7 +25,7 @@ use super::catenary::{self, chord};
 use super::dogleg::{self, DoglegStatus, DoglegSystem, Newton};
 use super::elastic_catenary::{self as ec, end_point_jacobian, Integrals};
 use super::straight;
-use super::{CableSolution, CableSolver, CableState, CableStatus};
+use super::{CableEndForces, CableSolution, CableSolver, CableState, CableStatus};
 
 /// The given-tension system in scaled variables `y = (H/τ, V/τ, L0/L_s)`.
 #[derive(Debug, Clone, PartialEq)]
@@ -805,4 +805,56 @@ pub(crate) fn solve_length(
             s
         }
     }
+}
+
+/// Given length by plain Newton from a nearby `guess` (the previous solve of the same cable
+/// in a time integration): the same scaled equations and convergence test as
+/// [`solve_length`] (`max(|Δx|, |Δz|)/L_s ≤ ftol`, `H ≥ 0`), at most
+/// `newton_steps` steps with the 2 × 2 end-point Jacobian, without the trust region or the
+/// sag quantities of a [`CableSolution`]. `None` where [`solve_length`] must decide (a
+/// massless or vertical cable, an invalid input, a guess too far away): the caller falls
+/// back to it.
+pub(crate) fn length_newton(
+    solver: &CableSolver,
+    x: f64,
+    z: f64,
+    l0: f64,
+    guess: &CableState,
+) -> Option<CableEndForces> {
+    let (w, c) = solver.model.effective(&solver.params);
+    let (mut h, mut v) = (guess.h_n, guess.v_n);
+    let inputs_ok = w > 0.0 && x > 0.0 && z.is_finite() && l0.is_finite() && l0 > 0.0;
+    if !(inputs_ok && solver.params.is_valid() && h.is_finite() && h > 0.0 && v.is_finite()) {
+        return None;
+    }
+    let chord = chord(x, z);
+    if !chord.is_finite() {
+        return None;
+    }
+    let settings = &solver.settings.dogleg;
+    let tol = settings.ftol;
+    for step in 0..=settings.newton_steps {
+        let it = ec::integrals(h, v, l0, w);
+        let (e, j) = ec::end_point_jacobian_from(&it, h, v, l0, c);
+        let (dx, dz) = (e.x - x, e.y - z);
+        let residual = dx.abs().max(dz.abs()) / chord;
+        if residual <= tol && h >= 0.0 && it.t.is_finite() && it.ta.is_finite() {
+            return Some(CableEndForces {
+                h_n: h,
+                v_n: v,
+                tension_n: end_tension(it.t, h, v),
+                tension_anchor_n: end_tension(it.ta, h, it.va),
+            });
+        }
+        if step == settings.newton_steps || !residual.is_finite() {
+            return None;
+        }
+        let det = j[(0, 0)] * j[(1, 1)] - j[(0, 1)] * j[(1, 0)];
+        if !(det.is_finite() && det != 0.0) {
+            return None;
+        }
+        h -= (j[(1, 1)] * dx - j[(0, 1)] * dz) / det;
+        v -= (j[(0, 0)] * dz - j[(1, 0)] * dx) / det;
+    }
+    None
 }

@@ -8,7 +8,7 @@ use super::{
 };
 use crate::cable::cable_solvers;
 use crate::cable::pulley::{self, PulleySolution};
-use crate::cable::{CableModel, CableSolver, CableState, CableStatus};
+use crate::cable::{CableEndForces, CableModel, CablePlane, CableSolver, CableState, CableStatus};
 use crate::control::{WinchReference, WinchState};
 use crate::dynamics::{PlatformState, RigidBody};
 use crate::kinematics::FkStatus;
@@ -19,10 +19,14 @@ use crate::trajectory::{TimedPath, Trajectory};
 use crate::{Pose, Robot};
 
 /// Quasi-static elastic-catenary cables acting on the platform: for given unstrained lengths
-/// and a platform state, each cable's `(H, V)` from its length and end point (over a guide
-/// pulley: its whole length over the pulley, [`pulley::solve_length`]).
+/// and a platform state, each cable's `(H, V)` from its length and end point, warm-started
+/// from the previous evaluation ([`CableSolver::solve_length_forces`]: one or two Newton
+/// steps per cable and evaluation; over a guide pulley its whole length over the pulley,
+/// [`pulley::solve_cable_length`]).
 struct CablePlant {
     solvers: Vec<CableSolver>,
+    /// Unit vertical `ẑ` (`None` for a gravity that is not finite: no cable solves).
+    up: Option<Vector3<f64>>,
     warm: Vec<Option<CableState>>,
     pulley_warm: Vec<Option<PulleySolution>>,
     tension_n: Vec<f64>,
@@ -34,10 +38,70 @@ impl CablePlant {
         let m = robot.cable_count();
         CablePlant {
             solvers: cable_solvers(robot, CableModel::ElasticCatenary),
+            up: CablePlane::up(robot.gravity_m_s2()),
             warm: vec![None; m],
             pulley_warm: vec![None; m],
             tension_n: vec![0.0; m],
             tension_anchor_n: vec![0.0; m],
+        }
+    }
+
+    /// Cable `i` of unstrained length `l0` reaching `point`: its pull on the platform (B),
+    /// its tensions left in `tension_n`/`tension_anchor_n`. `None` if it has no solution.
+    fn cable_force(
+        &mut self,
+        robot: &Robot,
+        i: usize,
+        point: &Vector3<f64>,
+        l0: f64,
+    ) -> Option<Vector3<f64>> {
+        let c = &robot.cables()[i];
+        let (status, plane, forces) = if c.pulley.is_some() {
+            let (sol, plane, over) = pulley::solve_cable_length(
+                c,
+                &self.solvers[i],
+                point,
+                l0,
+                robot.gravity_m_s2(),
+                self.warm[i].as_ref(),
+                self.pulley_warm[i].as_ref(),
+            )?;
+            if let Some(s) = over.filter(|s| s.status.is_converged()) {
+                self.pulley_warm[i] = Some(s);
+            }
+            let forces = CableEndForces {
+                h_n: sol.h_n,
+                v_n: sol.v_n,
+                tension_n: sol.tension_n,
+                tension_anchor_n: sol.tension_anchor_n,
+            };
+            (sol.status, plane, forces)
+        } else {
+            let plane = CablePlane::with_up(&c.anchor_m, point, self.up.as_ref()?)?;
+            let solved = self.solvers[i].solve_length_forces(
+                plane.x_m,
+                plane.z_m,
+                l0,
+                self.warm[i].as_ref(),
+            );
+            match solved {
+                Ok(f) => (CableStatus::Converged, plane, f),
+                Err(status) => (status, plane, CableEndForces::default()),
+            }
+        };
+        match status {
+            CableStatus::Converged => {
+                self.warm[i] = Some(forces.state(l0));
+                self.tension_n[i] = forces.tension_n;
+                self.tension_anchor_n[i] = forces.tension_anchor_n;
+                Some(plane.force_on_platform(forces.h_n, forces.v_n))
+            }
+            CableStatus::Slack => {
+                self.tension_n[i] = 0.0;
+                self.tension_anchor_n[i] = 0.0;
+                Some(Vector3::zeros())
+            }
+            _ => None,
         }
     }
 
@@ -57,33 +121,7 @@ impl CablePlant {
             let point = state.position_m + rb;
             // `lengths_m` are winch commands: the true unstrained length adds the cable's
             // zero offset (SPEC §7.6), as `sagging_fk` does for the quasi-static plant.
-            let l0 = lengths_m[i] + c.length_offset_m;
-            let (sol, plane, over) = pulley::solve_cable_length(
-                c,
-                &self.solvers[i],
-                &point,
-                l0,
-                robot.gravity_m_s2(),
-                self.warm[i].as_ref(),
-                self.pulley_warm[i].as_ref(),
-            )?;
-            if let Some(s) = over.filter(|s| s.status.is_converged()) {
-                self.pulley_warm[i] = Some(s);
-            }
-            let f: Vector3<f64> = match sol.status {
-                CableStatus::Converged => {
-                    self.warm[i] = Some(sol.state());
-                    self.tension_n[i] = sol.tension_n;
-                    self.tension_anchor_n[i] = sol.tension_anchor_n;
-                    plane.force_on_platform(sol.h_n, sol.v_n)
-                }
-                CableStatus::Slack => {
-                    self.tension_n[i] = 0.0;
-                    self.tension_anchor_n[i] = 0.0;
-                    Vector3::zeros()
-                }
-                _ => return None,
-            };
+            let f = self.cable_force(robot, i, &point, lengths_m[i] + c.length_offset_m)?;
             let mom = rb.cross(&f);
             for k in 0..3 {
                 total[k] += f[k];
@@ -235,13 +273,18 @@ pub(super) fn run(
     plant.warm = start.cables.iter().map(|c| Some(c.state())).collect();
     let mut state = PlatformState::at_rest(&start.pose);
     let mut winches = vec![WinchState::at_rest(0.0); m];
-    if plant.wrench(robot, load, &state, &home).is_none() {
+    // The wrench at the start of each step (the first RK4 stage): the last evaluation of the
+    // step before, at the same state and lengths.
+    let Some(mut wrench_now) = plant.wrench(robot, load, &state, &home) else {
         let msg = "plant cables have no solution at the start";
         failed_nodes(nodes, 0, NodeStatus::PlantFailed, msg, m, &mut out);
         return empty_report(settings, out);
-    }
+    };
     let mut tension = plant.tension_n.clone();
     let mut paid = home.clone();
+    // Per-step buffers: the winch positions and tensions at the step's start, the lengths
+    // of an RK4 stage.
+    let (mut before, mut tension_before, mut lengths) = (home.clone(), tension.clone(), home.clone());
     let k_ref = winch.gear_ratio / winch.drum_radius_m;
     let mut next = 0;
     let status_between = |j: usize| -> (NodeStatus, Option<String>) {
@@ -291,8 +334,8 @@ pub(super) fn run(
     for j in 0..steps {
         let t = j as f64 * dt;
         let (jm, jp) = (j.saturating_sub(1), j + 1);
-        let before = paid.clone();
-        let tension_before = tension.clone();
+        before.copy_from_slice(&paid);
+        tension_before.copy_from_slice(&tension);
         for (i, w) in winches.iter_mut().enumerate() {
             let (l_m, l_0, l_p) = (cmd(jm)[i], cmd(j)[i], cmd(jp)[i]);
             let reference = WinchReference {
@@ -305,9 +348,11 @@ pub(super) fn run(
             paid[i] = home[i] + w.paid_out_m(winch);
         }
         let mut failed = false;
-        let stepped = body.rk4_step(robot.motion(), &state, t, dt, &mut |ts, s| {
+        let stepped = body.rk4_step_from(robot.motion(), &state, &wrench_now, t, dt, &mut |ts, s| {
             let f = ((ts - t) / dt).clamp(0.0, 1.0);
-            let lengths = lerp(&before, &paid, f);
+            for ((l, a), b) in lengths.iter_mut().zip(&before).zip(&paid) {
+                *l = a + f * (b - a);
+            }
             plant.wrench(robot, load, s, &lengths).unwrap_or_else(|| {
                 failed = true;
                 Vector6::zeros()
@@ -331,13 +376,14 @@ pub(super) fn run(
                 break;
             }
         };
-        if plant.wrench(robot, load, &new_state, &paid).is_none() {
+        let Some(w) = plant.wrench(robot, load, &new_state, &paid) else {
             let msg = format!("a plant cable has no solution at t = {:.4} s", t + dt);
             failed_nodes(nodes, next, NodeStatus::PlantFailed, &msg, m, &mut out);
             next = nodes.samples.len();
             done = j + 1;
             break;
-        }
+        };
+        wrench_now = w;
         tension.copy_from_slice(&plant.tension_n);
         let t_next = t + dt;
         while next < nodes.samples.len() && nodes.samples[next].time_s <= t_next + 1e-12 * dt {

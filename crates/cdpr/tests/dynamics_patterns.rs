@@ -245,3 +245,33 @@ fn library_rk4_step_tracks_trajectories_and_keeps_the_pattern() {
         assert!((state.pose().position_m - Vector3::new(end[0], end[1], end[2])).norm() < 1e-9);
     }
 }
+
+#[test]
+fn rk4_step_from_the_first_wrench_is_rk4_step() {
+    use cdpr::dynamics::PlatformState;
+    let robot = builtin("tho8").unwrap();
+    let body = RigidBody::for_robot(&robot, &Load::default());
+    let pose = Pose::from_slice(&[0.1, -0.2, 1.1, 0.05, -0.03, 0.2]).unwrap();
+    let mut state = PlatformState::at_rest(&pose);
+    state.velocity = Vector6::new(0.3, -0.1, 0.2, 0.4, -0.2, 0.1);
+    // A wrench that depends on the state (a spring towards `pose` and damping) and time.
+    let mut wrench = |t: f64, s: &PlatformState| {
+        let d = s.position_m - pose.position_m;
+        let f = -d * 400.0 - s.velocity.fixed_rows::<3>(0) * 5.0;
+        Vector6::new(f.x, f.y, f.z + 785.0 * (1.0 + 0.1 * t), 0.2, -0.1, 0.3 * t)
+    };
+    let (t, dt) = (0.37, 1e-3);
+    let plain = body
+        .rk4_step(robot.motion(), &state, t, dt, &mut wrench)
+        .unwrap();
+    let first = wrench(t, &state);
+    let from = body
+        .rk4_step_from(robot.motion(), &state, &first, t, dt, &mut wrench)
+        .unwrap();
+    assert_eq!(plain, from);
+    // A different first wrench changes the step: it is used, not re-evaluated.
+    let other = body
+        .rk4_step_from(robot.motion(), &state, &(first * 1.1), t, dt, &mut wrench)
+        .unwrap();
+    assert!((other.position_m - plain.position_m).norm() > 1e-8);
+}

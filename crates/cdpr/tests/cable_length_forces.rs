@@ -102,3 +102,31 @@ fn cases_outside_the_shortcut_give_the_full_solve() {
         Err(status) => assert_eq!(status, full.status),
     }
 }
+
+#[test]
+fn prediction_from_the_previous_solve_is_second_order_close() {
+    let s = solver(CableModel::ElasticCatenary);
+    let (x, z, l0) = (3.0, 1.5, 3.36);
+    let previous = s.solve_length_forces(x, z, l0, None).unwrap();
+    assert_eq!(previous.end_m, (x, z, l0));
+    let mut errors = Vec::new();
+    for d in [1e-3, 1e-4] {
+        let (x1, z1, l1) = (x + d, z - 0.5 * d, l0 + 0.3 * d);
+        let exact = s.solve_length(x1, z1, l1);
+        let guess = previous.predict(x1, z1, l1);
+        assert_eq!(guess.length_m, l1);
+        let err = (guess.h_n - exact.h_n).abs().max((guess.v_n - exact.v_n).abs());
+        let plain = (previous.h_n - exact.h_n).abs().max((previous.v_n - exact.v_n).abs());
+        // First order exact: the error is O(d²), below the step's O(d) change.
+        assert!(err < 0.1 * plain, "d = {d}: {err} N vs {plain} N");
+        errors.push(err);
+        let f = s.solve_length_forces(x1, z1, l1, Some(&guess)).unwrap();
+        assert!((f.h_n - exact.h_n).abs() <= 1e-8 * exact.tension_n);
+    }
+    // Ten times closer, a hundred times smaller (second order).
+    assert!(errors[1] < errors[0] / 50.0, "{errors:?}");
+    // No Jacobian (a massless cable): the previous state itself.
+    let straight = solver(CableModel::Elastic);
+    let p = straight.solve_length_forces(3.0, 1.5, 3.35, None).unwrap();
+    assert_eq!(p.predict(3.1, 1.4, 3.34).h_n, p.h_n);
+}

@@ -66,7 +66,7 @@ pub use sag_model::{cable_solvers, ExactSag, SagInputs, SagModel, SagScratch};
 pub use sensitivity::{CableSensitivity, ParameterSensitivity};
 pub use trda::{LengthSystem, TensionBatch, TensionSystem};
 
-use nalgebra::{Vector2, Vector3};
+use nalgebra::{Matrix2x3, Vector2, Vector3};
 use serde::Serialize;
 
 use crate::model::CableProperties;
@@ -300,8 +300,9 @@ impl CableSolution {
 }
 
 /// The end forces of a cable of given length ([`CableSolver::solve_length_forces`]): what a
-/// dynamic plant needs of a solve, without the sag quantities of a [`CableSolution`].
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+/// dynamic plant needs of a solve, without the sag quantities of a [`CableSolution`], and
+/// what the next solve of the same cable starts from ([`CableEndForces::predict`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CableEndForces {
     /// Horizontal tension component `H`, N.
     pub h_n: f64,
@@ -311,15 +312,42 @@ pub struct CableEndForces {
     pub tension_n: f64,
     /// Tension at the anchor end, N.
     pub tension_anchor_n: f64,
+    /// The end point `(x_m, z_m)` and unstrained length `L0` solved for, m.
+    pub end_m: (f64, f64, f64),
+    /// `∂(x_m, z_m)/∂(H, V, L0)` at the solution (columns; NaN for a massless cable).
+    pub end_jacobian: Matrix2x3<f64>,
 }
 
 impl CableEndForces {
-    /// The warm start of the next solve.
+    /// The state of the solution of length `length_m`.
     pub fn state(&self, length_m: f64) -> CableState {
         CableState {
             h_n: self.h_n,
             v_n: self.v_n,
             length_m,
+        }
+    }
+
+    /// The first-order guess of the solution at a nearby end point and length:
+    /// `(H, V) + E_HV⁻¹ (Δe − E_L ΔL0)` with `E` = [`CableEndForces::end_jacobian`] (no
+    /// evaluation: the Jacobian is the solve's last); this solution's state where `E_HV` is
+    /// singular or unknown.
+    pub fn predict(&self, x_m: f64, z_m: f64, length_m: f64) -> CableState {
+        let j = &self.end_jacobian;
+        let (x0, z0, l0) = self.end_m;
+        let dl = length_m - l0;
+        let (dx, dz) = (x_m - x0 - j[(0, 2)] * dl, z_m - z0 - j[(1, 2)] * dl);
+        let det = j[(0, 0)] * j[(1, 1)] - j[(0, 1)] * j[(1, 0)];
+        let h = self.h_n + (j[(1, 1)] * dx - j[(0, 1)] * dz) / det;
+        let v = self.v_n + (j[(0, 0)] * dz - j[(1, 0)] * dx) / det;
+        if det != 0.0 && h.is_finite() && v.is_finite() && h > 0.0 {
+            CableState {
+                h_n: h,
+                v_n: v,
+                length_m,
+            }
+        } else {
+            self.state(length_m)
         }
     }
 }
@@ -470,6 +498,7 @@ impl CableSolver {
     /// a heavy cable takes plain Newton steps on the same equations to the same tolerance,
     /// skipping the trust region and the sag quantities; anything else (massless or vertical
     /// cables, a guess that does not converge, bad input) goes through the full solve.
+    /// Start from [`CableEndForces::predict`] of the previous solve for the fewest steps.
     /// `Err` with the full solve's status where it did not converge (e.g.
     /// [`CableStatus::Slack`]).
     pub fn solve_length_forces(
@@ -487,11 +516,19 @@ impl CableSolver {
             None => self.solve_length(x_m, z_m, length_m),
         };
         if sol.status.is_converged() {
+            let (w, c) = self.model.effective(&self.params);
+            let end_jacobian = if w > 0.0 {
+                elastic_catenary::end_point_jacobian(sol.h_n, sol.v_n, length_m, w, c).1
+            } else {
+                Matrix2x3::from_element(f64::NAN)
+            };
             Ok(CableEndForces {
                 h_n: sol.h_n,
                 v_n: sol.v_n,
                 tension_n: sol.tension_n,
                 tension_anchor_n: sol.tension_anchor_n,
+                end_m: (x_m, z_m, length_m),
+                end_jacobian,
             })
         } else {
             Err(sol.status)

@@ -844,6 +844,8 @@ pub(crate) fn length_newton(
                 v_n: v,
                 tension_n: end_tension(it.t, h, v),
                 tension_anchor_n: end_tension(it.ta, h, it.va),
+                end_m: (x, z, l0),
+                end_jacobian: j,
             });
         }
         if step == settings.newton_steps || !residual.is_finite() {

@@ -28,6 +28,8 @@ struct CablePlant {
     /// Unit vertical `ẑ` (`None` for a gravity that is not finite: no cable solves).
     up: Option<Vector3<f64>>,
     warm: Vec<Option<CableState>>,
+    /// The last solve of each cable without a pulley, for the next one's guess.
+    previous: Vec<Option<CableEndForces>>,
     pulley_warm: Vec<Option<PulleySolution>>,
     tension_n: Vec<f64>,
     tension_anchor_n: Vec<f64>,
@@ -40,6 +42,7 @@ impl CablePlant {
             solvers: cable_solvers(robot, CableModel::ElasticCatenary),
             up: CablePlane::up(robot.gravity_m_s2()),
             warm: vec![None; m],
+            previous: vec![None; m],
             pulley_warm: vec![None; m],
             tension_n: vec![0.0; m],
             tension_anchor_n: vec![0.0; m],
@@ -56,6 +59,7 @@ impl CablePlant {
         l0: f64,
     ) -> Option<Vector3<f64>> {
         let c = &robot.cables()[i];
+        // `(H, V)` and the two end tensions of a converged cable.
         let (status, plane, forces) = if c.pulley.is_some() {
             let (sol, plane, over) = pulley::solve_cable_length(
                 c,
@@ -69,32 +73,35 @@ impl CablePlant {
             if let Some(s) = over.filter(|s| s.status.is_converged()) {
                 self.pulley_warm[i] = Some(s);
             }
-            let forces = CableEndForces {
-                h_n: sol.h_n,
-                v_n: sol.v_n,
-                tension_n: sol.tension_n,
-                tension_anchor_n: sol.tension_anchor_n,
-            };
+            let forces = [sol.h_n, sol.v_n, sol.tension_n, sol.tension_anchor_n];
             (sol.status, plane, forces)
         } else {
             let plane = CablePlane::with_up(&c.anchor_m, point, self.up.as_ref()?)?;
-            let solved = self.solvers[i].solve_length_forces(
-                plane.x_m,
-                plane.z_m,
-                l0,
-                self.warm[i].as_ref(),
-            );
-            match solved {
-                Ok(f) => (CableStatus::Converged, plane, f),
-                Err(status) => (status, plane, CableEndForces::default()),
+            let (x, z) = (plane.x_m, plane.z_m);
+            let guess = match &self.previous[i] {
+                Some(p) => Some(p.predict(x, z, l0)),
+                None => self.warm[i],
+            };
+            match self.solvers[i].solve_length_forces(x, z, l0, guess.as_ref()) {
+                Ok(f) => {
+                    self.previous[i] = Some(f);
+                    let forces = [f.h_n, f.v_n, f.tension_n, f.tension_anchor_n];
+                    (CableStatus::Converged, plane, forces)
+                }
+                Err(status) => (status, plane, [0.0; 4]),
             }
         };
         match status {
             CableStatus::Converged => {
-                self.warm[i] = Some(forces.state(l0));
-                self.tension_n[i] = forces.tension_n;
-                self.tension_anchor_n[i] = forces.tension_anchor_n;
-                Some(plane.force_on_platform(forces.h_n, forces.v_n))
+                let [h, v, tension, tension_anchor] = forces;
+                self.warm[i] = Some(CableState {
+                    h_n: h,
+                    v_n: v,
+                    length_m: l0,
+                });
+                self.tension_n[i] = tension;
+                self.tension_anchor_n[i] = tension_anchor;
+                Some(plane.force_on_platform(h, v))
             }
             CableStatus::Slack => {
                 self.tension_n[i] = 0.0;

@@ -247,12 +247,13 @@ impl RigidBody {
         wrench: &mut dyn FnMut(f64, &PlatformState) -> Vector6<f64>,
     ) -> Option<PlatformState> {
         let q0 = *state.orientation.quaternion();
-        let derivative = |q: Quaternion<f64>, v: Vector6<f64>, w: &Vector6<f64>, rot: Rotation3<f64>| {
-            let a = self.acceleration_in_pattern(motion, &rot, &v, w)?;
-            let omega = Vector3::new(v[3], v[4], v[5]);
-            let qd = Quaternion::from_parts(0.0, omega) * q * 0.5;
-            Some((Vector3::new(v[0], v[1], v[2]), qd, a))
-        };
+        let derivative =
+            |q: Quaternion<f64>, v: Vector6<f64>, w: &Vector6<f64>, rot: Rotation3<f64>| {
+                let a = self.acceleration_in_pattern(motion, &rot, &v, w)?;
+                let omega = Vector3::new(v[3], v[4], v[5]);
+                let qd = Quaternion::from_parts(0.0, omega) * q * 0.5;
+                Some((Vector3::new(v[0], v[1], v[2]), qd, a))
+            };
         let mut rate =
             |t: f64, r: Vector3<f64>, q: Quaternion<f64>, v: Vector6<f64>| -> Option<StateRate> {
                 let s = PlatformState {

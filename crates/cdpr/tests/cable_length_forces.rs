@@ -47,7 +47,10 @@ fn newton_from_a_nearby_state_matches_the_full_solve() {
                 (f.tension_n, full.tension_n),
                 (f.tension_anchor_n, full.tension_anchor_n),
             ] {
-                assert!((a - b).abs() <= 1e-8 * scale, "{model:?} {x} {z} {l0}: {a} vs {b}");
+                assert!(
+                    (a - b).abs() <= 1e-8 * scale,
+                    "{model:?} {x} {z} {l0}: {a} vs {b}"
+                );
             }
             // The answer solves the equations: its end point is the requested one.
             let check = s.forward(f.h_n, f.v_n, l0);
@@ -115,8 +118,12 @@ fn prediction_from_the_previous_solve_is_second_order_close() {
         let exact = s.solve_length(x1, z1, l1);
         let guess = previous.predict(x1, z1, l1);
         assert_eq!(guess.length_m, l1);
-        let err = (guess.h_n - exact.h_n).abs().max((guess.v_n - exact.v_n).abs());
-        let plain = (previous.h_n - exact.h_n).abs().max((previous.v_n - exact.v_n).abs());
+        let err = (guess.h_n - exact.h_n)
+            .abs()
+            .max((guess.v_n - exact.v_n).abs());
+        let plain = (previous.h_n - exact.h_n)
+            .abs()
+            .max((previous.v_n - exact.v_n).abs());
         // First order exact: the error is O(d²), below the step's O(d) change.
         assert!(err < 0.1 * plain, "d = {d}: {err} N vs {plain} N");
         errors.push(err);

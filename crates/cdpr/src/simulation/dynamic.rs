@@ -291,7 +291,8 @@ pub(super) fn run(
     let mut paid = home.clone();
     // Per-step buffers: the winch positions and tensions at the step's start, the lengths
     // of an RK4 stage.
-    let (mut before, mut tension_before, mut lengths) = (home.clone(), tension.clone(), home.clone());
+    let (mut before, mut tension_before, mut lengths) =
+        (home.clone(), tension.clone(), home.clone());
     let k_ref = winch.gear_ratio / winch.drum_radius_m;
     let mut next = 0;
     let status_between = |j: usize| -> (NodeStatus, Option<String>) {
@@ -355,16 +356,17 @@ pub(super) fn run(
             paid[i] = home[i] + w.paid_out_m(winch);
         }
         let mut failed = false;
-        let stepped = body.rk4_step_from(robot.motion(), &state, &wrench_now, t, dt, &mut |ts, s| {
-            let f = ((ts - t) / dt).clamp(0.0, 1.0);
-            for ((l, a), b) in lengths.iter_mut().zip(&before).zip(&paid) {
-                *l = a + f * (b - a);
-            }
-            plant.wrench(robot, load, s, &lengths).unwrap_or_else(|| {
-                failed = true;
-                Vector6::zeros()
-            })
-        });
+        let stepped =
+            body.rk4_step_from(robot.motion(), &state, &wrench_now, t, dt, &mut |ts, s| {
+                let f = ((ts - t) / dt).clamp(0.0, 1.0);
+                for ((l, a), b) in lengths.iter_mut().zip(&before).zip(&paid) {
+                    *l = a + f * (b - a);
+                }
+                plant.wrench(robot, load, s, &lengths).unwrap_or_else(|| {
+                    failed = true;
+                    Vector6::zeros()
+                })
+            });
         let new_state = match stepped {
             Some(s)
                 if !failed

@@ -26,7 +26,7 @@
 //! - [`SimulationMode::Dynamic`]: closed loop. The platform is a rigid body
 //!   ([`crate::dynamics::RigidBody::rk4_step`], full Newton–Euler with the payload's mass);
 //!   the cables are quasi-static elastic catenaries whose unstrained lengths are what the
-//!   winches have paid out (per-cable `solve_length` at the current platform points,
+//!   winches have paid out (per-cable given-length solve at the current platform points,
 //!   warm-started; a slack cable pulls nothing). Each winch is driven by its joint controller
 //!   ([`crate::control::WinchState::step`]) tracking the commanded `L0` along the trajectory
 //!   (commands with the inverse-dynamics wrench `M v̇ + C v − w`), with the planned anchor-end
@@ -40,7 +40,10 @@
 //! computes its torque from its state, the reference at `t_j` and the feed-forward, and the
 //! winch advances with the actual cable tension at `t_j` (zero-order hold); (2) the platform
 //! advances by one RK4 step with the cable lengths interpolated linearly between the winch
-//! positions at `t_j` and `t_{j+1}`. The run starts at rest in the plant's static equilibrium
+//! positions at `t_j` and `t_{j+1}` (its first stage is the wrench the step before ended
+//! with, [`crate::dynamics::RigidBody::rk4_step_from`]: 4 cable wrenches per step, each
+//! cable solved by Newton from the prediction of its previous solve,
+//! [`crate::cable::CableSolver::solve_length_forces`]). The run starts at rest in the plant's static equilibrium
 //! under the first commands (the winches at their home angle 0). Where the planned
 //! feed-forward tension differs from the plant's (every model but `coupled`), each position
 //! loop gives way by `(τ − τ_ff) r_d / (N k_p)` of cable: a small start-up transient and a

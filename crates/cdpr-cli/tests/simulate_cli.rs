@@ -96,7 +96,15 @@ fn dynamic_jsonl_is_deterministic() {
         assert_eq!(r["status"], "ok");
         assert!(r["position_error_m"].as_f64().unwrap() < 2e-3);
     }
-    assert!(String::from_utf8_lossy(&a.stderr).contains("steps of 1 ms"));
+    let summary = String::from_utf8_lossy(&a.stderr);
+    assert!(summary.contains("steps of 1 ms"), "{summary}");
+    // The real-time factor: simulated seconds per wall second, a positive number.
+    let rtf = summary
+        .split("real-time factor ")
+        .nth(1)
+        .and_then(|t| t.split('×').next())
+        .and_then(|x| x.parse::<f64>().ok());
+    assert!(rtf.is_some_and(|x| x > 0.0), "{summary}");
 }
 
 #[test]

@@ -305,18 +305,21 @@ impl SagFkSolver {
             // problem (SPEC §7.2). The straight least-squares fit can sit on the wrong side — a
             // suspended robot's mirror image above the anchors fits sagging lengths better
             // than the true pose near the floor (large16 at z = 1 m).
-            let roots: Vec<Pose> = if guess.is_none() {
-                (default_starts(robot, lengths_m).into_iter().flatten())
-                    .map(|root| local_fit(robot, lengths_m, &root, &FkSettings::default()).pose)
-                    .collect()
-            } else {
-                Vec::new()
+            // (Fitted only when reached: the fits cost more than the joint Newton.)
+            let roots = match guess {
+                None => default_starts(robot, lengths_m),
+                Some(_) => [None, None],
             };
-            let starts = (poses.iter().map(|p| (false, p))).chain(roots.iter().map(|p| (true, p)));
+            let starts = (poses.iter().map(|p| (false, *p)))
+                .chain(roots.into_iter().flatten().map(|p| (true, p)));
             for (k, (second, start)) in starts.enumerate() {
                 if second && !stable.is_empty() {
                     break;
                 }
+                let start = &match second {
+                    true => local_fit(robot, lengths_m, &start, &FkSettings::default()).pose,
+                    false => start,
+                };
                 for stiff in [false, true] {
                     // The straight solution's alternative (e.g. the mirror image above a
                     // suspended robot's anchors) only where straight cables within the

@@ -17,7 +17,7 @@
 // Dense kernels over fixed arrays read more clearly with index loops.
 #![allow(clippy::needless_range_loop)]
 
-use nalgebra::{Matrix2, Matrix3, Vector2, Vector3, Vector6};
+use nalgebra::{Matrix2, Matrix3, Matrix6, Vector2, Vector3, Vector6};
 
 use super::SagFkSettings;
 use crate::cable::elastic_catenary::{end_point_jacobian_from, integrals, Integrals};
@@ -77,23 +77,40 @@ impl Converged {
 /// the equilibrium), must be positive definite on the pattern — its symmetric part has no
 /// eigenvalue below `−1e-9` of the largest. `None` if it is, else the eigenvector of the
 /// most negative eigenvalue as a pose direction.
+///
+/// The usual case costs one Cholesky factorisation: the largest eigenvalue is at least
+/// `‖K_s‖_F / √n`, so if `K_s + 1e-9 ‖K_s‖_F/√n · I` is positive definite the equilibrium
+/// is stable; only otherwise the eigen-decomposition decides (and gives the direction).
 fn unstable_direction(
-    jac: &nalgebra::Matrix6<f64>,
+    jac: &Matrix6<f64>,
     q: &[f64; 6],
     rows: &[usize],
 ) -> Option<[f64; 6]> {
     let e = euler_rate_matrix(&Vector3::new(q[3], q[4], q[5]));
     let n = rows.len();
-    let k = nalgebra::DMatrix::from_fn(n, n, |a, b| {
-        let (ra, cb) = (rows[a], rows[b]);
-        let d = if ra < 3 {
-            jac[(ra, cb)]
-        } else {
-            (0..3).map(|j| e[(j, ra - 3)] * jac[(3 + j, cb)]).sum()
-        };
-        -d
-    });
-    let sym = (&k + k.transpose()) * 0.5;
+    let mut k = [[0.0; 6]; 6];
+    for (a, &ra) in rows.iter().enumerate() {
+        for (b, &cb) in rows.iter().enumerate() {
+            k[a][b] = -if ra < 3 {
+                jac[(ra, cb)]
+            } else {
+                (0..3).map(|j| e[(j, ra - 3)] * jac[(3 + j, cb)]).sum()
+            };
+        }
+    }
+    let mut sym = [[0.0; 6]; 6];
+    let mut frobenius = 0.0;
+    for a in 0..n {
+        for b in 0..n {
+            sym[a][b] = (k[a][b] + k[b][a]) * 0.5;
+            frobenius += sym[a][b] * sym[a][b];
+        }
+    }
+    let shift = 1e-9 * (frobenius / n.max(1) as f64).sqrt();
+    if positive_definite(&sym, n, shift) {
+        return None;
+    }
+    let sym = nalgebra::DMatrix::from_fn(n, n, |a, b| sym[a][b]);
     let eig = sym.symmetric_eigen();
     let top = eig.eigenvalues.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
     let (worst, value) =
@@ -114,6 +131,46 @@ fn unstable_direction(
         out[k] = v[c] / big;
     }
     Some(out)
+}
+
+/// Whether the leading `n × n` block of the symmetric `a` plus `shift · I` is positive
+/// definite (its Cholesky factorisation has positive pivots).
+fn positive_definite(a: &[[f64; 6]; 6], n: usize, shift: f64) -> bool {
+    let mut l = [[0.0; 6]; 6];
+    for i in 0..n {
+        for j in 0..=i {
+            let mut s = a[i][j] + if i == j { shift } else { 0.0 };
+            for k in 0..j {
+                s -= l[i][k] * l[j][k];
+            }
+            if i == j {
+                // Also false for NaN.
+                if !(s > 0.0) {
+                    return false;
+                }
+                l[i][i] = s.sqrt();
+            } else {
+                l[i][j] = s / l[j][j];
+            }
+        }
+    }
+    true
+}
+
+/// A bound on how far the pose could move within the residual tolerance `tol`: `tol / σ_min`
+/// of the pattern's `n × n` Jacobian (the leading block of `padded`, whose other diagonal
+/// entries are 1). Exact (singular values) only where the cheap upper bound
+/// `tol ‖J⁻¹‖_F ≥ tol / σ_min` exceeds `limit`, so the comparison with `limit` is the exact
+/// one's; infinite for a singular `J`.
+fn uncertainty(padded: &Matrix6<f64>, n: usize, tol: f64, limit: f64) -> f64 {
+    if let Some(inv) = padded.try_inverse() {
+        let fro = inv.view((0, 0), (n, n)).norm();
+        if tol * fro <= limit {
+            return tol * fro;
+        }
+    }
+    let sv = padded.view((0, 0), (n, n)).clone_owned().singular_values();
+    tol / sv.iter().fold(f64::INFINITY, |a, v| a.min(*v))
 }
 
 impl Joint {
@@ -158,13 +215,12 @@ impl Joint {
                 // How far the pose could move within the tolerance: the tolerance over the
                 // smallest stiffness (singular value of the equilibrium's pose Jacobian).
                 let (jac, _, full) = self.reduced(robot, &q, &f.0, rows)?;
-                let sv = jac.singular_values();
-                let softest = sv.iter().fold(f64::INFINITY, |a, v| a.min(*v));
+                let n = rows.len();
                 return Some(Converged {
                     pose,
                     iterations: *iterations - start,
                     residual_n: eq,
-                    uncertainty_m: tol / softest,
+                    uncertainty_m: uncertainty(&jac, n, tol, settings.indeterminate_m),
                     unstable_direction: unstable_direction(&full, &q, rows),
                     forces: self.lanes.iter().map(|l| (l.h, l.v)).collect(),
                 });
@@ -288,31 +344,24 @@ impl Joint {
     ) -> Option<[f64; 6]> {
         let (reduced, r, _) = self.reduced(robot, q, f, rows)?;
         let d = reduced.lu().solve(&r)?;
-        let mut out = [0.0; 6];
-        for c in 0..rows.len() {
-            out[c] = d[c];
-        }
+        let out: [f64; 6] = d.into();
         out.iter().all(|x| x.is_finite()).then_some(out)
     }
 
-    /// The reduced system's matrix `J` (the pattern's rows and columns; finite), its
-    /// right-hand side, and the full 6 × 6 `∂[F ; M]/∂(r, α)`.
-    #[allow(clippy::type_complexity)]
+    /// The reduced system's matrix `J` (the pattern's rows and columns in the leading
+    /// `n × n` block, the identity in the rest; finite), its right-hand side (zero past `n`),
+    /// and the full 6 × 6 `∂[F ; M]/∂(r, α)`.
     fn reduced(
         &self,
         robot: &Robot,
         q: &[f64; 6],
         f: &Vector6<f64>,
         rows: &[usize],
-    ) -> Option<(
-        nalgebra::DMatrix<f64>,
-        nalgebra::DVector<f64>,
-        nalgebra::Matrix6<f64>,
-    )> {
+    ) -> Option<(Matrix6<f64>, Vector6<f64>, Matrix6<f64>)> {
         let angles = Vector3::new(q[3], q[4], q[5]);
         let e = euler_rate_matrix(&angles);
         let axes: [Vector3<f64>; 3] = [e.column(0).into(), e.column(1).into(), e.column(2).into()];
-        let mut jac = nalgebra::Matrix6::<f64>::zeros();
+        let mut jac = Matrix6::<f64>::zeros();
         let mut rhs = -f;
         for lane in &self.lanes {
             let (k, fo, rb) = (&lane.d_force, &lane.force, &lane.rb);
@@ -351,9 +400,14 @@ impl Joint {
                 jac[(a + 3, 3 + j)] += dm[a];
             }
         }
-        let n = rows.len();
-        let reduced = nalgebra::DMatrix::from_fn(n, n, |a, b| jac[(rows[a], rows[b])]);
-        let r = nalgebra::DVector::from_fn(n, |a, _| rhs[rows[a]]);
+        let mut reduced = Matrix6::identity();
+        let mut r = Vector6::zeros();
+        for (a, &ra) in rows.iter().enumerate() {
+            r[a] = rhs[ra];
+            for (b, &rb) in rows.iter().enumerate() {
+                reduced[(a, b)] = jac[(ra, rb)];
+            }
+        }
         (reduced.iter().chain(r.iter()).all(|x| x.is_finite())).then_some((reduced, r, jac))
     }
 

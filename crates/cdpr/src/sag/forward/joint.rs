@@ -47,6 +47,11 @@ pub(super) struct Lane {
 pub(super) struct Joint {
     lanes: Vec<Lane>,
     saved: Vec<(f64, f64)>,
+    /// Each cable's `δ(H, V)` of the current step.
+    steps: Vec<Vector2<f64>>,
+    /// `R` and `E(α)` at the pose of the last evaluation (the lanes' pose).
+    rotation: Matrix3<f64>,
+    rate: Matrix3<f64>,
 }
 
 /// Converged: the pose, the steps taken and the equilibrium residual.
@@ -71,7 +76,7 @@ impl Converged {
     }
 }
 
-/// Stability of the equilibrium with wrench Jacobian `jac = ∂[F ; M]/∂(r, α)` at `q`: the
+/// Stability of the equilibrium with wrench Jacobian `jac = ∂[F ; M]/∂(r, α)` at `E(α)`: the
 /// stiffness in the generalised coordinates, `K = −∂Q/∂q` with `Q` = the force and the
 /// moment along each angle's axis `e_k` (columns of `E(α)`; the moment itself vanishes at
 /// the equilibrium), must be positive definite on the pattern — its symmetric part has no
@@ -81,12 +86,7 @@ impl Converged {
 /// The usual case costs one Cholesky factorisation: the largest eigenvalue is at least
 /// `‖K_s‖_F / √n`, so if `K_s + 1e-9 ‖K_s‖_F/√n · I` is positive definite the equilibrium
 /// is stable; only otherwise the eigen-decomposition decides (and gives the direction).
-fn unstable_direction(
-    jac: &Matrix6<f64>,
-    q: &[f64; 6],
-    rows: &[usize],
-) -> Option<[f64; 6]> {
-    let e = euler_rate_matrix(&Vector3::new(q[3], q[4], q[5]));
+fn unstable_direction(jac: &Matrix6<f64>, e: &Matrix3<f64>, rows: &[usize]) -> Option<[f64; 6]> {
     let n = rows.len();
     let mut k = [[0.0; 6]; 6];
     for (a, &ra) in rows.iter().enumerate() {
@@ -214,14 +214,14 @@ impl Joint {
                 let pose = Pose::from_slice(&q).ok()?;
                 // How far the pose could move within the tolerance: the tolerance over the
                 // smallest stiffness (singular value of the equilibrium's pose Jacobian).
-                let (jac, _, full) = self.reduced(robot, &q, &f.0, rows)?;
+                let (jac, _, full) = self.reduced(robot, &f.0, rows)?;
                 let n = rows.len();
                 return Some(Converged {
                     pose,
                     iterations: *iterations - start,
                     residual_n: eq,
                     uncertainty_m: uncertainty(&jac, n, tol, settings.indeterminate_m),
-                    unstable_direction: unstable_direction(&full, &q, rows),
+                    unstable_direction: unstable_direction(&full, &self.rate, rows),
                     forces: self.lanes.iter().map(|l| (l.h, l.v)).collect(),
                 });
             }
@@ -229,14 +229,14 @@ impl Joint {
                 return None;
             }
             *iterations += 1;
-            let dq = self.step(robot, &q, &f.0, rows)?;
+            let dq = self.step(robot, &f.0, rows)?;
             let big = dq.iter().fold(0.0_f64, |a, d| a.max(d.abs()));
             let mut alpha = if big > settings.max_step {
                 settings.max_step / big
             } else {
                 1.0
             };
-            let dhv = self.force_steps(&q, &dq, rows);
+            self.force_steps(&dq, rows);
             self.saved.clear();
             self.saved.extend(self.lanes.iter().map(|l| (l.h, l.v)));
             let mut accepted = None;
@@ -245,7 +245,8 @@ impl Joint {
                 for (c, &k) in rows.iter().enumerate() {
                     trial[k] += alpha * dq[c];
                 }
-                for (lane, (&(h, v), d)) in self.lanes.iter_mut().zip(self.saved.iter().zip(&dhv)) {
+                let steps = self.saved.iter().zip(&self.steps);
+                for (lane, (&(h, v), d)) in self.lanes.iter_mut().zip(steps) {
                     lane.h = h + alpha * d.x;
                     lane.v = v + alpha * d.y;
                 }
@@ -278,6 +279,8 @@ impl Joint {
     ) -> Option<(Vector6<f64>, f64)> {
         let pose = Pose::from_slice(q).ok()?;
         let rot = pose.rotation();
+        self.rotation = *rot.matrix();
+        self.rate = euler_rate_matrix(&pose.angles_rad);
         let w6 = external_wrench(robot, &rot, load);
         let mut total = w6;
         for (((lane, c), solver), &l0) in (self.lanes.iter_mut())
@@ -334,15 +337,9 @@ impl Joint {
         Some((total, w6.norm()))
     }
 
-    /// `δq` of the reduced system `J δq = −F − Σ [g_i ; R b_i × g_i]`.
-    fn step(
-        &self,
-        robot: &Robot,
-        q: &[f64; 6],
-        f: &Vector6<f64>,
-        rows: &[usize],
-    ) -> Option<[f64; 6]> {
-        let (reduced, r, _) = self.reduced(robot, q, f, rows)?;
+    /// `δq` of the reduced system `J δq = −F − Σ [g_i ; R b_i × g_i]` at the lanes' pose.
+    fn step(&self, robot: &Robot, f: &Vector6<f64>, rows: &[usize]) -> Option<[f64; 6]> {
+        let (reduced, r, _) = self.reduced(robot, f, rows)?;
         let d = reduced.lu().solve(&r)?;
         let out: [f64; 6] = d.into();
         out.iter().all(|x| x.is_finite()).then_some(out)
@@ -350,38 +347,50 @@ impl Joint {
 
     /// The reduced system's matrix `J` (the pattern's rows and columns in the leading
     /// `n × n` block, the identity in the rest; finite), its right-hand side (zero past `n`),
-    /// and the full 6 × 6 `∂[F ; M]/∂(r, α)`.
+    /// and the full 6 × 6 `∂[F ; M]/∂(r, α)`, at the lanes' pose.
+    ///
+    /// With `X = [R b]×` and `K = ∂f/∂p` per cable, `∂p/∂α = −X E`, so
+    /// `∂F/∂(r, α) = Σ [K, −K X E]` and `∂M/∂(r, α) = Σ [X K, ([f]× X − X K X) E]`: four
+    /// 3 × 3 sums, `E` applied once.
     fn reduced(
         &self,
         robot: &Robot,
-        q: &[f64; 6],
         f: &Vector6<f64>,
         rows: &[usize],
     ) -> Option<(Matrix6<f64>, Vector6<f64>, Matrix6<f64>)> {
-        let angles = Vector3::new(q[3], q[4], q[5]);
-        let e = euler_rate_matrix(&angles);
-        let axes: [Vector3<f64>; 3] = [e.column(0).into(), e.column(1).into(), e.column(2).into()];
-        let mut jac = Matrix6::<f64>::zeros();
+        let mut sum_k = Matrix3::zeros();
+        let mut sum_xk = Matrix3::zeros();
+        let mut sum_kx = Matrix3::zeros();
+        let mut sum_turn = Matrix3::zeros();
         let mut rhs = -f;
         for lane in &self.lanes {
             let (k, fo, rb) = (&lane.d_force, &lane.force, &lane.rb);
-            let rbx = rb.cross_matrix();
-            let kr = rbx * k;
+            let xk = Matrix3::from_columns(&[
+                rb.cross(&k.column(0)),
+                rb.cross(&k.column(1)),
+                rb.cross(&k.column(2)),
+            ]);
+            // Row a of K X is −(rb × k_a)ᵀ, k_a the rows of K.
+            let kx = Matrix3::from_rows(&[
+                -rb.cross(&k.row(0).transpose()).transpose(),
+                -rb.cross(&k.row(1).transpose()).transpose(),
+                -rb.cross(&k.row(2).transpose()).transpose(),
+            ]);
+            let xkx = Matrix3::from_columns(&[
+                rb.cross(&kx.column(0)),
+                rb.cross(&kx.column(1)),
+                rb.cross(&kx.column(2)),
+            ]);
+            // [f]× [rb]× = rb fᵀ − (f·rb) I.
+            let mut fx = rb * fo.transpose();
+            let d = fo.dot(rb);
             for a in 0..3 {
-                for b in 0..3 {
-                    jac[(a, b)] += k[(a, b)];
-                    jac[(a + 3, b)] += kr[(a, b)];
-                }
+                fx[(a, a)] -= d;
             }
-            for (j, ej) in axes.iter().enumerate() {
-                let dp = ej.cross(rb);
-                let df = k * dp;
-                let dm = dp.cross(fo) + rb.cross(&df);
-                for a in 0..3 {
-                    jac[(a, 3 + j)] += df[a];
-                    jac[(a + 3, 3 + j)] += dm[a];
-                }
-            }
+            sum_k += k;
+            sum_xk += xk;
+            sum_kx += kx;
+            sum_turn += fx - xkx;
             let sr = lane.stiffness * lane.residual;
             let g = lane.plane.x_hat * sr.x + lane.plane.z_hat * sr.y;
             let gm = rb.cross(&g);
@@ -390,16 +399,23 @@ impl Joint {
                 rhs[a + 3] -= gm[a];
             }
         }
-        // The platform weight's moment (R c) × m g turns with the platform.
-        let pose = Pose::from_slice(q).ok()?;
+        // The platform weight's moment (R c) × m g turns with the platform:
+        // ∂/∂α_j = (e_j × R c) × m g = [m g]× [R c]× e_j.
         let fg = robot.platform().mass_kg * robot.gravity_m_s2();
-        let rc = pose.rotation() * robot.platform().com_m;
-        for (j, ej) in axes.iter().enumerate() {
-            let dm = ej.cross(&rc).cross(&fg);
-            for a in 0..3 {
-                jac[(a + 3, 3 + j)] += dm[a];
-            }
+        let rc = self.rotation * robot.platform().com_m;
+        let mut weight = rc * fg.transpose();
+        let d = fg.dot(&rc);
+        for a in 0..3 {
+            weight[(a, a)] -= d;
         }
+        let e = &self.rate;
+        let force_angle = -(sum_kx * e);
+        let moment_angle = (sum_turn + weight) * e;
+        let mut jac = Matrix6::<f64>::zeros();
+        jac.fixed_view_mut::<3, 3>(0, 0).copy_from(&sum_k);
+        jac.fixed_view_mut::<3, 3>(3, 0).copy_from(&sum_xk);
+        jac.fixed_view_mut::<3, 3>(0, 3).copy_from(&force_angle);
+        jac.fixed_view_mut::<3, 3>(3, 3).copy_from(&moment_angle);
         let mut reduced = Matrix6::identity();
         let mut r = Vector6::zeros();
         for (a, &ra) in rows.iter().enumerate() {
@@ -411,9 +427,9 @@ impl Joint {
         (reduced.iter().chain(r.iter()).all(|x| x.is_finite())).then_some((reduced, r, jac))
     }
 
-    /// Each cable's `δ(H, V) = S ([x̂ᵀ ; ẑᵀ] δp − r)` for the pose step `dq`.
-    fn force_steps(&self, q: &[f64; 6], dq: &[f64; 6], rows: &[usize]) -> Vec<Vector2<f64>> {
-        let e = euler_rate_matrix(&Vector3::new(q[3], q[4], q[5]));
+    /// Each cable's `δ(H, V) = S ([x̂ᵀ ; ẑᵀ] δp − r)` for the pose step `dq`, into
+    /// `self.steps`.
+    fn force_steps(&mut self, dq: &[f64; 6], rows: &[usize]) {
         let mut dr = Vector3::zeros();
         let mut da = Vector3::zeros();
         for (c, &k) in rows.iter().enumerate() {
@@ -423,15 +439,13 @@ impl Joint {
                 da[k - 3] = dq[c];
             }
         }
-        let omega = e * da;
-        self.lanes
-            .iter()
-            .map(|l| {
-                let dp = dr + omega.cross(&l.rb);
-                let de = Vector2::new(l.plane.x_hat.dot(&dp), l.plane.z_hat.dot(&dp));
-                l.stiffness * (de - l.residual)
-            })
-            .collect()
+        let omega = self.rate * da;
+        self.steps.clear();
+        self.steps.extend(self.lanes.iter().map(|l| {
+            let dp = dr + omega.cross(&l.rb);
+            let de = Vector2::new(l.plane.x_hat.dot(&dp), l.plane.z_hat.dot(&dp));
+            l.stiffness * (de - l.residual)
+        }));
     }
 
     /// The cables at the converged state, with every SPEC §1 quantity.

@@ -331,27 +331,35 @@ impl SagFkSolver {
                     if k > 0 && !feasible {
                         break;
                     }
-                    let mut q = start.to_array();
-                    let mut hv = hv;
-                    let mut it = 0;
-                    // Elastic cables: the weightless springs' equilibrium first (the straight
-                    // pose of stretched lengths can be centimetres off), then the catenaries.
-                    if let Some(springs) = &self.springs {
-                        if let Some(c) = self
-                            .joint
-                            .solve(robot, springs, lengths_m, load, &q, &hv, settings, &mut it)
-                        {
-                            q = c.pose.to_array();
-                            hv = c.forces;
-                        }
-                    }
+                    let (q, mut it) = (start.to_array(), 0);
                     let solvers = &self.solvers;
-                    let out = self
+                    let mut out = self
                         .joint
                         .solve(robot, solvers, lengths_m, load, &q, &hv, settings, &mut it);
+                    let mut cables = out.as_ref().map(|_| self.joint.cables(solvers, lengths_m, it));
+                    // Elastic cables, where that fails or ends unstable: the weightless
+                    // springs' equilibrium first (the straight pose of stretched lengths can be
+                    // centimetres off), then the catenaries from there. Only as the second
+                    // try: where the stretch is small, the springs (slack at the sagging
+                    // lengths) cost more steps than they save.
+                    let settled = out.as_ref().is_some_and(|c| c.stable());
+                    if let (Some(springs), false) = (&self.springs, settled) {
+                        let light = self
+                            .joint
+                            .solve(robot, springs, lengths_m, load, &q, &hv, settings, &mut it);
+                        if let Some(c) = light {
+                            let (q, hv) = (c.pose.to_array(), c.forces);
+                            let retry = self
+                                .joint
+                                .solve(robot, solvers, lengths_m, load, &q, &hv, settings, &mut it);
+                            if retry.is_some() {
+                                cables = Some(self.joint.cables(solvers, lengths_m, it));
+                                out = retry;
+                            }
+                        }
+                    }
                     iterations += it;
-                    let Some(c) = out else { continue };
-                    let cables = self.joint.cables(&self.solvers, lengths_m, it);
+                    let (Some(c), Some(cables)) = (out, cables) else { continue };
                     if !c.stable() {
                         unstable.get_or_insert((c, cables));
                         continue;

@@ -28,7 +28,7 @@
 // Dense kernels over fixed arrays read more clearly with index loops.
 #![allow(clippy::needless_range_loop)]
 
-use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+use nalgebra::{Matrix3, Matrix6, SymmetricEigen, Vector3, Vector6};
 
 use super::{euler_rate_matrix, Pose};
 use crate::{PoseError, Robot};
@@ -181,7 +181,6 @@ struct Normal {
 
 fn normal_equations(robot: &Robot, q: &[f64; 6], lengths: &[f64]) -> Normal {
     let rows = robot.motion().rows();
-    let n = rows.len();
     let pose = Pose {
         position_m: Vector3::new(q[0], q[1], q[2]),
         angles_rad: Vector3::new(q[3], q[4], q[5]),
@@ -194,6 +193,8 @@ fn normal_equations(robot: &Robot, q: &[f64; 6], lengths: &[f64]) -> Normal {
         cost: 0.0,
         max_residual: 0.0,
     };
+    let mut jtj = Matrix6::zeros();
+    let mut jtr = Vector6::zeros();
     for (c, &len) in robot.cables().iter().zip(lengths) {
         let rb = rot * c.attachment_m;
         let (norm, u) = match &c.pulley {
@@ -215,23 +216,17 @@ fn normal_equations(robot: &Robot, q: &[f64; 6], lengths: &[f64]) -> Normal {
         let r = norm - len;
         // ∂|l|/∂r = −u, ∂|l|/∂α_k = −(R b × u)·e_k.
         let m = e.transpose() * rb.cross(&u);
-        let full = [-u.x, -u.y, -u.z, -m.x, -m.y, -m.z];
-        let mut g = [0.0; 6];
-        for (col, &k) in rows.iter().enumerate() {
-            g[col] = full[k];
-        }
-        for a in 0..n {
-            out.jtr[a] += g[a] * r;
-            for b in 0..=a {
-                out.jtj[a][b] += g[a] * g[b];
-            }
-        }
+        let g = Vector6::new(-u.x, -u.y, -u.z, -m.x, -m.y, -m.z);
+        // All six components (fixed size: cheaper than the pattern's), the pattern's below.
+        jtr += g * r;
+        jtj += g * g.transpose();
         out.cost += 0.5 * r * r;
         out.max_residual = out.max_residual.max(r.abs());
     }
-    for a in 0..n {
-        for b in 0..a {
-            out.jtj[b][a] = out.jtj[a][b];
+    for (a, &ra) in rows.iter().enumerate() {
+        out.jtr[a] = jtr[ra];
+        for (b, &rb) in rows.iter().enumerate() {
+            out.jtj[a][b] = jtj[(ra, rb)];
         }
     }
     if !(out.cost.is_finite() && out.jtj.iter().flatten().all(|v| v.is_finite())) {

@@ -336,7 +336,9 @@ impl SagFkSolver {
                     let mut out = self
                         .joint
                         .solve(robot, solvers, lengths_m, load, &q, &hv, settings, &mut it);
-                    let mut cables = out.as_ref().map(|_| self.joint.cables(solvers, lengths_m, it));
+                    let mut cables = out
+                        .as_ref()
+                        .map(|_| self.joint.cables(solvers, lengths_m, it));
                     // Elastic cables, where that fails or ends unstable: the weightless
                     // springs' equilibrium first (the straight pose of stretched lengths can be
                     // centimetres off), then the catenaries from there. Only as the second
@@ -359,7 +361,9 @@ impl SagFkSolver {
                         }
                     }
                     iterations += it;
-                    let (Some(c), Some(cables)) = (out, cables) else { continue };
+                    let (Some(c), Some(cables)) = (out, cables) else {
+                        continue;
+                    };
                     if !c.stable() {
                         unstable.get_or_insert((c, cables));
                         continue;

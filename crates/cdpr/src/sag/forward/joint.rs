@@ -60,7 +60,8 @@ pub(super) struct Converged {
     pub iterations: usize,
     pub residual_n: f64,
     /// The residual tolerance over the smallest stiffness: how far the pose could be from
-    /// the exact equilibrium, m or rad.
+    /// the exact equilibrium, m or rad — an upper bound (at most `indeterminate_m`) where
+    /// that is below the settings' `indeterminate_m`, exact above it.
     pub uncertainty_m: f64,
     /// `None` for a stable equilibrium (positive definite stiffness), else the pose
     /// direction (full six components, largest entry 1) of its most negative stiffness.
@@ -76,17 +77,11 @@ impl Converged {
     }
 }
 
-/// Stability of the equilibrium with wrench Jacobian `jac = ∂[F ; M]/∂(r, α)` at `E(α)`: the
-/// stiffness in the generalised coordinates, `K = −∂Q/∂q` with `Q` = the force and the
-/// moment along each angle's axis `e_k` (columns of `E(α)`; the moment itself vanishes at
-/// the equilibrium), must be positive definite on the pattern — its symmetric part has no
-/// eigenvalue below `−1e-9` of the largest. `None` if it is, else the eigenvector of the
-/// most negative eigenvalue as a pose direction.
-///
-/// The usual case costs one Cholesky factorisation: the largest eigenvalue is at least
-/// `‖K_s‖_F / √n`, so if `K_s + 1e-9 ‖K_s‖_F/√n · I` is positive definite the equilibrium
-/// is stable; only otherwise the eigen-decomposition decides (and gives the direction).
-fn unstable_direction(jac: &Matrix6<f64>, e: &Matrix3<f64>, rows: &[usize]) -> Option<[f64; 6]> {
+/// The symmetric part `K_s` (leading `n × n` block) of the stiffness in the generalised
+/// coordinates, `K = −∂Q/∂q` with `Q` = the force and the moment along each angle's axis
+/// `e_k` (columns of `E(α)`; the moment itself vanishes at the equilibrium), from the wrench
+/// Jacobian `jac = ∂[F ; M]/∂(r, α)` and `E(α)`.
+fn symmetric_stiffness(jac: &Matrix6<f64>, e: &Matrix3<f64>, rows: &[usize]) -> [[f64; 6]; 6] {
     let n = rows.len();
     let mut k = [[0.0; 6]; 6];
     for (a, &ra) in rows.iter().enumerate() {
@@ -99,15 +94,27 @@ fn unstable_direction(jac: &Matrix6<f64>, e: &Matrix3<f64>, rows: &[usize]) -> O
         }
     }
     let mut sym = [[0.0; 6]; 6];
-    let mut frobenius = 0.0;
     for a in 0..n {
         for b in 0..n {
             sym[a][b] = (k[a][b] + k[b][a]) * 0.5;
-            frobenius += sym[a][b] * sym[a][b];
         }
     }
+    sym
+}
+
+/// Stability of the equilibrium with symmetric stiffness `sym` ([`symmetric_stiffness`]):
+/// `K` must be positive definite on the pattern — `K_s` has no eigenvalue below `−1e-9` of
+/// the largest. `None` if it is, else the eigenvector of the most negative eigenvalue as a
+/// pose direction.
+///
+/// The usual case costs one Cholesky factorisation: the largest eigenvalue is at least
+/// `‖K_s‖_F / √n`, so if `K_s + 1e-9 ‖K_s‖_F/√n · I` is positive definite the equilibrium
+/// is stable; only otherwise the eigen-decomposition decides (and gives the direction).
+fn unstable_direction(sym: &[[f64; 6]; 6], rows: &[usize]) -> Option<[f64; 6]> {
+    let n = rows.len();
+    let frobenius: f64 = sym[..n].iter().flat_map(|r| &r[..n]).map(|x| x * x).sum();
     let shift = 1e-9 * (frobenius / n.max(1) as f64).sqrt();
-    if positive_definite(&sym, n, shift) {
+    if positive_definite(sym, n, shift) {
         return None;
     }
     let sym = nalgebra::DMatrix::from_fn(n, n, |a, b| sym[a][b]);
@@ -216,12 +223,25 @@ impl Joint {
                 // smallest stiffness (singular value of the equilibrium's pose Jacobian).
                 let (jac, _, full) = self.reduced(robot, &f.0, rows)?;
                 let n = rows.len();
+                let sym = symmetric_stiffness(&full, &self.rate, rows);
+                let limit = settings.indeterminate_m;
+                // Both tests by one Cholesky factorisation where they pass with a margin: on
+                // the full pattern `K = −diag(I, Eᵀ) J` with `‖E‖₂ ≤ ‖E‖_F = √3`, and
+                // `‖K x‖ ≥ xᵀ K_s x`, so `K_s − √3 tol/limit · I` positive definite means a
+                // stable equilibrium with `tol/σ_min(J) < limit`.
+                let (uncertainty_m, unstable) =
+                    if n == 6 && positive_definite(&sym, n, -(3f64.sqrt()) * tol / limit) {
+                        (limit, None)
+                    } else {
+                        let u = uncertainty(&jac, n, tol, limit);
+                        (u, unstable_direction(&sym, rows))
+                    };
                 return Some(Converged {
                     pose,
                     iterations: *iterations - start,
                     residual_n: eq,
-                    uncertainty_m: uncertainty(&jac, n, tol, settings.indeterminate_m),
-                    unstable_direction: unstable_direction(&full, &self.rate, rows),
+                    uncertainty_m,
+                    unstable_direction: unstable,
                     forces: self.lanes.iter().map(|l| (l.h, l.v)).collect(),
                 });
             }

@@ -152,7 +152,7 @@ fn positive_definite(a: &[[f64; 6]; 6], n: usize, shift: f64) -> bool {
             }
             if i == j {
                 // Also false for NaN.
-                if !(s > 0.0) {
+                if s.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
                     return false;
                 }
                 l[i][i] = s.sqrt();

@@ -182,8 +182,8 @@ pub fn sagging_fk(
 pub struct SagFkSolver {
     model: CableModel,
     solvers: Vec<CableSolver>,
-    /// The elastic catenary's cables without their weight (a first stage), `None` for the
-    /// inextensible catenary.
+    /// The elastic catenary's cables without their weight (a stage before the catenaries
+    /// where their joint Newton from the start fails), `None` for the inextensible catenary.
     springs: Option<Vec<CableSolver>>,
     joint: joint::Joint,
     tension: TensionSolver,

@@ -30,9 +30,7 @@ use crate::cable::cable_solvers;
 use crate::cable::pulley::{self, PulleyCable, PulleySolution};
 use crate::cable::{CableModel, CablePlane, CableSolution, CableSolver, CableState, CableStatus};
 use crate::kinematics::euler_rate_matrix;
-use crate::kinematics::{
-    default_starts, forward_kinematics, local_fit, FkSettings, FkSolution, FkStatus,
-};
+use crate::kinematics::{default_starts, forward_kinematics, FkSettings, FkSolution, FkStatus};
 use crate::statics::{external_wrench, reduce_wrench, Load};
 use crate::tension::{TensionProblem, TensionSettings, TensionSolution, TensionSolver};
 use crate::{Pose, PoseError, Robot, StraightIk};
@@ -195,7 +193,7 @@ pub fn sagging_fk(
 /// load per cable, and each cable's physical guess at its tension), Newton's method on the
 /// pose and all cable forces together (`joint.rs`: one evaluation of each cable per step).
 /// Without a guess, also from the straight solution's alternative, from each root of the
-/// closed-form estimate and from its local straight fit (starts within 1 cm of an earlier
+/// closed-form estimate (starts within 1 cm of an earlier
 /// one skipped, and those where no cable pulls against gravity): sagging cables' lengths can
 /// have several stable equilibria, and two distinct ones are [`FkStatus::Ambiguous`]
 /// ([`SagFkSolution::alternative`] holds the second). A heavy model whose joint Newton does not converge, and the
@@ -211,8 +209,8 @@ pub fn sagging_fk(
 pub struct SagFkSolver {
     model: CableModel,
     solvers: Vec<CableSolver>,
-    /// The elastic catenary's cables without their weight (a first stage), `None` for the
-    /// inextensible catenary.
+    /// The elastic catenary's cables without their weight (a stage before the catenaries
+    /// where their joint Newton from the start fails), `None` for the inextensible catenary.
     springs: Option<Vec<CableSolver>>,
     joint: joint::Joint,
     tension: TensionSolver,
@@ -329,36 +327,31 @@ impl SagFkSolver {
             };
             let mut stable: Vec<(joint::Converged, Vec<CableSolution>)> = Vec::new();
             let mut unstable = None;
-            // Without a guess, also from each default start of the straight problem (SPEC
-            // §7.2) and its local straight fit: lengths of sagging cables can have several
-            // stable equilibria (e.g. one where some cables hang nearly slack), each start
-            // finds the one whose basin it is in, and two distinct ones are
-            // [`FkStatus::Ambiguous`]. The closed-form estimate is the better start where the
-            // cables sag much (the straight least-squares fit of lengths far longer than the
-            // chords drifts by up to metres); the straight fit can sit on the wrong side — a
-            // suspended robot's mirror image above the anchors fits sagging lengths better
-            // than the true pose near the floor (large16 at z = 1 m).
-            let roots: Vec<Pose> = if guess.is_none() {
-                (default_starts(robot, lengths_m).into_iter().flatten())
-                    .flat_map(|root| {
-                        let fit = local_fit(robot, lengths_m, &root, &FkSettings::default());
-                        [root, fit.pose]
-                    })
-                    .collect()
-            } else {
-                Vec::new()
+            // Without a guess, also from each root of the straight problem's closed-form
+            // estimate (SPEC §7.2): lengths of sagging cables can have several stable
+            // equilibria (e.g. one where some cables hang nearly slack), each start finds the
+            // one whose basin it is in, and two distinct ones are [`FkStatus::Ambiguous`]. The
+            // estimate is the better start where the cables sag much (the straight
+            // least-squares fit of lengths far longer than the chords drifts by up to
+            // metres), and where the straight fit sits on the wrong side — a suspended robot's
+            // mirror image above the anchors fits sagging lengths better than the true pose
+            // near the floor (large16 at z = 1 m). (The straight solution is the local fit
+            // from these roots: their fits are no new starts.)
+            let roots = match guess {
+                None => default_starts(robot, lengths_m),
+                Some(_) => [None, None],
             };
             // Each start but the first (the straight pose, or the guess) is tried only where
             // straight cables could hold the load at all (e.g. not the mirror image above a
             // suspended robot's anchors): no sagging equilibrium is near such a pose.
-            let mut starts: Vec<&Pose> = Vec::with_capacity(poses.len() + roots.len());
-            for p in poses.iter().chain(&roots) {
+            let mut starts: Vec<Pose> = Vec::with_capacity(poses.len() + 2);
+            for p in poses.iter().chain(roots.iter().flatten()) {
                 // A start within a centimetre (or 0.01 rad) of an earlier one is in its basin.
                 if starts.iter().all(|s| pose_gap(s, p) > 1e-2) {
-                    starts.push(p);
+                    starts.push(*p);
                 }
             }
-            for (k, start) in starts.into_iter().enumerate() {
+            for (k, start) in starts.iter().enumerate() {
                 // A start within a centimetre of a rest pose already found is in its basin.
                 if stable.iter().any(|(c, _)| pose_gap(&c.pose, start) <= 1e-2) {
                     continue;
@@ -379,27 +372,39 @@ impl SagFkSolver {
                     if k > 0 && !holds && (stiff || !pulls_up) {
                         break;
                     }
-                    let mut q = start.to_array();
-                    let mut hv = hv;
-                    let mut it = 0;
-                    // Elastic cables: the weightless springs' equilibrium first (the straight
-                    // pose of stretched lengths can be centimetres off), then the catenaries.
-                    if let Some(springs) = &self.springs {
-                        if let Some(c) = self
-                            .joint
-                            .solve(robot, springs, lengths_m, load, &q, &hv, settings, &mut it)
-                        {
-                            q = c.pose.to_array();
-                            hv = c.forces;
-                        }
-                    }
+                    let (q, mut it) = (start.to_array(), 0);
                     let solvers = &self.solvers;
-                    let out = self
+                    let mut out = self
                         .joint
                         .solve(robot, solvers, lengths_m, load, &q, &hv, settings, &mut it);
+                    let mut cables = out
+                        .as_ref()
+                        .map(|_| self.joint.cables(solvers, lengths_m, it));
+                    // Elastic cables, where that fails or ends unstable: the weightless
+                    // springs' equilibrium first (the straight pose of stretched lengths can be
+                    // centimetres off), then the catenaries from there. Only as the second
+                    // try: where the stretch is small, the springs (slack at the sagging
+                    // lengths) cost more steps than they save.
+                    let settled = out.as_ref().is_some_and(|c| c.stable());
+                    if let (Some(springs), false) = (&self.springs, settled) {
+                        let light = self
+                            .joint
+                            .solve(robot, springs, lengths_m, load, &q, &hv, settings, &mut it);
+                        if let Some(c) = light {
+                            let (q, hv) = (c.pose.to_array(), c.forces);
+                            let retry = self
+                                .joint
+                                .solve(robot, solvers, lengths_m, load, &q, &hv, settings, &mut it);
+                            if retry.is_some() {
+                                cables = Some(self.joint.cables(solvers, lengths_m, it));
+                                out = retry;
+                            }
+                        }
+                    }
                     iterations += it;
-                    let Some(c) = out else { continue };
-                    let cables = self.joint.cables(&self.solvers, lengths_m, it);
+                    let (Some(c), Some(cables)) = (out, cables) else {
+                        continue;
+                    };
                     if !c.stable() {
                         unstable.get_or_insert((c, cables));
                         continue;

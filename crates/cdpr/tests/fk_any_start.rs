@@ -220,7 +220,7 @@ fn sagging_fk_from_the_default_start_finds_the_pose_on_random_robots() {
         "all {all:?}; taut {taut:?}; statuses {statuses:?}; {unstable} unstable IK poses skipped"
     );
     assert!(all.poses >= 500 && taut.poses >= 350, "{all:?} {taut:?}");
-    // Measured (seed 16): of 511 poses, 483 exact and 12 `ambiguous` with the pose as one of
+    // Measured (seed 16): of 511 poses, 486 exact and 9 `ambiguous` with the pose as one of
     // the two equilibria (97 % returned), 6 converged elsewhere, 10 other statuses; taut 396
     // exact + 6 ambiguous of 404 (99.5 %), 2 elsewhere. (Before every default start was
     // tried: 469 exact, 16 elsewhere.) The misses are lengths with several stable

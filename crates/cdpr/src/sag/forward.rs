@@ -94,16 +94,6 @@ pub struct SagFkSolution {
     pub alternative: Option<Pose>,
 }
 
-/// Cable forces to start the joint Newton from ([`SagFkSolver::start_forces`]).
-struct StartForces {
-    /// Every cable's `(H, V)`.
-    forces: Vec<(f64, f64)>,
-    /// Whether straight cables could hold the load at the start at all.
-    holds: bool,
-    /// Whether some cable pulls against gravity there.
-    pulls_up: bool,
-}
-
 /// How far apart two poses are: the largest position difference, m, or rotation-matrix
 /// entry difference (≈ the angle between them, rad; Euler angles that differ by 2π, or
 /// that name one rotation in two ways, are the same pose).
@@ -356,20 +346,19 @@ impl SagFkSolver {
                 if stable.iter().any(|(c, _)| pose_gap(&c.pose, start) <= 1e-2) {
                     continue;
                 }
+                // None where no cable pulls against gravity at all (the mirror image above a
+                // suspended robot's anchors: Newton would walk metres at `max_step` per step
+                // to end where the other starts end).
+                if k > 0 && self.pulls_up(robot, start) != Some(true) {
+                    continue;
+                }
                 for stiff in [false, true] {
-                    let Some(StartForces {
-                        forces: hv,
-                        holds,
-                        pulls_up,
-                    }) = self.start_forces(robot, load, start, stiff)
-                    else {
+                    let Some((hv, holds)) = self.start_forces(robot, load, start, stiff) else {
                         continue;
                     };
                     // Where straight cables cannot hold the load, one try without the stiff
-                    // retry, and none where no cable pulls up at all (the mirror image above a
-                    // suspended robot's anchors: Newton would walk metres at `max_step` per
-                    // step to end where the other starts end).
-                    if k > 0 && !holds && (stiff || !pulls_up) {
+                    // retry.
+                    if k > 0 && !holds && stiff {
                         break;
                     }
                     let (q, mut it) = (start.to_array(), 0);
@@ -540,19 +529,28 @@ impl SagFkSolver {
         }
     }
 
+    /// Whether some cable pulls against gravity at `pose` (its anchor above its platform
+    /// point); `None` if the pose has no straight kinematics.
+    fn pulls_up(&mut self, robot: &Robot, pose: &Pose) -> Option<bool> {
+        let up = CablePlane::up(robot.gravity_m_s2())?;
+        self.ik.compute(robot, pose).ok()?;
+        let points = &self.ik.platform_point_m;
+        Some((robot.cables().iter().zip(points)).any(|(c, p)| (c.anchor_m - p).dot(&up) > 0.0))
+    }
+
     /// Cable forces to start Newton from at `pose`: the load's tension distribution on the
     /// straight structure matrix (qpa, as low as possible above a floor of a tenth of the
     /// load per cable — `stiff`: the whole load per cable —, within the robot's bounds if
-    /// it can be), each cable's physical guess at its tension, whether straight cables
-    /// could hold the load there at all (pulling, whatever the bounds), and whether some
-    /// cable pulls against gravity. `None` if the pose has no straight kinematics.
+    /// it can be), each cable's physical guess at its tension, and whether straight cables
+    /// could hold the load there at all (pulling, whatever the bounds). `None` if the pose
+    /// has no straight kinematics.
     fn start_forces(
         &mut self,
         robot: &Robot,
         load: &Load,
         pose: &Pose,
         stiff: bool,
-    ) -> Option<StartForces> {
+    ) -> Option<(Vec<(f64, f64)>, bool)> {
         let m = robot.cable_count();
         self.ik.compute(robot, pose).ok()?;
         let w6 = external_wrench(robot, &self.ik.rotation, load);
@@ -598,13 +596,7 @@ impl SagFkSolver {
             let st = self.solvers[i].cold_start_state(plane.x_m, plane.z_m, tau);
             out.push((st.h_n, st.v_n));
         }
-        let pulls_up = (robot.cables().iter().zip(&self.ik.platform_point_m))
-            .any(|(c, p)| (c.anchor_m - p).dot(&up) > 0.0);
-        Some(StartForces {
-            forces: out,
-            holds,
-            pulls_up,
-        })
+        Some((out, holds))
     }
 
     /// Straight cables: the geometric solution; of two poses that fit, the one whose load

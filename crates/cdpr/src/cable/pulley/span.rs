@@ -8,7 +8,7 @@ use std::cell::Cell;
 use nalgebra::{Matrix3, Matrix4, Vector2, Vector3, Vector4};
 
 use super::{Given, PulleyCable, PulleySolution};
-use crate::cable::dogleg::{self, DoglegStatus, DoglegSystem};
+use crate::cable::dogleg::{self, DoglegSettings, DoglegSolution, DoglegStatus, DoglegSystem};
 use crate::cable::elastic_catenary::{self as ec, Integrals};
 use crate::cable::{
     catenary, trda, CableModel, CableParams, CablePlane, CableSolver, CableState, CableStatus,
@@ -41,7 +41,7 @@ fn wrap_angle(a: f64, b: f64) -> (f64, f64, f64) {
 
 /// Whether converged unknowns are a cable: a non-zero anchor force and a positive length.
 pub(super) fn admissible(x: &Vector4<f64>) -> bool {
-    x[1].hypot(x[2]) > 0.0 && x[3] > 0.0
+    x[1].abs() + x[2].abs() > 0.0 && x[3] > 0.0
 }
 
 /// The span system of the module docs in the scaled unknowns
@@ -137,7 +137,7 @@ impl SpanSystem {
             self.swivel(x[0]).0
         };
         let (a, b) = (x[1], x[2]);
-        let ta = a.hypot(b);
+        let ta = (a * a + b * b).sqrt();
         let tangent_point = self.entry + (u * (1.0 - b / ta) + self.e * (a / ta)) * self.r;
         (u, tangent_point, u * a + self.e * b)
     }
@@ -224,6 +224,13 @@ impl SpanSystem {
     /// General axis: residual and Jacobian in the full scaled unknowns (also the form the
     /// sensitivities use, whatever the axis).
     pub(super) fn full(&self, y: &Vector4<f64>) -> Option<(Vector4<f64>, Matrix4<f64>)> {
+        let (f, at) = self.residual(y)?;
+        Some((f, self.jacobian(&at)))
+    }
+
+    #[inline]
+    /// The general-axis residual at the scaled unknowns `y`, and what its Jacobian needs.
+    fn residual(&self, y: &Vector4<f64>) -> Option<(Vector4<f64>, FullPoint)> {
         let x = self.unscale(y);
         let (delta, a, b, l0) = (x[0], x[1], x[2], x[3]);
         let ta2 = a * a + b * b;
@@ -231,15 +238,11 @@ impl SpanSystem {
             return None;
         }
         let (w, c, r, e, z) = (self.w, self.c, self.r, self.e, self.z);
-        let (t0, ls) = (self.force_scale, self.length_scale);
+        let ls = self.length_scale;
         let ta = ta2.sqrt();
-        let ta3 = ta2 * ta;
         let (u, du) = self.swivel(delta);
         let fa = u * a + e * b;
         let tangent_point = self.entry + (u * (1.0 - b / ta) + e * (a / ta)) * r;
-        let dc_ddelta = du * (r * (1.0 - b / ta));
-        let dc_da = (u * (a * b) + e * (b * b)) * (r / ta3);
-        let dc_db = -(u * (a * a) + e * (a * b)) * (r / ta3);
         let va = fa.dot(&z);
         let fh = fa - z * va;
         let h = fh.norm();
@@ -249,41 +252,80 @@ impl SpanSystem {
         let k = it.phi + c * l0;
         let dz = it.z + 0.5 * c * l0 * (v + va);
         let pos = (tangent_point + fh * k + z * dz - self.point) / ls;
+        let closure = match self.given {
+            Given::Tension(tau) => it.t / tau - 1.0,
+            Given::Length(total) => self.length_closure(total, a, b, l0).0,
+        };
+        let at = FullPoint {
+            x,
+            ta,
+            u,
+            du,
+            fh,
+            h,
+            va,
+            v,
+            k,
+            it,
+        };
+        Some((Vector4::new(pos.x, pos.y, pos.z, closure), at))
+    }
+
+    #[inline]
+    /// The general-axis Jacobian at a point [`SpanSystem::residual`] evaluated.
+    fn jacobian(&self, at: &FullPoint) -> Matrix4<f64> {
+        let (a, b, l0) = (at.x[1], at.x[2], at.x[3]);
+        let (w, c, r, e, z) = (self.w, self.c, self.r, self.e, self.z);
+        let (t0, ls) = (self.force_scale, self.length_scale);
+        let FullPoint {
+            ta,
+            u,
+            du,
+            fh,
+            h,
+            va,
+            v,
+            k,
+            it,
+            ..
+        } = *at;
+        let ta3 = ta * ta * ta;
+        let dc_ddelta = du * (r * (1.0 - b / ta));
+        let dc_da = (u * (a * b) + e * (b * b)) * (r / ta3);
+        let dc_db = -(u * (a * a) + e * (a * b)) * (r / ta3);
         // G = ∂D/∂F_a: D_h = k F_h, ∂k/∂F_a = −(P/H²) F_hᵀ − Q ẑᵀ; ∂D_z/∂F_a = −Q F_hᵀ + (P + cL0s) ẑᵀ.
         let ph2 = p_over_h2(&it, h, v, l0, w);
-        let grad_k = -(fh * ph2) - z * it.q;
-        let grad_dz = z * (it.p + c * l0) - fh * it.q;
-        let horizontal = Matrix3::identity() - z * z.transpose();
-        let g = horizontal * k + fh * grad_k.transpose() + z * grad_dz.transpose();
+        // G v = k (v − (ẑ·v) ẑ) + (∇k·v) F_h + (∇D_z·v) ẑ, without forming G.
+        let pz = it.p + c * l0;
+        let g = |v: &Vector3<f64>| {
+            let (zv, hv) = (z.dot(v), fh.dot(v));
+            v * k + fh * (-ph2 * hv - it.q * zv) + z * ((pz - k) * zv - it.q * hv)
+        };
         // ∂D/∂L0s at a fixed anchor force (V = V_a + w L0s moves).
         let dk_dl = 1.0 / it.ta - w * it.q + c;
         let ddz_dl = va / it.ta + c * va + w * (it.p + c * l0);
         let d_dl = fh * dk_dl + z * ddz_dl;
         let cols = [
-            (dc_ddelta + g * du * a) / ls,
-            (dc_da + g * u) * (t0 / ls),
-            (dc_db + g * e) * (t0 / ls),
+            (dc_ddelta + g(&du) * a) / ls,
+            (dc_da + g(&u)) * (t0 / ls),
+            (dc_db + g(&e)) * (t0 / ls),
             d_dl,
         ];
-        let (closure, dclose) = match self.given {
+        let dclose = match self.given {
             Given::Tension(tau) => {
                 let grad_t = (fh + z * v) / it.t;
-                (
-                    it.t / tau - 1.0,
-                    [
-                        grad_t.dot(&du) * a / tau,
-                        grad_t.dot(&u) * t0 / tau,
-                        grad_t.dot(&e) * t0 / tau,
-                        w * v / it.t * ls / tau,
-                    ],
-                )
+                [
+                    grad_t.dot(&du) * a / tau,
+                    grad_t.dot(&u) * t0 / tau,
+                    grad_t.dot(&e) * t0 / tau,
+                    w * v / it.t * ls / tau,
+                ]
             }
             Given::Length(total) => {
-                let (cl, d) = self.length_closure(total, a, b, l0);
-                (cl, [0.0, d[0] * t0, d[1] * t0, d[2] * ls])
+                let (_, d) = self.length_closure(total, a, b, l0);
+                [0.0, d[0] * t0, d[1] * t0, d[2] * ls]
             }
         };
-        let f = Vector4::new(pos.x, pos.y, pos.z, closure);
         let mut jac = Matrix4::zeros();
         for (j, col) in cols.iter().enumerate() {
             for i in 0..3 {
@@ -291,7 +333,48 @@ impl SpanSystem {
             }
             jac[(3, j)] = dclose[j];
         }
-        Some((f, jac))
+        jac
+    }
+
+    /// [`dogleg::newton`] on the general-axis system with the Jacobian evaluated only where
+    /// a step is taken (not at the converged point): the same iterates, one Jacobian fewer.
+    fn general_newton(
+        &self,
+        y0: &Vector4<f64>,
+        settings: &DoglegSettings,
+    ) -> Option<DoglegSolution<4>> {
+        if !dogleg::all_finite(y0) {
+            return None;
+        }
+        let (mut y, (mut f, mut at)) = (*y0, self.residual(y0)?);
+        let mut res = dogleg::norm_inf(&f);
+        let (mut iterations, mut evaluations) = (0, 1);
+        while res > settings.ftol {
+            if iterations >= settings.newton_steps || evaluations >= settings.max_evaluations {
+                return None;
+            }
+            let jac = self.jacobian(&at);
+            if !(dogleg::all_finite(&f) && dogleg::all_finite(&jac)) {
+                return None;
+            }
+            let yt = y - dogleg::newton_step(&jac, &f)?;
+            evaluations += 1;
+            let (ft, pt) = self.residual(&yt)?;
+            let rt = dogleg::norm_inf(&ft);
+            if !(rt < res) {
+                return None;
+            }
+            (y, f, at, res) = (yt, ft, pt, rt);
+            iterations += 1;
+        }
+        dogleg::all_finite(&f).then_some(DoglegSolution {
+            status: DoglegStatus::Converged,
+            x: y,
+            f,
+            residual: res,
+            iterations,
+            evaluations,
+        })
     }
 
     /// The starting unknowns (unscaled) from a catenary guess `(H, V, L0s)` over the span
@@ -396,7 +479,8 @@ impl SpanSystem {
             (sol.status, back(&sol.x), sol.residual, sol.iterations)
         } else {
             let sys = General(self);
-            let sol = dogleg::newton(&sys, y0, settings, settings.newton_steps)
+            let sol = self
+                .general_newton(&y0, settings)
                 .filter(|s| ok(&self.unscale(&s.x)))
                 .unwrap_or_else(|| dogleg::solve(&sys, y0, settings));
             (
@@ -503,7 +587,7 @@ impl SpanSystem {
             trda::heavy_solution_from(solver, status, state, &it, px, pz, residual, iterations);
         let (beta, _, _) = wrap_angle(a, b);
         let wrap = self.r * beta;
-        let wrap_unstrained = wrap / (1.0 + self.c * a.hypot(b));
+        let wrap_unstrained = wrap / (1.0 + self.c * (a * a + b * b).sqrt());
         PulleySolution {
             status,
             inside_pulley: false,
@@ -521,6 +605,22 @@ impl SpanSystem {
             unknowns: x,
         }
     }
+}
+
+/// A general-axis evaluation point: the unscaled unknowns and the quantities of the
+/// residual the Jacobian reuses.
+#[derive(Debug, Clone, Copy)]
+struct FullPoint {
+    x: Vector4<f64>,
+    ta: f64,
+    u: Vector3<f64>,
+    du: Vector3<f64>,
+    fh: Vector3<f64>,
+    h: f64,
+    va: f64,
+    v: f64,
+    k: f64,
+    it: Integrals,
 }
 
 /// The general-axis 4 × 4 system.

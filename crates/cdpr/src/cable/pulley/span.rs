@@ -224,13 +224,15 @@ impl SpanSystem {
     /// General axis: residual and Jacobian in the full scaled unknowns (also the form the
     /// sensitivities use, whatever the axis).
     pub(super) fn full(&self, y: &Vector4<f64>) -> Option<(Vector4<f64>, Matrix4<f64>)> {
-        let (f, at) = self.residual(y)?;
+        let mut at = FullPoint::default();
+        let f = self.residual(y, &mut at)?;
         Some((f, self.jacobian(&at)))
     }
 
     #[inline]
-    /// The general-axis residual at the scaled unknowns `y`, and what its Jacobian needs.
-    fn residual(&self, y: &Vector4<f64>) -> Option<(Vector4<f64>, FullPoint)> {
+    /// The general-axis residual at the scaled unknowns `y` (`None` unless finite), and in
+    /// `at` what its Jacobian needs.
+    fn residual(&self, y: &Vector4<f64>, at: &mut FullPoint) -> Option<Vector4<f64>> {
         let x = self.unscale(y);
         let (delta, a, b, l0) = (x[0], x[1], x[2], x[3]);
         let ta2 = a * a + b * b;
@@ -256,7 +258,7 @@ impl SpanSystem {
             Given::Tension(tau) => it.t / tau - 1.0,
             Given::Length(total) => self.length_closure(total, a, b, l0).0,
         };
-        let at = FullPoint {
+        *at = FullPoint {
             x,
             ta,
             u,
@@ -268,7 +270,8 @@ impl SpanSystem {
             k,
             it,
         };
-        Some((Vector4::new(pos.x, pos.y, pos.z, closure), at))
+        let f = Vector4::new(pos.x, pos.y, pos.z, closure);
+        dogleg::all_finite(&f).then_some(f)
     }
 
     #[inline]
@@ -346,28 +349,29 @@ impl SpanSystem {
         if !dogleg::all_finite(y0) {
             return None;
         }
-        let (mut y, (mut f, mut at)) = (*y0, self.residual(y0)?);
+        // The current point and the trial, alternating in `at`.
+        let mut at = [FullPoint::default(); 2];
+        let mut cur = 0;
+        let (mut y, mut f) = (*y0, self.residual(y0, &mut at[0])?);
         let mut res = dogleg::norm_inf(&f);
         let (mut iterations, mut evaluations) = (0, 1);
         while res > settings.ftol {
             if iterations >= settings.newton_steps || evaluations >= settings.max_evaluations {
                 return None;
             }
-            let jac = self.jacobian(&at);
-            if !(dogleg::all_finite(&f) && dogleg::all_finite(&jac)) {
-                return None;
-            }
+            // (A non-finite Jacobian gives a non-finite step, which `newton_step` refuses.)
+            let jac = self.jacobian(&at[cur]);
             let yt = y - dogleg::newton_step(&jac, &f)?;
             evaluations += 1;
-            let (ft, pt) = self.residual(&yt)?;
+            let ft = self.residual(&yt, &mut at[1 - cur])?;
             let rt = dogleg::norm_inf(&ft);
             if !(rt < res) {
                 return None;
             }
-            (y, f, at, res) = (yt, ft, pt, rt);
+            (y, f, res, cur) = (yt, ft, rt, 1 - cur);
             iterations += 1;
         }
-        dogleg::all_finite(&f).then_some(DoglegSolution {
+        Some(DoglegSolution {
             status: DoglegStatus::Converged,
             x: y,
             f,
@@ -609,7 +613,7 @@ impl SpanSystem {
 
 /// A general-axis evaluation point: the unscaled unknowns and the quantities of the
 /// residual the Jacobian reuses.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 struct FullPoint {
     x: Vector4<f64>,
     ta: f64,

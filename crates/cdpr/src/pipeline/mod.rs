@@ -297,6 +297,11 @@ impl Pipeline {
             }
         } else if self.settings.surrogate.is_none() && robot.has_pulleys() {
             self.solve_over_pulleys(robot);
+            if status == IkStatus::Ok {
+                if let Some(msg) = self.bound_larger_ends(robot, &pose) {
+                    (status, message) = (IkStatus::Infeasible, Some(msg));
+                }
+            }
         } else {
             let model: &dyn SagModel = match &self.settings.surrogate {
                 Some(s) => {
@@ -330,7 +335,7 @@ impl Pipeline {
                 }
             }
             if status == IkStatus::Ok && self.settings.surrogate.is_none() {
-                if let Some(msg) = self.bound_larger_ends(&pose) {
+                if let Some(msg) = self.bound_larger_ends(robot, &pose) {
                     (status, message) = (IkStatus::Infeasible, Some(msg));
                 }
             }
@@ -478,8 +483,11 @@ impl Pipeline {
     /// platform-end bound is lowered by the excess and the tensions (same objective) and
     /// cables are solved again — a few rounds, as an elastic catenary's excess depends
     /// weakly on its tension; a pose within the bound is left as it is. The message of the
-    /// `infeasible` row when no distribution within the tightened bounds exists.
-    fn bound_larger_ends(&mut self, pose: &Pose) -> Option<String> {
+    /// `infeasible` row when no distribution within the tightened bounds exists. Over a
+    /// pulley the anchor end is the free span's at the tangent point (the wrap and the winch
+    /// carry that tension); such a robot's cables are solved again by
+    /// [`Pipeline::solve_over_pulleys`].
+    fn bound_larger_ends(&mut self, robot: &Robot, pose: &Pose) -> Option<String> {
         for _ in 0..LARGER_END_ROUNDS {
             let (i, top) = larger_end_excess(
                 &self.tmin,
@@ -503,6 +511,10 @@ impl Pipeline {
                      tension_max_n (cable {i}: {top:.6e} N > {:.6e} N at the straight solution)",
                     self.solution.status, self.tmax[i]
                 ));
+            }
+            if robot.has_pulleys() {
+                self.solve_over_pulleys(robot);
+                continue;
             }
             let inputs = SagInputs {
                 pose: &pose.to_array(),

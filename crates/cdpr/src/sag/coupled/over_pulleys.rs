@@ -8,9 +8,11 @@
 //!
 //! Each iteration: every cable for its current tension, the equilibrium residual, and the
 //! tension method on the frozen `A_cat(τ)`; it stops when both the residual and the
-//! fixed-point change `‖T(τ) − τ‖∞` are below the settings' tolerances. The upper bound is
-//! the platform-end tension's here (the anchor-end bound of the main solve is not applied
-//! over pulleys).
+//! fixed-point change `‖T(τ) − τ‖∞` are below the settings' tolerances. As in the main
+//! solve, `tension_max_n` bounds each cable's larger end: the tension method runs on
+//! platform-end upper bounds lowered by each cable's anchor-end excess at the current
+//! catenaries ([`crate::sag::larger_end_excess`]; over a pulley the anchor end is the span's
+//! at the tangent point, whose tension the wrap and the winch carry).
 
 use nalgebra::{DMatrix, DVector, Vector3};
 
@@ -18,7 +20,7 @@ use super::anderson::Anderson;
 use super::{CoupledOutcome, CoupledProblem, CoupledSettings, CoupledStatus};
 use crate::cable::pulley::{self, PulleyCable, PulleySolution};
 use crate::cable::{CablePlane, CableSolution, CableState, CableStatus};
-use crate::sag::equilibrium_residual;
+use crate::sag::{equilibrium_residual, larger_end_excess};
 use crate::tension::{TensionProblem, TensionSolution, TensionSolver, TensionStatus};
 use crate::Robot;
 
@@ -33,6 +35,8 @@ pub(super) struct OverPulleys {
     anderson: Anderson,
     forces: Vec<Vector3<f64>>,
     pulleys: Vec<Option<PulleySolution>>,
+    /// Platform-end upper bounds that keep the larger ends within `tension_max_n`, N.
+    upper: Vec<f64>,
 }
 
 impl OverPulleys {
@@ -44,6 +48,7 @@ impl OverPulleys {
             anderson: Anderson::new(ANDERSON_DEPTH),
             forces: vec![Vector3::zeros(); m],
             pulleys: vec![None; m],
+            upper: vec![0.0; m],
         }
     }
 
@@ -122,14 +127,18 @@ impl OverPulleys {
             }
             warm = Some(cables.iter().map(|c| c.state()).collect());
             outcome.residual_n = equilibrium_residual(robot, &p.ik.rb, &self.forces, p.w6);
-            // T(τ): the tension method on the frozen A_cat(τ).
+            // T(τ): the tension method on the frozen A_cat(τ), the upper bounds lowered by
+            // the anchor-end excesses.
+            let tensions = tau.as_slice();
+            let (lo, hi) = (p.tension_min_n, p.tension_max_n);
+            larger_end_excess(lo, hi, tensions, cables, &mut self.upper);
             let problem = TensionProblem {
                 structure: &self.structure,
                 wrench: p.wrench,
-                tension_min_n: p.tension_min_n,
-                tension_max_n: p.tension_max_n,
+                tension_min_n: lo,
+                tension_max_n: &self.upper,
             };
-            tension.solve(&problem, &mut self.next);
+            tension.solve_with_reference(&problem, (lo, hi), &mut self.next);
             outcome.tension_status = self.next.status;
             if self.next.status != TensionStatus::Feasible {
                 outcome.status = CoupledStatus::Infeasible;
@@ -153,7 +162,7 @@ impl OverPulleys {
             for i in 0..m {
                 // Stay inside the bounds (and positive) so every catenary exists.
                 let lo = p.tension_min_n[i].max(1e-9 * p.tension_max_n[i].max(1.0));
-                mixed[i] = mixed[i].clamp(lo, p.tension_max_n[i]);
+                mixed[i] = mixed[i].clamp(lo, self.upper[i].max(lo));
             }
             tau = mixed;
         }

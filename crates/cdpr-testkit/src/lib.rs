@@ -224,32 +224,59 @@ pub enum PulleyAxes {
     Vertical,
     /// Axes tilted up to 60° from the vertical in a random direction (random sign).
     Tilted,
+    /// Per cable, vertical or tilted at random (even odds).
+    Mixed,
+}
+
+/// A random swivel axis as `axes` asks.
+fn random_axis(rng: &mut Rng, axes: PulleyAxes) -> [f64; 3] {
+    let sign = if rng.chance(0.5) { 1.0 } else { -1.0 };
+    let tilted = match axes {
+        PulleyAxes::Vertical => false,
+        PulleyAxes::Tilted => true,
+        PulleyAxes::Mixed => rng.chance(0.5),
+    };
+    if !tilted {
+        return [0.0, 0.0, sign];
+    }
+    let tilt = rng.range(0.0, 60f64.to_radians());
+    let az = rng.range(0.0, std::f64::consts::TAU);
+    [
+        tilt.sin() * az.cos(),
+        tilt.sin() * az.sin(),
+        sign * tilt.cos(),
+    ]
 }
 
 /// `spec` with a guide pulley at every anchor (SPEC §7.3): radius 2–15 cm, axes as asked.
 /// The anchors become the pulleys' entry points, so the robot keeps its geometry up to the
-/// pulleys. Panics only if the result is not a valid robot (a home platform point inside a
-/// pulley: not with these radii and the generators' platforms).
+/// pulleys. A pulley that would hold the home platform point inside it (an invalid robot)
+/// is drawn again, at most 20 times, then halved in radius until the point is outside; the
+/// result is a valid robot whenever `spec` is (no home platform point at an anchor).
 pub fn with_random_pulleys(spec: &RobotSpec, rng: &mut Rng, axes: PulleyAxes) -> RobotSpec {
     let mut out = spec.clone();
     for c in &mut out.cables {
-        let sign = if rng.chance(0.5) { 1.0 } else { -1.0 };
-        let axis = match axes {
-            PulleyAxes::Vertical => [0.0, 0.0, sign],
-            PulleyAxes::Tilted => {
-                let tilt = rng.range(0.0, 60f64.to_radians());
-                let az = rng.range(0.0, std::f64::consts::TAU);
-                [
-                    tilt.sin() * az.cos(),
-                    tilt.sin() * az.sin(),
-                    sign * tilt.cos(),
-                ]
-            }
+        let (anchor, point) = (c.anchor_m.into(), c.attachment_m.into());
+        let outside = |r: f64, axis: [f64; 3]| {
+            cdpr::model::Pulley::new(r, axis.into())
+                .is_some_and(|p| p.centre_distance(&anchor, &point) > r)
         };
-        c.pulley = Some(cdpr::model::PulleySpec {
-            radius_m: rng.range(0.02, 0.15),
-            axis,
-        });
+        // (Axis first, then radius: the draws of the generator before `Mixed`.)
+        let draw = |rng: &mut Rng| {
+            let axis = random_axis(rng, axes);
+            (rng.range(0.02, 0.15), axis)
+        };
+        let (mut radius_m, mut axis) = draw(rng);
+        for _ in 0..20 {
+            if outside(radius_m, axis) {
+                break;
+            }
+            (radius_m, axis) = draw(rng);
+        }
+        while !outside(radius_m, axis) && radius_m > 1e-6 {
+            radius_m *= 0.5;
+        }
+        c.pulley = Some(cdpr::model::PulleySpec { radius_m, axis });
     }
     out
 }

@@ -97,11 +97,11 @@ pub struct DoglegSolution<const N: usize> {
     pub evaluations: usize,
 }
 
-pub(crate) fn norm_inf<const N: usize>(v: &SVector<f64, N>) -> f64 {
+fn norm_inf<const N: usize>(v: &SVector<f64, N>) -> f64 {
     v.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
 }
 
-pub(crate) fn all_finite<const N: usize, const M: usize>(m: &SMatrix<f64, N, M>) -> bool {
+fn all_finite<const N: usize, const M: usize>(m: &SMatrix<f64, N, M>) -> bool {
     m.iter().all(|x| x.is_finite())
 }
 
@@ -284,7 +284,7 @@ impl<const N: usize> Newton<N> {
         if self.iterations >= max_steps || self.evaluations >= settings.max_evaluations {
             return None;
         }
-        let step = newton_step(&self.jac, &self.f)?;
+        let step = self.jac.try_inverse()? * self.f;
         let xt = self.x - step;
         self.evaluations += 1;
         let (ft, jt) = evaluate(system, &xt)?;
@@ -308,58 +308,6 @@ impl<const N: usize> Newton<N> {
             evaluations: self.evaluations,
         }
     }
-}
-
-/// The Newton step `J⁻¹ F`; `None` for a singular `J`. Up to 3 × 3 by the closed-form
-/// inverse, larger by Gaussian elimination with partial pivoting (a quarter of the
-/// instructions of the 4 × 4 cofactor inverse).
-#[inline]
-pub(crate) fn newton_step<const N: usize>(
-    jac: &SMatrix<f64, N, N>,
-    f: &SVector<f64, N>,
-) -> Option<SVector<f64, N>> {
-    if N <= 3 {
-        return Some(jac.try_inverse()? * f);
-    }
-    // Row-major copies: the fixed-size loops unroll.
-    let mut a = [[0.0; N]; N];
-    let mut x = [0.0; N];
-    for i in 0..N {
-        for j in 0..N {
-            a[i][j] = jac[(i, j)];
-        }
-        x[i] = f[i];
-    }
-    for k in 0..N {
-        let mut p = k;
-        for i in (k + 1)..N {
-            if a[i][k].abs() > a[p][k].abs() {
-                p = i;
-            }
-        }
-        if a[p][k] == 0.0 {
-            return None;
-        }
-        a.swap(p, k);
-        x.swap(p, k);
-        let inv = 1.0 / a[k][k];
-        for i in (k + 1)..N {
-            let l = a[i][k] * inv;
-            for j in (k + 1)..N {
-                a[i][j] -= l * a[k][j];
-            }
-            x[i] -= l * x[k];
-        }
-    }
-    for k in (0..N).rev() {
-        let mut s = x[k];
-        for j in (k + 1)..N {
-            s -= a[k][j] * x[j];
-        }
-        x[k] = s / a[k][k];
-    }
-    let x = SVector::<f64, N>::from(x);
-    all_finite(&x).then_some(x)
 }
 
 /// `F` and `J` at `x`, `None` unless the system evaluates to finite numbers there.

@@ -95,7 +95,7 @@ const ASINHC: [f64; 14] = [
 ];
 
 /// Integrals along a heavy cable (see the module docs).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Integrals {
     /// Tension at the platform end `T`.
     pub t: f64,

@@ -271,7 +271,7 @@ impl SpanSystem {
             it,
         };
         let f = Vector4::new(pos.x, pos.y, pos.z, closure);
-        dogleg::all_finite(&f).then_some(f)
+        f.iter().all(|v| v.is_finite()).then_some(f)
     }
 
     #[inline]
@@ -346,14 +346,14 @@ impl SpanSystem {
         y0: &Vector4<f64>,
         settings: &DoglegSettings,
     ) -> Option<DoglegSolution<4>> {
-        if !dogleg::all_finite(y0) {
+        if !y0.iter().all(|v| v.is_finite()) {
             return None;
         }
         // The current point and the trial, alternating in `at`.
         let mut at = [FullPoint::default(); 2];
         let mut cur = 0;
         let (mut y, mut f) = (*y0, self.residual(y0, &mut at[0])?);
-        let mut res = dogleg::norm_inf(&f);
+        let mut res = norm_inf(&f);
         let (mut iterations, mut evaluations) = (0, 1);
         while res > settings.ftol {
             if iterations >= settings.newton_steps || evaluations >= settings.max_evaluations {
@@ -361,10 +361,10 @@ impl SpanSystem {
             }
             // (A non-finite Jacobian gives a non-finite step, which `newton_step` refuses.)
             let jac = self.jacobian(&at[cur]);
-            let yt = y - dogleg::newton_step(&jac, &f)?;
+            let yt = y - newton_step(&jac, &f)?;
             evaluations += 1;
             let ft = self.residual(&yt, &mut at[1 - cur])?;
-            let rt = dogleg::norm_inf(&ft);
+            let rt = norm_inf(&ft);
             if !(rt < res) {
                 return None;
             }
@@ -611,9 +611,58 @@ impl SpanSystem {
     }
 }
 
+/// `max |v_i|`.
+fn norm_inf(v: &Vector4<f64>) -> f64 {
+    v.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
+}
+
+/// The Newton step `J⁻¹ F` by Gaussian elimination with partial pivoting (a quarter of the
+/// instructions of nalgebra's 4 × 4 cofactor inverse); `None` for a singular or
+/// non-finite `J`.
+fn newton_step(jac: &Matrix4<f64>, f: &Vector4<f64>) -> Option<Vector4<f64>> {
+    // Row-major copies: the fixed-size loops unroll.
+    let mut a = [[0.0; 4]; 4];
+    let mut x = [0.0; 4];
+    for i in 0..4 {
+        for j in 0..4 {
+            a[i][j] = jac[(i, j)];
+        }
+        x[i] = f[i];
+    }
+    for k in 0..4 {
+        let mut p = k;
+        for i in (k + 1)..4 {
+            if a[i][k].abs() > a[p][k].abs() {
+                p = i;
+            }
+        }
+        if a[p][k] == 0.0 {
+            return None;
+        }
+        a.swap(p, k);
+        x.swap(p, k);
+        let inv = 1.0 / a[k][k];
+        for i in (k + 1)..4 {
+            let l = a[i][k] * inv;
+            for j in (k + 1)..4 {
+                a[i][j] -= l * a[k][j];
+            }
+            x[i] -= l * x[k];
+        }
+    }
+    for k in (0..4).rev() {
+        let mut s = x[k];
+        for j in (k + 1)..4 {
+            s -= a[k][j] * x[j];
+        }
+        x[k] = s / a[k][k];
+    }
+    x.iter().all(|v| v.is_finite()).then(|| Vector4::from(x))
+}
+
 /// A general-axis evaluation point: the unscaled unknowns and the quantities of the
 /// residual the Jacobian reuses.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy)]
 struct FullPoint {
     x: Vector4<f64>,
     ta: f64,
@@ -625,6 +674,33 @@ struct FullPoint {
     v: f64,
     k: f64,
     it: Integrals,
+}
+
+impl Default for FullPoint {
+    fn default() -> Self {
+        let v = Vector3::zeros();
+        FullPoint {
+            x: Vector4::zeros(),
+            ta: 0.0,
+            u: v,
+            du: v,
+            fh: v,
+            h: 0.0,
+            va: 0.0,
+            v: 0.0,
+            k: 0.0,
+            it: Integrals {
+                t: 0.0,
+                ta: 0.0,
+                va: 0.0,
+                phi: 0.0,
+                p: 0.0,
+                q: 0.0,
+                z: 0.0,
+                t_int: 0.0,
+            },
+        }
+    }
 }
 
 /// The general-axis 4 × 4 system.

@@ -72,6 +72,9 @@
 //! small-sag (given length) catenary over its span, and that catenary's anchor-end force
 //! turned into the pulley plane. If that fails, the exact catenary over the straight span
 //! ([`CableSolver::solve_tension`] / [`CableSolver::solve_length`]) gives the start instead.
+//! The general-axis Newton evaluates the Jacobian only where it takes a step (not at the
+//! converged point) and solves the 4 × 4 step by elimination: from the physical guess
+//! (scaled residual ~1e-4) it takes 2 steps per cable on tho8-pulleys (axes tilted 45°).
 //!
 //! Files: this one (the solutions and the massless closed forms), `span` (the sagging span's
 //! system and its solve), `sensitivity` (derivatives for robot-level Newton methods).

@@ -365,7 +365,7 @@ impl SpanSystem {
             evaluations += 1;
             let ft = self.residual(&yt, &mut at[1 - cur])?;
             let rt = norm_inf(&ft);
-            if !(rt < res) {
+            if rt >= res {
                 return None;
             }
             (y, f, res, cur) = (yt, ft, rt, 1 - cur);
@@ -644,6 +644,8 @@ fn newton_step(jac: &Matrix4<f64>, f: &Vector4<f64>) -> Option<Vector4<f64>> {
         let inv = 1.0 / a[k][k];
         for i in (k + 1)..4 {
             let l = a[i][k] * inv;
+            // (Index loops: they unroll; an iterator over the row's tail does not.)
+            #[allow(clippy::needless_range_loop)]
             for j in (k + 1)..4 {
                 a[i][j] -= l * a[k][j];
             }

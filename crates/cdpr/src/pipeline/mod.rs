@@ -16,7 +16,9 @@
 //! tangent point (`A` from the tangent points, chords = free spans). A cable over a pulley is
 //! then solved over it with the exact physics ([`crate::cable::pulley::solve_tension`]: a
 //! sagging span leaves the pulley along the pulley's tangent, so its start moves with the
-//! sag; decoupled and coupled alike), and its force acts along that span. A surrogate
+//! sag; decoupled and coupled alike), and its force acts along that span; `tension_max_n`
+//! bounds the larger of its platform-end and span anchor-end tensions (the winch's, constant
+//! round the frictionless pulley) as for a cable without a pulley. A surrogate
 //! predicts the sag of the straight free span and the straight wrap `r β` is added. Robots
 //! without pulleys take exactly the code paths (and give the bits) they took before.
 

@@ -16,7 +16,9 @@
 //! tangent point (`A` from the tangent points, chords = free spans). A cable over a pulley is
 //! then solved over it with the exact physics ([`crate::cable::pulley::solve_tension`]: a
 //! sagging span leaves the pulley along the pulley's tangent, so its start moves with the
-//! sag; decoupled and coupled alike), and its force acts along that span. A surrogate
+//! sag; decoupled and coupled alike), and its force acts along that span; `tension_max_n`
+//! bounds the larger of its platform-end and span anchor-end tensions (the winch's, constant
+//! round the frictionless pulley) as for a cable without a pulley. A surrogate
 //! predicts the sag of the straight free span and the straight wrap `r β` is added. Robots
 //! without pulleys take exactly the code paths (and give the bits) they took before.
 
@@ -297,6 +299,11 @@ impl Pipeline {
             }
         } else if self.settings.surrogate.is_none() && robot.has_pulleys() {
             self.solve_over_pulleys(robot);
+            if status == IkStatus::Ok {
+                if let Some(msg) = self.bound_larger_ends(robot, &pose) {
+                    (status, message) = (IkStatus::Infeasible, Some(msg));
+                }
+            }
         } else {
             let model: &dyn SagModel = match &self.settings.surrogate {
                 Some(s) => {
@@ -330,7 +337,7 @@ impl Pipeline {
                 }
             }
             if status == IkStatus::Ok && self.settings.surrogate.is_none() {
-                if let Some(msg) = self.bound_larger_ends(&pose) {
+                if let Some(msg) = self.bound_larger_ends(robot, &pose) {
                     (status, message) = (IkStatus::Infeasible, Some(msg));
                 }
             }
@@ -478,8 +485,11 @@ impl Pipeline {
     /// platform-end bound is lowered by the excess and the tensions (same objective) and
     /// cables are solved again — a few rounds, as an elastic catenary's excess depends
     /// weakly on its tension; a pose within the bound is left as it is. The message of the
-    /// `infeasible` row when no distribution within the tightened bounds exists.
-    fn bound_larger_ends(&mut self, pose: &Pose) -> Option<String> {
+    /// `infeasible` row when no distribution within the tightened bounds exists. Over a
+    /// pulley the anchor end is the free span's at the tangent point (the wrap and the winch
+    /// carry that tension); such a robot's cables are solved again by
+    /// [`Pipeline::solve_over_pulleys`].
+    fn bound_larger_ends(&mut self, robot: &Robot, pose: &Pose) -> Option<String> {
         for _ in 0..LARGER_END_ROUNDS {
             let (i, top) = larger_end_excess(
                 &self.tmin,
@@ -503,6 +513,10 @@ impl Pipeline {
                      tension_max_n (cable {i}: {top:.6e} N > {:.6e} N at the straight solution)",
                     self.solution.status, self.tmax[i]
                 ));
+            }
+            if robot.has_pulleys() {
+                self.solve_over_pulleys(robot);
+                continue;
             }
             let inputs = SagInputs {
                 pose: &pose.to_array(),

@@ -20,6 +20,7 @@
 
 mod descent;
 mod joint;
+mod warm;
 
 pub use descent::is_stable_equilibrium;
 
@@ -193,8 +194,10 @@ pub fn sagging_fk(
 /// when it is ambiguous, the pose whose load the cables can hold (qpa) is kept.
 ///
 /// **Warm start** ([`SagFkSolver::with_warm_start`]): given a guess, the previous converged
-/// solution's cable forces are the start and the straight kinematics is skipped — one or
-/// two Newton steps along a trajectory (falls back to the cold path if that fails).
+/// solution's cable forces are the start and the straight kinematics is skipped; when the
+/// guess is the previous solution's pose, pose and forces are extrapolated through the last
+/// two solutions along the change of lengths (`warm.rs`) — two Newton steps per pose along a
+/// trajectory (falls back to the cold path if that fails).
 #[derive(Debug, Clone)]
 pub struct SagFkSolver {
     model: CableModel,
@@ -208,7 +211,9 @@ pub struct SagFkSolver {
     ik: StraightIk,
     wrench: Vec<f64>,
     warm_start: bool,
-    previous: Option<Vec<(f64, f64)>>,
+    history: warm::History,
+    /// The warm start's cable forces (scratch).
+    start_hv: Vec<(f64, f64)>,
 }
 
 impl SagFkSolver {
@@ -235,7 +240,8 @@ impl SagFkSolver {
             ik: StraightIk::new(robot),
             wrench: vec![0.0; n],
             warm_start: false,
-            previous: None,
+            history: warm::History::default(),
+            start_hv: Vec::new(),
         }
     }
 
@@ -271,22 +277,30 @@ impl SagFkSolver {
         // The joint Newton has no pulley physics: cables over guide pulleys (SPEC §7.3) take
         // the eliminating method, whose per-cable solve goes over the pulley.
         let heavy = model.is_heavy() && !robot.has_pulleys();
-        let previous = self.previous.take();
-        if let (true, true, Some(g), Some(hv)) = (self.warm_start, heavy, guess, &previous) {
+        if let (true, true, Some(g)) = (self.warm_start, heavy, guess) {
             let valid = lengths_m.len() == robot.cable_count()
                 && lengths_m.iter().all(|l| l.is_finite() && *l > 0.0);
+            let mut q = [0.0; 6];
+            let mut hv = std::mem::take(&mut self.start_hv);
             let mut it = 0;
-            if valid {
-                let q = g.to_array();
+            if valid
+                && self
+                    .history
+                    .start(lengths_m, &g.to_array(), &mut q, &mut hv)
+            {
                 let solvers = &self.solvers;
                 let out = self
                     .joint
-                    .solve(robot, solvers, lengths_m, load, &q, hv, settings, &mut it);
+                    .solve(robot, solvers, lengths_m, load, &q, &hv, settings, &mut it);
+                self.start_hv = hv;
                 if let Some(c) = out.filter(|c| c.stable()) {
                     return Ok(self.converged(c, lengths_m, it, settings));
                 }
+            } else {
+                self.start_hv = hv;
             }
         }
+        self.history.clear();
         // Unstrained lengths of sagging (or stretched) cables are not chord lengths: no
         // pose fits them exactly, and the straight solve is only the start — a pose whose
         // chords match them to a few millimetres (a few steps) is as good as the
@@ -474,7 +488,8 @@ impl SagFkSolver {
             };
             if let Some(((c, cables), status)) = pick {
                 if status == FkStatus::Converged {
-                    self.previous = Some(cables.iter().map(|c| (c.h_n, c.v_n)).collect());
+                    let forces = cables.iter().map(|c| (c.h_n, c.v_n));
+                    self.history.record(lengths_m, c.pose.to_array(), forces);
                 }
                 return Ok(SagFkSolution {
                     pose: c.pose,
@@ -496,7 +511,8 @@ impl SagFkSolver {
             settings,
         );
         if out.status == FkStatus::Converged && out.cables.iter().all(|c| c.status.is_converged()) {
-            self.previous = Some(out.cables.iter().map(|c| (c.h_n, c.v_n)).collect());
+            let forces = out.cables.iter().map(|c| (c.h_n, c.v_n));
+            self.history.record(lengths_m, out.pose.to_array(), forces);
         }
         Ok(SagFkSolution {
             iterations: out.iterations + iterations,
@@ -513,7 +529,8 @@ impl SagFkSolver {
         settings: &SagFkSettings,
     ) -> SagFkSolution {
         let cables = self.joint.cables(&self.solvers, lengths, it);
-        self.previous = Some(cables.iter().map(|c| (c.h_n, c.v_n)).collect());
+        let forces = cables.iter().map(|c| (c.h_n, c.v_n));
+        self.history.record(lengths, c.pose.to_array(), forces);
         let status = if c.uncertainty_m > settings.indeterminate_m {
             FkStatus::Singular
         } else {

@@ -259,16 +259,23 @@ impl Pipeline {
                 return;
             }
         };
-        let (mut status, mut message) = self.solve_tension();
+        let coupled = self.settings.is_coupled();
+        // Along a trajectory the coupled solve starts from the previous pose and needs no
+        // straight-cable tensions; when that fails, the pose is solved cold below.
+        let warm_done = coupled && self.solve_coupled_warm(robot, &w6);
+        let (mut status, mut message) = if warm_done {
+            (IkStatus::Ok, None)
+        } else {
+            self.solve_tension()
+        };
         if status == IkStatus::Ok {
             if let Some(msg) = self.zero_tension() {
                 status = IkStatus::Infeasible;
                 message = Some(msg);
             }
         }
-        let coupled = self.settings.is_coupled();
         let mut residual = self.solution.residual_n;
-        if coupled {
+        if coupled && !warm_done {
             // The coupled solve writes every cable of this pose (the straight tensions'
             // catenaries when it does not converge): nothing of an earlier pose shows. It
             // also runs when the straight problem is infeasible: sag may make the pose
@@ -289,6 +296,8 @@ impl Pipeline {
                     residual = r;
                 }
             }
+        }
+        if coupled {
             for i in 0..robot.cable_count() {
                 if let Some(p) = self.coupled.pulley_solution(i) {
                     self.planes[i] = p.plane;
@@ -526,6 +535,28 @@ impl Pipeline {
             "cable {i}: larger end tension {top:.6e} N exceeds tension_max_n {:.6e} N",
             self.tmax[i]
         ))
+    }
+
+    /// The warm-started coupled solve ([`CoupledSolver::solve_warm`]); whether it converged
+    /// (then `solution` and `cables` hold the pose's coupled result).
+    fn solve_coupled_warm(&mut self, robot: &Robot, w6: &Vector6<f64>) -> bool {
+        if !self.coupled.has_warm_start() {
+            return false;
+        }
+        let problem = CoupledProblem {
+            robot,
+            ik: &self.ik,
+            planes: &self.planes,
+            solvers: self.exact.solvers(),
+            w6,
+            wrench: &self.wrench,
+            tension_min_n: &self.tmin,
+            tension_max_n: &self.tmax,
+        };
+        let settings = self.tension.settings();
+        (self.coupled)
+            .solve_warm(&problem, settings, &mut self.solution, &mut self.cables)
+            .is_some()
     }
 
     /// The coupled solve from the straight solution; `None` when it converged, else the

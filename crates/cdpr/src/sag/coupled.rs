@@ -44,8 +44,8 @@ mod over_pulleys;
 use crate::cable::pulley::PulleySolution;
 use crate::cable::{CablePlane, CableSolution, CableSolver, CableState};
 use crate::tension::{
-    TensionMethod, TensionProblem, TensionReference, TensionSolution, TensionSolver, TensionStatus,
-    VarState,
+    TensionMethod, TensionProblem, TensionReference, TensionSettings, TensionSolution,
+    TensionSolver, TensionStatus, VarState,
 };
 use crate::{Robot, StraightIk};
 use kkt::{equilibrium, optimal, Kind, Lane, Residuals, System, Vect, NMAX};
@@ -129,12 +129,79 @@ pub struct CoupledProblem<'a> {
     pub tension_max_n: &'a [f64],
 }
 
+/// The per-pose constants of a solve ([`CoupledSolver::set_up`]).
+struct Frame {
+    kind: Kind,
+    /// The wrench, pattern rows, zero past `n`.
+    wrench: Vect,
+    n: usize,
+    /// Force scale of the merit, N.
+    scale: f64,
+    /// Primal tolerance of the optimality test, N.
+    tol_p: f64,
+}
+
 /// How a Newton run on one active set ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Run {
     Converged,
     Failed,
     Cap,
+}
+
+/// What a warm start keeps of the last converged pose, and of the one before it (the secant
+/// predictor: along a trajectory the solution moves with the cables' end points).
+#[derive(Debug, Clone, Default)]
+struct WarmStart {
+    /// The last converged pose's cables, active set, multipliers and cable end points.
+    states: Vec<CableState>,
+    active: Vec<VarState>,
+    lambda: Vect,
+    ends: Vec<(f64, f64)>,
+    /// The same for the pose before it, when it converged too (else empty).
+    prev_states: Vec<CableState>,
+    prev_active: Vec<VarState>,
+    prev_lambda: Vect,
+    prev_ends: Vec<(f64, f64)>,
+}
+
+impl WarmStart {
+    /// Records a converged pose, the previous one becoming the history.
+    fn push(&mut self, lanes: &[Lane], active: &[VarState], lambda: &Vect) {
+        std::mem::swap(&mut self.states, &mut self.prev_states);
+        std::mem::swap(&mut self.active, &mut self.prev_active);
+        std::mem::swap(&mut self.ends, &mut self.prev_ends);
+        self.prev_lambda = self.lambda;
+        self.states.clear();
+        self.states.extend(lanes.iter().map(|l| l.state));
+        self.active.clear();
+        self.active.extend_from_slice(active);
+        self.ends.clear();
+        self.ends.extend(lanes.iter().map(|l| l.end));
+        self.lambda = *lambda;
+    }
+
+    /// The secant step `t` from the last pose towards `lanes`' end points, in units of the
+    /// last pose's own step (`t = 1`: the trajectory goes on as it came); 0 without a
+    /// history on the same active set, or for a step that does not continue the last one.
+    fn secant(&self, lanes: &[Lane]) -> f64 {
+        if self.prev_states.len() != lanes.len() || self.prev_active != self.active {
+            return 0.0;
+        }
+        let (mut along, mut last) = (0.0, 0.0);
+        for ((lane, e1), e0) in lanes.iter().zip(&self.ends).zip(&self.prev_ends) {
+            let d1 = (e1.0 - e0.0, e1.1 - e0.1);
+            let d2 = (lane.end.0 - e1.0, lane.end.1 - e1.1);
+            along += d1.0 * d2.0 + d1.1 * d2.1;
+            last += d1.0 * d1.0 + d1.1 * d1.1;
+        }
+        let t = along / last;
+        if t.is_finite() {
+            t.clamp(0.0, 2.0)
+        } else {
+            0.0
+        }
+    }
 }
 
 /// Scratch of the coupled solve for one robot (reused across poses).
@@ -157,8 +224,8 @@ pub struct CoupledSolver {
     structure: DMatrix<f64>,
     next: TensionSolution,
     forces: Vec<Vector3<f64>>,
-    /// The last converged pose's cables, active set and multipliers.
-    warm: Option<(Vec<CableState>, Vec<VarState>, Vect)>,
+    /// The last converged poses (warm starts).
+    warm: Option<WarmStart>,
     iterations: usize,
     /// A robot with guide pulleys: the fixed point over the pulleys instead of Newton.
     over_pulleys: Option<over_pulleys::OverPulleys>,
@@ -200,8 +267,8 @@ impl CoupledSolver {
         self.over_pulleys.as_ref()?.pulley_solution(i)
     }
 
-    /// Starts each solve from the previous converged pose's cables and active set (along a
-    /// trajectory: 1–2 Newton steps) instead of from the straight-cable solution. Off by
+    /// Keeps each converged pose's cables and active set for [`CoupledSolver::solve_warm`]
+    /// (along a trajectory: 1–2 Newton steps, no straight-cable tension solve). Off by
     /// default, so that a pose's result does not depend on the poses solved before it.
     pub fn with_warm_start(mut self, on: bool) -> CoupledSolver {
         self.warm_start = on;
@@ -213,7 +280,7 @@ impl CoupledSolver {
         self.warm = None;
     }
 
-    /// Solves the coupled problem. `solution` holds the straight-cable tension solution of
+    /// Solves the coupled problem cold (the warm start, if any, is forgotten). `solution` holds the straight-cable tension solution of
     /// the pose on entry (`tension` having just produced it: its active set is the start;
     /// if it is infeasible the solve starts from mid-range tensions; singular or invalid
     /// input gives [`CoupledStatus::Infeasible`]) and the coupled tensions on exit; `cables`
@@ -230,48 +297,21 @@ impl CoupledSolver {
         if let Some(over) = &mut self.over_pulleys {
             return over.solve(&self.settings, p, tension, solution, cables);
         }
-        let m = p.robot.cable_count();
-        let n = p.robot.dof();
-        let rows = p.robot.motion().rows();
         let (lo, hi) = (p.tension_min_n, p.tension_max_n);
-        self.iterations = 0;
         let mut outcome = CoupledOutcome {
             status: CoupledStatus::Infeasible,
             iterations: 0,
             residual_n: f64::NAN,
             tension_status: solution.status,
         };
-        for k in 0..m {
-            self.lanes[k].set_geometry(&p.planes[k], &p.ik.rb[k], rows, &p.solvers[k]);
-        }
         let settings = tension.settings().clone();
-        match (settings.method, &settings.reference) {
-            (TensionMethod::Qpa, TensionReference::Min) => self.reference.copy_from_slice(lo),
-            (TensionMethod::Qpa, TensionReference::Given(v)) if v.len() == m => {
-                self.reference.copy_from_slice(v)
-            }
-            _ => {
-                for k in 0..m {
-                    self.reference[k] = 0.5 * (lo[k] + hi[k]);
-                }
-            }
-        }
-        let kind = match settings.method {
-            TensionMethod::Dsa => Kind::Vertex,
-            _ => Kind::MinNorm,
-        };
-        let mut wrench = [0.0; NMAX];
-        wrench[..n].copy_from_slice(&p.wrench[..n]);
-        let b_max = p.wrench.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
-        let r_max = self.reference.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
-        let bound_max = lo.iter().chain(hi).fold(0.0_f64, |a, x| a.max(x.abs()));
-        let scale = 1.0 + bound_max.max(b_max);
-        let tol_p = 1e-10
-            * if kind == Kind::MinNorm {
-                scale.max(1.0 + r_max)
-            } else {
-                scale
-            };
+        let Frame {
+            kind,
+            wrench,
+            n,
+            scale,
+            tol_p,
+        } = self.set_up(p, &settings);
 
         let straight_ok = solution.status == TensionStatus::Feasible;
         if matches!(
@@ -284,32 +324,13 @@ impl CoupledSolver {
             return self.massless(p, outcome, solution, cables);
         }
 
-        // Start: the previous pose (warm), else the straight solution, else mid-range.
-        let mut phase_one = false;
-        let warm = self.warm.take().filter(|_| self.warm_start);
-        let from_warm = warm.is_some();
-        if let Some((states, active, lambda)) = &warm {
-            for (lane, s) in self.lanes.iter_mut().zip(states) {
-                lane.state = *s;
-            }
-            self.states.copy_from_slice(active);
-            self.lambda = *lambda;
-        } else {
-            self.cold_start(p, solution, tension, straight_ok);
-            phase_one = !straight_ok;
-        }
-        self.warm = warm;
+        // Start: the straight solution, else mid-range.
+        self.warm = None;
+        self.cold_start(p, solution, tension, straight_ok);
+        let mut phase_one = !straight_ok;
         if !self.evaluate_all() {
-            if !from_warm {
-                return self.fail(p, outcome, CoupledStatus::CableFailure, solution, cables);
-            }
-            self.cold_start(p, solution, tension, straight_ok);
-            phase_one = !straight_ok;
-            if !self.evaluate_all() {
-                return self.fail(p, outcome, CoupledStatus::CableFailure, solution, cables);
-            }
+            return self.fail(p, outcome, CoupledStatus::CableFailure, solution, cables);
         }
-        let mut retried_cold = !from_warm;
         // Plain fixed-point steps taken, steps since the active set last changed, and how
         // many stable steps Newton waits for after a failure.
         let (mut plain, mut stable, mut wait) = (0, 0, 0);
@@ -342,23 +363,6 @@ impl CoupledSolver {
                             solution,
                             cables,
                         )
-                    }
-                    Run::Failed if !retried_cold => {
-                        // The previous pose was a poor start: start again as a cold solve would.
-                        retried_cold = true;
-                        self.cold_start(p, solution, tension, straight_ok);
-                        phase_one = !straight_ok;
-                        newton_due = true;
-                        if !self.evaluate_all() {
-                            return self.fail(
-                                p,
-                                outcome,
-                                CoupledStatus::CableFailure,
-                                solution,
-                                cables,
-                            );
-                        }
-                        continue;
                     }
                     // No solution of this active set's equations from here (the fixed point
                     // has another one, or is too far): fixed-point steps until the method's
@@ -445,6 +449,139 @@ impl CoupledSolver {
                 newton_due = true;
             }
         }
+    }
+
+    /// Per pose: the lanes' geometry, the method's reference tensions and the solve's scales.
+    fn set_up(&mut self, p: &CoupledProblem, settings: &TensionSettings) -> Frame {
+        let m = p.robot.cable_count();
+        let n = p.robot.dof();
+        let rows = p.robot.motion().rows();
+        let (lo, hi) = (p.tension_min_n, p.tension_max_n);
+        self.iterations = 0;
+        for k in 0..m {
+            self.lanes[k].set_geometry(&p.planes[k], &p.ik.rb[k], rows, &p.solvers[k]);
+        }
+        match (settings.method, &settings.reference) {
+            (TensionMethod::Qpa, TensionReference::Min) => self.reference.copy_from_slice(lo),
+            (TensionMethod::Qpa, TensionReference::Given(v)) if v.len() == m => {
+                self.reference.copy_from_slice(v)
+            }
+            _ => {
+                for k in 0..m {
+                    self.reference[k] = 0.5 * (lo[k] + hi[k]);
+                }
+            }
+        }
+        let kind = match settings.method {
+            TensionMethod::Dsa => Kind::Vertex,
+            _ => Kind::MinNorm,
+        };
+        let mut wrench = [0.0; NMAX];
+        wrench[..n].copy_from_slice(&p.wrench[..n]);
+        let b_max = p.wrench.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
+        let r_max = self.reference.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
+        let bound_max = lo.iter().chain(hi).fold(0.0_f64, |a, x| a.max(x.abs()));
+        let scale = 1.0 + bound_max.max(b_max);
+        let tol_p = 1e-10
+            * if kind == Kind::MinNorm {
+                scale.max(1.0 + r_max)
+            } else {
+                scale
+            };
+        Frame {
+            kind,
+            wrench,
+            n,
+            scale,
+            tol_p,
+        }
+    }
+
+    /// Whether [`CoupledSolver::solve_warm`] has a previous pose to start from.
+    pub fn has_warm_start(&self) -> bool {
+        self.warm_start && self.warm.is_some() && self.over_pulleys.is_none()
+    }
+
+    /// The warm-started solve along a trajectory: Newton on the last converged pose's active
+    /// set from its cables and multipliers, moved along the trajectory by a secant step
+    /// (the last two poses' solutions extrapolated to this pose's cable end points), so that
+    /// a pose next to the previous one takes 1–2 Newton steps. It needs neither the
+    /// straight-cable tension solution nor `tension` beyond its settings. `Some` when it
+    /// converged to the fixed point (same tolerances and optimality test as
+    /// [`CoupledSolver::solve`]; `solution` and `cables` then hold this pose's result);
+    /// `None` otherwise, `solution` and `cables` untouched and the warm start forgotten: the
+    /// caller solves the pose cold with [`CoupledSolver::solve`].
+    pub fn solve_warm(
+        &mut self,
+        p: &CoupledProblem,
+        settings: &TensionSettings,
+        solution: &mut TensionSolution,
+        cables: &mut [CableSolution],
+    ) -> Option<CoupledOutcome> {
+        if !self.has_warm_start() {
+            return None;
+        }
+        let warm = self.warm.take()?;
+        let m = p.robot.cable_count();
+        if warm.states.len() != m {
+            return None;
+        }
+        let Frame {
+            kind,
+            wrench,
+            n,
+            scale,
+            tol_p,
+        } = self.set_up(p, settings);
+        if self.lanes.iter().all(|l| l.is_massless()) {
+            return None;
+        }
+        let t = warm.secant(&self.lanes);
+        for (k, lane) in self.lanes.iter_mut().enumerate() {
+            let s1 = warm.states[k];
+            lane.state = if t > 0.0 {
+                let s0 = warm.prev_states[k];
+                CableState {
+                    h_n: s1.h_n + t * (s1.h_n - s0.h_n),
+                    v_n: s1.v_n + t * (s1.v_n - s0.v_n),
+                    length_m: s1.length_m + t * (s1.length_m - s0.length_m),
+                }
+            } else {
+                s1
+            };
+        }
+        self.states.copy_from_slice(&warm.active);
+        for i in 0..NMAX {
+            self.lambda[i] = warm.lambda[i] + t * (warm.lambda[i] - warm.prev_lambda[i]);
+        }
+        self.warm = Some(warm);
+        let (lo, hi) = (p.tension_min_n, p.tension_max_n);
+        let converged = self.evaluate_all()
+            && self.newton(kind, lo, hi, &wrench, n, scale) == Run::Converged
+            && {
+                let sys = System {
+                    kind,
+                    states: &self.states,
+                    lo,
+                    hi,
+                    reference: &self.reference,
+                    wrench: &wrench,
+                    n,
+                };
+                optimal(&sys, &self.lanes, &self.lambda, tol_p, 1e-11)
+            };
+        if !converged || settings.method == TensionMethod::ImprovedClosedForm {
+            self.warm = None;
+            return None;
+        }
+        let outcome = CoupledOutcome {
+            status: CoupledStatus::Infeasible,
+            iterations: 0,
+            residual_n: f64::NAN,
+            tension_status: TensionStatus::Feasible,
+        };
+        let out = self.finish(p, outcome, kind, solution, cables);
+        (out.status == CoupledStatus::Converged).then_some(out)
     }
 
     /// Cold start: the straight solution's tensions and active set, or mid-range tensions.
@@ -738,11 +875,7 @@ impl CoupledSolver {
         };
         if self.warm_start {
             let mut warm = self.warm.take().unwrap_or_default();
-            warm.0.clear();
-            warm.0.extend(self.lanes.iter().map(|l| l.state));
-            warm.1.clear();
-            warm.1.extend_from_slice(&self.states);
-            warm.2 = self.lambda;
+            warm.push(&self.lanes, &self.states, &self.lambda);
             self.warm = Some(warm);
         }
         outcome

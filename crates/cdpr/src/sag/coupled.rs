@@ -149,57 +149,110 @@ enum Run {
     Cap,
 }
 
-/// What a warm start keeps of the last converged pose, and of the one before it (the secant
-/// predictor: along a trajectory the solution moves with the cables' end points).
+/// One converged pose as a warm start keeps it.
 #[derive(Debug, Clone, Default)]
-struct WarmStart {
-    /// The last converged pose's cables, active set, multipliers and cable end points.
+struct Converged {
+    /// The cables, the active set, the multipliers and the cables' end points.
     states: Vec<CableState>,
     active: Vec<VarState>,
     lambda: Vect,
     ends: Vec<(f64, f64)>,
-    /// The same for the pose before it, when it converged too (else empty).
-    prev_states: Vec<CableState>,
-    prev_active: Vec<VarState>,
-    prev_lambda: Vect,
-    prev_ends: Vec<(f64, f64)>,
+}
+
+/// What a warm start keeps: the last converged poses, newest first (up to 3, all on one
+/// active set). Along a trajectory the solution moves smoothly with the cables' end points,
+/// so it is extrapolated from them to the next pose's end points (a quadratic through the
+/// last three: from a start that close, one or two Newton steps converge).
+#[derive(Debug, Clone, Default)]
+struct WarmStart {
+    /// Newest first; the first `count` are on one active set (their buffers are reused).
+    poses: [Converged; 3],
+    count: usize,
 }
 
 impl WarmStart {
-    /// Records a converged pose, the previous one becoming the history.
+    /// Records a converged pose; the history keeps only poses on its active set.
     fn push(&mut self, lanes: &[Lane], active: &[VarState], lambda: &Vect) {
-        std::mem::swap(&mut self.states, &mut self.prev_states);
-        std::mem::swap(&mut self.active, &mut self.prev_active);
-        std::mem::swap(&mut self.ends, &mut self.prev_ends);
-        self.prev_lambda = self.lambda;
-        self.states.clear();
-        self.states.extend(lanes.iter().map(|l| l.state));
-        self.active.clear();
-        self.active.extend_from_slice(active);
-        self.ends.clear();
-        self.ends.extend(lanes.iter().map(|l| l.end));
-        self.lambda = *lambda;
+        self.poses.rotate_right(1);
+        let entry = &mut self.poses[0];
+        entry.states.clear();
+        entry.states.extend(lanes.iter().map(|l| l.state));
+        entry.active.clear();
+        entry.active.extend_from_slice(active);
+        entry.lambda = *lambda;
+        entry.ends.clear();
+        entry.ends.extend(lanes.iter().map(|l| l.end));
+        let older = self.count.min(2);
+        self.count = 1 + (1..=older)
+            .take_while(|&j| self.poses[j].active == self.poses[0].active)
+            .count();
     }
 
-    /// The secant step `t` from the last pose towards `lanes`' end points, in units of the
-    /// last pose's own step (`t = 1`: the trajectory goes on as it came); 0 without a
-    /// history on the same active set, or for a step that does not continue the last one.
-    fn secant(&self, lanes: &[Lane]) -> f64 {
-        if self.prev_states.len() != lanes.len() || self.prev_active != self.active {
-            return 0.0;
+    /// Lagrange weights of the stored poses for the lanes' end points: the last poses
+    /// placed along the trajectory by their end points' distances, the new pose by its
+    /// projection on the last step (a step that does not go on along the trajectory, or goes
+    /// more than twice as far, starts from the last pose alone).
+    fn weights(&self, lanes: &[Lane]) -> [f64; 3] {
+        let dist = |a: &[(f64, f64)], b: &[(f64, f64)]| -> f64 {
+            a.iter()
+                .zip(b)
+                .map(|(p, q)| (p.0 - q.0).powi(2) + (p.1 - q.1).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        };
+        let last = [1.0, 0.0, 0.0];
+        if self.count < 2 {
+            return last;
         }
-        let (mut along, mut last) = (0.0, 0.0);
-        for ((lane, e1), e0) in lanes.iter().zip(&self.ends).zip(&self.prev_ends) {
-            let d1 = (e1.0 - e0.0, e1.1 - e0.1);
-            let d2 = (lane.end.0 - e1.0, lane.end.1 - e1.1);
-            along += d1.0 * d2.0 + d1.1 * d2.1;
-            last += d1.0 * d1.0 + d1.1 * d1.1;
+        let (e0, e1) = (&self.poses[0].ends, &self.poses[1].ends);
+        let d1 = dist(e0, e1);
+        let mut along = 0.0;
+        for ((lane, p), q) in lanes.iter().zip(e0).zip(e1) {
+            along += (lane.end.0 - p.0) * (p.0 - q.0) + (lane.end.1 - p.1) * (p.1 - q.1);
         }
-        let t = along / last;
-        if t.is_finite() {
-            t.clamp(0.0, 2.0)
-        } else {
-            0.0
+        let t = along / d1;
+        if !(t > 0.0 && t <= 2.0 * d1) {
+            return last;
+        }
+        let linear = [(t + d1) / d1, -t / d1, 0.0];
+        if self.count < 3 {
+            return linear;
+        }
+        let d2 = dist(e1, &self.poses[2].ends);
+        if !(d2 >= 0.5 * d1 && d2 <= 2.0 * d1) {
+            return linear;
+        }
+        let (x1, x2) = (-d1, -d1 - d2);
+        [
+            (t - x1) * (t - x2) / (x1 * x2),
+            t * (t - x2) / (x1 * (x1 - x2)),
+            t * (t - x1) / (x2 * (x2 - x1)),
+        ]
+    }
+
+    /// The start for `lanes`: the stored poses' cables and multipliers by
+    /// [`WarmStart::weights`]; the active set is the last pose's.
+    fn predict(&self, lanes: &mut [Lane], lambda: &mut Vect) {
+        let w = self.weights(lanes);
+        let used = &self.poses[..self.count];
+        for (k, lane) in lanes.iter_mut().enumerate() {
+            let mut s = CableState {
+                h_n: 0.0,
+                v_n: 0.0,
+                length_m: 0.0,
+            };
+            for (c, wj) in used.iter().zip(w) {
+                s.h_n += wj * c.states[k].h_n;
+                s.v_n += wj * c.states[k].v_n;
+                s.length_m += wj * c.states[k].length_m;
+            }
+            lane.state = s;
+        }
+        *lambda = [0.0; NMAX];
+        for (c, wj) in used.iter().zip(w) {
+            for i in 0..NMAX {
+                lambda[i] += wj * c.lambda[i];
+            }
         }
     }
 }
@@ -225,7 +278,7 @@ pub struct CoupledSolver {
     next: TensionSolution,
     forces: Vec<Vector3<f64>>,
     /// The last converged poses (warm starts).
-    warm: Option<WarmStart>,
+    warm: WarmStart,
     iterations: usize,
     /// A robot with guide pulleys: the fixed point over the pulleys instead of Newton.
     over_pulleys: Option<over_pulleys::OverPulleys>,
@@ -253,7 +306,7 @@ impl CoupledSolver {
             structure: DMatrix::zeros(n, m),
             next: TensionSolution::new(m),
             forces: vec![Vector3::zeros(); m],
-            warm: None,
+            warm: WarmStart::default(),
             iterations: 0,
             over_pulleys: robot
                 .has_pulleys()
@@ -277,7 +330,7 @@ impl CoupledSolver {
 
     /// Forgets the previous pose (the next warm-started solve starts cold).
     pub fn reset_warm_start(&mut self) {
-        self.warm = None;
+        self.warm.count = 0;
     }
 
     /// Solves the coupled problem cold (the warm start, if any, is forgotten). `solution` holds the straight-cable tension solution of
@@ -325,7 +378,7 @@ impl CoupledSolver {
         }
 
         // Start: the straight solution, else mid-range.
-        self.warm = None;
+        self.warm.count = 0;
         self.cold_start(p, solution, tension, straight_ok);
         let mut phase_one = !straight_ok;
         if !self.evaluate_all() {
@@ -499,13 +552,13 @@ impl CoupledSolver {
 
     /// Whether [`CoupledSolver::solve_warm`] has a previous pose to start from.
     pub fn has_warm_start(&self) -> bool {
-        self.warm_start && self.warm.is_some() && self.over_pulleys.is_none()
+        self.warm_start && self.warm.count > 0 && self.over_pulleys.is_none()
     }
 
     /// The warm-started solve along a trajectory: Newton on the last converged pose's active
-    /// set from its cables and multipliers, moved along the trajectory by a secant step
-    /// (the last two poses' solutions extrapolated to this pose's cable end points), so that
-    /// a pose next to the previous one takes 1–2 Newton steps. It needs neither the
+    /// set from its cables and multipliers extrapolated along the trajectory (the last
+    /// three poses' solutions, a quadratic in the cables' end points), so that a pose next
+    /// to the previous one takes 1–2 Newton steps. It needs neither the
     /// straight-cable tension solution nor `tension` beyond its settings. `Some` when it
     /// converged to the fixed point (same tolerances and optimality test as
     /// [`CoupledSolver::solve`]; `solution` and `cables` then hold this pose's result);
@@ -521,9 +574,9 @@ impl CoupledSolver {
         if !self.has_warm_start() {
             return None;
         }
-        let warm = self.warm.take()?;
         let m = p.robot.cable_count();
-        if warm.states.len() != m {
+        if self.warm.poses[0].states.len() != m {
+            self.warm.count = 0;
             return None;
         }
         let Frame {
@@ -536,25 +589,8 @@ impl CoupledSolver {
         if self.lanes.iter().all(|l| l.is_massless()) {
             return None;
         }
-        let t = warm.secant(&self.lanes);
-        for (k, lane) in self.lanes.iter_mut().enumerate() {
-            let s1 = warm.states[k];
-            lane.state = if t > 0.0 {
-                let s0 = warm.prev_states[k];
-                CableState {
-                    h_n: s1.h_n + t * (s1.h_n - s0.h_n),
-                    v_n: s1.v_n + t * (s1.v_n - s0.v_n),
-                    length_m: s1.length_m + t * (s1.length_m - s0.length_m),
-                }
-            } else {
-                s1
-            };
-        }
-        self.states.copy_from_slice(&warm.active);
-        for i in 0..NMAX {
-            self.lambda[i] = warm.lambda[i] + t * (warm.lambda[i] - warm.prev_lambda[i]);
-        }
-        self.warm = Some(warm);
+        self.warm.predict(&mut self.lanes, &mut self.lambda);
+        self.states.copy_from_slice(&self.warm.poses[0].active);
         let (lo, hi) = (p.tension_min_n, p.tension_max_n);
         let converged = self.evaluate_all()
             && self.newton(kind, lo, hi, &wrench, n, scale) == Run::Converged
@@ -571,7 +607,7 @@ impl CoupledSolver {
                 optimal(&sys, &self.lanes, &self.lambda, tol_p, 1e-11)
             };
         if !converged || settings.method == TensionMethod::ImprovedClosedForm {
-            self.warm = None;
+            self.warm.count = 0;
             return None;
         }
         let outcome = CoupledOutcome {
@@ -874,9 +910,7 @@ impl CoupledSolver {
             }
         };
         if self.warm_start {
-            let mut warm = self.warm.take().unwrap_or_default();
-            warm.push(&self.lanes, &self.states, &self.lambda);
-            self.warm = Some(warm);
+            self.warm.push(&self.lanes, &self.states, &self.lambda);
         }
         outcome
     }
@@ -893,7 +927,7 @@ impl CoupledSolver {
         solution: &mut TensionSolution,
         cables: &mut [CableSolution],
     ) -> CoupledOutcome {
-        self.warm = None;
+        self.warm.count = 0;
         outcome.status = status;
         outcome.iterations = self.iterations;
         let mut evaluated = true;

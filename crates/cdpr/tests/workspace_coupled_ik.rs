@@ -76,7 +76,11 @@ fn check(name: &str, robot: &Robot, grid: &WorkspaceGrid) -> usize {
                         report.message
                     );
                 } else {
-                    assert_ne!(report.status, IkStatus::Ok, "{name} {method:?} {model:?} {pose:?}");
+                    assert_ne!(
+                        report.status,
+                        IkStatus::Ok,
+                        "{name} {method:?} {model:?} {pose:?}"
+                    );
                 }
             }
         }
@@ -105,7 +109,11 @@ fn random_robot_workspace_grids_are_ok_in_the_coupled_ik() {
             RobotShape::FullyConstrained
         };
         let robot = random_robot(&mut rng, shape, 8);
-        total += check(&format!("random robot {k}"), &robot, &anchor_grid(&robot, 5));
+        total += check(
+            &format!("random robot {k}"),
+            &robot,
+            &anchor_grid(&robot, 5),
+        );
     }
     assert!(total > 0, "some random grid point is feasible");
 }

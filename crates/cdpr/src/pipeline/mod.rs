@@ -62,7 +62,11 @@ pub struct PipelineSettings {
     /// Payload and extra wrench.
     pub load: Load,
     /// Start each cable solve from the previous pose's solution and the tension solve from
-    /// the previous simplex basis / QP working set (trajectories: fewer iterations). Off by
+    /// the previous simplex basis / QP working set (trajectories: fewer iterations); the
+    /// coupled solve from the last converged poses extrapolated to this one
+    /// ([`CoupledSolver::solve_warm`]: one Newton step and no straight-cable tension solve
+    /// per pose along a smooth trajectory; dsa may then follow another of the coupled
+    /// problem's fixed points than a cold start picks, see `docs/performance.md`). Off by
     /// default: cold starts make every row independent of the others,
     /// so batch output is bit-identical whatever the thread count or chunking.
     pub warm_start: bool,

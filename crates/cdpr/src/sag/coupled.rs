@@ -183,9 +183,10 @@ impl WarmStart {
         entry.ends.clear();
         entry.ends.extend(lanes.iter().map(|l| l.end));
         let older = self.count.min(2);
-        self.count = 1 + (1..=older)
-            .take_while(|&j| self.poses[j].active == self.poses[0].active)
-            .count();
+        self.count = 1
+            + (1..=older)
+                .take_while(|&j| self.poses[j].active == self.poses[0].active)
+                .count();
     }
 
     /// Lagrange weights of the stored poses for the lanes' end points: the last poses

@@ -251,8 +251,8 @@ impl WarmStart {
         }
         *lambda = [0.0; NMAX];
         for (c, wj) in used.iter().zip(w) {
-            for i in 0..NMAX {
-                lambda[i] += wj * c.lambda[i];
+            for (l, cl) in lambda.iter_mut().zip(&c.lambda) {
+                *l += wj * cl;
             }
         }
     }

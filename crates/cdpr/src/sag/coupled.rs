@@ -334,13 +334,13 @@ impl CoupledSolver {
         self.warm.count = 0;
     }
 
-    /// Solves the coupled problem cold (the warm start, if any, is forgotten). `solution` holds the straight-cable tension solution of
-    /// the pose on entry (`tension` having just produced it: its active set is the start;
-    /// if it is infeasible the solve starts from mid-range tensions; singular or invalid
-    /// input gives [`CoupledStatus::Infeasible`]) and the coupled tensions on exit; `cables`
-    /// receives each cable's catenary at its final tension. On every exit all of `cables`
-    /// and the tensions are this pose's (the last iterate when not converged), never a
-    /// previous pose's.
+    /// Solves the coupled problem cold (the warm start, if any, is forgotten). `solution`
+    /// holds the straight-cable tension solution of the pose on entry (`tension` having just
+    /// produced it: its active set is the start; if it is infeasible the solve starts from
+    /// mid-range tensions; singular or invalid input gives [`CoupledStatus::Infeasible`])
+    /// and the coupled tensions on exit; `cables` receives each cable's catenary at its
+    /// final tension. On every exit all of `cables` and the tensions are this pose's (the
+    /// last iterate when not converged), never a previous pose's.
     pub fn solve(
         &mut self,
         p: &CoupledProblem,

@@ -184,9 +184,8 @@ impl Lane {
         self.tau = tau;
         self.tau_a = self.it.ta;
         self.end_residual = rx.abs().max(rz.abs()) / self.chord;
-        let (uh, uv) = (h / tau, v / tau);
         for i in 0..NMAX {
-            self.col[i] = self.gh[i] * uh + self.gv[i] * uv;
+            self.col[i] = (self.gh[i] * h + self.gv[i] * v) / tau;
             self.gt[i] = self.gh[i] * self.b.x + self.gv[i] * self.b.y;
             self.ga[i] = self.gh[i] * self.a.x + self.gv[i] * self.a.y;
         }
@@ -380,9 +379,8 @@ impl System<'_> {
                     let rho = -(lane.tau - self.reference[k] - cl) + lane.turn((gh, gv), &lane.a);
                     pivots[k] = d;
                     delta_tau[k] = rho;
-                    let inv = 1.0 / d;
                     for i in 0..NMAX {
-                        let gi = lane.gt[i] * inv;
+                        let gi = lane.gt[i] / d;
                         rhs[i] -= gi * rho;
                         for j in 0..NMAX {
                             mat[i][j] += gi * lane.col[j];

@@ -44,8 +44,8 @@ mod over_pulleys;
 use crate::cable::pulley::PulleySolution;
 use crate::cable::{CablePlane, CableSolution, CableSolver, CableState};
 use crate::tension::{
-    TensionMethod, TensionProblem, TensionReference, TensionSolution, TensionSolver, TensionStatus,
-    VarState,
+    TensionMethod, TensionProblem, TensionReference, TensionSettings, TensionSolution,
+    TensionSolver, TensionStatus, VarState,
 };
 use crate::{Robot, StraightIk};
 use kkt::{equilibrium, optimal, Kind, Lane, Residuals, System, Vect, NMAX};
@@ -129,12 +129,133 @@ pub struct CoupledProblem<'a> {
     pub tension_max_n: &'a [f64],
 }
 
+/// The per-pose constants of a solve ([`CoupledSolver::set_up`]).
+struct Frame {
+    kind: Kind,
+    /// The wrench, pattern rows, zero past `n`.
+    wrench: Vect,
+    n: usize,
+    /// Force scale of the merit, N.
+    scale: f64,
+    /// Primal tolerance of the optimality test, N.
+    tol_p: f64,
+}
+
 /// How a Newton run on one active set ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Run {
     Converged,
     Failed,
     Cap,
+}
+
+/// One converged pose as a warm start keeps it.
+#[derive(Debug, Clone, Default)]
+struct Converged {
+    /// The cables, the active set, the multipliers and the cables' end points.
+    states: Vec<CableState>,
+    active: Vec<VarState>,
+    lambda: Vect,
+    ends: Vec<(f64, f64)>,
+}
+
+/// What a warm start keeps: the last converged poses, newest first (up to 3, all on one
+/// active set). Along a trajectory the solution moves smoothly with the cables' end points,
+/// so it is extrapolated from them to the next pose's end points (a quadratic through the
+/// last three: from a start that close, one or two Newton steps converge).
+#[derive(Debug, Clone, Default)]
+struct WarmStart {
+    /// Newest first; the first `count` are on one active set (their buffers are reused).
+    poses: [Converged; 3],
+    count: usize,
+}
+
+impl WarmStart {
+    /// Records a converged pose; the history keeps only poses on its active set.
+    fn push(&mut self, lanes: &[Lane], active: &[VarState], lambda: &Vect) {
+        self.poses.rotate_right(1);
+        let entry = &mut self.poses[0];
+        entry.states.clear();
+        entry.states.extend(lanes.iter().map(|l| l.state));
+        entry.active.clear();
+        entry.active.extend_from_slice(active);
+        entry.lambda = *lambda;
+        entry.ends.clear();
+        entry.ends.extend(lanes.iter().map(|l| l.end));
+        let older = self.count.min(2);
+        self.count = 1
+            + (1..=older)
+                .take_while(|&j| self.poses[j].active == self.poses[0].active)
+                .count();
+    }
+
+    /// Lagrange weights of the stored poses for the lanes' end points: the last poses
+    /// placed along the trajectory by their end points' distances, the new pose by its
+    /// projection on the last step (a step that does not go on along the trajectory, or goes
+    /// more than twice as far, starts from the last pose alone).
+    fn weights(&self, lanes: &[Lane]) -> [f64; 3] {
+        let dist = |a: &[(f64, f64)], b: &[(f64, f64)]| -> f64 {
+            a.iter()
+                .zip(b)
+                .map(|(p, q)| (p.0 - q.0).powi(2) + (p.1 - q.1).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        };
+        let last = [1.0, 0.0, 0.0];
+        if self.count < 2 {
+            return last;
+        }
+        let (e0, e1) = (&self.poses[0].ends, &self.poses[1].ends);
+        let d1 = dist(e0, e1);
+        let mut along = 0.0;
+        for ((lane, p), q) in lanes.iter().zip(e0).zip(e1) {
+            along += (lane.end.0 - p.0) * (p.0 - q.0) + (lane.end.1 - p.1) * (p.1 - q.1);
+        }
+        let t = along / d1;
+        if !(t > 0.0 && t <= 2.0 * d1) {
+            return last;
+        }
+        let linear = [(t + d1) / d1, -t / d1, 0.0];
+        if self.count < 3 {
+            return linear;
+        }
+        let d2 = dist(e1, &self.poses[2].ends);
+        if !(d2 >= 0.5 * d1 && d2 <= 2.0 * d1) {
+            return linear;
+        }
+        let (x1, x2) = (-d1, -d1 - d2);
+        [
+            (t - x1) * (t - x2) / (x1 * x2),
+            t * (t - x2) / (x1 * (x1 - x2)),
+            t * (t - x1) / (x2 * (x2 - x1)),
+        ]
+    }
+
+    /// The start for `lanes`: the stored poses' cables and multipliers by
+    /// [`WarmStart::weights`]; the active set is the last pose's.
+    fn predict(&self, lanes: &mut [Lane], lambda: &mut Vect) {
+        let w = self.weights(lanes);
+        let used = &self.poses[..self.count];
+        for (k, lane) in lanes.iter_mut().enumerate() {
+            let mut s = CableState {
+                h_n: 0.0,
+                v_n: 0.0,
+                length_m: 0.0,
+            };
+            for (c, wj) in used.iter().zip(w) {
+                s.h_n += wj * c.states[k].h_n;
+                s.v_n += wj * c.states[k].v_n;
+                s.length_m += wj * c.states[k].length_m;
+            }
+            lane.state = s;
+        }
+        *lambda = [0.0; NMAX];
+        for (c, wj) in used.iter().zip(w) {
+            for (l, cl) in lambda.iter_mut().zip(&c.lambda) {
+                *l += wj * cl;
+            }
+        }
+    }
 }
 
 /// Scratch of the coupled solve for one robot (reused across poses).
@@ -157,8 +278,8 @@ pub struct CoupledSolver {
     structure: DMatrix<f64>,
     next: TensionSolution,
     forces: Vec<Vector3<f64>>,
-    /// The last converged pose's cables, active set and multipliers.
-    warm: Option<(Vec<CableState>, Vec<VarState>, Vect)>,
+    /// The last converged poses (warm starts).
+    warm: WarmStart,
     iterations: usize,
     /// A robot with guide pulleys: the fixed point over the pulleys instead of Newton.
     over_pulleys: Option<over_pulleys::OverPulleys>,
@@ -186,7 +307,7 @@ impl CoupledSolver {
             structure: DMatrix::zeros(n, m),
             next: TensionSolution::new(m),
             forces: vec![Vector3::zeros(); m],
-            warm: None,
+            warm: WarmStart::default(),
             iterations: 0,
             over_pulleys: robot
                 .has_pulleys()
@@ -200,8 +321,8 @@ impl CoupledSolver {
         self.over_pulleys.as_ref()?.pulley_solution(i)
     }
 
-    /// Starts each solve from the previous converged pose's cables and active set (along a
-    /// trajectory: 1–2 Newton steps) instead of from the straight-cable solution. Off by
+    /// Keeps each converged pose's cables and active set for [`CoupledSolver::solve_warm`]
+    /// (along a trajectory: 1–2 Newton steps, no straight-cable tension solve). Off by
     /// default, so that a pose's result does not depend on the poses solved before it.
     pub fn with_warm_start(mut self, on: bool) -> CoupledSolver {
         self.warm_start = on;
@@ -210,16 +331,16 @@ impl CoupledSolver {
 
     /// Forgets the previous pose (the next warm-started solve starts cold).
     pub fn reset_warm_start(&mut self) {
-        self.warm = None;
+        self.warm.count = 0;
     }
 
-    /// Solves the coupled problem. `solution` holds the straight-cable tension solution of
-    /// the pose on entry (`tension` having just produced it: its active set is the start;
-    /// if it is infeasible the solve starts from mid-range tensions; singular or invalid
-    /// input gives [`CoupledStatus::Infeasible`]) and the coupled tensions on exit; `cables`
-    /// receives each cable's catenary at its final tension. On every exit all of `cables`
-    /// and the tensions are this pose's (the last iterate when not converged), never a
-    /// previous pose's.
+    /// Solves the coupled problem cold (the warm start, if any, is forgotten). `solution`
+    /// holds the straight-cable tension solution of the pose on entry (`tension` having just
+    /// produced it: its active set is the start; if it is infeasible the solve starts from
+    /// mid-range tensions; singular or invalid input gives [`CoupledStatus::Infeasible`])
+    /// and the coupled tensions on exit; `cables` receives each cable's catenary at its
+    /// final tension. On every exit all of `cables` and the tensions are this pose's (the
+    /// last iterate when not converged), never a previous pose's.
     pub fn solve(
         &mut self,
         p: &CoupledProblem,
@@ -230,48 +351,21 @@ impl CoupledSolver {
         if let Some(over) = &mut self.over_pulleys {
             return over.solve(&self.settings, p, tension, solution, cables);
         }
-        let m = p.robot.cable_count();
-        let n = p.robot.dof();
-        let rows = p.robot.motion().rows();
         let (lo, hi) = (p.tension_min_n, p.tension_max_n);
-        self.iterations = 0;
         let mut outcome = CoupledOutcome {
             status: CoupledStatus::Infeasible,
             iterations: 0,
             residual_n: f64::NAN,
             tension_status: solution.status,
         };
-        for k in 0..m {
-            self.lanes[k].set_geometry(&p.planes[k], &p.ik.rb[k], rows, &p.solvers[k]);
-        }
         let settings = tension.settings().clone();
-        match (settings.method, &settings.reference) {
-            (TensionMethod::Qpa, TensionReference::Min) => self.reference.copy_from_slice(lo),
-            (TensionMethod::Qpa, TensionReference::Given(v)) if v.len() == m => {
-                self.reference.copy_from_slice(v)
-            }
-            _ => {
-                for k in 0..m {
-                    self.reference[k] = 0.5 * (lo[k] + hi[k]);
-                }
-            }
-        }
-        let kind = match settings.method {
-            TensionMethod::Dsa => Kind::Vertex,
-            _ => Kind::MinNorm,
-        };
-        let mut wrench = [0.0; NMAX];
-        wrench[..n].copy_from_slice(&p.wrench[..n]);
-        let b_max = p.wrench.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
-        let r_max = self.reference.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
-        let bound_max = lo.iter().chain(hi).fold(0.0_f64, |a, x| a.max(x.abs()));
-        let scale = 1.0 + bound_max.max(b_max);
-        let tol_p = 1e-10
-            * if kind == Kind::MinNorm {
-                scale.max(1.0 + r_max)
-            } else {
-                scale
-            };
+        let Frame {
+            kind,
+            wrench,
+            n,
+            scale,
+            tol_p,
+        } = self.set_up(p, &settings);
 
         let straight_ok = solution.status == TensionStatus::Feasible;
         if matches!(
@@ -284,32 +378,13 @@ impl CoupledSolver {
             return self.massless(p, outcome, solution, cables);
         }
 
-        // Start: the previous pose (warm), else the straight solution, else mid-range.
-        let mut phase_one = false;
-        let warm = self.warm.take().filter(|_| self.warm_start);
-        let from_warm = warm.is_some();
-        if let Some((states, active, lambda)) = &warm {
-            for (lane, s) in self.lanes.iter_mut().zip(states) {
-                lane.state = *s;
-            }
-            self.states.copy_from_slice(active);
-            self.lambda = *lambda;
-        } else {
-            self.cold_start(p, solution, tension, straight_ok);
-            phase_one = !straight_ok;
-        }
-        self.warm = warm;
+        // Start: the straight solution, else mid-range.
+        self.warm.count = 0;
+        self.cold_start(p, solution, tension, straight_ok);
+        let mut phase_one = !straight_ok;
         if !self.evaluate_all() {
-            if !from_warm {
-                return self.fail(p, outcome, CoupledStatus::CableFailure, solution, cables);
-            }
-            self.cold_start(p, solution, tension, straight_ok);
-            phase_one = !straight_ok;
-            if !self.evaluate_all() {
-                return self.fail(p, outcome, CoupledStatus::CableFailure, solution, cables);
-            }
+            return self.fail(p, outcome, CoupledStatus::CableFailure, solution, cables);
         }
-        let mut retried_cold = !from_warm;
         // Plain fixed-point steps taken, steps since the active set last changed, and how
         // many stable steps Newton waits for after a failure.
         let (mut plain, mut stable, mut wait) = (0, 0, 0);
@@ -342,23 +417,6 @@ impl CoupledSolver {
                             solution,
                             cables,
                         )
-                    }
-                    Run::Failed if !retried_cold => {
-                        // The previous pose was a poor start: start again as a cold solve would.
-                        retried_cold = true;
-                        self.cold_start(p, solution, tension, straight_ok);
-                        phase_one = !straight_ok;
-                        newton_due = true;
-                        if !self.evaluate_all() {
-                            return self.fail(
-                                p,
-                                outcome,
-                                CoupledStatus::CableFailure,
-                                solution,
-                                cables,
-                            );
-                        }
-                        continue;
                     }
                     // No solution of this active set's equations from here (the fixed point
                     // has another one, or is too far): fixed-point steps until the method's
@@ -445,6 +503,122 @@ impl CoupledSolver {
                 newton_due = true;
             }
         }
+    }
+
+    /// Per pose: the lanes' geometry, the method's reference tensions and the solve's scales.
+    fn set_up(&mut self, p: &CoupledProblem, settings: &TensionSettings) -> Frame {
+        let m = p.robot.cable_count();
+        let n = p.robot.dof();
+        let rows = p.robot.motion().rows();
+        let (lo, hi) = (p.tension_min_n, p.tension_max_n);
+        self.iterations = 0;
+        for k in 0..m {
+            self.lanes[k].set_geometry(&p.planes[k], &p.ik.rb[k], rows, &p.solvers[k]);
+        }
+        match (settings.method, &settings.reference) {
+            (TensionMethod::Qpa, TensionReference::Min) => self.reference.copy_from_slice(lo),
+            (TensionMethod::Qpa, TensionReference::Given(v)) if v.len() == m => {
+                self.reference.copy_from_slice(v)
+            }
+            _ => {
+                for k in 0..m {
+                    self.reference[k] = 0.5 * (lo[k] + hi[k]);
+                }
+            }
+        }
+        let kind = match settings.method {
+            TensionMethod::Dsa => Kind::Vertex,
+            _ => Kind::MinNorm,
+        };
+        let mut wrench = [0.0; NMAX];
+        wrench[..n].copy_from_slice(&p.wrench[..n]);
+        let b_max = p.wrench.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
+        let r_max = self.reference.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
+        let bound_max = lo.iter().chain(hi).fold(0.0_f64, |a, x| a.max(x.abs()));
+        let scale = 1.0 + bound_max.max(b_max);
+        let tol_p = 1e-10
+            * if kind == Kind::MinNorm {
+                scale.max(1.0 + r_max)
+            } else {
+                scale
+            };
+        Frame {
+            kind,
+            wrench,
+            n,
+            scale,
+            tol_p,
+        }
+    }
+
+    /// Whether [`CoupledSolver::solve_warm`] has a previous pose to start from.
+    pub fn has_warm_start(&self) -> bool {
+        self.warm_start && self.warm.count > 0 && self.over_pulleys.is_none()
+    }
+
+    /// The warm-started solve along a trajectory: Newton on the last converged pose's active
+    /// set from its cables and multipliers extrapolated along the trajectory (the last
+    /// three poses' solutions, a quadratic in the cables' end points), so that a pose next
+    /// to the previous one takes 1–2 Newton steps. It needs neither the
+    /// straight-cable tension solution nor `tension` beyond its settings. `Some` when it
+    /// converged to the fixed point (same tolerances and optimality test as
+    /// [`CoupledSolver::solve`]; `solution` and `cables` then hold this pose's result);
+    /// `None` otherwise, `solution` and `cables` untouched and the warm start forgotten: the
+    /// caller solves the pose cold with [`CoupledSolver::solve`].
+    pub fn solve_warm(
+        &mut self,
+        p: &CoupledProblem,
+        settings: &TensionSettings,
+        solution: &mut TensionSolution,
+        cables: &mut [CableSolution],
+    ) -> Option<CoupledOutcome> {
+        if !self.has_warm_start() {
+            return None;
+        }
+        let m = p.robot.cable_count();
+        if self.warm.poses[0].states.len() != m {
+            self.warm.count = 0;
+            return None;
+        }
+        let Frame {
+            kind,
+            wrench,
+            n,
+            scale,
+            tol_p,
+        } = self.set_up(p, settings);
+        if self.lanes.iter().all(|l| l.is_massless()) {
+            return None;
+        }
+        self.warm.predict(&mut self.lanes, &mut self.lambda);
+        self.states.copy_from_slice(&self.warm.poses[0].active);
+        let (lo, hi) = (p.tension_min_n, p.tension_max_n);
+        let converged = self.evaluate_all()
+            && self.newton(kind, lo, hi, &wrench, n, scale) == Run::Converged
+            && {
+                let sys = System {
+                    kind,
+                    states: &self.states,
+                    lo,
+                    hi,
+                    reference: &self.reference,
+                    wrench: &wrench,
+                    n,
+                };
+                optimal(&sys, &self.lanes, &self.lambda, tol_p, 1e-11)
+            };
+        if !converged || settings.method == TensionMethod::ImprovedClosedForm {
+            self.warm.count = 0;
+            return None;
+        }
+        let outcome = CoupledOutcome {
+            status: CoupledStatus::Infeasible,
+            iterations: 0,
+            residual_n: f64::NAN,
+            tension_status: TensionStatus::Feasible,
+        };
+        let out = self.finish(p, outcome, kind, solution, cables);
+        (out.status == CoupledStatus::Converged).then_some(out)
     }
 
     /// Cold start: the straight solution's tensions and active set, or mid-range tensions.
@@ -737,13 +911,7 @@ impl CoupledSolver {
             }
         };
         if self.warm_start {
-            let mut warm = self.warm.take().unwrap_or_default();
-            warm.0.clear();
-            warm.0.extend(self.lanes.iter().map(|l| l.state));
-            warm.1.clear();
-            warm.1.extend_from_slice(&self.states);
-            warm.2 = self.lambda;
-            self.warm = Some(warm);
+            self.warm.push(&self.lanes, &self.states, &self.lambda);
         }
         outcome
     }
@@ -760,7 +928,7 @@ impl CoupledSolver {
         solution: &mut TensionSolution,
         cables: &mut [CableSolution],
     ) -> CoupledOutcome {
-        self.warm = None;
+        self.warm.count = 0;
         outcome.status = status;
         outcome.iterations = self.iterations;
         let mut evaluated = true;

@@ -1,6 +1,5 @@
 //! End-to-end tests of the `cdpr` binary: outputs, exit codes, per-row errors.
 
-use std::io::Write;
 use std::process::{Command, Output};
 
 fn cdpr(args: &[&str]) -> Output {
@@ -19,14 +18,7 @@ fn stderr(o: &Output) -> String {
 }
 
 fn temp_file(name: &str, text: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("cdpr-cli-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::File::create(&p)
-        .unwrap()
-        .write_all(text.as_bytes())
-        .unwrap();
-    p
+    cdpr_testkit::temp_file("cli-test", name, text)
 }
 
 #[test]

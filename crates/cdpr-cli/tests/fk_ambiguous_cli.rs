@@ -3,7 +3,6 @@
 //! problem the library reports `ambiguous` is `ambiguous` on the command line too, with the
 //! library's other pose as `alternative_pose` (JSON) and an `also fits:` line (table).
 
-use std::io::Write;
 use std::process::Command;
 
 use cdpr::cable::CableModel;
@@ -15,14 +14,10 @@ use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
 use cdpr_testkit::{feasible_poses, random_robot_spec, Rng, RobotShape};
 
 fn temp_file(name: &str, text: &str) -> String {
-    let dir = std::env::temp_dir().join(format!("cdpr-fk-ambiguous-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::File::create(&p)
+    cdpr_testkit::temp_file("fk-ambiguous", name, text)
+        .to_str()
         .unwrap()
-        .write_all(text.as_bytes())
-        .unwrap();
-    p.to_str().unwrap().to_string()
+        .to_string()
 }
 
 fn fk(robot: &str, lengths: &str, format: &str) -> String {

@@ -87,11 +87,10 @@ const CIRCLE: [&str; 7] = [
 ];
 
 fn temp_file(name: &str, text: &[u8]) -> String {
-    let dir = std::env::temp_dir().join(format!("cdpr-fuzz-findings-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::File::create(&p).unwrap().write_all(text).unwrap();
-    p.to_str().unwrap().to_string()
+    cdpr_testkit::temp_file("fuzz-findings", name, text)
+        .to_str()
+        .unwrap()
+        .to_string()
 }
 
 /// Exit 2 and a message containing every `needle`.

@@ -2,7 +2,6 @@
 //! output (`wrap_m` only when the robot has pulleys; CSV keeps its columns), bad pulleys exit
 //! 2 naming the cable, `fk` inverting `ik`, and the other pipelines running on a pulley robot.
 
-use std::io::Write;
 use std::process::{Command, Output};
 
 fn cdpr(args: &[&str]) -> Output {
@@ -28,14 +27,7 @@ fn example(name: &str) -> String {
 }
 
 fn temp_file(name: &str, text: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("cdpr-pulleys-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::File::create(&p)
-        .unwrap()
-        .write_all(text.as_bytes())
-        .unwrap();
-    p
+    cdpr_testkit::temp_file("pulleys-test", name, text)
 }
 
 #[test]

@@ -5,7 +5,6 @@
 //! coupled rows until the perf helper's fix of F7 is merged (see
 //! [`FAILED_COUPLED_ROWS_INDEPENDENT`]).
 
-use std::io::Write;
 use std::process::Command;
 
 use cdpr::Pose;
@@ -17,14 +16,10 @@ use cdpr_testkit::{feasible_poses, random_pose, random_robot_spec, Rng, RobotSha
 const FAILED_COUPLED_ROWS_INDEPENDENT: bool = false;
 
 fn temp_file(name: &str, text: &str) -> String {
-    let dir = std::env::temp_dir().join(format!("cdpr-random-robot-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::File::create(&p)
+    cdpr_testkit::temp_file("random-robot-cli", name, text)
+        .to_str()
         .unwrap()
-        .write_all(text.as_bytes())
-        .unwrap();
-    p.to_str().unwrap().to_string()
+        .to_string()
 }
 
 fn ik(threads: &str, robot: &str, poses: &str, flags: &[&str]) -> Vec<String> {

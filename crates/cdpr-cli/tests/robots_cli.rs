@@ -1,6 +1,5 @@
 //! Robots we did not design, end to end (issue #15): zero minimum tension (SPEC §7.1).
 
-use std::io::Write;
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
@@ -24,14 +23,7 @@ fn jsonl(o: &Output) -> Vec<serde_json::Value> {
 }
 
 fn temp_file(name: &str, text: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cdpr-robots-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::File::create(&p)
-        .unwrap()
-        .write_all(text.as_bytes())
-        .unwrap();
-    p
+    cdpr_testkit::temp_file("robots-cli", name, text)
 }
 
 /// tho8 with `tension_min_n = 0`, written by `cdpr show` and edited.

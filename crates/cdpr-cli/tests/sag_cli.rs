@@ -1,6 +1,5 @@
 //! `cdpr sag`, `cdpr ik --cable … --coupling …` and `cdpr fk --cable …` end to end.
 
-use std::io::Write;
 use std::process::{Command, Output};
 
 fn cdpr(args: &[&str]) -> Output {
@@ -30,14 +29,7 @@ fn json(o: &Output) -> serde_json::Value {
 }
 
 fn temp_file(name: &str, text: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("cdpr-sag-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::File::create(&p)
-        .unwrap()
-        .write_all(text.as_bytes())
-        .unwrap();
-    p
+    cdpr_testkit::temp_file("sag-cli", name, text)
 }
 
 #[test]

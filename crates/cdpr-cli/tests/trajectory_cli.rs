@@ -1,7 +1,6 @@
 //! `cdpr trajectory` end to end: node counts, tidy CSV, jsonl, polyline files, flags that
 //! start with a minus sign, and usage errors (exit code 2).
 
-use std::io::Write;
 use std::process::{Command, Output};
 
 fn cdpr(args: &[&str]) -> Output {
@@ -17,14 +16,7 @@ fn ok(o: &Output) -> String {
 }
 
 fn temp_file(name: &str, text: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("cdpr-traj-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::File::create(&p)
-        .unwrap()
-        .write_all(text.as_bytes())
-        .unwrap();
-    p
+    cdpr_testkit::temp_file("traj-cli", name, text)
 }
 
 #[test]

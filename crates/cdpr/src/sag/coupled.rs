@@ -423,16 +423,7 @@ impl CoupledSolver {
                     // active set has settled.
                     Run::Failed => wait = (2 * wait).max(2),
                     Run::Converged => {
-                        let sys = System {
-                            kind,
-                            states: &self.states,
-                            lo,
-                            hi,
-                            reference: &self.reference,
-                            wrench: &wrench,
-                            n,
-                        };
-                        let ok = optimal(&sys, &self.lanes, &self.lambda, tol_p, 1e-11);
+                        let ok = self.optimal(kind, lo, hi, &wrench, n, tol_p);
                         match settings.method {
                             TensionMethod::Dsa | TensionMethod::Qpa if ok => {
                                 return self.finish(p, outcome, kind, solution, cables)
@@ -595,18 +586,7 @@ impl CoupledSolver {
         let (lo, hi) = (p.tension_min_n, p.tension_max_n);
         let converged = self.evaluate_all()
             && self.newton(kind, lo, hi, &wrench, n, scale) == Run::Converged
-            && {
-                let sys = System {
-                    kind,
-                    states: &self.states,
-                    lo,
-                    hi,
-                    reference: &self.reference,
-                    wrench: &wrench,
-                    n,
-                };
-                optimal(&sys, &self.lanes, &self.lambda, tol_p, 1e-11)
-            };
+            && self.optimal(kind, lo, hi, &wrench, n, tol_p);
         if !converged || settings.method == TensionMethod::ImprovedClosedForm {
             self.warm.count = 0;
             return None;
@@ -649,6 +629,21 @@ impl CoupledSolver {
 
     fn evaluate_all(&mut self) -> bool {
         self.lanes.iter_mut().all(|l| l.evaluate())
+    }
+
+    /// Whether the converged lanes are the tension method's optimum on this active set
+    /// (primal feasibility to `tol_p`, dual to 1e-11; [`optimal`]).
+    fn optimal(&self, kind: Kind, lo: &[f64], hi: &[f64], w: &Vect, n: usize, tol_p: f64) -> bool {
+        let sys = System {
+            kind,
+            states: &self.states,
+            lo,
+            hi,
+            reference: &self.reference,
+            wrench: w,
+            n,
+        };
+        optimal(&sys, &self.lanes, &self.lambda, tol_p, 1e-11)
     }
 
     /// Newton on the current active set from the evaluated lanes.

@@ -345,9 +345,7 @@ impl SagFkSolver {
                 None => default_starts(robot, lengths_m),
                 Some(_) => [None, None],
             };
-            // Each start but the first (the straight pose, or the guess) is tried only where
-            // straight cables could hold the load at all (e.g. not the mirror image above a
-            // suspended robot's anchors): no sagging equilibrium is near such a pose.
+            // The starts in order, the first being the straight pose (or the guess).
             let mut starts: Vec<Pose> = Vec::with_capacity(poses.len() + 2);
             for p in poses.iter().chain(roots.iter().flatten()) {
                 // A start within a centimetre (or 0.01 rad) of an earlier one is in its basin.

@@ -229,6 +229,19 @@ pub(crate) fn end_point_jacobian_from(
     (e, j)
 }
 
+/// `E_HV⁻¹ (dx, dz)` with `E_HV` the `(H, V)` columns of an end-point Jacobian `j`
+/// ([`end_point_jacobian`]): the change of `(H, V)` that moves the end point by `(dx, dz)`
+/// to first order. `None` where `E_HV` is singular or its determinant not finite.
+pub(crate) fn hv_step(j: &Matrix2x3<f64>, dx: f64, dz: f64) -> Option<(f64, f64)> {
+    let det = j[(0, 0)] * j[(1, 1)] - j[(0, 1)] * j[(1, 0)];
+    (det.is_finite() && det != 0.0).then(|| {
+        (
+            (j[(1, 1)] * dx - j[(0, 1)] * dz) / det,
+            (j[(0, 0)] * dz - j[(1, 0)] * dx) / det,
+        )
+    })
+}
+
 /// Strained arc length `L0 + c ∫T ds`.
 pub fn arc_length(h: f64, v: f64, l0: f64, w: f64, c: f64) -> f64 {
     l0 + c * integrals(h, v, l0, w).t_int

@@ -337,17 +337,20 @@ impl CableEndForces {
         let (x0, z0, l0) = self.end_m;
         let dl = length_m - l0;
         let (dx, dz) = (x_m - x0 - j[(0, 2)] * dl, z_m - z0 - j[(1, 2)] * dl);
-        let det = j[(0, 0)] * j[(1, 1)] - j[(0, 1)] * j[(1, 0)];
-        let h = self.h_n + (j[(1, 1)] * dx - j[(0, 1)] * dz) / det;
-        let v = self.v_n + (j[(0, 0)] * dz - j[(1, 0)] * dx) / det;
-        if det != 0.0 && h.is_finite() && v.is_finite() && h > 0.0 {
-            CableState {
-                h_n: h,
-                v_n: v,
-                length_m,
+        match elastic_catenary::hv_step(j, dx, dz) {
+            Some((dh, dv)) => {
+                let (h, v) = (self.h_n + dh, self.v_n + dv);
+                if h.is_finite() && v.is_finite() && h > 0.0 {
+                    CableState {
+                        h_n: h,
+                        v_n: v,
+                        length_m,
+                    }
+                } else {
+                    self.state(length_m)
+                }
             }
-        } else {
-            self.state(length_m)
+            None => self.state(length_m),
         }
     }
 }

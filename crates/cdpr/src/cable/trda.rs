@@ -851,12 +851,9 @@ pub(crate) fn length_newton(
         if step == settings.newton_steps || !residual.is_finite() {
             return None;
         }
-        let det = j[(0, 0)] * j[(1, 1)] - j[(0, 1)] * j[(1, 0)];
-        if !(det.is_finite() && det != 0.0) {
-            return None;
-        }
-        h -= (j[(1, 1)] * dx - j[(0, 1)] * dz) / det;
-        v -= (j[(0, 0)] * dz - j[(1, 0)] * dx) / det;
+        let (dh, dv) = ec::hv_step(&j, dx, dz)?;
+        h -= dh;
+        v -= dv;
     }
     None
 }

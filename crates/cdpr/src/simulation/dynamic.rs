@@ -226,7 +226,16 @@ fn failed_nodes(
 }
 
 fn lerp(a: &[f64], b: &[f64], f: f64) -> Vec<f64> {
-    a.iter().zip(b).map(|(x, y)| x + f * (y - x)).collect()
+    let mut out = a.to_vec();
+    lerp_into(&mut out, a, b, f);
+    out
+}
+
+/// `out = a + f (b − a)`, element by element.
+fn lerp_into(out: &mut [f64], a: &[f64], b: &[f64], f: f64) {
+    for ((o, x), y) in out.iter_mut().zip(a).zip(b) {
+        *o = x + f * (y - x);
+    }
 }
 
 pub(super) fn run(
@@ -359,9 +368,7 @@ pub(super) fn run(
         let stepped =
             body.rk4_step_from(robot.motion(), &state, &wrench_now, t, dt, &mut |ts, s| {
                 let f = ((ts - t) / dt).clamp(0.0, 1.0);
-                for ((l, a), b) in lengths.iter_mut().zip(&before).zip(&paid) {
-                    *l = a + f * (b - a);
-                }
+                lerp_into(&mut lengths, &before, &paid, f);
                 plant.wrench(robot, load, s, &lengths).unwrap_or_else(|| {
                     failed = true;
                     Vector6::zeros()

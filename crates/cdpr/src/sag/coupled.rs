@@ -189,46 +189,17 @@ impl WarmStart {
                 .count();
     }
 
-    /// Lagrange weights of the stored poses for the lanes' end points: the last poses
-    /// placed along the trajectory by their end points' distances, the new pose by its
-    /// projection on the last step (a step that does not go on along the trajectory, or goes
-    /// more than twice as far, starts from the last pose alone).
+    /// Lagrange weights of the stored poses for the lanes' end points
+    /// ([`super::extrapolate::weights`]).
     fn weights(&self, lanes: &[Lane]) -> [f64; 3] {
-        let dist = |a: &[(f64, f64)], b: &[(f64, f64)]| -> f64 {
-            a.iter()
-                .zip(b)
-                .map(|(p, q)| (p.0 - q.0).powi(2) + (p.1 - q.1).powi(2))
-                .sum::<f64>()
-                .sqrt()
-        };
-        let last = [1.0, 0.0, 0.0];
-        if self.count < 2 {
-            return last;
-        }
-        let (e0, e1) = (&self.poses[0].ends, &self.poses[1].ends);
-        let d1 = dist(e0, e1);
-        let mut along = 0.0;
-        for ((lane, p), q) in lanes.iter().zip(e0).zip(e1) {
-            along += (lane.end.0 - p.0) * (p.0 - q.0) + (lane.end.1 - p.1) * (p.1 - q.1);
-        }
-        let t = along / d1;
-        if !(t > 0.0 && t <= 2.0 * d1) {
-            return last;
-        }
-        let linear = [(t + d1) / d1, -t / d1, 0.0];
-        if self.count < 3 {
-            return linear;
-        }
-        let d2 = dist(e1, &self.poses[2].ends);
-        if !(d2 >= 0.5 * d1 && d2 <= 2.0 * d1) {
-            return linear;
-        }
-        let (x1, x2) = (-d1, -d1 - d2);
-        [
-            (t - x1) * (t - x2) / (x1 * x2),
-            t * (t - x2) / (x1 * (x1 - x2)),
-            t * (t - x1) / (x2 * (x2 - x1)),
-        ]
+        super::extrapolate::weights(self.count, lanes.len(), |k, j| {
+            let e = if j == 0 {
+                lanes[k].end
+            } else {
+                self.poses[j - 1].ends[k]
+            };
+            [e.0, e.1]
+        })
     }
 
     /// The start for `lanes`: the stored poses' cables and multipliers by

@@ -5,6 +5,7 @@
 
 mod coupled;
 pub mod equilibrium;
+mod extrapolate;
 mod forward;
 pub mod stiffness;
 

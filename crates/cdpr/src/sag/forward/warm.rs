@@ -2,12 +2,11 @@
 //! solutions (lengths, pose, cable forces) and the start they predict for the next lengths.
 //!
 //! When the caller's guess is the last solution's pose (the plant passes the pose it found a
-//! step ago), the start is the secant extrapolation through the last two solutions, scaled
-//! by how far the new lengths moved along the last change of lengths:
-//! `s = (L − L₁)·(L₁ − L₀) / |L₁ − L₀|²`, `x = x₁ + s (x₁ − x₀)` for the pose and every
-//! `(H, V)`. Along a smooth trajectory that is a first-order prediction (one Newton step
-//! fewer); where the lengths turn (`s` outside `(0, 2]`) or the guess is another pose, the
-//! start is the guess with the last solution's forces.
+//! step ago), the start is the line through the last two solutions, placed along the
+//! trajectory by their lengths ([`crate::sag::extrapolate::weights`], as the coupled IK's
+//! warm start is by the cables' end points): a first-order prediction along a smooth
+//! trajectory (one Newton step fewer). Where the lengths turn back or jump, or the guess is
+//! another pose, the start is the guess with the last solution's forces.
 
 /// One converged solution.
 #[derive(Debug, Clone, Default)]
@@ -68,20 +67,17 @@ impl History {
         if self.count < 2 || !same || prev.lengths.len() != lengths.len() {
             return true;
         }
-        let (mut dot, mut norm) = (0.0, 0.0);
-        for ((l, l1), l0) in lengths.iter().zip(&last.lengths).zip(&prev.lengths) {
-            dot += (l - l1) * (l1 - l0);
-            norm += (l1 - l0) * (l1 - l0);
-        }
-        let s = dot / norm;
-        if !(norm > 0.0 && s > 0.0 && s <= 2.0) {
-            return true;
-        }
+        // Coordinates: the new lengths (j = 0), the last solution's, the one before's.
+        let w = super::super::extrapolate::weights(2, lengths.len(), |k, j| match j {
+            0 => [lengths[k]],
+            1 => [last.lengths[k]],
+            _ => [prev.lengths[k]],
+        });
         for (x, (x1, x0)) in q.iter_mut().zip(last.pose.iter().zip(&prev.pose)) {
-            *x = x1 + s * (x1 - x0);
+            *x = w[0] * x1 + w[1] * x0;
         }
         for (f, (f1, f0)) in hv.iter_mut().zip(last.forces.iter().zip(&prev.forces)) {
-            *f = (f1.0 + s * (f1.0 - f0.0), f1.1 + s * (f1.1 - f0.1));
+            *f = (w[0] * f1.0 + w[1] * f0.0, w[0] * f1.1 + w[1] * f0.1);
         }
         true
     }

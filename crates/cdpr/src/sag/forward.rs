@@ -358,14 +358,18 @@ impl SagFkSolver {
                 if stable.iter().any(|(c, _)| pose_gap(&c.pose, start) <= 1e-2) {
                     continue;
                 }
+                // The straight kinematics of the start (`self.ik`, for the start's forces).
+                if self.ik.compute(robot, start).is_err() {
+                    continue;
+                }
                 // None where no cable pulls against gravity at all (the mirror image above a
                 // suspended robot's anchors: Newton would walk metres at `max_step` per step
                 // to end where the other starts end).
-                if k > 0 && self.pulls_up(robot, start) != Some(true) {
+                if k > 0 && self.pulls_up(robot) != Some(true) {
                     continue;
                 }
                 for stiff in [false, true] {
-                    let Some((hv, holds)) = self.start_forces(robot, load, start, stiff) else {
+                    let Some((hv, holds)) = self.start_forces(robot, load, stiff) else {
                         continue;
                     };
                     // Where straight cables cannot hold the load, one try without the stiff
@@ -544,30 +548,27 @@ impl SagFkSolver {
         }
     }
 
-    /// Whether some cable pulls against gravity at `pose` (its anchor above its platform
-    /// point); `None` if the pose has no straight kinematics.
-    fn pulls_up(&mut self, robot: &Robot, pose: &Pose) -> Option<bool> {
+    /// Whether some cable pulls against gravity at the pose of `self.ik` (its anchor above
+    /// its platform point); `None` for a gravity that is not finite.
+    fn pulls_up(&self, robot: &Robot) -> Option<bool> {
         let up = CablePlane::up(robot.gravity_m_s2())?;
-        self.ik.compute(robot, pose).ok()?;
         let points = &self.ik.platform_point_m;
         Some((robot.cables().iter().zip(points)).any(|(c, p)| (c.anchor_m - p).dot(&up) > 0.0))
     }
 
-    /// Cable forces to start Newton from at `pose`: the load's tension distribution on the
-    /// straight structure matrix (qpa, as low as possible above a floor of a tenth of the
-    /// load per cable — `stiff`: the whole load per cable —, within the robot's bounds if
-    /// it can be), each cable's physical guess at its tension, and whether straight cables
-    /// could hold the load there at all (pulling, whatever the bounds). `None` if the pose
-    /// has no straight kinematics.
+    /// Cable forces to start Newton from at the pose of `self.ik` (computed by the caller):
+    /// the load's tension distribution on the straight structure matrix (qpa, as low as
+    /// possible above a floor of a tenth of the load per cable — `stiff`: the whole load per
+    /// cable —, within the robot's bounds if it can be), each cable's physical guess at its
+    /// tension, and whether straight cables could hold the load there at all (pulling,
+    /// whatever the bounds). `None` if a cable has no plane there.
     fn start_forces(
         &mut self,
         robot: &Robot,
         load: &Load,
-        pose: &Pose,
         stiff: bool,
     ) -> Option<(Vec<(f64, f64)>, bool)> {
         let m = robot.cable_count();
-        self.ik.compute(robot, pose).ok()?;
         let w6 = external_wrench(robot, &self.ik.rotation, load);
         reduce_wrench(robot, &w6, &mut self.wrench);
         let floor = if stiff { 1.0 } else { 0.1 } * w6.norm() / m as f64;

@@ -220,15 +220,14 @@ fn sagging_fk_from_the_default_start_finds_the_pose_on_random_robots() {
         "all {all:?}; taut {taut:?}; statuses {statuses:?}; {unstable} unstable IK poses skipped"
     );
     assert!(all.poses >= 500 && taut.poses >= 350, "{all:?} {taut:?}");
-    // Measured (seed 16): of 511 poses, 486 exact and 9 `ambiguous` with the pose as one of
-    // the two equilibria (97 % returned), 6 converged elsewhere, 10 other statuses; taut 396
-    // exact + 6 ambiguous of 404 (99.5 %), 2 elsewhere. (Before every default start was
-    // tried: 469 exact, 16 elsewhere.) The misses are lengths with several stable
-    // equilibria (each one checked: residual ~1e-9 N at both poses, e.g. one with some
-    // cables hanging nearly slack) of which the starts find one, not the IK's. Short of issue
-    // #15's ≥ 99.9 % with no wrong `converged`; a regression guard.
+    // Measured (seed 16): of 511 poses, 483 exact and 22 `ambiguous` with the pose as one of
+    // the two equilibria (98.8 % returned), none converged elsewhere, 6 other statuses (all
+    // with cables sagging heavily, w·chord/τ ≥ 0.26). The ambiguous ones are lengths with two
+    // stable rest poses (both checked above), which no forward solve can tell apart; hence
+    // short of issue #15's ≥ 99.9 % exact. Before the descents from failed and unstable starts
+    // and the mirror-tilt starts: 486 exact, 9 ambiguous, 6 elsewhere, 10 other.
     let returned = |c: &Counts| (c.exact + c.ambiguous) as f64;
-    assert!(returned(&all) >= 0.96 * all.poses as f64, "{all:?}");
-    assert!(returned(&taut) >= 0.985 * taut.poses as f64, "{taut:?}");
-    assert!(all.elsewhere * 60 <= all.poses, "{all:?}");
+    assert!(returned(&all) >= 0.98 * all.poses as f64, "{all:?}");
+    assert!(returned(&taut) >= 0.99 * taut.poses as f64, "{taut:?}");
+    assert_eq!(all.elsewhere, 0, "{all:?}");
 }

@@ -40,6 +40,19 @@ use crate::{Pose, PoseError, Robot, StraightIk};
 /// that starts the sagging solve stops (its lengths are the sagging cables' `L0`).
 const STRAIGHT_START_TOLERANCE: f64 = 1e-4;
 
+/// The sag, `w·chord/τ` of the most sagging cable, above which a rest pose's mirror tilt is
+/// one more start of the search ([`SagFkSolver`]'s method). Taut cables (below it) hold
+/// the platform near the straight geometry, whose starts find its rest poses.
+const MIRROR_SAG_RATIO: f64 = 0.25;
+
+/// The largest `w·chord/τ` of the cables (weight of the chord's length over the tension).
+fn sag_ratio(robot: &Robot, cables: &[CableSolution]) -> f64 {
+    let g = robot.gravity_m_s2();
+    (cables.iter().zip(robot.cables())).fold(0.0, |a, (c, rc)| {
+        a.max(rc.props.weight_per_m_n(g) * c.chord_m / c.tension_n)
+    })
+}
+
 /// The tension bound, N, of "could straight cables hold the load here at all" (SPEC's largest
 /// allowed `tension_max_n`).
 const MAX_TENSION_N: f64 = 1e9;
@@ -353,13 +366,19 @@ impl SagFkSolver {
                     starts.push(*p);
                 }
             }
-            for (k, start) in starts.iter().enumerate() {
+            // Starts from the lengths alone; mirror starts are appended behind them.
+            let first_starts = starts.len();
+            let mut k = 0;
+            while k < starts.len() {
+                let start = starts[k];
+                k += 1;
+                let k = k - 1;
                 // A start within a centimetre of a rest pose already found is in its basin.
-                if stable.iter().any(|(c, _)| pose_gap(&c.pose, start) <= 1e-2) {
+                if stable.iter().any(|(c, _)| pose_gap(&c.pose, &start) <= 1e-2) {
                     continue;
                 }
                 // The straight kinematics of the start (`self.ik`, for the start's forces).
-                if self.ik.compute(robot, start).is_err() {
+                if self.ik.compute(robot, &start).is_err() {
                     continue;
                 }
                 // None where no cable pulls against gravity at all (the mirror image above a
@@ -368,6 +387,8 @@ impl SagFkSolver {
                 if k > 0 && self.pulls_up(robot) != Some(true) {
                     continue;
                 }
+                // This start's outcome: a stable equilibrium, else the first unstable one.
+                let (mut rests, mut tipping) = (false, None);
                 for stiff in [false, true] {
                     let Some((hv, holds)) = self.start_forces(robot, load, stiff) else {
                         continue;
@@ -411,38 +432,53 @@ impl SagFkSolver {
                         continue;
                     };
                     if !c.stable() {
+                        if tipping.is_none() {
+                            tipping = Some((c.pose.to_array(), c.unstable_direction));
+                        }
                         unstable.get_or_insert((c, cables));
                         continue;
                     }
+                    rests = true;
                     if stable
                         .iter()
                         .all(|(f, _)| pose_gap(&f.pose, &c.pose) > 1e-6)
                     {
+                        // A platform on sagging cables can rest tilted either way: the pose
+                        // with the opposite tilt is one more start (heavy sag, no guess).
+                        let mirror = Pose {
+                            angles_rad: -c.pose.angles_rad,
+                            ..c.pose
+                        };
+                        let heavy_sag = sag_ratio(robot, &cables) > MIRROR_SAG_RATIO;
+                        if guess.is_none()
+                            && k < first_starts
+                            && heavy_sag
+                            && starts.iter().all(|s| pose_gap(s, &mirror) > 1e-2)
+                        {
+                            starts.push(mirror);
+                        }
                         stable.push((c, cables));
                     }
                     break;
                 }
-            }
-            // Only an unstable equilibrium, or none: the platform would roll off it along its
-            // softest direction; the energy descent finds where it comes to rest, Newton
-            // polishes that.
-            if stable.is_empty() {
-                let (from, dir) = match &unstable {
-                    Some((u, _)) => (u.pose.to_array(), u.unstable_direction),
-                    None => (poses[0].to_array(), None),
-                };
-                let w_scale = external_wrench(robot, &poses[0].rotation(), load)
-                    .norm()
-                    .max(1.0);
-                let tol = 1e-6 * w_scale;
-                // Off an unstable equilibrium the energy falls both ways: both are followed.
+                if rests {
+                    continue;
+                }
+                // Newton ended at an unstable equilibrium from this start, or found none (a
+                // start far from every equilibrium): where the platform comes to rest from
+                // there — off an unstable equilibrium the energy falls both ways, and both
+                // are followed. (Lengths with two stable rest poses can leave a start
+                // between them.)
+                let (from, dir) = tipping.unwrap_or((start.to_array(), None));
+                let tol = 1e-6
+                    * external_wrench(robot, &start.rotation(), load)
+                        .norm()
+                        .max(1.0);
                 let signs: &[f64] = if dir.is_some() { &[1.0, -1.0] } else { &[1.0] };
                 for &sign in signs {
                     let dir = dir.map(|d| d.map(|x| sign * x));
-                    let solvers = &self.solvers;
-                    let rest = descent::descend(
+                    let rest = self.rest_from(
                         robot,
-                        solvers,
                         lengths_m,
                         load,
                         &from,
@@ -451,27 +487,15 @@ impl SagFkSolver {
                         settings,
                         &mut iterations,
                     );
-                    let Some((q, hv)) = rest else { continue };
-                    let mut it = 0;
-                    let out = self
-                        .joint
-                        .solve(robot, solvers, lengths_m, load, &q, &hv, settings, &mut it);
-                    iterations += it;
-                    if let Some(c) = out.filter(|c| c.stable()) {
+                    if let Some(c) = rest {
                         if stable
                             .iter()
-                            .all(|(f, _)| pose_gap(&f.pose, &c.pose) > 1e-6)
+                            .all(|(f, _)| pose_gap(&f.pose, &c.0.pose) > 1e-6)
                         {
-                            let cables = self.joint.cables(&self.solvers, lengths_m, it);
-                            stable.push((c, cables));
+                            stable.push(c);
                         }
                     }
                 }
-                // The nearer rest pose first.
-                let from = Pose::from_slice(&from).unwrap_or(poses[0]);
-                stable.sort_by(|a, b| {
-                    pose_gap(&a.0.pose, &from).total_cmp(&pose_gap(&b.0.pose, &from))
-                });
             }
             let alternative = stable.get(1).map(|(c, _)| c.pose);
             let pick = match (stable.len(), unstable) {
@@ -520,6 +544,43 @@ impl SagFkSolver {
             iterations: out.iterations + iterations,
             ..out
         })
+    }
+
+    /// Where the platform comes to rest from `from` (first along `direction`, off an unstable
+    /// equilibrium): the energy descent, then the joint Newton to polish it. `None` if either
+    /// fails or the rest pose is not stable.
+    #[allow(clippy::too_many_arguments)]
+    fn rest_from(
+        &mut self,
+        robot: &Robot,
+        lengths_m: &[f64],
+        load: &Load,
+        from: &[f64; 6],
+        direction: Option<[f64; 6]>,
+        tolerance_n: f64,
+        settings: &SagFkSettings,
+        iterations: &mut usize,
+    ) -> Option<(joint::Converged, Vec<CableSolution>)> {
+        let solvers = &self.solvers;
+        let (q, hv) = descent::descend(
+            robot,
+            solvers,
+            lengths_m,
+            load,
+            from,
+            direction,
+            tolerance_n,
+            settings,
+            iterations,
+        )?;
+        let mut it = 0;
+        let out = self
+            .joint
+            .solve(robot, solvers, lengths_m, load, &q, &hv, settings, &mut it);
+        *iterations += it;
+        let c = out.filter(|c| c.stable())?;
+        let cables = self.joint.cables(solvers, lengths_m, it);
+        Some((c, cables))
     }
 
     /// The joint Newton's converged solution, kept as the next warm start.

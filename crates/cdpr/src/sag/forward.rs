@@ -198,9 +198,14 @@ pub fn sagging_fk(
 /// pose and all cable forces together (`joint.rs`: one evaluation of each cable per step).
 /// Without a guess, also from the straight solution's alternative, from each root of the
 /// closed-form estimate (starts within 1 cm of an earlier
-/// one skipped, and those where no cable pulls against gravity): sagging cables' lengths can
+/// one skipped, and those where no cable pulls against gravity), and — where a rest pose
+/// found has heavily sagging cables (`w·chord/τ > 0.25`) — from that pose with the opposite
+/// tilt (angles negated): sagging cables' lengths can
 /// have several stable equilibria, and two distinct ones are [`FkStatus::Ambiguous`]
-/// ([`SagFkSolution::alternative`] holds the second). A heavy model whose joint Newton does not converge, and the
+/// ([`SagFkSolution::alternative`] holds the second). A start whose Newton ends at an
+/// unstable equilibrium, or at none, is followed by the energy descent to where the platform
+/// released there comes to rest (`descent.rs`; both ways off an unstable equilibrium), then
+/// Newton again. A heavy model whose joint Newton does not converge, and the
 /// massless elastic model (whose cables may be slack), use the eliminating method: each
 /// cable's given-length solve at every trial pose, damped Newton on the equilibrium alone
 /// (robust, ~10× slower). Massless straight cables are the geometric forward kinematics;
@@ -374,7 +379,10 @@ impl SagFkSolver {
                 k += 1;
                 let k = k - 1;
                 // A start within a centimetre of a rest pose already found is in its basin.
-                if stable.iter().any(|(c, _)| pose_gap(&c.pose, &start) <= 1e-2) {
+                if stable
+                    .iter()
+                    .any(|(c, _)| pose_gap(&c.pose, &start) <= 1e-2)
+                {
                     continue;
                 }
                 // The straight kinematics of the start (`self.ik`, for the start's forces).

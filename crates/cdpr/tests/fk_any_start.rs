@@ -122,10 +122,11 @@ impl Counts {
     }
 }
 
-#[test]
-fn sagging_fk_from_the_default_start_finds_the_pose_on_random_robots() {
-    // All poses, and those whose cables are taut (weight over the chord below a fifth of
-    // the tension: no nearly slack cable).
+/// The round trip ik → fk over the random robots with `models`: counts of all poses and of
+/// those whose cables are taut (weight over the chord below a fifth of the tension: no
+/// nearly slack cable). Every `ambiguous` result's other pose is checked to be a stable
+/// equilibrium of the lengths where Newton stays.
+fn round_trips(models: &[CableModel]) -> (Counts, Counts) {
     let (mut all, mut taut) = (Counts::default(), Counts::default());
     let mut unstable = 0;
     let mut statuses = std::collections::BTreeMap::new();
@@ -142,7 +143,7 @@ fn sagging_fk_from_the_default_start_finds_the_pose_on_random_robots() {
         if robot.tension_min_n().iter().any(|&t| t < 1.0) {
             continue;
         }
-        for model in [CableModel::Catenary, CableModel::ElasticCatenary] {
+        for &model in models {
             let mut ik = Pipeline::new(
                 &robot,
                 PipelineSettings {
@@ -219,6 +220,12 @@ fn sagging_fk_from_the_default_start_finds_the_pose_on_random_robots() {
     println!(
         "all {all:?}; taut {taut:?}; statuses {statuses:?}; {unstable} unstable IK poses skipped"
     );
+    (all, taut)
+}
+
+#[test]
+fn sagging_fk_from_the_default_start_finds_the_pose_on_random_robots() {
+    let (all, taut) = round_trips(&[CableModel::Catenary, CableModel::ElasticCatenary]);
     assert!(all.poses >= 500 && taut.poses >= 350, "{all:?} {taut:?}");
     // Measured (seed 16): of 511 poses, 483 exact and 22 `ambiguous` with the pose as one of
     // the two equilibria (98.8 % returned), none converged elsewhere, 6 other statuses (all
@@ -230,4 +237,18 @@ fn sagging_fk_from_the_default_start_finds_the_pose_on_random_robots() {
     assert!(returned(&all) >= 0.98 * all.poses as f64, "{all:?}");
     assert!(returned(&taut) >= 0.99 * taut.poses as f64, "{taut:?}");
     assert_eq!(all.elsewhere, 0, "{all:?}");
+}
+
+#[test]
+fn elastic_fk_from_the_default_start_finds_the_pose_on_random_robots() {
+    let (all, taut) = round_trips(&[CableModel::Elastic]);
+    assert!(all.poses >= 250, "{all:?} {taut:?}");
+    // Measured (seed 16): of 280 poses, 240 exact and 37 `ambiguous` with the pose as one of
+    // the two stable equilibria (99 % returned; soft massless cables can also hold the
+    // platform tilted with some cables slack), 2 converged elsewhere (1.1 and 1.3 m away, the
+    // IK pose found by no start), 1 other status. (Before the search: the eliminating method
+    // from the straight fit alone, 235 exact, 15 elsewhere, 30 other.) A regression guard.
+    let returned = (all.exact + all.ambiguous) as f64;
+    assert!(returned >= 0.98 * all.poses as f64, "{all:?}");
+    assert!(all.elsewhere * 100 <= all.poses, "{all:?}");
 }

@@ -535,15 +535,19 @@ impl SagFkSolver {
                 });
             }
         }
-        let out = eliminated(
-            robot,
-            &self.solvers,
-            lengths_m,
-            load,
-            guess,
-            &straight,
-            settings,
-        );
+        let out = if model == CableModel::Elastic && guess.is_none() && !robot.has_pulleys() {
+            self.elastic_search(robot, lengths_m, load, &straight, settings)
+        } else {
+            eliminated(
+                robot,
+                &self.solvers,
+                lengths_m,
+                load,
+                guess,
+                &straight,
+                settings,
+            )
+        };
         if out.status == FkStatus::Converged && out.cables.iter().all(|c| c.status.is_converged()) {
             let forces = out.cables.iter().map(|c| (c.h_n, c.v_n));
             self.history.record(lengths_m, out.pose.to_array(), forces);
@@ -552,6 +556,120 @@ impl SagFkSolver {
             iterations: out.iterations + iterations,
             ..out
         })
+    }
+
+    /// The massless elastic model from the default start: the eliminating method from each
+    /// start of the heavy models' search (the straight pose, its alternative, the roots of
+    /// the closed-form estimate; the same skipping rules), and where it does not end at a
+    /// stable equilibrium, the energy descent from the start, polished by it. (Stretched
+    /// lengths fit no straight pose: with soft cables the straight least-squares fit can be
+    /// a rotated pose far from any equilibrium.) Two distinct stable equilibria are
+    /// [`FkStatus::Ambiguous`].
+    fn elastic_search(
+        &mut self,
+        robot: &Robot,
+        lengths_m: &[f64],
+        load: &Load,
+        straight: &FkSolution,
+        settings: &SagFkSettings,
+    ) -> SagFkSolution {
+        let roots = default_starts(robot, lengths_m);
+        let mut starts: Vec<Pose> = Vec::with_capacity(4);
+        let candidates = [Some(straight.pose), straight.alternative];
+        for p in candidates.iter().chain(roots.iter()).flatten() {
+            if starts.iter().all(|s| pose_gap(s, p) > 1e-2) {
+                starts.push(*p);
+            }
+        }
+        let model = self.model;
+        let stable_at = |out: &SagFkSolution| {
+            out.status == FkStatus::Converged
+                && is_stable_equilibrium(robot, model, lengths_m, load, &out.pose) == Some(true)
+        };
+        let (mut rests, mut first_miss): (Vec<SagFkSolution>, Option<SagFkSolution>) =
+            (Vec::new(), None);
+        let mut iterations = 0;
+        let first_starts = starts.len();
+        let mut k = 0;
+        while k < starts.len() {
+            let start = &starts[k].clone();
+            k += 1;
+            if rests.iter().any(|r| pose_gap(&r.pose, start) <= 1e-2)
+                || self.ik.compute(robot, start).is_err()
+                || (k > 1 && self.pulls_up(robot) != Some(true))
+            {
+                continue;
+            }
+            let solvers = &self.solvers;
+            let mut out = eliminated(
+                robot,
+                solvers,
+                lengths_m,
+                load,
+                Some(start),
+                straight,
+                settings,
+            );
+            iterations += out.iterations;
+            let mut rests_here = stable_at(&out);
+            if !rests_here {
+                let tol = 1e-6
+                    * external_wrench(robot, &start.rotation(), load)
+                        .norm()
+                        .max(1.0);
+                let q = start.to_array();
+                let rest = descent::descend(
+                    robot,
+                    solvers,
+                    lengths_m,
+                    load,
+                    &q,
+                    None,
+                    tol,
+                    settings,
+                    &mut iterations,
+                );
+                if let Some(p) = rest.and_then(|(q, _)| Pose::from_slice(&q).ok()) {
+                    let polished = eliminated(
+                        robot,
+                        solvers,
+                        lengths_m,
+                        load,
+                        Some(&p),
+                        straight,
+                        settings,
+                    );
+                    iterations += polished.iterations;
+                    if stable_at(&polished) {
+                        (out, rests_here) = (polished, true);
+                    }
+                }
+            }
+            if !rests_here {
+                first_miss.get_or_insert(out);
+            } else if rests.iter().all(|r| pose_gap(&r.pose, &out.pose) > 1e-6) {
+                // As with sagging cables, a tilted rest pose's mirror tilt is one more start.
+                let mirror = Pose {
+                    angles_rad: -out.pose.angles_rad,
+                    ..out.pose
+                };
+                if k <= first_starts && starts.iter().all(|s| pose_gap(s, &mirror) > 1e-2) {
+                    starts.push(mirror);
+                }
+                rests.push(out);
+            }
+        }
+        let alternative = rests.get(1).map(|r| r.pose);
+        let mut out = match rests.len() {
+            0 => first_miss.unwrap_or_else(|| failed(straight.pose, robot)),
+            _ => rests.swap_remove(0),
+        };
+        if alternative.is_some() {
+            out.status = FkStatus::Ambiguous;
+            out.alternative = alternative;
+        }
+        out.iterations = iterations;
+        out
     }
 
     /// Where the platform comes to rest from `from` (first along `direction`, off an unstable

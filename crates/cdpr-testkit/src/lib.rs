@@ -151,7 +151,8 @@ pub fn random_robot(rng: &mut Rng, shape: RobotShape, m: usize) -> Robot {
 }
 
 /// A random pose inside the anchors' bounding box (shrunk to its central 70 % horizontally,
-/// between 15 % and 75 % of its height), orientation angles up to ±0.15 rad.
+/// between 15 % and 75 % of its height), orientation angles up to ±0.15 rad; components
+/// outside the robot's motion pattern are 0.
 pub fn random_pose(robot: &Robot, rng: &mut Rng) -> Pose {
     let (lo, hi) = anchor_box(robot);
     let mut q = [0.0; 6];
@@ -169,6 +170,13 @@ pub fn random_pose(robot: &Robot, rng: &mut Rng) -> Pose {
     q[2] = base + rng.range(0.15, 0.75) * height;
     for v in q.iter_mut().skip(3) {
         *v = rng.range(-0.15, 0.15);
+    }
+    // Components outside the robot's motion pattern (a planar or translational robot) are 0.
+    let rows = robot.motion().rows();
+    for (k, v) in q.iter_mut().enumerate() {
+        if !rows.contains(&k) {
+            *v = 0.0;
+        }
     }
     Pose::from_slice(&q).expect("finite pose")
 }

@@ -23,11 +23,15 @@ pub struct FkSolution {
     /// `[x, y, z, rx, ry, rz]`, m and rad: `(6,)` or `(N, 6)` (NaN in rows with an error).
     #[pyo3(get)]
     pose: Py<PyAny>,
-    /// `converged`, `ambiguous` (two poses fit the lengths; `cdpr fk` prints the other as
-    /// `alternative_pose`), `max_iterations`, `singular` or `unstable` (`error` in a batch row
+    /// `converged`, `ambiguous` (two poses fit the lengths; the other is `alternative_pose`),
+    /// `max_iterations`, `singular` or `unstable` (`error` in a batch row
     /// that could not be solved): a str or a `(N,)` array.
     #[pyo3(get)]
     status: Py<PyAny>,
+    /// With `ambiguous`: the other pose that fits the lengths (`(6,)`, else None; `(N, 6)`
+    /// for a table, NaN in rows that are not ambiguous).
+    #[pyo3(get)]
+    alternative_pose: Py<PyAny>,
     /// None, or per row why its status is `error` (None where it was solved).
     #[pyo3(get)]
     message: Option<Vec<Option<String>>>,
@@ -136,6 +140,10 @@ pub fn run(
                     .into_any()
                     .unbind(),
                 status: sol.status.name().into_pyobject(py)?.into_any().unbind(),
+                alternative_pose: match sol.alternative {
+                    Some(a) => PyArray1::from_slice(py, &a.to_array()).into_any().unbind(),
+                    None => py.None(),
+                },
                 message: None,
                 residual: sol.residual.into_pyobject(py)?.into_any().unbind(),
                 iterations: sol.iterations.into_pyobject(py)?.into_any().unbind(),
@@ -204,6 +212,7 @@ fn batch(
     let n = results.len();
     let k = if model == CableModel::Straight { 0 } else { m };
     let mut pose = Vec::with_capacity(6 * n);
+    let mut alternative = Vec::with_capacity(6 * n);
     let mut stat = Vec::with_capacity(n);
     let mut message = Vec::with_capacity(n);
     let mut residual = Vec::with_capacity(n);
@@ -213,6 +222,7 @@ fn batch(
         match r {
             Ok(sol) => {
                 pose.extend(sol.pose.to_array());
+                alternative.extend(sol.alternative.map_or([f64::NAN; 6], |a| a.to_array()));
                 stat.push(status(sol.status.name()));
                 message.push(None);
                 residual.push(sol.residual);
@@ -225,6 +235,7 @@ fn batch(
             }
             Err(e) => {
                 pose.extend([f64::NAN; 6]);
+                alternative.extend([f64::NAN; 6]);
                 stat.push(status("error"));
                 message.push(Some(e.message(cdpr::request::Frontend::Python)));
                 residual.push(f64::NAN);
@@ -240,6 +251,7 @@ fn batch(
     FkSolution {
         pose: matrix(py, pose, n, 6).into_any().unbind(),
         status: statuses(py, stat).into_any().unbind(),
+        alternative_pose: matrix(py, alternative, n, 6).into_any().unbind(),
         message: Some(message),
         residual: PyArray1::from_vec(py, residual).into_any().unbind(),
         iterations: PyArray1::from_vec(py, iterations).into_any().unbind(),

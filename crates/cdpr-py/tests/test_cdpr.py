@@ -8,6 +8,7 @@ are skipped.
 from __future__ import annotations
 
 import json
+from pathlib import Path
 import os
 import subprocess
 import sys
@@ -375,6 +376,27 @@ def test_fk_equals_cli(tho8):
         fk = tho8.fk(lengths, cable=cable)
         assert fk.status == r["status"]
         np.testing.assert_allclose(fk.pose, r["pose"], rtol=1e-13, atol=1e-15)
+
+
+def test_fk_ambiguous_carries_the_other_pose(tho8):
+    """Lengths with two stable rest poses (tests/data/ambiguous_fk.toml): `ambiguous`, the
+    other pose in `alternative_pose`, where Newton from it stays; a batch row carries the
+    same, rows that are not ambiguous NaN."""
+    path = Path(__file__).parent / "data" / "ambiguous_fk.toml"
+    line = next(l for l in path.read_text().splitlines() if l.startswith("# lengths_m = "))
+    lengths = np.array(json.loads(line.split("=", 1)[1]))
+    robot = cdpr.Robot.load(str(path))
+    fk = robot.fk(lengths, cable="catenary")
+    assert fk.status == "ambiguous"
+    other = fk.alternative_pose
+    assert other.shape == (6,) and np.abs(other - fk.pose).max() > 1e-3
+    again = robot.fk(lengths, cable="catenary", guess=other)
+    assert again.status == "converged" and again.alternative_pose is None
+    np.testing.assert_allclose(again.pose, other, atol=1e-9)
+    rows = robot.fk(np.stack([lengths, lengths]), cable="catenary")
+    np.testing.assert_array_equal(rows.alternative_pose, np.stack([other, other]))
+    plain = tho8.fk(np.stack([tho8.ik([0.1, 0.0, 1.0, 0, 0, 0]).length_m[0]] * 2))
+    assert plain.alternative_pose.shape == (2, 6) and np.isnan(plain.alternative_pose).all()
 
 
 def test_fk_bad_input(tho8):

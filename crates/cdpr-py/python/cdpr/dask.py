@@ -96,8 +96,8 @@ def _ik_plain(sol: Any) -> dict:
     return d
 
 
-_FK_ARRAYS = ["pose", "status", "residual", "iterations", "H_n", "V_n", "tension_n",
-              "chord_m", "sag_correction_m"]
+_FK_ARRAYS = ["pose", "status", "alternative_pose", "residual", "iterations", "H_n", "V_n",
+              "tension_n", "chord_m", "sag_correction_m"]
 
 
 def _fk_plain(sol: Any) -> dict:

@@ -150,6 +150,15 @@ pub fn random_robot(rng: &mut Rng, shape: RobotShape, m: usize) -> Robot {
     Robot::from_spec(spec, "random.toml").expect("generated robot is valid")
 }
 
+/// The distance between two poses: the largest position difference, m, and the largest
+/// rotation-matrix entry difference (≈ the rotation angle between them, rad; equal rotations
+/// with other Euler angles, e.g. `rx + 2π`, are the same pose — `angle()` of `R₁ᵀR₂` goes
+/// through acos, whose round-off near 0 is 1e-8).
+pub fn pose_distance(a: &Pose, b: &Pose) -> f64 {
+    let dp = (a.position_m - b.position_m).amax();
+    dp.max((a.rotation().matrix() - b.rotation().matrix()).amax())
+}
+
 /// A random pose inside the anchors' bounding box (shrunk to its central 70 % horizontally,
 /// between 15 % and 75 % of its height), orientation angles up to ±0.15 rad; components
 /// outside the robot's motion pattern are 0.

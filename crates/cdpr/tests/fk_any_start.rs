@@ -12,18 +12,7 @@ use cdpr::sag::{is_stable_equilibrium, sagging_fk, Coupling, SagFkSettings, SagF
 use cdpr::statics::Load;
 use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
 use cdpr::{Pose, Robot, StraightIk};
-use cdpr_testkit::{feasible_poses, random_robot, Rng, RobotShape};
-
-/// The distance between two poses: the largest position difference and the rotation angle
-/// between them (equal rotations with other Euler angles, e.g. `rx + 2π`, are the same
-/// pose).
-fn error(a: &Pose, b: &Pose) -> f64 {
-    let dp = (a.position_m - b.position_m).amax();
-    // Entries of R₁ − R₂ (≈ the rotation angle between them; `angle()` of R₁ᵀR₂ goes
-    // through acos, whose round-off near 0 is 1e-8).
-    let dr = (a.rotation().matrix() - b.rotation().matrix()).amax();
-    dp.max(dr)
-}
+use cdpr_testkit::{feasible_poses, pose_distance, random_robot, Rng, RobotShape};
 
 /// Random robots of both shapes with up to `per` feasible poses each.
 fn cases(seed: u64, robots: usize, per: usize) -> Vec<(Robot, Vec<Pose>)> {
@@ -60,7 +49,9 @@ fn straight_fk_from_the_default_start_finds_the_pose_on_random_robots() {
             if geo.status == FkStatus::Ambiguous {
                 *ambiguous_by_cables.entry(robot.cable_count()).or_insert(0) += 1;
                 let other = geo.alternative.unwrap();
-                assert!(error(&geo.pose, pose) <= 1e-9 || error(&other, pose) <= 1e-9);
+                assert!(
+                    pose_distance(&geo.pose, pose) <= 1e-9 || pose_distance(&other, pose) <= 1e-9
+                );
             }
             let fk = sagging_fk(
                 &robot,
@@ -73,7 +64,7 @@ fn straight_fk_from_the_default_start_finds_the_pose_on_random_robots() {
             .unwrap();
             total += 1;
             *statuses.entry(fk.status.name()).or_insert(0) += 1;
-            let err = error(&fk.pose, pose);
+            let err = pose_distance(&fk.pose, pose);
             if fk.status == FkStatus::Converged {
                 if err <= 1e-9 {
                     exact += 1;
@@ -105,7 +96,7 @@ struct Counts {
 
 impl Counts {
     fn add(&mut self, fk: &SagFkSolution, pose: &Pose) {
-        let err = error(&fk.pose, pose);
+        let err = pose_distance(&fk.pose, pose);
         self.poses += 1;
         match fk.status {
             FkStatus::Converged if err <= 1e-9 => self.exact += 1,
@@ -114,7 +105,7 @@ impl Counts {
                 let other = fk
                     .alternative
                     .as_ref()
-                    .map_or(f64::INFINITY, |a| error(a, pose));
+                    .map_or(f64::INFINITY, |a| pose_distance(a, pose));
                 self.ambiguous += usize::from(err.min(other) <= 1e-9);
             }
             _ => {}
@@ -182,13 +173,13 @@ fn round_trips(models: &[CableModel]) -> (Counts, Counts) {
                 )
                 .unwrap();
                 *statuses.entry(fk.status.name()).or_insert(0) += 1;
-                let err = error(&fk.pose, pose);
+                let err = pose_distance(&fk.pose, pose);
                 let converged = fk.status == FkStatus::Converged;
                 if fk.status == FkStatus::Ambiguous {
                     // Both poses are stable equilibria of the lengths: Newton started at the
                     // other stays there.
                     let other = fk.alternative.expect("ambiguous carries the other pose");
-                    assert!(error(&other, &fk.pose) > 1e-6);
+                    assert!(pose_distance(&other, &fk.pose) > 1e-6);
                     assert_eq!(
                         is_stable_equilibrium(&robot, model, &lengths, &load, &other),
                         Some(true)
@@ -202,7 +193,7 @@ fn round_trips(models: &[CableModel]) -> (Counts, Counts) {
                         "{:?}",
                         at.status
                     );
-                    assert!(error(&at.pose, &other) <= 1e-9, "{:?}", at.pose);
+                    assert!(pose_distance(&at.pose, &other) <= 1e-9, "{:?}", at.pose);
                 }
                 all.add(&fk, pose);
                 if slack <= 0.2 {

@@ -11,13 +11,8 @@ use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
 use cdpr::sag::{is_stable_equilibrium, sagging_fk, Coupling, SagFkSettings};
 use cdpr::statics::Load;
 use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
-use cdpr::{Pose, Robot};
-use cdpr_testkit::{feasible_poses, Rng};
-
-fn error(a: &Pose, b: &Pose) -> f64 {
-    let dp = (a.position_m - b.position_m).amax();
-    dp.max((a.rotation().matrix() - b.rotation().matrix()).amax())
-}
+use cdpr::Robot;
+use cdpr_testkit::{feasible_poses, pose_distance, Rng};
 
 fn robots() -> Vec<(String, Robot)> {
     let mut out: Vec<(String, Robot)> = (builtin_names().into_iter())
@@ -82,7 +77,7 @@ fn fk_from_the_default_start_finds_the_pose_on_real_robots() {
                 )
                 .unwrap();
                 n += 1;
-                let hit = fk.status == FkStatus::Converged && error(&fk.pose, pose) <= 1e-9;
+                let hit = fk.status == FkStatus::Converged && pose_distance(&fk.pose, pose) <= 1e-9;
                 ok += usize::from(hit);
                 if !hit {
                     *statuses.entry(fk.status.name()).or_insert(0) += 1;

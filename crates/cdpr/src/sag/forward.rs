@@ -45,6 +45,11 @@ const STRAIGHT_START_TOLERANCE: f64 = 1e-4;
 /// the platform near the straight geometry, whose starts find its rest poses.
 const MIRROR_SAG_RATIO: f64 = 0.25;
 
+/// The tilt, rad, above which a rest pose's mirror tilt is one more start whatever the sag
+/// (taut cables can hold a platform turned far over, e.g. on its side, with lengths that
+/// fit a level pose as well).
+const MIRROR_TILT_RAD: f64 = 0.5;
+
 /// The largest `w·chord/τ` of the cables (weight of the chord's length over the tension).
 fn sag_ratio(robot: &Robot, cables: &[CableSolution]) -> f64 {
     let g = robot.gravity_m_s2();
@@ -199,8 +204,8 @@ pub fn sagging_fk(
 /// Without a guess, also from the straight solution's alternative, from each root of the
 /// closed-form estimate (starts within 1 cm of an earlier
 /// one skipped, and those where no cable pulls against gravity), and — where a rest pose
-/// found has heavily sagging cables (`w·chord/τ > 0.25`) — from that pose with the opposite
-/// tilt (angles negated): sagging cables' lengths can
+/// found has heavily sagging cables (`w·chord/τ > 0.25`) or is tilted by more than 0.5 rad —
+/// from that pose with the opposite tilt (angles negated): sagging cables' lengths can
 /// have several stable equilibria, and two distinct ones are [`FkStatus::Ambiguous`]
 /// ([`SagFkSolution::alternative`] holds the second). A start whose Newton ends at an
 /// unstable equilibrium, or at none, is followed by the energy descent to where the platform
@@ -452,15 +457,17 @@ impl SagFkSolver {
                         .all(|(f, _)| pose_gap(&f.pose, &c.pose) > 1e-6)
                     {
                         // A platform on sagging cables can rest tilted either way: the pose
-                        // with the opposite tilt is one more start (heavy sag, no guess).
+                        // with the opposite tilt is one more start (heavy sag or a strong
+                        // tilt, no guess).
                         let mirror = Pose {
                             angles_rad: -c.pose.angles_rad,
                             ..c.pose
                         };
                         let heavy_sag = sag_ratio(robot, &cables) > MIRROR_SAG_RATIO;
+                        let tilted = c.pose.rotation().angle() > MIRROR_TILT_RAD;
                         if guess.is_none()
                             && k < first_starts
-                            && heavy_sag
+                            && (heavy_sag || tilted)
                             && starts.iter().all(|s| pose_gap(s, &mirror) > 1e-2)
                         {
                             starts.push(mirror);

@@ -23,14 +23,15 @@
 //! one whose weight the cables can hold).
 //!
 //! **Cost.** Each iteration accumulates `JᵀJ` and `Jᵀr` cable by cable (no `m × n` matrix)
-//! and solves the damped `n × n` normal equations by Cholesky: nothing allocates.
+//! (the upper triangle of the symmetric `JᵀJ`, over all six components) and solves the
+//! damped `n × n` normal equations by Cholesky (unrolled for each `n`): nothing allocates.
 
 // Dense kernels over fixed arrays read more clearly with index loops.
 #![allow(clippy::needless_range_loop)]
 
-use nalgebra::{Matrix3, Matrix6, SymmetricEigen, Vector3, Vector6};
+use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
-use super::{euler_rate_matrix, Pose};
+use super::Pose;
 use crate::{PoseError, Robot};
 
 crate::named_enum! {
@@ -181,32 +182,30 @@ struct Normal {
 
 fn normal_equations(robot: &Robot, q: &[f64; 6], lengths: &[f64]) -> Normal {
     let rows = robot.motion().rows();
-    let pose = Pose {
-        position_m: Vector3::new(q[0], q[1], q[2]),
-        angles_rad: Vector3::new(q[3], q[4], q[5]),
-    };
-    let rot = pose.rotation();
-    let e = euler_rate_matrix(&pose.angles_rad);
+    let position = Vector3::new(q[0], q[1], q[2]);
+    let (rot, e) = rotation_and_rate(q[3], q[4], q[5]);
     let mut out = Normal {
         jtj: [[0.0; 6]; 6],
         jtr: [0.0; 6],
         cost: 0.0,
         max_residual: 0.0,
     };
-    let mut jtj = Matrix6::zeros();
-    let mut jtr = Vector6::zeros();
+    // All six components (fixed size: cheaper than the pattern's), the upper triangle of the
+    // symmetric `JᵀJ`; the pattern's rows and columns below.
+    let mut jtj = [[0.0; 6]; 6];
+    let mut jtr = [0.0; 6];
     for (c, &len) in robot.cables().iter().zip(lengths) {
         let rb = rot * c.attachment_m;
         let (norm, u) = match &c.pulley {
             None => {
-                let l = c.anchor_m - pose.position_m - rb;
+                let l = c.anchor_m - position - rb;
                 let norm = l.norm();
                 (norm, l / norm.max(1e-300))
             }
             // Over a pulley: L = rβ + |M − C|, ∂L/∂M = −u (kinematics::pulley). A point
             // inside the pulley has no length: the step is rejected.
             Some(pulley) => {
-                let point = pose.position_m + rb;
+                let point = position + rb;
                 match super::pulley::pulley_geometry(pulley, &c.anchor_m, &point) {
                     Ok(g) => (g.length_m(), g.direction),
                     Err(_) => (f64::NAN, Vector3::from_element(f64::NAN)),
@@ -216,17 +215,29 @@ fn normal_equations(robot: &Robot, q: &[f64; 6], lengths: &[f64]) -> Normal {
         let r = norm - len;
         // ∂|l|/∂r = −u, ∂|l|/∂α_k = −(R b × u)·e_k.
         let m = e.transpose() * rb.cross(&u);
-        let g = Vector6::new(-u.x, -u.y, -u.z, -m.x, -m.y, -m.z);
-        // All six components (fixed size: cheaper than the pattern's), the pattern's below.
-        jtr += g * r;
-        jtj += g * g.transpose();
+        let g = [-u.x, -u.y, -u.z, -m.x, -m.y, -m.z];
+        for a in 0..6 {
+            jtr[a] += g[a] * r;
+            for b in a..6 {
+                jtj[a][b] += g[a] * g[b];
+            }
+        }
         out.cost += 0.5 * r * r;
         out.max_residual = out.max_residual.max(r.abs());
     }
-    for (a, &ra) in rows.iter().enumerate() {
-        out.jtr[a] = jtr[ra];
-        for (b, &rb) in rows.iter().enumerate() {
-            out.jtj[a][b] = jtj[(ra, rb)];
+    for a in 1..6 {
+        for b in 0..a {
+            jtj[a][b] = jtj[b][a];
+        }
+    }
+    if rows.len() == 6 {
+        (out.jtj, out.jtr) = (jtj, jtr);
+    } else {
+        for (a, &ra) in rows.iter().enumerate() {
+            out.jtr[a] = jtr[ra];
+            for (b, &rb) in rows.iter().enumerate() {
+                out.jtj[a][b] = jtj[ra][rb];
+            }
         }
     }
     if !(out.cost.is_finite() && out.jtj.iter().flatten().all(|v| v.is_finite())) {
@@ -236,12 +247,50 @@ fn normal_equations(robot: &Robot, q: &[f64; 6], lengths: &[f64]) -> Normal {
     out
 }
 
+/// The rotation `R(α)` ([`Pose::rotation`]) and `E(α)` ([`super::euler_rate_matrix`]) from one
+/// evaluation of the angles' sines and cosines, entry for entry the same values.
+pub(crate) fn rotation_and_rate(roll: f64, pitch: f64, yaw: f64) -> (Matrix3<f64>, Matrix3<f64>) {
+    let (sr, cr) = roll.sin_cos();
+    let (sp, cp) = pitch.sin_cos();
+    let (sy, cy) = yaw.sin_cos();
+    let rot = Matrix3::new(
+        cy * cp,
+        cy * sp * sr - sy * cr,
+        cy * sp * cr + sy * sr,
+        sy * cp,
+        sy * sp * sr + cy * cr,
+        sy * sp * cr - cy * sr,
+        -sp,
+        cp * sr,
+        cp * cr,
+    );
+    let rate = Matrix3::new(cy * cp, -sy, 0.0, sy * cp, cy, 0.0, -sp, 0.0, 1.0);
+    (rot, rate)
+}
+
 /// Solves the `n × n` symmetric positive definite system `a x = b` (Cholesky); `None` if
 /// a pivot is not positive relative to `rel` times the largest diagonal entry.
 fn cholesky_solve(a: &[[f64; 6]; 6], b: &[f64; 6], n: usize, rel: f64) -> Option<[f64; 6]> {
-    let mut l = [[0.0; 6]; 6];
-    let dmax = (0..n).fold(0.0_f64, |m, k| m.max(a[k][k]));
-    for i in 0..n {
+    // The size as a constant: the loops unroll.
+    match n {
+        6 => cholesky_solve_n::<6>(a, b, rel),
+        5 => cholesky_solve_n::<5>(a, b, rel),
+        4 => cholesky_solve_n::<4>(a, b, rel),
+        3 => cholesky_solve_n::<3>(a, b, rel),
+        2 => cholesky_solve_n::<2>(a, b, rel),
+        1 => cholesky_solve_n::<1>(a, b, rel),
+        _ => Some([0.0; 6]),
+    }
+}
+
+fn cholesky_solve_n<const N: usize>(
+    a: &[[f64; 6]; 6],
+    b: &[f64; 6],
+    rel: f64,
+) -> Option<[f64; 6]> {
+    let mut l = [[0.0; N]; N];
+    let dmax = (0..N).fold(0.0_f64, |m, k| m.max(a[k][k]));
+    for i in 0..N {
         for j in 0..=i {
             let mut s = a[i][j];
             for k in 0..j {
@@ -257,8 +306,8 @@ fn cholesky_solve(a: &[[f64; 6]; 6], b: &[f64; 6], n: usize, rel: f64) -> Option
             }
         }
     }
-    let mut y = [0.0; 6];
-    for i in 0..n {
+    let mut y = [0.0; N];
+    for i in 0..N {
         let mut s = b[i];
         for k in 0..i {
             s -= l[i][k] * y[k];
@@ -266,9 +315,9 @@ fn cholesky_solve(a: &[[f64; 6]; 6], b: &[f64; 6], n: usize, rel: f64) -> Option
         y[i] = s / l[i][i];
     }
     let mut x = [0.0; 6];
-    for i in (0..n).rev() {
+    for i in (0..N).rev() {
         let mut s = y[i];
-        for k in i + 1..n {
+        for k in i + 1..N {
             s -= l[k][i] * x[k];
         }
         x[i] = s / l[i][i];
@@ -427,12 +476,13 @@ pub fn forward_kinematics(
     }
     // The default starts: both roots (to see whether two poses fit), then restarts.
     let starts = default_starts(robot, lengths_m);
-    let mut found: Vec<[f64; 6]> = Vec::new();
+    // The distinct converged poses and their residuals.
+    let mut found: Vec<([f64; 6], f64)> = Vec::new();
     for start in starts.iter().flatten() {
         let (q, s, r, it) = solve_from(robot, lengths_m, &start.to_array(), settings);
         iterations += it;
-        if s == FkStatus::Converged && !found.iter().any(|f| same(f, &q, settings)) {
-            found.push(q);
+        if s == FkStatus::Converged && !found.iter().any(|f| same(&f.0, &q, settings)) {
+            found.push((q, r));
         }
         keep(q, s, r, &mut best);
     }
@@ -443,7 +493,7 @@ pub fn forward_kinematics(
                 iterations += it;
                 keep(q, s, r, &mut best);
                 if s == FkStatus::Converged {
-                    found.push(q);
+                    found.push((q, r));
                     break;
                 }
             }
@@ -451,17 +501,13 @@ pub fn forward_kinematics(
     }
     let (q, status, res) = match found.len() {
         0 => best.unwrap_or(([0.0; 6], FkStatus::Singular, f64::INFINITY)),
-        1 => {
-            let r = normal_equations(robot, &found[0], lengths_m).max_residual;
-            (found[0], FkStatus::Converged, r)
-        }
+        1 => (found[0].0, FkStatus::Converged, found[0].1),
         _ => {
-            let r = normal_equations(robot, &found[0], lengths_m).max_residual;
-            let other = Pose::from_slice(&found[1]).ok();
+            let other = Pose::from_slice(&found[1].0).ok();
             return Ok(solution(
-                found[0],
+                found[0].0,
                 FkStatus::Ambiguous,
-                r,
+                found[0].1,
                 iterations,
                 other,
             ));

@@ -17,12 +17,12 @@
 // Dense kernels over fixed arrays read more clearly with index loops.
 #![allow(clippy::needless_range_loop)]
 
-use nalgebra::{Matrix2, Matrix3, Matrix6, Vector2, Vector3, Vector6};
+use nalgebra::{Matrix2, Matrix3, Matrix6, Rotation3, Vector2, Vector3, Vector6};
 
 use super::SagFkSettings;
 use crate::cable::elastic_catenary::{end_point_jacobian_from, integrals, Integrals};
-use crate::cable::{CablePlane, CableSensitivity, CableSolution, CableSolver, CableState};
-use crate::kinematics::euler_rate_matrix;
+use crate::cable::{CablePlane, CableSolution, CableSolver, CableState};
+use crate::kinematics::rotation_and_rate;
 use crate::statics::{external_wrench, Load};
 use crate::{Pose, Robot};
 
@@ -298,9 +298,9 @@ impl Joint {
         up: &Vector3<f64>,
     ) -> Option<(Vector6<f64>, f64)> {
         let pose = Pose::from_slice(q).ok()?;
-        let rot = pose.rotation();
-        self.rotation = *rot.matrix();
-        self.rate = euler_rate_matrix(&pose.angles_rad);
+        let (rotation, rate) = rotation_and_rate(q[3], q[4], q[5]);
+        (self.rotation, self.rate) = (rotation, rate);
+        let rot = Rotation3::from_matrix_unchecked(rotation);
         let w6 = external_wrench(robot, &rot, load);
         let mut total = w6;
         for (((lane, c), solver), &l0) in (self.lanes.iter_mut())
@@ -325,30 +325,21 @@ impl Joint {
                 return None;
             }
             let stiffness = ehv.try_inverse()?;
-            let sens = CableSensitivity {
-                d_force_d_end: stiffness,
-                d_force_d_length: Vector2::zeros(),
-                d_state_d_tension: Vector3::zeros(),
-            };
-            let (d_force, _) = plane.force_jacobian(lane.h, &sens);
+            let d_force = plane.force_point_jacobian(lane.h, &stiffness);
             let force = plane.force_on_platform(lane.h, lane.v);
             let mom = rb.cross(&force);
             for k in 0..3 {
                 total[k] += force[k];
                 total[k + 3] += mom[k];
             }
-            *lane = Lane {
-                h: lane.h,
-                v: lane.v,
-                plane,
-                rb,
-                it,
-                residual,
-                stiffness,
-                d_force,
-                force,
-                relative: residual.x.abs().max(residual.y.abs()) / plane.chord_m(),
-            };
+            lane.plane = plane;
+            lane.rb = rb;
+            lane.it = it;
+            lane.residual = residual;
+            lane.stiffness = stiffness;
+            lane.d_force = d_force;
+            lane.force = force;
+            lane.relative = residual.x.abs().max(residual.y.abs()) / plane.chord_m();
             let finite = residual.iter().chain(d_force.iter()).all(|x| x.is_finite());
             if !finite {
                 return None;
@@ -385,32 +376,28 @@ impl Joint {
         let mut rhs = -f;
         for lane in &self.lanes {
             let (k, fo, rb) = (&lane.d_force, &lane.force, &lane.rb);
-            let xk = Matrix3::from_columns(&[
-                rb.cross(&k.column(0)),
-                rb.cross(&k.column(1)),
-                rb.cross(&k.column(2)),
-            ]);
-            // Row a of K X is −(rb × k_a)ᵀ, k_a the rows of K.
-            let kx = Matrix3::from_rows(&[
-                -rb.cross(&k.row(0).transpose()).transpose(),
-                -rb.cross(&k.row(1).transpose()).transpose(),
-                -rb.cross(&k.row(2).transpose()).transpose(),
-            ]);
-            let xkx = Matrix3::from_columns(&[
-                rb.cross(&kx.column(0)),
-                rb.cross(&kx.column(1)),
-                rb.cross(&kx.column(2)),
-            ]);
-            // [f]× [rb]× = rb fᵀ − (f·rb) I.
-            let mut fx = rb * fo.transpose();
-            let d = fo.dot(rb);
+            // Entry by entry, no 3 × 3 temporaries: column j of X K is rb × (column j of
+            // K), row a of K X is −(rb × k_a)ᵀ (k_a the rows of K), column j of X K X is
+            // rb × (column j of K X), and [f]× [rb]× = rb fᵀ − (f·rb) I.
+            let mut kx = Matrix3::zeros();
             for a in 0..3 {
-                fx[(a, a)] -= d;
+                let xk = rb.cross(&k.column(a));
+                let row = -rb.cross(&k.row(a).transpose());
+                for j in 0..3 {
+                    sum_xk[(j, a)] += xk[j];
+                    kx[(a, j)] = row[j];
+                    sum_kx[(a, j)] += row[j];
+                }
+            }
+            let d = fo.dot(rb);
+            for j in 0..3 {
+                let xkx = rb.cross(&kx.column(j));
+                for a in 0..3 {
+                    let fx = rb[a] * fo[j] - if a == j { d } else { 0.0 };
+                    sum_turn[(a, j)] += fx - xkx[a];
+                }
             }
             sum_k += k;
-            sum_xk += xk;
-            sum_kx += kx;
-            sum_turn += fx - xkx;
             let sr = lane.stiffness * lane.residual;
             let g = lane.plane.x_hat * sr.x + lane.plane.z_hat * sr.y;
             let gm = rb.cross(&g);

@@ -163,8 +163,12 @@ impl CablePlane {
         } else {
             d[(0, 0)]
         };
-        let lateral = Matrix3::identity() - z * z.transpose() - x * x.transpose();
-        -(x * dh.transpose() + z * dv.transpose() + lateral * turn)
+        // Entry by entry (no 3 × 3 temporaries): −(x̂ dhᵀ + ẑ dvᵀ + (I − ẑẑᵀ − x̂x̂ᵀ) turn).
+        Matrix3::from_fn(|a, b| {
+            let identity = if a == b { 1.0 } else { 0.0 };
+            let lateral = (identity - z[a] * z[b]) - x[a] * x[b];
+            -((x[a] * dh[b] + z[a] * dv[b]) + lateral * turn)
+        })
     }
 
     /// Unit direction of the pull on the platform, `−(H x̂ + V ẑ)/τ`: the sagging cable's

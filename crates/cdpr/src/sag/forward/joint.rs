@@ -180,6 +180,80 @@ fn uncertainty(padded: &Matrix6<f64>, n: usize, tol: f64, limit: f64) -> f64 {
     tol / sv.iter().fold(f64::INFINITY, |a, v| a.min(*v))
 }
 
+/// `a × b`, as nalgebra's `cross` computes it.
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// `a · b`, as nalgebra's `dot` computes it.
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// `a x = b` by Gaussian elimination with partial pivoting: nalgebra's `LU::new` and
+/// `LU::solve` operation for operation (the same values), on the fixed 6 × 6 (no
+/// permutation sequence, no views). `None` for a zero pivot.
+fn lu_solve(mut a: Matrix6<f64>, mut b: Vector6<f64>) -> Option<Vector6<f64>> {
+    let mut swaps = [(0, 0); 6];
+    let mut count = 0;
+    for i in 0..6 {
+        // The first entry of largest magnitude on or below the diagonal.
+        let mut piv = i;
+        for r in i + 1..6 {
+            if a[(r, i)].abs() > a[(piv, i)].abs() {
+                piv = r;
+            }
+        }
+        let diag = a[(piv, i)];
+        if diag == 0.0 {
+            continue;
+        }
+        if piv != i {
+            swaps[count] = (i, piv);
+            count += 1;
+            for k in 0..=i {
+                a.swap((i, k), (piv, k));
+            }
+        }
+        let inv = 1.0 / diag;
+        for r in i + 1..6 {
+            a[(r, i)] *= inv;
+        }
+        for k in i + 1..6 {
+            a.swap((i, k), (piv, k));
+            let p = a[(i, k)];
+            for r in i + 1..6 {
+                a[(r, k)] += -p * a[(r, i)];
+            }
+        }
+    }
+    for &(i, j) in &swaps[..count] {
+        b.swap_rows(i, j);
+    }
+    for i in 0..5 {
+        let c = b[i];
+        for r in i + 1..6 {
+            b[r] += -c * a[(r, i)];
+        }
+    }
+    for i in (0..6).rev() {
+        let diag = a[(i, i)];
+        if diag == 0.0 {
+            return None;
+        }
+        let c = b[i] / diag;
+        b[i] = c;
+        for r in 0..i {
+            b[r] += -c * a[(r, i)];
+        }
+    }
+    Some(b)
+}
+
 impl Joint {
     /// Newton from pose `q0` and cable forces `hv0` (one `(H, V)` per cable); `None` if it
     /// does not converge (the caller falls back).
@@ -351,7 +425,7 @@ impl Joint {
     /// `δq` of the reduced system `J δq = −F − Σ [g_i ; R b_i × g_i]` at the lanes' pose.
     fn step(&self, robot: &Robot, f: &Vector6<f64>, rows: &[usize]) -> Option<[f64; 6]> {
         let (reduced, r, _) = self.reduced(robot, f, rows)?;
-        let d = reduced.lu().solve(&r)?;
+        let d = lu_solve(reduced, r)?;
         let out: [f64; 6] = d.into();
         out.iter().all(|x| x.is_finite()).then_some(out)
     }
@@ -369,43 +443,52 @@ impl Joint {
         f: &Vector6<f64>,
         rows: &[usize],
     ) -> Option<(Matrix6<f64>, Vector6<f64>, Matrix6<f64>)> {
-        let mut sum_k = Matrix3::zeros();
-        let mut sum_xk = Matrix3::zeros();
-        let mut sum_kx = Matrix3::zeros();
-        let mut sum_turn = Matrix3::zeros();
+        // The four sums as plain arrays (`[row][column]`), entry by entry: column j of X K is
+        // rb × (column j of K), row a of K X is −(rb × k_a)ᵀ (k_a the rows of K), column j
+        // of X K X is rb × (column j of K X), and [f]× [rb]× = rb fᵀ − (f·rb) I.
+        let mut sum_k = [[0.0; 3]; 3];
+        let mut sum_xk = [[0.0; 3]; 3];
+        let mut sum_kx = [[0.0; 3]; 3];
+        let mut sum_turn = [[0.0; 3]; 3];
         let mut rhs = -f;
         for lane in &self.lanes {
-            let (k, fo, rb) = (&lane.d_force, &lane.force, &lane.rb);
-            // Entry by entry, no 3 × 3 temporaries: column j of X K is rb × (column j of
-            // K), row a of K X is −(rb × k_a)ᵀ (k_a the rows of K), column j of X K X is
-            // rb × (column j of K X), and [f]× [rb]× = rb fᵀ − (f·rb) I.
-            let mut kx = Matrix3::zeros();
+            let k = &lane.d_force;
+            let (fo, rb) = (lane.force.into(), lane.rb.into());
+            let mut kx = [[0.0; 3]; 3];
             for a in 0..3 {
-                let xk = rb.cross(&k.column(a));
-                let row = -rb.cross(&k.row(a).transpose());
+                let column = [k[(0, a)], k[(1, a)], k[(2, a)]];
+                let xk = cross(rb, column);
+                let row = cross(rb, [k[(a, 0)], k[(a, 1)], k[(a, 2)]]);
                 for j in 0..3 {
-                    sum_xk[(j, a)] += xk[j];
-                    kx[(a, j)] = row[j];
-                    sum_kx[(a, j)] += row[j];
+                    sum_k[j][a] += column[j];
+                    sum_xk[j][a] += xk[j];
+                    kx[a][j] = -row[j];
+                    sum_kx[a][j] += kx[a][j];
                 }
             }
-            let d = fo.dot(rb);
+            let d = dot(fo, rb);
             for j in 0..3 {
-                let xkx = rb.cross(&kx.column(j));
+                let xkx = cross(rb, [kx[0][j], kx[1][j], kx[2][j]]);
                 for a in 0..3 {
                     let fx = rb[a] * fo[j] - if a == j { d } else { 0.0 };
-                    sum_turn[(a, j)] += fx - xkx[a];
+                    sum_turn[a][j] += fx - xkx[a];
                 }
             }
-            sum_k += k;
             let sr = lane.stiffness * lane.residual;
             let g = lane.plane.x_hat * sr.x + lane.plane.z_hat * sr.y;
-            let gm = rb.cross(&g);
+            let gm = lane.rb.cross(&g);
             for a in 0..3 {
                 rhs[a] -= g[a];
                 rhs[a + 3] -= gm[a];
             }
         }
+        let matrix = |m: [[f64; 3]; 3]| Matrix3::from_fn(|a, b| m[a][b]);
+        let (sum_k, sum_xk, sum_kx, sum_turn) = (
+            matrix(sum_k),
+            matrix(sum_xk),
+            matrix(sum_kx),
+            matrix(sum_turn),
+        );
         // The platform weight's moment (R c) × m g turns with the platform:
         // ∂/∂α_j = (e_j × R c) × m g = [m g]× [R c]× e_j.
         let fg = robot.platform().mass_kg * robot.gravity_m_s2();
@@ -423,15 +506,21 @@ impl Joint {
         jac.fixed_view_mut::<3, 3>(3, 0).copy_from(&sum_xk);
         jac.fixed_view_mut::<3, 3>(0, 3).copy_from(&force_angle);
         jac.fixed_view_mut::<3, 3>(3, 3).copy_from(&moment_angle);
-        let mut reduced = Matrix6::identity();
-        let mut r = Vector6::zeros();
-        for (a, &ra) in rows.iter().enumerate() {
-            r[a] = rhs[ra];
-            for (b, &rb) in rows.iter().enumerate() {
-                reduced[(a, b)] = jac[(ra, rb)];
+        let (reduced, r) = if rows.len() == 6 {
+            (jac, rhs)
+        } else {
+            let mut reduced = Matrix6::identity();
+            let mut r = Vector6::zeros();
+            for (a, &ra) in rows.iter().enumerate() {
+                r[a] = rhs[ra];
+                for (b, &rb) in rows.iter().enumerate() {
+                    reduced[(a, b)] = jac[(ra, rb)];
+                }
             }
-        }
-        (reduced.iter().chain(r.iter()).all(|x| x.is_finite())).then_some((reduced, r, jac))
+            (reduced, r)
+        };
+        let finite = reduced.as_slice().iter().chain(r.as_slice()).all(|x| x.is_finite());
+        finite.then_some((reduced, r, jac))
     }
 
     /// Each cable's `δ(H, V) = S ([x̂ᵀ ; ẑᵀ] δp − r)` for the pose step `dq`, into

@@ -22,9 +22,10 @@
 //! [`FkSolution::alternative`] (the sagging forward problem, which knows the load, keeps the
 //! one whose weight the cables can hold).
 //!
-//! **Cost.** Each iteration accumulates `JᵀJ` and `Jᵀr` cable by cable (no `m × n` matrix)
-//! (the upper triangle of the symmetric `JᵀJ`, over all six components) and solves the
-//! damped `n × n` normal equations by Cholesky (unrolled for each `n`): nothing allocates.
+//! **Cost.** A trial step is judged by its length residuals alone; only an accepted one
+//! accumulates `JᵀJ` (its upper triangle, over all six components) and `Jᵀr` cable by cable
+//! from them (no `m × n` matrix). The damped `n × n` normal equations are solved by Cholesky
+//! (unrolled for each `n`). The only allocation is one scratch vector of residuals per solve.
 
 // Dense kernels over fixed arrays read more clearly with index loops.
 #![allow(clippy::needless_range_loop)]
@@ -180,20 +181,28 @@ struct Normal {
     max_residual: f64,
 }
 
-fn normal_equations(robot: &Robot, q: &[f64; 6], lengths: &[f64]) -> Normal {
-    let rows = robot.motion().rows();
+/// One cable's length residual at a pose: `R b_i`, the unit vector `u_i` along the cable
+/// toward the anchor (over a pulley: toward its leaving point) and `r_i = |l_i| − L_i`.
+#[derive(Debug, Clone, Copy)]
+struct CableFit {
+    rb: Vector3<f64>,
+    u: Vector3<f64>,
+    r: f64,
+}
+
+/// The length residuals at `q`, into `fits` (one per cable): their `½‖r‖²`, `max |r_i|`
+/// and `E(α)` — what a trial step needs to be accepted or rejected; [`normal_equations`]
+/// completes them.
+fn residuals(
+    robot: &Robot,
+    q: &[f64; 6],
+    lengths: &[f64],
+    fits: &mut Vec<CableFit>,
+) -> (f64, f64, Matrix3<f64>) {
     let position = Vector3::new(q[0], q[1], q[2]);
     let (rot, e) = rotation_and_rate(q[3], q[4], q[5]);
-    let mut out = Normal {
-        jtj: [[0.0; 6]; 6],
-        jtr: [0.0; 6],
-        cost: 0.0,
-        max_residual: 0.0,
-    };
-    // All six components (fixed size: cheaper than the pattern's), the upper triangle of the
-    // symmetric `JᵀJ`; the pattern's rows and columns below.
-    let mut jtj = [[0.0; 6]; 6];
-    let mut jtr = [0.0; 6];
+    let (mut cost, mut max_residual) = (0.0, 0.0_f64);
+    fits.clear();
     for (c, &len) in robot.cables().iter().zip(lengths) {
         let rb = rot * c.attachment_m;
         let (norm, u) = match &c.pulley {
@@ -213,6 +222,35 @@ fn normal_equations(robot: &Robot, q: &[f64; 6], lengths: &[f64]) -> Normal {
             }
         };
         let r = norm - len;
+        cost += 0.5 * r * r;
+        max_residual = max_residual.max(r.abs());
+        fits.push(CableFit { rb, u, r });
+    }
+    (cost, max_residual, e)
+}
+
+/// The normal equations of the residuals `fits` (with their cost, largest residual and
+/// `E(α)` from [`residuals`]); cost and largest residual infinite where something is not
+/// finite.
+fn normal_equations(
+    robot: &Robot,
+    fits: &[CableFit],
+    e: &Matrix3<f64>,
+    cost: f64,
+    max_residual: f64,
+) -> Normal {
+    let rows = robot.motion().rows();
+    let mut out = Normal {
+        jtj: [[0.0; 6]; 6],
+        jtr: [0.0; 6],
+        cost,
+        max_residual,
+    };
+    // All six components (fixed size: cheaper than the pattern's), the upper triangle of the
+    // symmetric `JᵀJ`; the pattern's rows and columns below.
+    let mut jtj = [[0.0; 6]; 6];
+    let mut jtr = [0.0; 6];
+    for &CableFit { rb, u, r } in fits {
         // ∂|l|/∂r = −u, ∂|l|/∂α_k = −(R b × u)·e_k.
         let m = e.transpose() * rb.cross(&u);
         let g = [-u.x, -u.y, -u.z, -m.x, -m.y, -m.z];
@@ -222,8 +260,6 @@ fn normal_equations(robot: &Robot, q: &[f64; 6], lengths: &[f64]) -> Normal {
                 jtj[a][b] += g[a] * g[b];
             }
         }
-        out.cost += 0.5 * r * r;
-        out.max_residual = out.max_residual.max(r.abs());
     }
     for a in 1..6 {
         for b in 0..a {
@@ -339,11 +375,13 @@ fn solve_from(
     lengths: &[f64],
     start: &[f64; 6],
     settings: &FkSettings,
+    fits: &mut Vec<CableFit>,
 ) -> ([f64; 6], FkStatus, f64, usize) {
     let rows = robot.motion().rows();
     let n = rows.len();
     let mut q = *start;
-    let mut cur = normal_equations(robot, &q, lengths);
+    let (cost, max_residual, e) = residuals(robot, &q, lengths, fits);
+    let mut cur = normal_equations(robot, fits, &e, cost, max_residual);
     let mut lambda = 1e-3;
     let mut iterations = 0;
     // Accepted steps in a row that left the cost practically unchanged: a local minimum
@@ -373,8 +411,14 @@ fn solve_from(
             for (col, &k) in rows.iter().enumerate() {
                 trial[k] += step[col];
             }
-            let next = normal_equations(robot, &trial, lengths);
-            if trial.iter().all(|v| v.is_finite()) && next.cost <= cur.cost {
+            // The residuals decide; the normal equations only for an accepted step (their
+            // cost is the residuals' unless something is not finite).
+            let next = trial.iter().all(|v| v.is_finite()).then(|| {
+                let (cost, max_residual, e) = residuals(robot, &trial, lengths, fits);
+                let cost = if cost.is_finite() { cost } else { f64::INFINITY };
+                (cost <= cur.cost).then(|| normal_equations(robot, fits, &e, cost, max_residual))
+            });
+            if let Some(next) = next.flatten().filter(|next| next.cost <= cur.cost) {
                 if cur.cost - next.cost <= STALL_DECREASE * cur.cost {
                     stalled += 1;
                 } else {
@@ -453,6 +497,8 @@ pub fn forward_kinematics(
         g.check_for(robot)?;
     }
     let mut iterations = 0;
+    // The runs' scratch: each cable's residual at the trial pose.
+    let mut fits = Vec::with_capacity(m);
     let mut best: Option<([f64; 6], FkStatus, f64)> = None;
     let keep = |q: [f64; 6], status: FkStatus, res: f64, best: &mut Option<_>| {
         let better = match best {
@@ -467,7 +513,7 @@ pub fn forward_kinematics(
         }
     };
     if let Some(g) = guess {
-        let (q, s, r, it) = solve_from(robot, lengths_m, &g.to_array(), settings);
+        let (q, s, r, it) = solve_from(robot, lengths_m, &g.to_array(), settings, &mut fits);
         iterations += it;
         if s == FkStatus::Converged {
             return Ok(solution(q, s, r, iterations, None));
@@ -479,7 +525,7 @@ pub fn forward_kinematics(
     // The distinct converged poses and their residuals.
     let mut found: Vec<([f64; 6], f64)> = Vec::new();
     for start in starts.iter().flatten() {
-        let (q, s, r, it) = solve_from(robot, lengths_m, &start.to_array(), settings);
+        let (q, s, r, it) = solve_from(robot, lengths_m, &start.to_array(), settings, &mut fits);
         iterations += it;
         if s == FkStatus::Converged && !found.iter().any(|f| same(&f.0, &q, settings)) {
             found.push((q, r));
@@ -489,7 +535,7 @@ pub fn forward_kinematics(
     if found.is_empty() {
         if let Some(first) = starts[0] {
             for start in restarts(robot, &first, lengths_m) {
-                let (q, s, r, it) = solve_from(robot, lengths_m, &start, settings);
+                let (q, s, r, it) = solve_from(robot, lengths_m, &start, settings, &mut fits);
                 iterations += it;
                 keep(q, s, r, &mut best);
                 if s == FkStatus::Converged {
@@ -532,7 +578,7 @@ pub fn local_fit(
     settings: &FkSettings,
 ) -> FkSolution {
     let (q, status, residual, iterations) =
-        solve_from(robot, lengths_m, &start.to_array(), settings);
+        solve_from(robot, lengths_m, &start.to_array(), settings, &mut Vec::new());
     solution(q, status, residual, iterations, None)
 }
 

@@ -324,31 +324,23 @@ fn cholesky_solve_n<const N: usize>(
     b: &[f64; 6],
     rel: f64,
 ) -> Option<[f64; 6]> {
+    // `s − Σ_k x_k y_k`, subtracting in the order of `k` (slices: no bounds checks).
+    let minus = |s: f64, x: &[f64], y: &[f64]| x.iter().zip(y).fold(s, |s, (x, y)| s - x * y);
     let mut l = [[0.0; N]; N];
     let dmax = (0..N).fold(0.0_f64, |m, k| m.max(a[k][k]));
     for i in 0..N {
-        for j in 0..=i {
-            let mut s = a[i][j];
-            for k in 0..j {
-                s -= l[i][k] * l[j][k];
-            }
-            if i == j {
-                if s.partial_cmp(&(rel * dmax)) != Some(std::cmp::Ordering::Greater) {
-                    return None;
-                }
-                l[i][i] = s.sqrt();
-            } else {
-                l[i][j] = s / l[j][j];
-            }
+        for j in 0..i {
+            l[i][j] = minus(a[i][j], &l[i][..j], &l[j][..j]) / l[j][j];
         }
+        let s = minus(a[i][i], &l[i][..i], &l[i][..i]);
+        if s.partial_cmp(&(rel * dmax)) != Some(std::cmp::Ordering::Greater) {
+            return None;
+        }
+        l[i][i] = s.sqrt();
     }
     let mut y = [0.0; N];
     for i in 0..N {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= l[i][k] * y[k];
-        }
-        y[i] = s / l[i][i];
+        y[i] = minus(b[i], &l[i][..i], &y[..i]) / l[i][i];
     }
     let mut x = [0.0; 6];
     for i in (0..N).rev() {

@@ -114,17 +114,26 @@ struct Evaluator<'a> {
     pulley_warm: Vec<Option<PulleySolution>>,
     /// Cables over pulleys: the solutions of the last evaluation.
     pulleys: Vec<Option<PulleySolution>>,
+    /// `R(q)` of the last evaluation (the pattern's rows).
+    residual: DVector<f64>,
+    /// The cables of the last evaluation.
+    cables: Vec<CableSolution>,
 }
 
 impl Evaluator<'_> {
-    /// `R(q)` and the cables, or `None` if some cable has no solution at this pose (the
+    /// `R(q)` and the cables into `self.residual` and `self.cables` (buffers reused), or
+    /// `false` if some cable has no solution at this pose (then they are not meaningful; the
     /// solutions of cables over pulleys are left in `self.pulleys`).
-    fn eval(&mut self, q: &[f64; 6]) -> Option<(DVector<f64>, Vec<CableSolution>)> {
+    fn eval(&mut self, q: &[f64; 6]) -> bool {
+        self.eval_into(q).is_some()
+    }
+
+    fn eval_into(&mut self, q: &[f64; 6]) -> Option<()> {
         let pose = Pose::from_slice(q).ok()?;
         self.ik.compute(self.robot, &pose).ok()?;
         let w6: Vector6<f64> = external_wrench(self.robot, &self.ik.rotation, self.load);
         let mut total = w6;
-        let mut cables = Vec::with_capacity(self.lengths.len());
+        self.cables.clear();
         for (i, c) in self.robot.cables().iter().enumerate() {
             let point = &self.ik.platform_point_m[i];
             let (sol, plane, over) = pulley::solve_cable_length(
@@ -149,13 +158,13 @@ impl Evaluator<'_> {
                 total[k] += f[k];
                 total[k + 3] += mom[k];
             }
-            cables.push(sol);
+            self.cables.push(sol);
         }
         let rows = self.robot.motion().rows();
-        Some((
-            DVector::from_iterator(rows.len(), rows.iter().map(|&k| total[k])),
-            cables,
-        ))
+        for (r, &k) in self.residual.iter_mut().zip(rows) {
+            *r = total[k];
+        }
+        Some(())
     }
 }
 
@@ -676,6 +685,8 @@ fn eliminated(
         warm: vec![None; robot.cable_count()],
         pulley_warm: vec![None; robot.cable_count()],
         pulleys: vec![None; robot.cable_count()],
+        residual: DVector::zeros(rows.len()),
+        cables: Vec::with_capacity(robot.cable_count()),
     };
     // Start: the given pose, else the straight-cable pose of the lengths. A heavy cable spans
     // less than its length, so when some cable cannot reach at the start (an inextensible
@@ -684,12 +695,12 @@ fn eliminated(
     // A guess where some cable cannot reach starts from the straight pose instead.
     let mut start = guess.copied().unwrap_or(straight.pose);
     let mut first = ev.eval(&start.to_array());
-    if first.is_none() && guess.is_some() {
+    if !first && guess.is_some() {
         start = straight.pose;
         first = ev.eval(&start.to_array());
     }
     let mut shrink = 1e-4;
-    while first.is_none() && shrink < 0.2 {
+    while !first && shrink < 0.2 {
         let shorter: Vec<f64> = lengths_m.iter().map(|l| l * (1.0 - shrink)).collect();
         if let Ok(s) = forward_kinematics(
             robot,
@@ -702,9 +713,12 @@ fn eliminated(
         }
         shrink *= 4.0;
     }
-    let Some((mut r, mut cables)) = first else {
+    if !first {
         return failed(start, robot);
-    };
+    }
+    // The accepted state; the evaluator's buffers hold the trials.
+    let mut r = ev.residual.clone();
+    let mut cables = ev.cables.clone();
     let mut pulleys = ev.pulleys.clone();
     let w_scale = external_wrench(robot, &start.rotation(), load)
         .norm()
@@ -719,10 +733,8 @@ fn eliminated(
             break;
         }
         iterations += 1;
-        ev.warm = cables
-            .iter()
-            .map(|c| c.status.is_converged().then(|| c.state()))
-            .collect();
+        ev.warm.clear();
+        (ev.warm).extend(cables.iter().map(|c| c.status.is_converged().then(|| c.state())));
         ev.pulley_warm.clone_from(&pulleys);
         let jac = analytic_jacobian(&ev, &q, rows, &cables, &pulleys)
             .or_else(|| jacobian(&mut ev, &q, rows));
@@ -730,7 +742,7 @@ fn eliminated(
             status = FkStatus::Singular;
             break;
         };
-        let Some(mut step) = jac.clone().lu().solve(&(-&r)) else {
+        let Some(mut step) = jac.lu().solve(&(-&r)) else {
             status = FkStatus::Singular;
             break;
         };
@@ -751,15 +763,13 @@ fn eliminated(
             for (c, &k) in rows.iter().enumerate() {
                 trial[k] += alpha * step[c];
             }
-            if let Some((rt, ct)) = ev.eval(&trial) {
-                if rt.norm() < r.norm() {
-                    q = trial;
-                    r = rt;
-                    cables = ct;
-                    pulleys.clone_from(&ev.pulleys);
-                    accepted = true;
-                    break;
-                }
+            if ev.eval(&trial) && ev.residual.norm() < r.norm() {
+                q = trial;
+                std::mem::swap(&mut r, &mut ev.residual);
+                std::mem::swap(&mut cables, &mut ev.cables);
+                pulleys.clone_from(&ev.pulleys);
+                accepted = true;
+                break;
             }
             alpha *= 0.5;
         }
@@ -850,10 +860,16 @@ fn jacobian(ev: &mut Evaluator, q: &[f64; 6], rows: &[usize]) -> Option<DMatrix<
         let mut qm = *q;
         qp[k] += h;
         qm[k] -= h;
-        let (rp, _) = ev.eval(&qp)?;
-        let (rm, _) = ev.eval(&qm)?;
-        let col = (rp - rm) / (2.0 * h);
-        jac.set_column(c, &col);
+        if !ev.eval(&qp) {
+            return None;
+        }
+        jac.set_column(c, &ev.residual);
+        if !ev.eval(&qm) {
+            return None;
+        }
+        for (a, rm) in ev.residual.iter().enumerate() {
+            jac[(a, c)] = (jac[(a, c)] - rm) / (2.0 * h);
+        }
     }
     Some(jac)
 }

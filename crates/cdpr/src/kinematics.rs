@@ -11,10 +11,10 @@
 mod forward;
 pub mod pulley;
 
+pub(crate) use forward::rotation_and_rate;
 pub use forward::{
     default_guess, default_starts, forward_kinematics, local_fit, FkSettings, FkSolution, FkStatus,
 };
-pub(crate) use forward::rotation_and_rate;
 
 use nalgebra::{DMatrix, Matrix3, Rotation3, Vector3};
 

@@ -319,11 +319,7 @@ fn cholesky_solve(a: &[[f64; 6]; 6], b: &[f64; 6], n: usize, rel: f64) -> Option
     }
 }
 
-fn cholesky_solve_n<const N: usize>(
-    a: &[[f64; 6]; 6],
-    b: &[f64; 6],
-    rel: f64,
-) -> Option<[f64; 6]> {
+fn cholesky_solve_n<const N: usize>(a: &[[f64; 6]; 6], b: &[f64; 6], rel: f64) -> Option<[f64; 6]> {
     // `s − Σ_k x_k y_k`, subtracting in the order of `k` (slices: no bounds checks).
     let minus = |s: f64, x: &[f64], y: &[f64]| x.iter().zip(y).fold(s, |s, (x, y)| s - x * y);
     let mut l = [[0.0; N]; N];
@@ -407,7 +403,11 @@ fn solve_from(
             // cost is the residuals' unless something is not finite).
             let next = trial.iter().all(|v| v.is_finite()).then(|| {
                 let (cost, max_residual, e) = residuals(robot, &trial, lengths, fits);
-                let cost = if cost.is_finite() { cost } else { f64::INFINITY };
+                let cost = if cost.is_finite() {
+                    cost
+                } else {
+                    f64::INFINITY
+                };
                 (cost <= cur.cost).then(|| normal_equations(robot, fits, &e, cost, max_residual))
             });
             if let Some(next) = next.flatten().filter(|next| next.cost <= cur.cost) {
@@ -569,8 +569,13 @@ pub fn local_fit(
     start: &Pose,
     settings: &FkSettings,
 ) -> FkSolution {
-    let (q, status, residual, iterations) =
-        solve_from(robot, lengths_m, &start.to_array(), settings, &mut Vec::new());
+    let (q, status, residual, iterations) = solve_from(
+        robot,
+        lengths_m,
+        &start.to_array(),
+        settings,
+        &mut Vec::new(),
+    );
     solution(q, status, residual, iterations, None)
 }
 

@@ -734,7 +734,11 @@ fn eliminated(
         }
         iterations += 1;
         ev.warm.clear();
-        (ev.warm).extend(cables.iter().map(|c| c.status.is_converged().then(|| c.state())));
+        (ev.warm).extend(
+            cables
+                .iter()
+                .map(|c| c.status.is_converged().then(|| c.state())),
+        );
         ev.pulley_warm.clone_from(&pulleys);
         let jac = analytic_jacobian(&ev, &q, rows, &cables, &pulleys)
             .or_else(|| jacobian(&mut ev, &q, rows));

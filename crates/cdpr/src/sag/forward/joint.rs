@@ -519,7 +519,11 @@ impl Joint {
             }
             (reduced, r)
         };
-        let finite = reduced.as_slice().iter().chain(r.as_slice()).all(|x| x.is_finite());
+        let finite = reduced
+            .as_slice()
+            .iter()
+            .chain(r.as_slice())
+            .all(|x| x.is_finite());
         finite.then_some((reduced, r, jac))
     }
 

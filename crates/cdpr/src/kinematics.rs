@@ -11,6 +11,7 @@
 mod forward;
 pub mod pulley;
 
+pub(crate) use forward::rotation_and_rate;
 pub use forward::{
     default_guess, default_starts, forward_kinematics, local_fit, FkSettings, FkSolution, FkStatus,
 };

@@ -22,15 +22,17 @@
 //! [`FkSolution::alternative`] (the sagging forward problem, which knows the load, keeps the
 //! one whose weight the cables can hold).
 //!
-//! **Cost.** Each iteration accumulates `JᵀJ` and `Jᵀr` cable by cable (no `m × n` matrix)
-//! and solves the damped `n × n` normal equations by Cholesky: nothing allocates.
+//! **Cost.** A trial step is judged by its length residuals alone; only an accepted one
+//! accumulates `JᵀJ` (its upper triangle, over all six components) and `Jᵀr` cable by cable
+//! from them (no `m × n` matrix). The damped `n × n` normal equations are solved by Cholesky
+//! (unrolled for each `n`). The only allocation is one scratch vector of residuals per solve.
 
 // Dense kernels over fixed arrays read more clearly with index loops.
 #![allow(clippy::needless_range_loop)]
 
-use nalgebra::{Matrix3, Matrix6, SymmetricEigen, Vector3, Vector6};
+use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
-use super::{euler_rate_matrix, Pose};
+use super::Pose;
 use crate::{PoseError, Robot};
 
 crate::named_enum! {
@@ -179,34 +181,40 @@ struct Normal {
     max_residual: f64,
 }
 
-fn normal_equations(robot: &Robot, q: &[f64; 6], lengths: &[f64]) -> Normal {
-    let rows = robot.motion().rows();
-    let pose = Pose {
-        position_m: Vector3::new(q[0], q[1], q[2]),
-        angles_rad: Vector3::new(q[3], q[4], q[5]),
-    };
-    let rot = pose.rotation();
-    let e = euler_rate_matrix(&pose.angles_rad);
-    let mut out = Normal {
-        jtj: [[0.0; 6]; 6],
-        jtr: [0.0; 6],
-        cost: 0.0,
-        max_residual: 0.0,
-    };
-    let mut jtj = Matrix6::zeros();
-    let mut jtr = Vector6::zeros();
+/// One cable's length residual at a pose: `R b_i`, the unit vector `u_i` along the cable
+/// toward the anchor (over a pulley: toward its leaving point) and `r_i = |l_i| − L_i`.
+#[derive(Debug, Clone, Copy)]
+struct CableFit {
+    rb: Vector3<f64>,
+    u: Vector3<f64>,
+    r: f64,
+}
+
+/// The length residuals at `q`, into `fits` (one per cable): their `½‖r‖²`, `max |r_i|`
+/// and `E(α)` — what a trial step needs to be accepted or rejected; [`normal_equations`]
+/// completes them.
+fn residuals(
+    robot: &Robot,
+    q: &[f64; 6],
+    lengths: &[f64],
+    fits: &mut Vec<CableFit>,
+) -> (f64, f64, Matrix3<f64>) {
+    let position = Vector3::new(q[0], q[1], q[2]);
+    let (rot, e) = rotation_and_rate(q[3], q[4], q[5]);
+    let (mut cost, mut max_residual) = (0.0, 0.0_f64);
+    fits.clear();
     for (c, &len) in robot.cables().iter().zip(lengths) {
         let rb = rot * c.attachment_m;
         let (norm, u) = match &c.pulley {
             None => {
-                let l = c.anchor_m - pose.position_m - rb;
+                let l = c.anchor_m - position - rb;
                 let norm = l.norm();
                 (norm, l / norm.max(1e-300))
             }
             // Over a pulley: L = rβ + |M − C|, ∂L/∂M = −u (kinematics::pulley). A point
             // inside the pulley has no length: the step is rejected.
             Some(pulley) => {
-                let point = pose.position_m + rb;
+                let point = position + rb;
                 match super::pulley::pulley_geometry(pulley, &c.anchor_m, &point) {
                     Ok(g) => (g.length_m(), g.direction),
                     Err(_) => (f64::NAN, Vector3::from_element(f64::NAN)),
@@ -214,19 +222,58 @@ fn normal_equations(robot: &Robot, q: &[f64; 6], lengths: &[f64]) -> Normal {
             }
         };
         let r = norm - len;
+        cost += 0.5 * r * r;
+        max_residual = max_residual.max(r.abs());
+        fits.push(CableFit { rb, u, r });
+    }
+    (cost, max_residual, e)
+}
+
+/// The normal equations of the residuals `fits` (with their cost, largest residual and
+/// `E(α)` from [`residuals`]); cost and largest residual infinite where something is not
+/// finite.
+fn normal_equations(
+    robot: &Robot,
+    fits: &[CableFit],
+    e: &Matrix3<f64>,
+    cost: f64,
+    max_residual: f64,
+) -> Normal {
+    let rows = robot.motion().rows();
+    let mut out = Normal {
+        jtj: [[0.0; 6]; 6],
+        jtr: [0.0; 6],
+        cost,
+        max_residual,
+    };
+    // All six components (fixed size: cheaper than the pattern's), the upper triangle of the
+    // symmetric `JᵀJ`; the pattern's rows and columns below.
+    let mut jtj = [[0.0; 6]; 6];
+    let mut jtr = [0.0; 6];
+    for &CableFit { rb, u, r } in fits {
         // ∂|l|/∂r = −u, ∂|l|/∂α_k = −(R b × u)·e_k.
         let m = e.transpose() * rb.cross(&u);
-        let g = Vector6::new(-u.x, -u.y, -u.z, -m.x, -m.y, -m.z);
-        // All six components (fixed size: cheaper than the pattern's), the pattern's below.
-        jtr += g * r;
-        jtj += g * g.transpose();
-        out.cost += 0.5 * r * r;
-        out.max_residual = out.max_residual.max(r.abs());
+        let g = [-u.x, -u.y, -u.z, -m.x, -m.y, -m.z];
+        for a in 0..6 {
+            jtr[a] += g[a] * r;
+            for b in a..6 {
+                jtj[a][b] += g[a] * g[b];
+            }
+        }
     }
-    for (a, &ra) in rows.iter().enumerate() {
-        out.jtr[a] = jtr[ra];
-        for (b, &rb) in rows.iter().enumerate() {
-            out.jtj[a][b] = jtj[(ra, rb)];
+    for a in 1..6 {
+        for b in 0..a {
+            jtj[a][b] = jtj[b][a];
+        }
+    }
+    if rows.len() == 6 {
+        (out.jtj, out.jtr) = (jtj, jtr);
+    } else {
+        for (a, &ra) in rows.iter().enumerate() {
+            out.jtr[a] = jtr[ra];
+            for (b, &rb) in rows.iter().enumerate() {
+                out.jtj[a][b] = jtj[ra][rb];
+            }
         }
     }
     if !(out.cost.is_finite() && out.jtj.iter().flatten().all(|v| v.is_finite())) {
@@ -236,39 +283,65 @@ fn normal_equations(robot: &Robot, q: &[f64; 6], lengths: &[f64]) -> Normal {
     out
 }
 
+/// The rotation `R(α)` ([`Pose::rotation`]) and `E(α)` ([`super::euler_rate_matrix`]) from one
+/// evaluation of the angles' sines and cosines, entry for entry the same values.
+pub(crate) fn rotation_and_rate(roll: f64, pitch: f64, yaw: f64) -> (Matrix3<f64>, Matrix3<f64>) {
+    let (sr, cr) = roll.sin_cos();
+    let (sp, cp) = pitch.sin_cos();
+    let (sy, cy) = yaw.sin_cos();
+    let rot = Matrix3::new(
+        cy * cp,
+        cy * sp * sr - sy * cr,
+        cy * sp * cr + sy * sr,
+        sy * cp,
+        sy * sp * sr + cy * cr,
+        sy * sp * cr - cy * sr,
+        -sp,
+        cp * sr,
+        cp * cr,
+    );
+    let rate = Matrix3::new(cy * cp, -sy, 0.0, sy * cp, cy, 0.0, -sp, 0.0, 1.0);
+    (rot, rate)
+}
+
 /// Solves the `n × n` symmetric positive definite system `a x = b` (Cholesky); `None` if
 /// a pivot is not positive relative to `rel` times the largest diagonal entry.
 fn cholesky_solve(a: &[[f64; 6]; 6], b: &[f64; 6], n: usize, rel: f64) -> Option<[f64; 6]> {
-    let mut l = [[0.0; 6]; 6];
-    let dmax = (0..n).fold(0.0_f64, |m, k| m.max(a[k][k]));
-    for i in 0..n {
-        for j in 0..=i {
-            let mut s = a[i][j];
-            for k in 0..j {
-                s -= l[i][k] * l[j][k];
-            }
-            if i == j {
-                if s.partial_cmp(&(rel * dmax)) != Some(std::cmp::Ordering::Greater) {
-                    return None;
-                }
-                l[i][i] = s.sqrt();
-            } else {
-                l[i][j] = s / l[j][j];
-            }
-        }
+    // The size as a constant: the loops unroll.
+    match n {
+        6 => cholesky_solve_n::<6>(a, b, rel),
+        5 => cholesky_solve_n::<5>(a, b, rel),
+        4 => cholesky_solve_n::<4>(a, b, rel),
+        3 => cholesky_solve_n::<3>(a, b, rel),
+        2 => cholesky_solve_n::<2>(a, b, rel),
+        1 => cholesky_solve_n::<1>(a, b, rel),
+        _ => Some([0.0; 6]),
     }
-    let mut y = [0.0; 6];
-    for i in 0..n {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= l[i][k] * y[k];
+}
+
+fn cholesky_solve_n<const N: usize>(a: &[[f64; 6]; 6], b: &[f64; 6], rel: f64) -> Option<[f64; 6]> {
+    // `s − Σ_k x_k y_k`, subtracting in the order of `k` (slices: no bounds checks).
+    let minus = |s: f64, x: &[f64], y: &[f64]| x.iter().zip(y).fold(s, |s, (x, y)| s - x * y);
+    let mut l = [[0.0; N]; N];
+    let dmax = (0..N).fold(0.0_f64, |m, k| m.max(a[k][k]));
+    for i in 0..N {
+        for j in 0..i {
+            l[i][j] = minus(a[i][j], &l[i][..j], &l[j][..j]) / l[j][j];
         }
-        y[i] = s / l[i][i];
+        let s = minus(a[i][i], &l[i][..i], &l[i][..i]);
+        if s.partial_cmp(&(rel * dmax)) != Some(std::cmp::Ordering::Greater) {
+            return None;
+        }
+        l[i][i] = s.sqrt();
+    }
+    let mut y = [0.0; N];
+    for i in 0..N {
+        y[i] = minus(b[i], &l[i][..i], &y[..i]) / l[i][i];
     }
     let mut x = [0.0; 6];
-    for i in (0..n).rev() {
+    for i in (0..N).rev() {
         let mut s = y[i];
-        for k in i + 1..n {
+        for k in i + 1..N {
             s -= l[k][i] * x[k];
         }
         x[i] = s / l[i][i];
@@ -290,11 +363,13 @@ fn solve_from(
     lengths: &[f64],
     start: &[f64; 6],
     settings: &FkSettings,
+    fits: &mut Vec<CableFit>,
 ) -> ([f64; 6], FkStatus, f64, usize) {
     let rows = robot.motion().rows();
     let n = rows.len();
     let mut q = *start;
-    let mut cur = normal_equations(robot, &q, lengths);
+    let (cost, max_residual, e) = residuals(robot, &q, lengths, fits);
+    let mut cur = normal_equations(robot, fits, &e, cost, max_residual);
     let mut lambda = 1e-3;
     let mut iterations = 0;
     // Accepted steps in a row that left the cost practically unchanged: a local minimum
@@ -324,8 +399,18 @@ fn solve_from(
             for (col, &k) in rows.iter().enumerate() {
                 trial[k] += step[col];
             }
-            let next = normal_equations(robot, &trial, lengths);
-            if trial.iter().all(|v| v.is_finite()) && next.cost <= cur.cost {
+            // The residuals decide; the normal equations only for an accepted step (their
+            // cost is the residuals' unless something is not finite).
+            let next = trial.iter().all(|v| v.is_finite()).then(|| {
+                let (cost, max_residual, e) = residuals(robot, &trial, lengths, fits);
+                let cost = if cost.is_finite() {
+                    cost
+                } else {
+                    f64::INFINITY
+                };
+                (cost <= cur.cost).then(|| normal_equations(robot, fits, &e, cost, max_residual))
+            });
+            if let Some(next) = next.flatten().filter(|next| next.cost <= cur.cost) {
                 if cur.cost - next.cost <= STALL_DECREASE * cur.cost {
                     stalled += 1;
                 } else {
@@ -404,6 +489,8 @@ pub fn forward_kinematics(
         g.check_for(robot)?;
     }
     let mut iterations = 0;
+    // The runs' scratch: each cable's residual at the trial pose.
+    let mut fits = Vec::with_capacity(m);
     let mut best: Option<([f64; 6], FkStatus, f64)> = None;
     let keep = |q: [f64; 6], status: FkStatus, res: f64, best: &mut Option<_>| {
         let better = match best {
@@ -418,7 +505,7 @@ pub fn forward_kinematics(
         }
     };
     if let Some(g) = guess {
-        let (q, s, r, it) = solve_from(robot, lengths_m, &g.to_array(), settings);
+        let (q, s, r, it) = solve_from(robot, lengths_m, &g.to_array(), settings, &mut fits);
         iterations += it;
         if s == FkStatus::Converged {
             return Ok(solution(q, s, r, iterations, None));
@@ -427,23 +514,24 @@ pub fn forward_kinematics(
     }
     // The default starts: both roots (to see whether two poses fit), then restarts.
     let starts = default_starts(robot, lengths_m);
-    let mut found: Vec<[f64; 6]> = Vec::new();
+    // The distinct converged poses and their residuals.
+    let mut found: Vec<([f64; 6], f64)> = Vec::new();
     for start in starts.iter().flatten() {
-        let (q, s, r, it) = solve_from(robot, lengths_m, &start.to_array(), settings);
+        let (q, s, r, it) = solve_from(robot, lengths_m, &start.to_array(), settings, &mut fits);
         iterations += it;
-        if s == FkStatus::Converged && !found.iter().any(|f| same(f, &q, settings)) {
-            found.push(q);
+        if s == FkStatus::Converged && !found.iter().any(|f| same(&f.0, &q, settings)) {
+            found.push((q, r));
         }
         keep(q, s, r, &mut best);
     }
     if found.is_empty() {
         if let Some(first) = starts[0] {
             for start in restarts(robot, &first, lengths_m) {
-                let (q, s, r, it) = solve_from(robot, lengths_m, &start, settings);
+                let (q, s, r, it) = solve_from(robot, lengths_m, &start, settings, &mut fits);
                 iterations += it;
                 keep(q, s, r, &mut best);
                 if s == FkStatus::Converged {
-                    found.push(q);
+                    found.push((q, r));
                     break;
                 }
             }
@@ -451,17 +539,13 @@ pub fn forward_kinematics(
     }
     let (q, status, res) = match found.len() {
         0 => best.unwrap_or(([0.0; 6], FkStatus::Singular, f64::INFINITY)),
-        1 => {
-            let r = normal_equations(robot, &found[0], lengths_m).max_residual;
-            (found[0], FkStatus::Converged, r)
-        }
+        1 => (found[0].0, FkStatus::Converged, found[0].1),
         _ => {
-            let r = normal_equations(robot, &found[0], lengths_m).max_residual;
-            let other = Pose::from_slice(&found[1]).ok();
+            let other = Pose::from_slice(&found[1].0).ok();
             return Ok(solution(
-                found[0],
+                found[0].0,
                 FkStatus::Ambiguous,
-                r,
+                found[0].1,
                 iterations,
                 other,
             ));
@@ -485,8 +569,13 @@ pub fn local_fit(
     start: &Pose,
     settings: &FkSettings,
 ) -> FkSolution {
-    let (q, status, residual, iterations) =
-        solve_from(robot, lengths_m, &start.to_array(), settings);
+    let (q, status, residual, iterations) = solve_from(
+        robot,
+        lengths_m,
+        &start.to_array(),
+        settings,
+        &mut Vec::new(),
+    );
     solution(q, status, residual, iterations, None)
 }
 

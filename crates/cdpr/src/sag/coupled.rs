@@ -647,6 +647,7 @@ impl CoupledSolver {
             if !sys.step(
                 &self.lanes,
                 &self.lambda,
+                &res.e,
                 &mut self.delta_tau,
                 &mut dl,
                 &mut self.pivots,

@@ -32,7 +32,7 @@
 // Dense kernels over several parallel arrays read more clearly with index loops.
 #![allow(clippy::needless_range_loop)]
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 
 use crate::cable::elastic_catenary::{end_point_jacobian_from, integrals, Integrals};
 use crate::cable::{CablePlane, CableSolver, CableState};
@@ -79,6 +79,8 @@ pub(super) struct Lane {
     /// Platform-end and anchor-end tensions, N.
     pub tau: f64,
     pub tau_a: f64,
+    /// `u = (H, V)/τ`, the pull's direction in the cable plane.
+    u: (f64, f64),
     /// `max(|Δx|, |Δz|)/L_s` of the end point.
     pub end_residual: f64,
     a: Vector3<f64>,
@@ -108,6 +110,7 @@ impl Default for Lane {
             it: integrals(1.0, 0.0, 1.0, 0.0),
             tau: 0.0,
             tau_a: 0.0,
+            u: (0.0, 0.0),
             end_residual: f64::NAN,
             a: Vector3::zeros(),
             b: Vector3::zeros(),
@@ -133,7 +136,7 @@ impl Lane {
         self.tau = f64::NAN;
         self.tau_a = f64::NAN;
         self.end_residual = f64::NAN;
-        self.chord = plane.chord_m();
+        self.chord = (plane.x_m * plane.x_m + plane.z_m * plane.z_m).sqrt();
         (self.w, self.c) = solver.model.effective(&solver.params);
         let (fx, fz) = (-plane.x_hat, -plane.z_hat);
         let (mx, mz) = (rb.cross(&fx), rb.cross(&fz));
@@ -165,27 +168,34 @@ impl Lane {
             return false;
         }
         let (rx, rz) = (e.x - self.end.0, e.y - self.end.1);
-        let m = Matrix3::new(
-            j[(0, 0)],
-            j[(0, 1)],
-            j[(0, 2)],
-            j[(1, 0)],
-            j[(1, 1)],
-            j[(1, 2)],
-            h / tau,
-            v / tau,
-            0.0,
-        );
-        let Some(inv) = m.try_inverse() else {
+        // The given-tension matrix M = [E_(H,V,L0) ; (uᵀ, 0)] by its adjugate (M₃₃ = 0):
+        // a = −M⁻¹ (rx, rz, 0), b = M⁻¹ (0, 0, 1). The (H, V) part of `a` keeps the
+        // tension: it is normal to u.
+        let u = (h / tau, v / tau);
+        let (j00, j01, j02) = (j[(0, 0)], j[(0, 1)], j[(0, 2)]);
+        let (j10, j11, j12) = (j[(1, 0)], j[(1, 1)], j[(1, 2)]);
+        let det = u.0 * (j01 * j12 - j11 * j02) + u.1 * (j02 * j10 - j00 * j12);
+        if det == 0.0 {
             return false;
-        };
-        self.a = -(inv.column(0) * rx + inv.column(1) * rz);
-        self.b = inv.column(2).into();
+        }
+        let inv_det = 1.0 / det;
+        let k = (j12 * rx - j02 * rz) * inv_det;
+        self.a = Vector3::new(
+            u.1 * k,
+            -u.0 * k,
+            -((j10 * u.1 - j11 * u.0) * rx + (j01 * u.0 - j00 * u.1) * rz) * inv_det,
+        );
+        self.b = Vector3::new(
+            (j01 * j12 - j11 * j02) * inv_det,
+            (j02 * j10 - j00 * j12) * inv_det,
+            (j00 * j11 - j10 * j01) * inv_det,
+        );
         self.tau = tau;
         self.tau_a = self.it.ta;
+        self.u = u;
         self.end_residual = rx.abs().max(rz.abs()) / self.chord;
         for i in 0..NMAX {
-            self.col[i] = (self.gh[i] * h + self.gv[i] * v) / tau;
+            self.col[i] = self.gh[i] * u.0 + self.gv[i] * u.1;
             self.gt[i] = self.gh[i] * self.b.x + self.gv[i] * self.b.y;
             self.ga[i] = self.gh[i] * self.a.x + self.gv[i] * self.a.y;
         }
@@ -229,13 +239,12 @@ impl Lane {
     /// `g = G_kᵀλ` as `(gh·λ, gv·λ)` and `u·g = c_kᵀλ`.
     fn dual(&self, lambda: &Vect) -> (f64, f64, f64) {
         let (gh, gv) = (dot(&self.gh, lambda), dot(&self.gv, lambda));
-        let u = (self.state.h_n / self.tau, self.state.v_n / self.tau);
-        (gh, gv, u.0 * gh + u.1 * gv)
+        (gh, gv, self.u.0 * gh + self.u.1 * gv)
     }
 
     /// `gᵀ P x / τ` for the (H, V) part of `x`: how the column's turn changes `c_kᵀλ`.
     fn turn(&self, g: (f64, f64), x: &Vector3<f64>) -> f64 {
-        let u = (self.state.h_n / self.tau, self.state.v_n / self.tau);
+        let u = self.u;
         let ux = u.0 * x.x + u.1 * x.y;
         (g.0 * (x.x - u.0 * ux) + g.1 * (x.y - u.1 * ux)) / self.tau
     }
@@ -243,7 +252,7 @@ impl Lane {
     /// `∂c_k/∂τ_k` at a fixed end point: how the column of `A_cat` turns with the tension
     /// (`G P b/τ`; exact where the end point is solved, as after TRDA).
     pub fn column_turn(&self) -> Vect {
-        let u = (self.state.h_n / self.tau, self.state.v_n / self.tau);
+        let u = self.u;
         let ub = u.0 * self.b.x + u.1 * self.b.y;
         let (ph, pv) = (
             (self.b.x - u.0 * ub) / self.tau,
@@ -276,6 +285,8 @@ pub(super) struct Residuals {
     pub end_point: f64,
     /// Largest |bound or free-cable condition|, N.
     pub condition_n: f64,
+    /// The equilibrium `E` itself (for the step).
+    pub e: Vect,
 }
 
 impl Residuals {
@@ -324,21 +335,23 @@ impl System<'_> {
             equilibrium_n: dot(&e, &e).sqrt(),
             end_point,
             condition_n: condition,
+            e,
         }
     }
 
-    /// The Newton step at the lanes' evaluation: `delta_tau` per cable and `delta_lambda`;
-    /// `false` if the reduced system is singular or the step not finite.
+    /// The Newton step at the lanes' evaluation (`e` their equilibrium, [`Residuals::e`]):
+    /// `delta_tau` per cable and `delta_lambda`; `false` if the reduced system is singular or
+    /// the step not finite.
     pub fn step(
         &self,
         lanes: &[Lane],
         lambda: &Vect,
+        e: &Vect,
         delta_tau: &mut [f64],
         delta_lambda: &mut Vect,
         pivots: &mut [f64],
     ) -> bool {
         let n = self.n;
-        let e = self.equilibrium(lanes);
         let mut rhs = [0.0; NMAX];
         for i in 0..NMAX {
             rhs[i] = -e[i];
@@ -379,8 +392,9 @@ impl System<'_> {
                     let rho = -(lane.tau - self.reference[k] - cl) + lane.turn((gh, gv), &lane.a);
                     pivots[k] = d;
                     delta_tau[k] = rho;
+                    let inv_d = 1.0 / d;
                     for i in 0..NMAX {
-                        let gi = lane.gt[i] / d;
+                        let gi = lane.gt[i] * inv_d;
                         rhs[i] -= gi * rho;
                         for j in 0..NMAX {
                             mat[i][j] += gi * lane.col[j];

@@ -443,54 +443,81 @@ pub(super) fn equilibrium(lanes: &[Lane], wrench: &Vect) -> Vect {
 /// Solves the leading `n × n` block `a x = b` in place (`b` becomes `x`) by Gaussian
 /// elimination with partial pivoting; `false` if a pivot is below `1e-13` of the largest
 /// entry (or NaN). The block is padded to `NMAX × NMAX` with the identity (entries past `n`
-/// of `b` zeroed), so every loop has a constant trip count.
+/// of `b` zeroed), so that every loop has a constant trip count.
 pub(super) fn solve_dense(a: &mut [[f64; NMAX]; NMAX], b: &mut Vect, n: usize) -> bool {
+    let n = n.min(NMAX);
     let mut scale = 0.0_f64;
-    for (i, row) in a.iter_mut().enumerate() {
-        for (j, v) in row.iter_mut().enumerate() {
-            if i >= n || j >= n {
-                *v = if i == j { 1.0 } else { 0.0 };
-            } else if v.abs() > scale {
+    for row in &a[..n] {
+        for v in &row[..n] {
+            if v.abs() > scale {
                 scale = v.abs();
             }
         }
-        if i >= n {
-            b[i] = 0.0;
-        }
     }
-    // `!(x > tol)` also catches NaN.
+    if n < NMAX {
+        for (i, row) in a.iter_mut().enumerate() {
+            for (j, v) in row.iter_mut().enumerate() {
+                if i >= n || j >= n {
+                    *v = if i == j { 1.0 } else { 0.0 };
+                }
+            }
+        }
+        b[n..].fill(0.0);
+    }
     let tol = 1e-13 * scale;
-    for col in 0..NMAX {
-        let mut p = col;
-        let mut best = a[col][col].abs();
-        for (r, row) in a.iter().enumerate().skip(col + 1) {
-            if row[col].abs() > best {
-                best = row[col].abs();
-                p = r;
-            }
-        }
-        if best.partial_cmp(&tol) != Some(std::cmp::Ordering::Greater) {
-            return false;
-        }
-        a.swap(col, p);
-        b.swap(col, p);
-        let pivot = a[col];
-        let inv = 1.0 / pivot[col];
-        let bc = b[col];
-        for (row, br) in a.iter_mut().zip(b.iter_mut()).skip(col + 1) {
-            let f = row[col] * inv;
-            for c in 0..NMAX {
-                row[c] -= f * pivot[c];
-            }
-            *br -= f * bc;
-        }
+    // One call per column (`NMAX` of them), so that every loop's bounds are constants.
+    const _: () = assert!(NMAX == 6);
+    let eliminated = eliminate::<0>(a, b, tol)
+        && eliminate::<1>(a, b, tol)
+        && eliminate::<2>(a, b, tol)
+        && eliminate::<3>(a, b, tol)
+        && eliminate::<4>(a, b, tol)
+        && eliminate::<5>(a, b, tol);
+    if !eliminated {
+        return false;
     }
     for col in (0..NMAX).rev() {
         let mut s = b[col];
-        for c in col + 1..NMAX {
-            s -= a[col][c] * b[c];
+        for c in 0..NMAX {
+            if c > col {
+                s -= a[col][c] * b[c];
+            }
         }
         b[col] = s / a[col][col];
+    }
+    true
+}
+
+/// Column `COL` of [`solve_dense`]'s elimination: the pivot (the largest entry at or below
+/// the diagonal; `false` if not above `tol`, or NaN) swapped up, then subtracted from the
+/// rows below it, right of column `COL` (the entries left of it are no longer read).
+#[inline(always)]
+fn eliminate<const COL: usize>(a: &mut [[f64; NMAX]; NMAX], b: &mut Vect, tol: f64) -> bool {
+    let mut p = COL;
+    let mut best = a[COL][COL].abs();
+    for r in COL + 1..NMAX {
+        if a[r][COL].abs() > best {
+            best = a[r][COL].abs();
+            p = r;
+        }
+    }
+    // `!(x > tol)` also catches NaN.
+    if best.partial_cmp(&tol) != Some(std::cmp::Ordering::Greater) {
+        return false;
+    }
+    if p != COL {
+        a.swap(COL, p);
+        b.swap(COL, p);
+    }
+    let pivot = a[COL];
+    let inv = 1.0 / pivot[COL];
+    let bc = b[COL];
+    for r in COL + 1..NMAX {
+        let f = a[r][COL] * inv;
+        for c in COL + 1..NMAX {
+            a[r][c] -= f * pivot[c];
+        }
+        b[r] -= f * bc;
     }
     true
 }

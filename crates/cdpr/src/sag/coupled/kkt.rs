@@ -79,8 +79,9 @@ pub(super) struct Lane {
     /// Platform-end and anchor-end tensions, N.
     pub tau: f64,
     pub tau_a: f64,
-    /// `u = (H, V)/τ`, the pull's direction in the cable plane.
+    /// `u = (H, V)/τ`, the pull's direction in the cable plane, and `1/τ`.
     u: (f64, f64),
+    inv_tau: f64,
     /// `max(|Δx|, |Δz|)/L_s` of the end point.
     pub end_residual: f64,
     a: Vector3<f64>,
@@ -111,6 +112,7 @@ impl Default for Lane {
             tau: 0.0,
             tau_a: 0.0,
             u: (0.0, 0.0),
+            inv_tau: 0.0,
             end_residual: f64::NAN,
             a: Vector3::zeros(),
             b: Vector3::zeros(),
@@ -171,7 +173,8 @@ impl Lane {
         // The given-tension matrix M = [E_(H,V,L0) ; (uᵀ, 0)] by its adjugate (M₃₃ = 0):
         // a = −M⁻¹ (rx, rz, 0), b = M⁻¹ (0, 0, 1). The (H, V) part of `a` keeps the
         // tension: it is normal to u.
-        let u = (h / tau, v / tau);
+        let inv_tau = 1.0 / tau;
+        let u = (h * inv_tau, v * inv_tau);
         let (j00, j01, j02) = (j[(0, 0)], j[(0, 1)], j[(0, 2)]);
         let (j10, j11, j12) = (j[(1, 0)], j[(1, 1)], j[(1, 2)]);
         let det = u.0 * (j01 * j12 - j11 * j02) + u.1 * (j02 * j10 - j00 * j12);
@@ -193,6 +196,7 @@ impl Lane {
         self.tau = tau;
         self.tau_a = self.it.ta;
         self.u = u;
+        self.inv_tau = inv_tau;
         self.end_residual = rx.abs().max(rz.abs()) / self.chord;
         for i in 0..NMAX {
             self.col[i] = self.gh[i] * u.0 + self.gv[i] * u.1;
@@ -246,7 +250,7 @@ impl Lane {
     fn turn(&self, g: (f64, f64), x: &Vector3<f64>) -> f64 {
         let u = self.u;
         let ux = u.0 * x.x + u.1 * x.y;
-        (g.0 * (x.x - u.0 * ux) + g.1 * (x.y - u.1 * ux)) / self.tau
+        (g.0 * (x.x - u.0 * ux) + g.1 * (x.y - u.1 * ux)) * self.inv_tau
     }
 
     /// `∂c_k/∂τ_k` at a fixed end point: how the column of `A_cat` turns with the tension

@@ -632,7 +632,7 @@ impl CoupledSolver {
         // A failed run leaves the lanes where it started: its iterates may have wandered.
         self.origin.clear();
         self.origin.extend(self.lanes.iter().map(|l| l.state));
-        let mut res = sys.residuals(&self.lanes, &self.lambda);
+        let mut res = sys.residuals(&mut self.lanes, &self.lambda);
         // Steps that did not halve the merit in a row: Newton has lost its quadratic
         // convergence (no solution of these equations nearby).
         let mut slow = 0;
@@ -646,7 +646,6 @@ impl CoupledSolver {
             let mut dl = [0.0; NMAX];
             if !sys.step(
                 &self.lanes,
-                &self.lambda,
                 &res.e,
                 &mut self.delta_tau,
                 &mut dl,
@@ -670,7 +669,7 @@ impl CoupledSolver {
                     for i in 0..NMAX {
                         lambda[i] += alpha * dl[i];
                     }
-                    let r = sys.residuals(&self.lanes, &lambda);
+                    let r = sys.residuals(&mut self.lanes, &lambda);
                     if r.merit(f) < merit || converged(&r, &self.settings, cable_tol) {
                         accepted = Some((r, lambda));
                         break;

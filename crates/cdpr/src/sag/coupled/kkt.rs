@@ -82,6 +82,9 @@ pub(super) struct Lane {
     /// `u = (H, V)/τ`, the pull's direction in the cable plane, and `1/τ`.
     u: (f64, f64),
     inv_tau: f64,
+    /// A free min-norm cable's `(gh·λ, gv·λ, c_kᵀλ)` at the multipliers of the last
+    /// [`System::residuals`] ([`Lane::dual`]), for the step.
+    g: (f64, f64, f64),
     /// `max(|Δx|, |Δz|)/L_s` of the end point.
     pub end_residual: f64,
     a: Vector3<f64>,
@@ -113,6 +116,7 @@ impl Default for Lane {
             tau_a: 0.0,
             u: (0.0, 0.0),
             inv_tau: 0.0,
+            g: (0.0, 0.0, 0.0),
             end_residual: f64::NAN,
             a: Vector3::zeros(),
             b: Vector3::zeros(),
@@ -318,19 +322,23 @@ impl System<'_> {
         equilibrium(lanes, self.wrench)
     }
 
-    /// The residuals of the system at the lanes' evaluation and multipliers `lambda`.
-    pub fn residuals(&self, lanes: &[Lane], lambda: &Vect) -> Residuals {
+    /// The residuals of the system at the lanes' evaluation and multipliers `lambda` (the
+    /// free min-norm lanes keep their duals at `lambda` for [`System::step`]).
+    pub fn residuals(&self, lanes: &mut [Lane], lambda: &Vect) -> Residuals {
         let e = self.equilibrium(lanes);
         let mut end_point = 0.0_f64;
         let mut condition = 0.0_f64;
-        for (k, lane) in lanes.iter().enumerate() {
+        for (k, lane) in lanes.iter_mut().enumerate() {
             end_point = end_point.max(lane.end_residual);
             let r = match self.states[k] {
                 VarState::Lower => lane.bound_residual(VarState::Lower, self.lo[k]),
                 VarState::Upper => lane.bound_residual(VarState::Upper, self.hi[k]),
                 VarState::Basic => match self.kind {
                     Kind::Vertex => 0.0,
-                    Kind::MinNorm => lane.tau - self.reference[k] - lane.dual(lambda).2,
+                    Kind::MinNorm => {
+                        lane.g = lane.dual(lambda);
+                        lane.tau - self.reference[k] - lane.g.2
+                    }
                 },
             };
             condition = condition.max(r.abs());
@@ -343,13 +351,12 @@ impl System<'_> {
         }
     }
 
-    /// The Newton step at the lanes' evaluation (`e` their equilibrium, [`Residuals::e`]):
-    /// `delta_tau` per cable and `delta_lambda`; `false` if the reduced system is singular or
-    /// the step not finite.
+    /// The Newton step at the lanes' evaluation and the multipliers of their last
+    /// [`System::residuals`] (`e` their equilibrium, [`Residuals::e`]): `delta_tau` per cable
+    /// and `delta_lambda`; `false` if the reduced system is singular or the step not finite.
     pub fn step(
         &self,
         lanes: &[Lane],
-        lambda: &Vect,
         e: &Vect,
         delta_tau: &mut [f64],
         delta_lambda: &mut Vect,
@@ -391,7 +398,7 @@ impl System<'_> {
                     basic += 1;
                 }
                 Kind::MinNorm => {
-                    let (gh, gv, cl) = lane.dual(lambda);
+                    let (gh, gv, cl) = lane.g;
                     let d = 1.0 - lane.turn((gh, gv), &lane.b);
                     let rho = -(lane.tau - self.reference[k] - cl) + lane.turn((gh, gv), &lane.a);
                     pivots[k] = d;

@@ -158,6 +158,7 @@ impl Lane {
 
     /// Evaluates the cable at `state`; `false` if the state is not a usable catenary
     /// (non-finite, non-positive tension or length, singular given-tension matrix).
+    #[inline(always)]
     pub fn evaluate(&mut self) -> bool {
         let CableState {
             h_n: h,

@@ -16,25 +16,22 @@ pub(super) fn weights<const D: usize>(
     len: usize,
     point: impl Fn(usize, usize) -> [f64; D],
 ) -> [f64; 3] {
-    let dist = |a: usize, b: usize| -> f64 {
-        (0..len)
-            .map(|k| {
-                let (p, q) = (point(k, a), point(k, b));
-                (0..D).fold(0.0, |s, d| s + (p[d] - q[d]).powi(2))
-            })
-            .sum::<f64>()
-            .sqrt()
-    };
     let last = [1.0, 0.0, 0.0];
     if count < 2 {
         return last;
     }
-    let d1 = dist(1, 2);
-    let mut along = 0.0;
+    // One pass over the coordinates: `|d₁|²`, the projection's numerator and `|d₂|²`.
+    let (mut d1_sq, mut along, mut d2_sq) = (0.0, 0.0, 0.0);
     for k in 0..len {
         let (x, p, q) = (point(k, 0), point(k, 1), point(k, 2));
+        d1_sq += (0..D).fold(0.0, |s, d| s + (p[d] - q[d]).powi(2));
         along += (0..D).fold(0.0, |s, d| s + (x[d] - p[d]) * (p[d] - q[d]));
+        if count >= 3 {
+            let r = point(k, 3);
+            d2_sq += (0..D).fold(0.0, |s, d| s + (q[d] - r[d]).powi(2));
+        }
     }
+    let d1: f64 = d1_sq.sqrt();
     let t = along / d1;
     if !(t > 0.0 && t <= 2.0 * d1) {
         return last;
@@ -43,7 +40,7 @@ pub(super) fn weights<const D: usize>(
     if count < 3 {
         return linear;
     }
-    let d2 = dist(2, 3);
+    let d2: f64 = d2_sq.sqrt();
     if !(d2 >= 0.5 * d1 && d2 <= 2.0 * d1) {
         return linear;
     }

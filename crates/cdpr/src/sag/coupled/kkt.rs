@@ -148,6 +148,10 @@ impl Lane {
         let (mx, mz) = (rb.cross(&fx), rb.cross(&fz));
         let full_h = [fx.x, fx.y, fx.z, mx.x, mx.y, mx.z];
         let full_v = [fz.x, fz.y, fz.z, mz.x, mz.y, mz.z];
+        if rows == [0, 1, 2, 3, 4, 5] {
+            (self.gh, self.gv) = (full_h, full_v);
+            return;
+        }
         self.gh = [0.0; NMAX];
         self.gv = [0.0; NMAX];
         for (r, &k) in rows.iter().enumerate() {

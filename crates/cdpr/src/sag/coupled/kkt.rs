@@ -32,7 +32,7 @@
 // Dense kernels over several parallel arrays read more clearly with index loops.
 #![allow(clippy::needless_range_loop)]
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 
 use crate::cable::elastic_catenary::{end_point_jacobian_from, integrals, Integrals};
 use crate::cable::{CablePlane, CableSolver, CableState};
@@ -79,6 +79,12 @@ pub(super) struct Lane {
     /// Platform-end and anchor-end tensions, N.
     pub tau: f64,
     pub tau_a: f64,
+    /// `u = (H, V)/τ`, the pull's direction in the cable plane, and `1/τ`.
+    u: (f64, f64),
+    inv_tau: f64,
+    /// A free min-norm cable's `(gh·λ, gv·λ, c_kᵀλ)` at the multipliers of the last
+    /// [`System::residuals`] ([`Lane::dual`]), for the step.
+    g: (f64, f64, f64),
     /// `max(|Δx|, |Δz|)/L_s` of the end point.
     pub end_residual: f64,
     a: Vector3<f64>,
@@ -108,6 +114,9 @@ impl Default for Lane {
             it: integrals(1.0, 0.0, 1.0, 0.0),
             tau: 0.0,
             tau_a: 0.0,
+            u: (0.0, 0.0),
+            inv_tau: 0.0,
+            g: (0.0, 0.0, 0.0),
             end_residual: f64::NAN,
             a: Vector3::zeros(),
             b: Vector3::zeros(),
@@ -133,12 +142,16 @@ impl Lane {
         self.tau = f64::NAN;
         self.tau_a = f64::NAN;
         self.end_residual = f64::NAN;
-        self.chord = plane.chord_m();
+        self.chord = (plane.x_m * plane.x_m + plane.z_m * plane.z_m).sqrt();
         (self.w, self.c) = solver.model.effective(&solver.params);
         let (fx, fz) = (-plane.x_hat, -plane.z_hat);
         let (mx, mz) = (rb.cross(&fx), rb.cross(&fz));
         let full_h = [fx.x, fx.y, fx.z, mx.x, mx.y, mx.z];
         let full_v = [fz.x, fz.y, fz.z, mz.x, mz.y, mz.z];
+        if rows == [0, 1, 2, 3, 4, 5] {
+            (self.gh, self.gv) = (full_h, full_v);
+            return;
+        }
         self.gh = [0.0; NMAX];
         self.gv = [0.0; NMAX];
         for (r, &k) in rows.iter().enumerate() {
@@ -149,6 +162,7 @@ impl Lane {
 
     /// Evaluates the cable at `state`; `false` if the state is not a usable catenary
     /// (non-finite, non-positive tension or length, singular given-tension matrix).
+    #[inline(always)]
     pub fn evaluate(&mut self) -> bool {
         let CableState {
             h_n: h,
@@ -165,27 +179,36 @@ impl Lane {
             return false;
         }
         let (rx, rz) = (e.x - self.end.0, e.y - self.end.1);
-        let m = Matrix3::new(
-            j[(0, 0)],
-            j[(0, 1)],
-            j[(0, 2)],
-            j[(1, 0)],
-            j[(1, 1)],
-            j[(1, 2)],
-            h / tau,
-            v / tau,
-            0.0,
-        );
-        let Some(inv) = m.try_inverse() else {
+        // The given-tension matrix M = [E_(H,V,L0) ; (uᵀ, 0)] by its adjugate (M₃₃ = 0):
+        // a = −M⁻¹ (rx, rz, 0), b = M⁻¹ (0, 0, 1). The (H, V) part of `a` keeps the
+        // tension: it is normal to u.
+        let inv_tau = 1.0 / tau;
+        let u = (h * inv_tau, v * inv_tau);
+        let (j00, j01, j02) = (j[(0, 0)], j[(0, 1)], j[(0, 2)]);
+        let (j10, j11, j12) = (j[(1, 0)], j[(1, 1)], j[(1, 2)]);
+        let det = u.0 * (j01 * j12 - j11 * j02) + u.1 * (j02 * j10 - j00 * j12);
+        if det == 0.0 {
             return false;
-        };
-        self.a = -(inv.column(0) * rx + inv.column(1) * rz);
-        self.b = inv.column(2).into();
+        }
+        let inv_det = 1.0 / det;
+        let k = (j12 * rx - j02 * rz) * inv_det;
+        self.a = Vector3::new(
+            u.1 * k,
+            -u.0 * k,
+            -((j10 * u.1 - j11 * u.0) * rx + (j01 * u.0 - j00 * u.1) * rz) * inv_det,
+        );
+        self.b = Vector3::new(
+            (j01 * j12 - j11 * j02) * inv_det,
+            (j02 * j10 - j00 * j12) * inv_det,
+            (j00 * j11 - j10 * j01) * inv_det,
+        );
         self.tau = tau;
         self.tau_a = self.it.ta;
+        self.u = u;
+        self.inv_tau = inv_tau;
         self.end_residual = rx.abs().max(rz.abs()) / self.chord;
         for i in 0..NMAX {
-            self.col[i] = (self.gh[i] * h + self.gv[i] * v) / tau;
+            self.col[i] = self.gh[i] * u.0 + self.gv[i] * u.1;
             self.gt[i] = self.gh[i] * self.b.x + self.gv[i] * self.b.y;
             self.ga[i] = self.gh[i] * self.a.x + self.gv[i] * self.a.y;
         }
@@ -229,21 +252,20 @@ impl Lane {
     /// `g = G_kᵀλ` as `(gh·λ, gv·λ)` and `u·g = c_kᵀλ`.
     fn dual(&self, lambda: &Vect) -> (f64, f64, f64) {
         let (gh, gv) = (dot(&self.gh, lambda), dot(&self.gv, lambda));
-        let u = (self.state.h_n / self.tau, self.state.v_n / self.tau);
-        (gh, gv, u.0 * gh + u.1 * gv)
+        (gh, gv, self.u.0 * gh + self.u.1 * gv)
     }
 
     /// `gᵀ P x / τ` for the (H, V) part of `x`: how the column's turn changes `c_kᵀλ`.
     fn turn(&self, g: (f64, f64), x: &Vector3<f64>) -> f64 {
-        let u = (self.state.h_n / self.tau, self.state.v_n / self.tau);
+        let u = self.u;
         let ux = u.0 * x.x + u.1 * x.y;
-        (g.0 * (x.x - u.0 * ux) + g.1 * (x.y - u.1 * ux)) / self.tau
+        (g.0 * (x.x - u.0 * ux) + g.1 * (x.y - u.1 * ux)) * self.inv_tau
     }
 
     /// `∂c_k/∂τ_k` at a fixed end point: how the column of `A_cat` turns with the tension
     /// (`G P b/τ`; exact where the end point is solved, as after TRDA).
     pub fn column_turn(&self) -> Vect {
-        let u = (self.state.h_n / self.tau, self.state.v_n / self.tau);
+        let u = self.u;
         let ub = u.0 * self.b.x + u.1 * self.b.y;
         let (ph, pv) = (
             (self.b.x - u.0 * ub) / self.tau,
@@ -276,6 +298,8 @@ pub(super) struct Residuals {
     pub end_point: f64,
     /// Largest |bound or free-cable condition|, N.
     pub condition_n: f64,
+    /// The equilibrium `E` itself (for the step).
+    pub e: Vect,
 }
 
 impl Residuals {
@@ -303,19 +327,23 @@ impl System<'_> {
         equilibrium(lanes, self.wrench)
     }
 
-    /// The residuals of the system at the lanes' evaluation and multipliers `lambda`.
-    pub fn residuals(&self, lanes: &[Lane], lambda: &Vect) -> Residuals {
+    /// The residuals of the system at the lanes' evaluation and multipliers `lambda` (the
+    /// free min-norm lanes keep their duals at `lambda` for [`System::step`]).
+    pub fn residuals(&self, lanes: &mut [Lane], lambda: &Vect) -> Residuals {
         let e = self.equilibrium(lanes);
         let mut end_point = 0.0_f64;
         let mut condition = 0.0_f64;
-        for (k, lane) in lanes.iter().enumerate() {
+        for (k, lane) in lanes.iter_mut().enumerate() {
             end_point = end_point.max(lane.end_residual);
             let r = match self.states[k] {
                 VarState::Lower => lane.bound_residual(VarState::Lower, self.lo[k]),
                 VarState::Upper => lane.bound_residual(VarState::Upper, self.hi[k]),
                 VarState::Basic => match self.kind {
                     Kind::Vertex => 0.0,
-                    Kind::MinNorm => lane.tau - self.reference[k] - lane.dual(lambda).2,
+                    Kind::MinNorm => {
+                        lane.g = lane.dual(lambda);
+                        lane.tau - self.reference[k] - lane.g.2
+                    }
                 },
             };
             condition = condition.max(r.abs());
@@ -324,21 +352,22 @@ impl System<'_> {
             equilibrium_n: dot(&e, &e).sqrt(),
             end_point,
             condition_n: condition,
+            e,
         }
     }
 
-    /// The Newton step at the lanes' evaluation: `delta_tau` per cable and `delta_lambda`;
-    /// `false` if the reduced system is singular or the step not finite.
+    /// The Newton step at the lanes' evaluation and the multipliers of their last
+    /// [`System::residuals`] (`e` their equilibrium, [`Residuals::e`]): `delta_tau` per cable
+    /// and `delta_lambda`; `false` if the reduced system is singular or the step not finite.
     pub fn step(
         &self,
         lanes: &[Lane],
-        lambda: &Vect,
+        e: &Vect,
         delta_tau: &mut [f64],
         delta_lambda: &mut Vect,
         pivots: &mut [f64],
     ) -> bool {
         let n = self.n;
-        let e = self.equilibrium(lanes);
         let mut rhs = [0.0; NMAX];
         for i in 0..NMAX {
             rhs[i] = -e[i];
@@ -374,13 +403,14 @@ impl System<'_> {
                     basic += 1;
                 }
                 Kind::MinNorm => {
-                    let (gh, gv, cl) = lane.dual(lambda);
+                    let (gh, gv, cl) = lane.g;
                     let d = 1.0 - lane.turn((gh, gv), &lane.b);
                     let rho = -(lane.tau - self.reference[k] - cl) + lane.turn((gh, gv), &lane.a);
                     pivots[k] = d;
                     delta_tau[k] = rho;
+                    let inv_d = 1.0 / d;
                     for i in 0..NMAX {
-                        let gi = lane.gt[i] / d;
+                        let gi = lane.gt[i] * inv_d;
                         rhs[i] -= gi * rho;
                         for j in 0..NMAX {
                             mat[i][j] += gi * lane.col[j];
@@ -429,54 +459,81 @@ pub(super) fn equilibrium(lanes: &[Lane], wrench: &Vect) -> Vect {
 /// Solves the leading `n × n` block `a x = b` in place (`b` becomes `x`) by Gaussian
 /// elimination with partial pivoting; `false` if a pivot is below `1e-13` of the largest
 /// entry (or NaN). The block is padded to `NMAX × NMAX` with the identity (entries past `n`
-/// of `b` zeroed), so every loop has a constant trip count.
+/// of `b` zeroed), so that every loop has a constant trip count.
 pub(super) fn solve_dense(a: &mut [[f64; NMAX]; NMAX], b: &mut Vect, n: usize) -> bool {
+    let n = n.min(NMAX);
     let mut scale = 0.0_f64;
-    for (i, row) in a.iter_mut().enumerate() {
-        for (j, v) in row.iter_mut().enumerate() {
-            if i >= n || j >= n {
-                *v = if i == j { 1.0 } else { 0.0 };
-            } else if v.abs() > scale {
+    for row in &a[..n] {
+        for v in &row[..n] {
+            if v.abs() > scale {
                 scale = v.abs();
             }
         }
-        if i >= n {
-            b[i] = 0.0;
-        }
     }
-    // `!(x > tol)` also catches NaN.
+    if n < NMAX {
+        for (i, row) in a.iter_mut().enumerate() {
+            for (j, v) in row.iter_mut().enumerate() {
+                if i >= n || j >= n {
+                    *v = if i == j { 1.0 } else { 0.0 };
+                }
+            }
+        }
+        b[n..].fill(0.0);
+    }
     let tol = 1e-13 * scale;
-    for col in 0..NMAX {
-        let mut p = col;
-        let mut best = a[col][col].abs();
-        for (r, row) in a.iter().enumerate().skip(col + 1) {
-            if row[col].abs() > best {
-                best = row[col].abs();
-                p = r;
-            }
-        }
-        if best.partial_cmp(&tol) != Some(std::cmp::Ordering::Greater) {
-            return false;
-        }
-        a.swap(col, p);
-        b.swap(col, p);
-        let pivot = a[col];
-        let inv = 1.0 / pivot[col];
-        let bc = b[col];
-        for (row, br) in a.iter_mut().zip(b.iter_mut()).skip(col + 1) {
-            let f = row[col] * inv;
-            for c in 0..NMAX {
-                row[c] -= f * pivot[c];
-            }
-            *br -= f * bc;
-        }
+    // One call per column (`NMAX` of them), so that every loop's bounds are constants.
+    const _: () = assert!(NMAX == 6);
+    let eliminated = eliminate::<0>(a, b, tol)
+        && eliminate::<1>(a, b, tol)
+        && eliminate::<2>(a, b, tol)
+        && eliminate::<3>(a, b, tol)
+        && eliminate::<4>(a, b, tol)
+        && eliminate::<5>(a, b, tol);
+    if !eliminated {
+        return false;
     }
     for col in (0..NMAX).rev() {
         let mut s = b[col];
-        for c in col + 1..NMAX {
-            s -= a[col][c] * b[c];
+        for c in 0..NMAX {
+            if c > col {
+                s -= a[col][c] * b[c];
+            }
         }
         b[col] = s / a[col][col];
+    }
+    true
+}
+
+/// Column `COL` of [`solve_dense`]'s elimination: the pivot (the largest entry at or below
+/// the diagonal; `false` if not above `tol`, or NaN) swapped up, then subtracted from the
+/// rows below it, right of column `COL` (the entries left of it are no longer read).
+#[inline(always)]
+fn eliminate<const COL: usize>(a: &mut [[f64; NMAX]; NMAX], b: &mut Vect, tol: f64) -> bool {
+    let mut p = COL;
+    let mut best = a[COL][COL].abs();
+    for r in COL + 1..NMAX {
+        if a[r][COL].abs() > best {
+            best = a[r][COL].abs();
+            p = r;
+        }
+    }
+    // `!(x > tol)` also catches NaN.
+    if best.partial_cmp(&tol) != Some(std::cmp::Ordering::Greater) {
+        return false;
+    }
+    if p != COL {
+        a.swap(COL, p);
+        b.swap(COL, p);
+    }
+    let pivot = a[COL];
+    let inv = 1.0 / pivot[COL];
+    let bc = b[COL];
+    for r in COL + 1..NMAX {
+        let f = a[r][COL] * inv;
+        for c in COL + 1..NMAX {
+            a[r][c] -= f * pivot[c];
+        }
+        b[r] -= f * bc;
     }
     true
 }

@@ -13,7 +13,8 @@ pub mod pulley;
 
 pub(crate) use forward::rotation_and_rate;
 pub use forward::{
-    default_guess, default_starts, forward_kinematics, local_fit, FkSettings, FkSolution, FkStatus,
+    default_guess, default_starts, forward_kinematics, forward_kinematics_from, local_fit,
+    FkSettings, FkSolution, FkStatus,
 };
 
 use nalgebra::{DMatrix, Matrix3, Rotation3, Vector3};

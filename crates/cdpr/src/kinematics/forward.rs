@@ -470,6 +470,29 @@ pub fn forward_kinematics(
     guess: Option<&Pose>,
     settings: &FkSettings,
 ) -> Result<FkSolution, PoseError> {
+    solve(robot, lengths_m, guess, None, settings)
+}
+
+/// [`forward_kinematics`] without a guess from the given roots instead of
+/// [`default_starts`]'s (e.g. those of them a caller that knows the load finds plausible;
+/// `None` entries unused): the runs from them, then restarts from the first if neither
+/// converges.
+pub fn forward_kinematics_from(
+    robot: &Robot,
+    lengths_m: &[f64],
+    roots: &[Option<Pose>; 2],
+    settings: &FkSettings,
+) -> Result<FkSolution, PoseError> {
+    solve(robot, lengths_m, None, Some(roots), settings)
+}
+
+fn solve(
+    robot: &Robot,
+    lengths_m: &[f64],
+    guess: Option<&Pose>,
+    roots: Option<&[Option<Pose>; 2]>,
+    settings: &FkSettings,
+) -> Result<FkSolution, PoseError> {
     let m = robot.cable_count();
     if lengths_m.len() != m {
         return Err(PoseError::DimensionMismatch {
@@ -513,7 +536,10 @@ pub fn forward_kinematics(
         keep(q, s, r, &mut best);
     }
     // The default starts: both roots (to see whether two poses fit), then restarts.
-    let starts = default_starts(robot, lengths_m);
+    let starts = match roots {
+        Some(r) => *r,
+        None => default_starts(robot, lengths_m),
+    };
     // The distinct converged poses and their residuals.
     let mut found: Vec<([f64; 6], f64)> = Vec::new();
     for start in starts.iter().flatten() {
@@ -525,8 +551,8 @@ pub fn forward_kinematics(
         keep(q, s, r, &mut best);
     }
     if found.is_empty() {
-        if let Some(first) = starts[0] {
-            for start in restarts(robot, &first, lengths_m) {
+        if let Some(first) = starts.iter().flatten().next() {
+            for start in restarts(robot, first, lengths_m) {
                 let (q, s, r, it) = solve_from(robot, lengths_m, &start, settings, &mut fits);
                 iterations += it;
                 keep(q, s, r, &mut best);

@@ -31,7 +31,9 @@ use crate::cable::cable_solvers;
 use crate::cable::pulley::{self, PulleyCable, PulleySolution};
 use crate::cable::{CableModel, CablePlane, CableSolution, CableSolver, CableState, CableStatus};
 use crate::kinematics::euler_rate_matrix;
-use crate::kinematics::{default_starts, forward_kinematics, FkSettings, FkSolution, FkStatus};
+use crate::kinematics::{
+    default_starts, forward_kinematics, forward_kinematics_from, FkSettings, FkSolution, FkStatus,
+};
 use crate::statics::{external_wrench, reduce_wrench, Load};
 use crate::tension::{TensionProblem, TensionSettings, TensionSolution, TensionSolver};
 use crate::{Pose, PoseError, Robot, StraightIk};
@@ -345,7 +347,33 @@ impl SagFkSolver {
                 ..FkSettings::default()
             },
         };
-        let straight = forward_kinematics(robot, lengths_m, guess, &start_fk)?;
+        // Without a guess, the straight fit runs from the closed-form estimate's roots; for
+        // heavy cables only from those where some cable pulls against gravity (the mirror
+        // image above a suspended robot's anchors holds no weight, and its fit costs most of
+        // the straight solve), unless that leaves none.
+        let roots = match guess {
+            None => default_starts(robot, lengths_m),
+            Some(_) => [None, None],
+        };
+        let straight = if guess.is_none() && heavy {
+            let mut pulling = roots;
+            for r in pulling.iter_mut() {
+                let holds = r.as_ref().is_some_and(|p| {
+                    self.ik.compute(robot, p).is_ok() && self.pulls_up(robot) == Some(true)
+                });
+                if !holds {
+                    *r = None;
+                }
+            }
+            let from = if pulling.iter().any(Option::is_some) {
+                &pulling
+            } else {
+                &roots
+            };
+            forward_kinematics_from(robot, lengths_m, from, &start_fk)?
+        } else {
+            forward_kinematics(robot, lengths_m, guess, &start_fk)?
+        };
         if model == CableModel::Straight {
             return Ok(self.straight(robot, load, straight));
         }
@@ -373,10 +401,6 @@ impl SagFkSolver {
             // mirror image above the anchors fits sagging lengths better than the true pose
             // near the floor (large16 at z = 1 m). (The straight solution is the local fit
             // from these roots: their fits are no new starts.)
-            let roots = match guess {
-                None => default_starts(robot, lengths_m),
-                Some(_) => [None, None],
-            };
             // The starts in order, the first being the straight pose (or the guess).
             let mut starts: Vec<Pose> = Vec::with_capacity(poses.len() + 2);
             for p in poses.iter().chain(roots.iter().flatten()) {

@@ -446,9 +446,18 @@ impl SagFkSolver {
                     }
                     let (q, mut it) = (start.to_array(), 0);
                     let solvers = &self.solvers;
+                    // Newton stops where it joins a rest pose already found.
+                    let known = stable.iter().map(|(c, _)| c.pose);
+                    self.joint.known.extend(known);
                     let mut out = self
                         .joint
                         .solve(robot, solvers, lengths_m, load, &q, &hv, settings, &mut it);
+                    self.joint.known.clear();
+                    if self.joint.joined {
+                        iterations += it;
+                        rests = true;
+                        break;
+                    }
                     let mut cables = out
                         .as_ref()
                         .map(|_| self.joint.cables(solvers, lengths_m, it));

@@ -52,6 +52,12 @@ pub(super) struct Joint {
     /// `R` and `E(α)` at the pose of the last evaluation (the lanes' pose).
     rotation: Matrix3<f64>,
     rate: Matrix3<f64>,
+    /// Rest poses already found: a solve whose iterate comes within a centimetre (or 0.01
+    /// rad) of one stops there, [`Joint::joined`] (it is in that pose's basin). Set by the
+    /// caller for one solve; empty: every solve runs to its end.
+    pub known: Vec<Pose>,
+    /// The last solve stopped next to one of [`Joint::known`].
+    pub joined: bool,
 }
 
 /// Converged: the pose, the steps taken and the equilibrium residual.
@@ -278,6 +284,7 @@ impl Joint {
         for (lane, &(h, v)) in self.lanes.iter_mut().zip(hv0) {
             (lane.h, lane.v) = (h, v);
         }
+        self.joined = false;
         let mut q = *q0;
         let mut f = self.evaluate(robot, solvers, lengths, load, &q, &up)?;
         let w_scale = f.1.max(1.0);
@@ -357,6 +364,13 @@ impl Joint {
             q = trial;
             f = ft;
             (eq, score) = (e2, s2);
+            if !self.known.is_empty() {
+                let pose = Pose::from_slice(&q).ok()?;
+                if self.known.iter().any(|k| super::pose_gap(k, &pose) <= 1e-2) {
+                    self.joined = true;
+                    return None;
+                }
+            }
         }
     }
 

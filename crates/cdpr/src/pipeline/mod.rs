@@ -30,7 +30,7 @@ use std::sync::Arc;
 
 use nalgebra::{Vector3, Vector6};
 
-use crate::cable::pulley::{self, PulleyCable, PulleySolution};
+use crate::cable::pulley::{PulleyBatch, PulleyInputs, PulleySolution};
 use crate::cable::{
     CableModel, CableParams, CablePlane, CableSolution, CableStatus, ExactSag, SagInputs, SagModel,
     SagScratch, ZERO_TENSION_REASON,
@@ -139,6 +139,8 @@ pub struct Pipeline {
     coupled: CoupledSolver,
     /// Per cable over a pulley: the last solution (warm starts).
     pulleys: Vec<Option<PulleySolution>>,
+    /// The lockstep scratch of the decoupled solves over the pulleys.
+    pulley_batch: PulleyBatch,
     /// Per cable: the arc on its pulley at this pose, m.
     wrap: Vec<f64>,
     /// Per cable: whether it runs over a pulley.
@@ -174,6 +176,7 @@ impl Pipeline {
             planes: Vec::with_capacity(m),
             forces: vec![Vector3::zeros(); m],
             pulleys: vec![None; m],
+            pulley_batch: PulleyBatch::default(),
             wrap: vec![0.0; m],
             over_pulley: robot.cables().iter().map(|c| c.pulley.is_some()).collect(),
             settings,
@@ -419,16 +422,24 @@ impl Pipeline {
         Ok((pose, w6))
     }
 
-    /// Decoupled per-cable solves on a robot with pulleys, exact physics: a cable over a
-    /// pulley by [`pulley::solve_tension`] (its free span's plane replaces the straight one),
-    /// the others as without pulleys.
+    /// Decoupled per-cable solves on a robot with pulleys, exact physics: the cables over
+    /// pulleys by [`crate::cable::pulley::solve_tension`], their Newton steps in lockstep
+    /// ([`PulleyBatch`]; a free span's plane replaces the straight one), the others as
+    /// without pulleys.
     fn solve_over_pulleys(&mut self, robot: &Robot) {
-        let up = CablePlane::up(robot.gravity_m_s2()).unwrap_or_else(Vector3::z);
         let warm = self.settings.warm_start;
-        for (i, c) in robot.cables().iter().enumerate() {
-            let tau = self.solution.tensions_n[i];
-            let solver = &self.exact.solvers()[i];
-            let Some(cable) = PulleyCable::of(c, solver, up) else {
+        let inputs = PulleyInputs {
+            cables: robot.cables(),
+            solvers: self.exact.solvers(),
+            up: CablePlane::up(robot.gravity_m_s2()).unwrap_or_else(Vector3::z),
+            points_m: &self.ik.platform_point_m,
+            geometries: &self.ik.pulley_geometry,
+            tensions_n: &self.solution.tensions_n,
+        };
+        self.pulley_batch.solve_tension(&inputs, warm, &mut self.pulleys);
+        for (i, solver) in self.exact.solvers().iter().enumerate() {
+            if !self.over_pulley[i] {
+                let tau = self.solution.tensions_n[i];
                 let (x, z) = (self.planes[i].x_m, self.planes[i].z_m);
                 let prev = &self.cables[i];
                 self.cables[i] = if warm && prev.status.is_converged() {
@@ -437,19 +448,15 @@ impl Pipeline {
                     solver.solve_tension(x, z, tau)
                 };
                 continue;
-            };
-            let start = self.pulleys[i].as_ref().filter(|_| warm);
-            let point = &self.ik.platform_point_m[i];
-            let s = match &self.ik.pulley_geometry[i] {
-                Some(g) => pulley::solve_tension_at(&cable, point, g, tau, start),
-                None => pulley::solve_tension(&cable, point, tau, start),
+            }
+            let Some(s) = &self.pulleys[i] else {
+                continue;
             };
             if s.status.is_converged() {
                 self.planes[i] = s.plane;
                 self.wrap[i] = s.wrap_m;
             }
             self.cables[i] = s.cable();
-            self.pulleys[i] = Some(s);
         }
     }
 

@@ -79,9 +79,11 @@
 //! Files: this one (the solutions and the massless closed forms), `span` (the sagging span's
 //! system and its solve), `sensitivity` (derivatives for robot-level Newton methods).
 
+mod batch;
 mod sensitivity;
 mod span;
 
+pub use batch::{PulleyBatch, PulleyInputs};
 pub use sensitivity::{sensitivity, PulleySensitivity};
 
 use nalgebra::{Vector3, Vector4};

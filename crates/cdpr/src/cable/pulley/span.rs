@@ -8,7 +8,7 @@ use std::cell::Cell;
 use nalgebra::{Matrix3, Matrix4, Vector2, Vector3, Vector4};
 
 use super::{Given, PulleyCable, PulleySolution};
-use crate::cable::dogleg::{self, DoglegSettings, DoglegSolution, DoglegStatus, DoglegSystem};
+use crate::cable::dogleg::{self, DoglegSettings, DoglegStatus, DoglegSystem, Newton};
 use crate::cable::elastic_catenary::{self as ec, Integrals};
 use crate::cable::{
     catenary, trda, CableModel, CableParams, CablePlane, CableSolver, CableState, CableStatus,
@@ -145,6 +145,11 @@ impl SpanSystem {
     pub(super) fn unscale(&self, y: &Vector4<f64>) -> Vector4<f64> {
         let (t0, ls) = (self.force_scale, self.length_scale);
         Vector4::new(y[0], y[1] * t0, y[2] * t0, y[3] * ls)
+    }
+
+    /// The unscaled unknowns of the vertical-axis system's `(a/T₀, b/T₀, L0s/L_s)` (`δ = 0`).
+    fn unvertical(&self, y: &Vector3<f64>) -> Vector4<f64> {
+        self.unscale(&Vector4::new(0.0, y[0], y[1], y[2]))
     }
 
     pub(super) fn scale(&self, x: &Vector4<f64>) -> Vector4<f64> {
@@ -339,48 +344,6 @@ impl SpanSystem {
         jac
     }
 
-    /// [`dogleg::newton`] on the general-axis system with the Jacobian evaluated only where
-    /// a step is taken (not at the converged point): the same iterates, one Jacobian fewer.
-    fn general_newton(
-        &self,
-        y0: &Vector4<f64>,
-        settings: &DoglegSettings,
-    ) -> Option<DoglegSolution<4>> {
-        if !y0.iter().all(|v| v.is_finite()) {
-            return None;
-        }
-        // The current point and the trial, alternating in `at`.
-        let mut at = [FullPoint::default(); 2];
-        let mut cur = 0;
-        let (mut y, mut f) = (*y0, self.residual(y0, &mut at[0])?);
-        let mut res = norm_inf(&f);
-        let (mut iterations, mut evaluations) = (0, 1);
-        while res > settings.ftol {
-            if iterations >= settings.newton_steps || evaluations >= settings.max_evaluations {
-                return None;
-            }
-            // (A non-finite Jacobian gives a non-finite step, which `newton_step` refuses.)
-            let jac = self.jacobian(&at[cur]);
-            let yt = y - newton_step(&jac, &f)?;
-            evaluations += 1;
-            let ft = self.residual(&yt, &mut at[1 - cur])?;
-            let rt = norm_inf(&ft);
-            if rt >= res {
-                return None;
-            }
-            (y, f, res, cur) = (yt, ft, rt, 1 - cur);
-            iterations += 1;
-        }
-        Some(DoglegSolution {
-            status: DoglegStatus::Converged,
-            x: y,
-            f,
-            residual: res,
-            iterations,
-            evaluations,
-        })
-    }
-
     /// The starting unknowns (unscaled) from a catenary guess `(H, V, L0s)` over the span
     /// plane `plane`: its anchor-end force turned into the pulley plane on the side of `û₀`.
     fn start_from(&self, plane: &CablePlane, h: f64, v: f64, l0: f64) -> Vector4<f64> {
@@ -415,21 +378,7 @@ impl SpanSystem {
             return PulleySolution::failed(solver, CableStatus::InvalidInput, false);
         };
         let mut starts: [Option<Vector4<f64>>; 3] = [None; 3];
-        if let Some(p) = warm.filter(|p| p.status.is_converged() && p.unknowns[3] > 0.0) {
-            let mut x = p.unknowns;
-            // δ is relative to this point's straight swivel.
-            x[0] = if self.vertical {
-                0.0
-            } else {
-                self.delta_of(&p.swivel)
-            };
-            if let Given::Tension(tau) = self.given {
-                let k = tau / p.span.tension_n;
-                x[1] *= k;
-                x[2] *= k;
-            }
-            starts[0] = Some(x);
-        }
+        starts[0] = self.warm_guess(warm);
         starts[1] = self.physical_guess(&plane0, g);
         if let Given::Length(_) = self.given {
             // Force scale from the best start available.
@@ -464,6 +413,36 @@ impl SpanSystem {
         }
     }
 
+    /// A previous solution's unknowns as a start at this point (the swivel's `δ` taken
+    /// relative to this point's straight swivel, the force scaled to the given tension).
+    pub(super) fn warm_guess(&self, warm: Option<&PulleySolution>) -> Option<Vector4<f64>> {
+        let p = warm.filter(|p| p.status.is_converged() && p.unknowns[3] > 0.0)?;
+        let mut x = p.unknowns;
+        x[0] = if self.vertical {
+            0.0
+        } else {
+            self.delta_of(&p.swivel)
+        };
+        if let Given::Tension(tau) = self.given {
+            let k = tau / p.span.tension_n;
+            x[1] *= k;
+            x[2] *= k;
+        }
+        Some(x)
+    }
+
+    /// Newton's fast path from the unscaled start `x0` to its end: the admissible converged
+    /// unknowns, their residual and the steps, or `None` (then the dogleg runs).
+    fn newton(
+        &self,
+        x0: &Vector4<f64>,
+        settings: &DoglegSettings,
+    ) -> Option<(Vector4<f64>, f64, usize)> {
+        let mut it = SpanNewton::start(self, x0)?;
+        while !it.advance(self, settings)? {}
+        it.converged(self)
+    }
+
     /// Newton, then the dogleg, from the unscaled start `x0`.
     fn attempt(
         &self,
@@ -471,22 +450,17 @@ impl SpanSystem {
         x0: &Vector4<f64>,
     ) -> (CableStatus, Vector4<f64>, f64, usize) {
         let settings = &solver.settings.dogleg;
+        if let Some((x, residual, iterations)) = self.newton(x0, settings) {
+            return (CableStatus::Converged, x, residual, iterations);
+        }
         let ok = admissible;
         let y0 = self.scale(x0);
         let (sol_status, x, residual, iterations) = if self.vertical {
-            let sys = Vertical(self);
             let y0 = Vector3::new(y0[1], y0[2], y0[3]);
-            let back = |y: &Vector3<f64>| self.unscale(&Vector4::new(0.0, y[0], y[1], y[2]));
-            let sol = dogleg::newton(&sys, y0, settings, settings.newton_steps)
-                .filter(|s| ok(&back(&s.x)))
-                .unwrap_or_else(|| dogleg::solve(&sys, y0, settings));
-            (sol.status, back(&sol.x), sol.residual, sol.iterations)
+            let sol = dogleg::solve(&Vertical(self), y0, settings);
+            (sol.status, self.unvertical(&sol.x), sol.residual, sol.iterations)
         } else {
-            let sys = General(self);
-            let sol = self
-                .general_newton(&y0, settings)
-                .filter(|s| ok(&self.unscale(&s.x)))
-                .unwrap_or_else(|| dogleg::solve(&sys, y0, settings));
+            let sol = dogleg::solve(&General(self), y0, settings);
             (
                 sol.status,
                 self.unscale(&sol.x),
@@ -608,6 +582,109 @@ impl SpanSystem {
             iterations,
             unknowns: x,
         }
+    }
+}
+
+/// Newton's fast path on a span system, one step at a time ([`SpanNewton::advance`]), so
+/// that [`super::batch::PulleyBatch`] can step a pose's cables in lockstep: on the vertical
+/// axis the 3 × 3 system by [`dogleg::Newton`], on a general axis the 4 × 4 one by
+/// [`GeneralNewton`]. The scalar solve ([`SpanSystem::solve`]) runs it to its end: the same
+/// arithmetic in the same order either way.
+#[derive(Debug, Clone, Copy)]
+pub(super) enum SpanNewton {
+    Vertical(Newton<3>),
+    General(GeneralNewton),
+}
+
+impl SpanNewton {
+    /// Evaluates `sys` at the unscaled start `x0`; `None` if it cannot be evaluated there.
+    pub(super) fn start(sys: &SpanSystem, x0: &Vector4<f64>) -> Option<SpanNewton> {
+        let y0 = sys.scale(x0);
+        if sys.vertical {
+            let y0 = Vector3::new(y0[1], y0[2], y0[3]);
+            Newton::start(&Vertical(sys), y0).map(SpanNewton::Vertical)
+        } else {
+            GeneralNewton::start(sys, &y0).map(SpanNewton::General)
+        }
+    }
+
+    /// `Some(true)`: converged; `Some(false)`: one step taken; `None`: the fast path failed.
+    pub(super) fn advance(&mut self, sys: &SpanSystem, settings: &DoglegSettings) -> Option<bool> {
+        match self {
+            SpanNewton::Vertical(it) => it.advance(&Vertical(sys), settings, settings.newton_steps),
+            SpanNewton::General(it) => it.advance(sys, settings),
+        }
+    }
+
+    /// After convergence: the unscaled unknowns if admissible, their residual and the steps.
+    pub(super) fn converged(&self, sys: &SpanSystem) -> Option<(Vector4<f64>, f64, usize)> {
+        let (x, residual, iterations) = match self {
+            SpanNewton::Vertical(it) => {
+                let sol = it.solution();
+                (sys.unvertical(&sol.x), sol.residual, sol.iterations)
+            }
+            SpanNewton::General(it) => (sys.unscale(&it.y), it.res, it.iterations),
+        };
+        admissible(&x).then_some((x, residual, iterations))
+    }
+}
+
+/// [`dogleg::Newton`] on the general-axis system with the Jacobian evaluated only where a
+/// step is taken (not at the converged point): the same iterates, one Jacobian fewer; the
+/// 4 × 4 step by elimination ([`newton_step`]).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct GeneralNewton {
+    /// The current point and the trial, alternating (`at[cur]` the current one).
+    at: [FullPoint; 2],
+    cur: usize,
+    y: Vector4<f64>,
+    f: Vector4<f64>,
+    res: f64,
+    iterations: usize,
+    evaluations: usize,
+}
+
+impl GeneralNewton {
+    /// Evaluates the residual at the scaled `y0`; `None` unless finite.
+    fn start(sys: &SpanSystem, y0: &Vector4<f64>) -> Option<GeneralNewton> {
+        if !y0.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        let mut at = [FullPoint::default(); 2];
+        let f = sys.residual(y0, &mut at[0])?;
+        Some(GeneralNewton {
+            at,
+            cur: 0,
+            y: *y0,
+            f,
+            res: norm_inf(&f),
+            iterations: 0,
+            evaluations: 1,
+        })
+    }
+
+    /// As [`dogleg::Newton::advance`] with `settings.newton_steps` steps at most.
+    fn advance(&mut self, sys: &SpanSystem, settings: &DoglegSettings) -> Option<bool> {
+        if self.res <= settings.ftol {
+            return Some(true);
+        }
+        if self.iterations >= settings.newton_steps
+            || self.evaluations >= settings.max_evaluations
+        {
+            return None;
+        }
+        // (A non-finite Jacobian gives a non-finite step, which `newton_step` refuses.)
+        let jac = sys.jacobian(&self.at[self.cur]);
+        let yt = self.y - newton_step(&jac, &self.f)?;
+        self.evaluations += 1;
+        let ft = sys.residual(&yt, &mut self.at[1 - self.cur])?;
+        let rt = norm_inf(&ft);
+        if rt >= self.res {
+            return None;
+        }
+        (self.y, self.f, self.res, self.cur) = (yt, ft, rt, 1 - self.cur);
+        self.iterations += 1;
+        Some(false)
     }
 }
 

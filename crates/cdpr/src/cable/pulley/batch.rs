@@ -37,9 +37,69 @@ pub struct PulleyBatch {
     lanes: Vec<Lane>,
 }
 
-/// One cable's span system and Newton iteration, or `None` off the fast path (or when it
-/// failed): that cable takes the whole scalar solve.
-type Lane = Option<(SpanSystem, SpanNewton, bool)>;
+/// One cable of a [`PulleyBatch::solve_tension`]: its span system and Newton iteration,
+/// updated in place.
+#[derive(Debug)]
+struct Lane {
+    sys: Option<SpanSystem>,
+    newton: SpanNewton,
+    state: LaneState,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum LaneState {
+    /// Off the fast path, or it failed: the whole scalar solve.
+    Scalar,
+    /// Newton still stepping.
+    Running,
+    /// Newton converged.
+    Converged,
+}
+
+impl Default for Lane {
+    fn default() -> Lane {
+        Lane {
+            sys: None,
+            newton: SpanNewton::General(Default::default()),
+            state: LaneState::Scalar,
+        }
+    }
+}
+
+impl Lane {
+    /// The span system and its Newton iteration started where [`super::solve_tension_at`]
+    /// starts Newton (its first start: the warm one, else the physical guess); `false`
+    /// where it does not (a massless model, a non-positive tension, no straight plane, no
+    /// finite start).
+    fn start(
+        &mut self,
+        cable: &PulleyCable,
+        point: &Vector3<f64>,
+        g: &PulleyGeometry,
+        tension_n: f64,
+        warm: Option<&PulleySolution>,
+    ) -> bool {
+        let solver = cable.solver;
+        let (w, c) = solver.model.effective(&solver.params);
+        if !(tension_n.is_finite() && tension_n > 0.0 && w != 0.0) {
+            return false;
+        }
+        let sys = self.sys.insert(SpanSystem::new(
+            cable,
+            point,
+            g,
+            Given::Tension(tension_n),
+            w,
+            c,
+        ));
+        let finite = |x: &Vector4<f64>| x.iter().all(|v| v.is_finite());
+        let x0 = sys.straight_plane(g).and_then(|plane0| {
+            (sys.warm_guess(warm).filter(finite))
+                .or_else(|| sys.physical_guess(&plane0, g).filter(finite))
+        });
+        x0.is_some_and(|x0| self.newton.restart(sys, &x0))
+    }
+}
 
 impl PulleyBatch {
     /// Given-tension solves of every cable over a pulley into `out[i]` (cables without one
@@ -61,79 +121,54 @@ impl PulleyBatch {
             .min(inputs.tensions_n.len())
             .min(out.len());
         if self.lanes.len() < count {
-            self.lanes.resize_with(count, || None);
+            self.lanes.resize_with(count, Lane::default);
         }
         let lanes = &mut self.lanes[..count];
         let cable = |i: usize| PulleyCable::of(&inputs.cables[i], &inputs.solvers[i], inputs.up);
         for (i, lane) in lanes.iter_mut().enumerate() {
-            *lane = None;
+            lane.state = LaneState::Scalar;
             let (Some(c), Some(g)) = (cable(i), &inputs.geometries[i]) else {
                 continue;
             };
             let start = out[i].as_ref().filter(|_| warm);
-            let tau = inputs.tensions_n[i];
-            *lane = newton_start(&c, &inputs.points_m[i], g, tau, start).map(|(s, n)| (s, n, false));
+            if lane.start(&c, &inputs.points_m[i], g, inputs.tensions_n[i], start) {
+                lane.state = LaneState::Running;
+            }
         }
         let mut running = true;
         while running {
             running = false;
             for (lane, solver) in lanes.iter_mut().zip(inputs.solvers) {
-                let Some((sys, newton, done)) = lane else {
+                let (LaneState::Running, Some(sys)) = (lane.state, &lane.sys) else {
                     continue;
                 };
-                if *done {
-                    continue;
-                }
-                match newton.advance(sys, &solver.settings.dogleg) {
-                    Some(false) => running = true,
-                    Some(true) => *done = true,
-                    None => *lane = None,
-                }
+                lane.state = match lane.newton.advance(sys, &solver.settings.dogleg) {
+                    Some(false) => {
+                        running = true;
+                        LaneState::Running
+                    }
+                    Some(true) => LaneState::Converged,
+                    None => LaneState::Scalar,
+                };
             }
         }
         for (i, lane) in lanes.iter().enumerate() {
             let Some(c) = cable(i) else {
                 continue;
             };
-            let fast = lane.as_ref().and_then(|(sys, newton, _)| {
-                let (x, residual, iterations) = newton.converged(sys)?;
-                Some(sys.finish(&c, x, CableStatus::Converged, residual, iterations))
-            });
-            let (point, tau) = (&inputs.points_m[i], inputs.tensions_n[i]);
-            let sol = fast.unwrap_or_else(|| {
-                let start = out[i].as_ref().filter(|_| warm);
-                match &inputs.geometries[i] {
-                    Some(g) => solve_tension_at(&c, point, g, tau, start),
-                    None => solve_tension(&c, point, tau, start),
+            if let (LaneState::Converged, Some(sys)) = (lane.state, &lane.sys) {
+                if let Some((x, residual, iterations)) = lane.newton.converged(sys) {
+                    out[i] = Some(sys.finish(&c, x, CableStatus::Converged, residual, iterations));
+                    continue;
                 }
-            });
+            }
+            let (point, tau) = (&inputs.points_m[i], inputs.tensions_n[i]);
+            let start = out[i].as_ref().filter(|_| warm);
+            let sol = match &inputs.geometries[i] {
+                Some(g) => solve_tension_at(&c, point, g, tau, start),
+                None => solve_tension(&c, point, tau, start),
+            };
             out[i] = Some(sol);
         }
     }
-}
-
-/// The span system and its Newton iteration started where [`super::solve_tension_at`] starts
-/// Newton (its first start: the warm one, else the physical guess); `None` where it does
-/// not (a massless model, a non-positive tension, no straight plane, no finite start).
-fn newton_start(
-    cable: &PulleyCable,
-    point: &Vector3<f64>,
-    g: &PulleyGeometry,
-    tension_n: f64,
-    warm: Option<&PulleySolution>,
-) -> Option<(SpanSystem, SpanNewton)> {
-    let solver = cable.solver;
-    let (w, c) = solver.model.effective(&solver.params);
-    if !(tension_n.is_finite() && tension_n > 0.0 && w != 0.0) {
-        return None;
-    }
-    let sys = SpanSystem::new(cable, point, g, Given::Tension(tension_n), w, c);
-    let plane0 = sys.straight_plane(g)?;
-    let finite = |x: &Vector4<f64>| x.iter().all(|v| v.is_finite());
-    let x0 = match sys.warm_guess(warm).filter(finite) {
-        Some(x) => x,
-        None => sys.physical_guess(&plane0, g).filter(finite)?,
-    };
-    let newton = SpanNewton::start(&sys, &x0)?;
-    Some((sys, newton))
 }

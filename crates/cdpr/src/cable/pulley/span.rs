@@ -438,7 +438,10 @@ impl SpanSystem {
         x0: &Vector4<f64>,
         settings: &DoglegSettings,
     ) -> Option<(Vector4<f64>, f64, usize)> {
-        let mut it = SpanNewton::start(self, x0)?;
+        let mut it = SpanNewton::for_system(self);
+        if !it.restart(self, x0) {
+            return None;
+        }
         while !it.advance(self, settings)? {}
         it.converged(self)
     }
@@ -597,14 +600,25 @@ pub(super) enum SpanNewton {
 }
 
 impl SpanNewton {
-    /// Evaluates `sys` at the unscaled start `x0`; `None` if it cannot be evaluated there.
-    pub(super) fn start(sys: &SpanSystem, x0: &Vector4<f64>) -> Option<SpanNewton> {
-        let y0 = sys.scale(x0);
+    /// A fresh iteration for `sys`'s axis (not started).
+    pub(super) fn for_system(sys: &SpanSystem) -> SpanNewton {
         if sys.vertical {
-            let y0 = Vector3::new(y0[1], y0[2], y0[3]);
-            Newton::start(&Vertical(sys), y0).map(SpanNewton::Vertical)
+            SpanNewton::Vertical(Newton::default())
         } else {
-            GeneralNewton::start(sys, &y0).map(SpanNewton::General)
+            SpanNewton::General(GeneralNewton::default())
+        }
+    }
+
+    /// Evaluates `sys` at the unscaled start `x0`, in place (a batch's lanes are reused
+    /// from pose to pose); `false` if it cannot be evaluated there.
+    pub(super) fn restart(&mut self, sys: &SpanSystem, x0: &Vector4<f64>) -> bool {
+        if sys.vertical != matches!(self, SpanNewton::Vertical(_)) {
+            *self = SpanNewton::for_system(sys);
+        }
+        let y0 = sys.scale(x0);
+        match self {
+            SpanNewton::Vertical(it) => it.restart(&Vertical(sys), Vector3::new(y0[1], y0[2], y0[3])),
+            SpanNewton::General(it) => it.restart(sys, &y0),
         }
     }
 
@@ -644,23 +658,32 @@ pub(super) struct GeneralNewton {
     evaluations: usize,
 }
 
-impl GeneralNewton {
-    /// Evaluates the residual at the scaled `y0`; `None` unless finite.
-    fn start(sys: &SpanSystem, y0: &Vector4<f64>) -> Option<GeneralNewton> {
-        if !y0.iter().all(|v| v.is_finite()) {
-            return None;
-        }
-        let mut at = [FullPoint::default(); 2];
-        let f = sys.residual(y0, &mut at[0])?;
-        Some(GeneralNewton {
-            at,
+impl Default for GeneralNewton {
+    fn default() -> Self {
+        GeneralNewton {
+            at: [FullPoint::default(); 2],
             cur: 0,
-            y: *y0,
-            f,
-            res: norm_inf(&f),
+            y: Vector4::zeros(),
+            f: Vector4::zeros(),
+            res: f64::NAN,
             iterations: 0,
-            evaluations: 1,
-        })
+            evaluations: 0,
+        }
+    }
+}
+
+impl GeneralNewton {
+    /// Evaluates the residual at the scaled `y0`, in place; `false` unless finite.
+    fn restart(&mut self, sys: &SpanSystem, y0: &Vector4<f64>) -> bool {
+        if !y0.iter().all(|v| v.is_finite()) {
+            return false;
+        }
+        let Some(f) = sys.residual(y0, &mut self.at[0]) else {
+            return false;
+        };
+        (self.cur, self.y, self.f, self.res) = (0, *y0, f, norm_inf(&f));
+        (self.iterations, self.evaluations) = (0, 1);
+        true
     }
 
     /// As [`dogleg::Newton::advance`] with `settings.newton_steps` steps at most.

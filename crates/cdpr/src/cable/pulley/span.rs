@@ -76,6 +76,7 @@ pub(super) struct SpanSystem {
 }
 
 impl SpanSystem {
+    #[inline]
     pub(super) fn new(
         cable: &PulleyCable,
         point: &Vector3<f64>,

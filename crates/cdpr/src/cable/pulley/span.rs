@@ -259,7 +259,7 @@ impl SpanSystem {
         self.last.set(Some((x, it)));
         let k = it.phi + c * l0;
         let dz = it.z + 0.5 * c * l0 * (v + va);
-        let pos = (tangent_point + fh * k + z * dz - self.point) / ls;
+        let pos = (tangent_point + fh * k + z * dz - self.point) * (1.0 / ls);
         let closure = match self.given {
             Given::Tension(tau) => it.t / tau - 1.0,
             Given::Length(total) => self.length_closure(total, a, b, l0).0,
@@ -314,20 +314,22 @@ impl SpanSystem {
         let dk_dl = 1.0 / it.ta - w * it.q + c;
         let ddz_dl = va / it.ta + c * va + w * (it.p + c * l0);
         let d_dl = fh * dk_dl + z * ddz_dl;
+        let inv_ls = 1.0 / ls;
         let cols = [
-            (dc_ddelta + g(&du) * a) / ls,
-            (dc_da + g(&u)) * (t0 / ls),
-            (dc_db + g(&e)) * (t0 / ls),
+            (dc_ddelta + g(&du) * a) * inv_ls,
+            (dc_da + g(&u)) * (t0 * inv_ls),
+            (dc_db + g(&e)) * (t0 * inv_ls),
             d_dl,
         ];
         let dclose = match self.given {
             Given::Tension(tau) => {
-                let grad_t = (fh + z * v) / it.t;
+                let inv_t = 1.0 / it.t;
+                let grad_t = (fh + z * v) * (inv_t / tau);
                 [
-                    grad_t.dot(&du) * a / tau,
-                    grad_t.dot(&u) * t0 / tau,
-                    grad_t.dot(&e) * t0 / tau,
-                    w * v / it.t * ls / tau,
+                    grad_t.dot(&du) * a,
+                    grad_t.dot(&u) * t0,
+                    grad_t.dot(&e) * t0,
+                    w * v * inv_t * ls / tau,
                 ]
             }
             Given::Length(total) => {
@@ -717,49 +719,57 @@ fn norm_inf(v: &Vector4<f64>) -> f64 {
     v.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
 }
 
-/// The Newton step `J⁻¹ F` by Gaussian elimination with partial pivoting (a quarter of the
-/// instructions of nalgebra's 4 × 4 cofactor inverse); `None` for a singular or
-/// non-finite `J`.
+/// The Newton step `J⁻¹ F` by the adjugate: the 2 × 2 minors of rows 0–1 and 2–3 (Laplace
+/// expansion), one division by the determinant. Short dependency chains (against
+/// elimination's serial pivots and row swaps through memory) and under half the
+/// instructions of nalgebra's cofactor inverse; `None` for a singular or non-finite `J`.
 fn newton_step(jac: &Matrix4<f64>, f: &Vector4<f64>) -> Option<Vector4<f64>> {
-    // Row-major copies: the fixed-size loops unroll.
-    let mut a = [[0.0; 4]; 4];
-    let mut x = [0.0; 4];
-    for i in 0..4 {
-        for j in 0..4 {
-            a[i][j] = jac[(i, j)];
-        }
-        x[i] = f[i];
+    let m = |i: usize, j: usize| jac[(i, j)];
+    let s0 = m(0, 0) * m(1, 1) - m(1, 0) * m(0, 1);
+    let s1 = m(0, 0) * m(1, 2) - m(1, 0) * m(0, 2);
+    let s2 = m(0, 0) * m(1, 3) - m(1, 0) * m(0, 3);
+    let s3 = m(0, 1) * m(1, 2) - m(1, 1) * m(0, 2);
+    let s4 = m(0, 1) * m(1, 3) - m(1, 1) * m(0, 3);
+    let s5 = m(0, 2) * m(1, 3) - m(1, 2) * m(0, 3);
+    let c5 = m(2, 2) * m(3, 3) - m(3, 2) * m(2, 3);
+    let c4 = m(2, 1) * m(3, 3) - m(3, 1) * m(2, 3);
+    let c3 = m(2, 1) * m(3, 2) - m(3, 1) * m(2, 2);
+    let c2 = m(2, 0) * m(3, 3) - m(3, 0) * m(2, 3);
+    let c1 = m(2, 0) * m(3, 2) - m(3, 0) * m(2, 2);
+    let c0 = m(2, 0) * m(3, 1) - m(3, 0) * m(2, 1);
+    let det = s0 * c5 - s1 * c4 + s2 * c3 + s3 * c2 - s4 * c1 + s5 * c0;
+    if det == 0.0 {
+        return None;
     }
-    for k in 0..4 {
-        let mut p = k;
-        for i in (k + 1)..4 {
-            if a[i][k].abs() > a[p][k].abs() {
-                p = i;
-            }
-        }
-        if a[p][k] == 0.0 {
-            return None;
-        }
-        a.swap(p, k);
-        x.swap(p, k);
-        let inv = 1.0 / a[k][k];
-        for i in (k + 1)..4 {
-            let l = a[i][k] * inv;
-            // (Index loops: they unroll; an iterator over the row's tail does not.)
-            #[allow(clippy::needless_range_loop)]
-            for j in (k + 1)..4 {
-                a[i][j] -= l * a[k][j];
-            }
-            x[i] -= l * x[k];
-        }
-    }
-    for k in (0..4).rev() {
-        let mut s = x[k];
-        for j in (k + 1)..4 {
-            s -= a[k][j] * x[j];
-        }
-        x[k] = s / a[k][k];
-    }
+    // The adjugate's rows (row i of adj(J) is column i of the cofactors).
+    let adj = [
+        [
+            m(1, 1) * c5 - m(1, 2) * c4 + m(1, 3) * c3,
+            -m(0, 1) * c5 + m(0, 2) * c4 - m(0, 3) * c3,
+            m(3, 1) * s5 - m(3, 2) * s4 + m(3, 3) * s3,
+            -m(2, 1) * s5 + m(2, 2) * s4 - m(2, 3) * s3,
+        ],
+        [
+            -m(1, 0) * c5 + m(1, 2) * c2 - m(1, 3) * c1,
+            m(0, 0) * c5 - m(0, 2) * c2 + m(0, 3) * c1,
+            -m(3, 0) * s5 + m(3, 2) * s2 - m(3, 3) * s1,
+            m(2, 0) * s5 - m(2, 2) * s2 + m(2, 3) * s1,
+        ],
+        [
+            m(1, 0) * c4 - m(1, 1) * c2 + m(1, 3) * c0,
+            -m(0, 0) * c4 + m(0, 1) * c2 - m(0, 3) * c0,
+            m(3, 0) * s4 - m(3, 1) * s2 + m(3, 3) * s0,
+            -m(2, 0) * s4 + m(2, 1) * s2 - m(2, 3) * s0,
+        ],
+        [
+            -m(1, 0) * c3 + m(1, 1) * c1 - m(1, 2) * c0,
+            m(0, 0) * c3 - m(0, 1) * c1 + m(0, 2) * c0,
+            -m(3, 0) * s3 + m(3, 1) * s1 - m(3, 2) * s0,
+            m(2, 0) * s3 - m(2, 1) * s1 + m(2, 2) * s0,
+        ],
+    ];
+    let inv_det = 1.0 / det;
+    let x = adj.map(|r| (r[0] * f[0] + r[1] * f[1] + r[2] * f[2] + r[3] * f[3]) * inv_det);
     x.iter().all(|v| v.is_finite()).then(|| Vector4::from(x))
 }
 
@@ -821,5 +831,37 @@ pub(super) struct Vertical<'a>(pub(super) &'a SpanSystem);
 impl DoglegSystem<3> for Vertical<'_> {
     fn eval(&self, y: &Vector3<f64>) -> Option<(Vector3<f64>, Matrix3<f64>)> {
         self.0.vertical_eval(y)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn newton_step_solves_the_system() {
+        // Deterministic pseudo-random matrices (diagonally weighted and not), against LU.
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for k in 0..200 {
+            let mut j = Matrix4::from_fn(|_, _| next());
+            if k % 2 == 0 {
+                j += Matrix4::identity() * 3.0;
+            }
+            let f = Vector4::from_fn(|_, _| next());
+            let x = newton_step(&j, &f).expect("regular");
+            let r = j * x - f;
+            assert!(norm_inf(&r) <= 1e-12 * (1.0 + norm_inf(&x)), "{k}: {r}");
+            let lu = j.lu().solve(&f).expect("regular");
+            assert!(norm_inf(&(x - lu)) <= 1e-9 * (1.0 + norm_inf(&lu)), "{k}");
+        }
+        assert!(newton_step(&Matrix4::zeros(), &Vector4::from_element(1.0)).is_none());
+        let nan = Matrix4::from_element(f64::NAN);
+        assert!(newton_step(&nan, &Vector4::from_element(1.0)).is_none());
     }
 }

@@ -42,6 +42,8 @@ pub struct PulleyBatch {
 #[derive(Debug)]
 struct Lane {
     sys: Option<SpanSystem>,
+    /// The start (unscaled unknowns).
+    start: Vector4<f64>,
     newton: SpanNewton,
     state: LaneState,
 }
@@ -60,6 +62,7 @@ impl Default for Lane {
     fn default() -> Lane {
         Lane {
             sys: None,
+            start: Vector4::zeros(),
             newton: SpanNewton::General(Default::default()),
             state: LaneState::Scalar,
         }
@@ -67,11 +70,11 @@ impl Default for Lane {
 }
 
 impl Lane {
-    /// The span system and its Newton iteration started where [`super::solve_tension_at`]
-    /// starts Newton (its first start: the warm one, else the physical guess); `false`
-    /// where it does not (a massless model, a non-positive tension, no straight plane, no
+    /// The span system and the start of [`super::solve_tension_at`]'s Newton iteration
+    /// (its first start: the warm one, else the physical guess); `false` where it does not
+    /// start with Newton (a massless model, a non-positive tension, no straight plane, no
     /// finite start).
-    fn start(
+    fn prepare(
         &mut self,
         cable: &PulleyCable,
         point: &Vector3<f64>,
@@ -97,7 +100,7 @@ impl Lane {
             (sys.warm_guess(warm).filter(finite))
                 .or_else(|| sys.physical_guess(&plane0, g).filter(finite))
         });
-        x0.is_some_and(|x0| self.newton.restart(sys, &x0))
+        x0.map(|x0| self.start = x0).is_some()
     }
 }
 
@@ -131,8 +134,17 @@ impl PulleyBatch {
                 continue;
             };
             let start = out[i].as_ref().filter(|_| warm);
-            if lane.start(&c, &inputs.points_m[i], g, inputs.tensions_n[i], start) {
+            if lane.prepare(&c, &inputs.points_m[i], g, inputs.tensions_n[i], start) {
                 lane.state = LaneState::Running;
+            }
+        }
+        // (Each phase in its own pass over the lanes: shorter stretches of code per lane, so
+        // that the CPU overlaps more of neighbouring lanes' dependency chains.)
+        for lane in lanes.iter_mut() {
+            if let (LaneState::Running, Some(sys)) = (lane.state, &lane.sys) {
+                if !lane.newton.restart(sys, &lane.start) {
+                    lane.state = LaneState::Scalar;
+                }
             }
         }
         let mut running = true;

@@ -154,14 +154,20 @@ impl PulleyBatch {
                 let (LaneState::Running, Some(sys)) = (lane.state, &lane.sys) else {
                     continue;
                 };
-                lane.state = match lane.newton.advance(sys, &solver.settings.dogleg) {
-                    Some(false) => {
-                        running = true;
-                        LaneState::Running
-                    }
+                lane.state = match lane.newton.propose(sys, &solver.settings.dogleg) {
+                    Some(false) => LaneState::Running,
                     Some(true) => LaneState::Converged,
                     None => LaneState::Scalar,
                 };
+            }
+            for lane in lanes.iter_mut() {
+                let (LaneState::Running, Some(sys)) = (lane.state, &lane.sys) else {
+                    continue;
+                };
+                match lane.newton.try_trial(sys) {
+                    Some(()) => running = true,
+                    None => lane.state = LaneState::Scalar,
+                }
             }
         }
         for (i, lane) in lanes.iter().enumerate() {

@@ -627,9 +627,28 @@ impl SpanNewton {
 
     /// `Some(true)`: converged; `Some(false)`: one step taken; `None`: the fast path failed.
     pub(super) fn advance(&mut self, sys: &SpanSystem, settings: &DoglegSettings) -> Option<bool> {
+        if self.propose(sys, settings)? {
+            return Some(true);
+        }
+        self.try_trial(sys)?;
+        Some(false)
+    }
+
+    /// The first half of [`SpanNewton::advance`] (a batch runs each half over all its lanes
+    /// in turn): on a general axis the trial point, on a vertical one the whole step.
+    pub(super) fn propose(&mut self, sys: &SpanSystem, settings: &DoglegSettings) -> Option<bool> {
         match self {
             SpanNewton::Vertical(it) => it.advance(&Vertical(sys), settings, settings.newton_steps),
-            SpanNewton::General(it) => it.advance(sys, settings),
+            SpanNewton::General(it) => it.propose(sys, settings),
+        }
+    }
+
+    /// The second half of [`SpanNewton::advance`]: on a general axis the trial point
+    /// evaluated and taken (`None` if it does not lower the residual).
+    pub(super) fn try_trial(&mut self, sys: &SpanSystem) -> Option<()> {
+        match self {
+            SpanNewton::Vertical(_) => Some(()),
+            SpanNewton::General(it) => it.try_trial(sys),
         }
     }
 
@@ -657,6 +676,8 @@ pub(super) struct GeneralNewton {
     y: Vector4<f64>,
     f: Vector4<f64>,
     res: f64,
+    /// The next step's trial point ([`GeneralNewton::propose`]).
+    trial: Vector4<f64>,
     iterations: usize,
     evaluations: usize,
 }
@@ -669,6 +690,7 @@ impl Default for GeneralNewton {
             y: Vector4::zeros(),
             f: Vector4::zeros(),
             res: f64::NAN,
+            trial: Vector4::zeros(),
             iterations: 0,
             evaluations: 0,
         }
@@ -689,8 +711,9 @@ impl GeneralNewton {
         true
     }
 
-    /// As [`dogleg::Newton::advance`] with `settings.newton_steps` steps at most.
-    fn advance(&mut self, sys: &SpanSystem, settings: &DoglegSettings) -> Option<bool> {
+    /// As the start of [`dogleg::Newton::advance`] (`settings.newton_steps` steps at most):
+    /// `Some(true)` converged, `Some(false)` the trial point of the next step computed.
+    fn propose(&mut self, sys: &SpanSystem, settings: &DoglegSettings) -> Option<bool> {
         if self.res <= settings.ftol {
             return Some(true);
         }
@@ -701,16 +724,21 @@ impl GeneralNewton {
         }
         // (A non-finite Jacobian gives a non-finite step, which `newton_step` refuses.)
         let jac = sys.jacobian(&self.at[self.cur]);
-        let yt = self.y - newton_step(&jac, &self.f)?;
+        self.trial = self.y - newton_step(&jac, &self.f)?;
         self.evaluations += 1;
-        let ft = sys.residual(&yt, &mut self.at[1 - self.cur])?;
+        Some(false)
+    }
+
+    /// The trial point evaluated and taken if it lowers the residual, else `None`.
+    fn try_trial(&mut self, sys: &SpanSystem) -> Option<()> {
+        let ft = sys.residual(&self.trial, &mut self.at[1 - self.cur])?;
         let rt = norm_inf(&ft);
         if rt >= self.res {
             return None;
         }
-        (self.y, self.f, self.res, self.cur) = (yt, ft, rt, 1 - self.cur);
+        (self.y, self.f, self.res, self.cur) = (self.trial, ft, rt, 1 - self.cur);
         self.iterations += 1;
-        Some(false)
+        Some(())
     }
 }
 

@@ -8,7 +8,7 @@ use nalgebra::{Vector3, Vector4};
 
 use super::span::{SpanNewton, SpanSystem};
 use super::{solve_tension, solve_tension_at, Given, PulleyCable, PulleySolution};
-use crate::cable::{CableSolver, CableStatus};
+use crate::cable::{CablePlane, CableSolver, CableStatus};
 use crate::kinematics::pulley::PulleyGeometry;
 use crate::model::Cable;
 
@@ -42,6 +42,8 @@ pub struct PulleyBatch {
 #[derive(Debug)]
 struct Lane {
     sys: Option<SpanSystem>,
+    /// The straight free span's plane.
+    plane: CablePlane,
     /// The start (unscaled unknowns).
     start: Vector4<f64>,
     newton: SpanNewton,
@@ -62,6 +64,13 @@ impl Default for Lane {
     fn default() -> Lane {
         Lane {
             sys: None,
+            plane: CablePlane {
+                anchor_m: Vector3::zeros(),
+                x_hat: Vector3::x(),
+                z_hat: Vector3::z(),
+                x_m: 0.0,
+                z_m: 0.0,
+            },
             start: Vector4::zeros(),
             newton: SpanNewton::General(Default::default()),
             state: LaneState::Scalar,
@@ -70,17 +79,15 @@ impl Default for Lane {
 }
 
 impl Lane {
-    /// The span system and the start of [`super::solve_tension_at`]'s Newton iteration
-    /// (its first start: the warm one, else the physical guess); `false` where it does not
-    /// start with Newton (a massless model, a non-positive tension, no straight plane, no
-    /// finite start).
+    /// The span system and its straight plane where [`super::solve_tension_at`] starts with
+    /// Newton; `false` where it does not (a massless model, a non-positive tension, no
+    /// straight plane).
     fn prepare(
         &mut self,
         cable: &PulleyCable,
         point: &Vector3<f64>,
         g: &PulleyGeometry,
         tension_n: f64,
-        warm: Option<&PulleySolution>,
     ) -> bool {
         let solver = cable.solver;
         let (w, c) = solver.model.effective(&solver.params);
@@ -95,11 +102,18 @@ impl Lane {
             w,
             c,
         ));
+        sys.straight_plane(g).map(|p| self.plane = p).is_some()
+    }
+
+    /// The first start of [`super::solve_tension_at`]'s Newton iteration: the warm one,
+    /// else the physical guess; `false` if neither is finite.
+    fn guess(&mut self, g: &PulleyGeometry, warm: Option<&PulleySolution>) -> bool {
+        let Some(sys) = &self.sys else {
+            return false;
+        };
         let finite = |x: &Vector4<f64>| x.iter().all(|v| v.is_finite());
-        let x0 = sys.straight_plane(g).and_then(|plane0| {
-            (sys.warm_guess(warm).filter(finite))
-                .or_else(|| sys.physical_guess(&plane0, g).filter(finite))
-        });
+        let x0 = (sys.warm_guess(warm).filter(finite))
+            .or_else(|| sys.physical_guess(&self.plane, g).filter(finite));
         x0.map(|x0| self.start = x0).is_some()
     }
 }
@@ -128,18 +142,24 @@ impl PulleyBatch {
         }
         let lanes = &mut self.lanes[..count];
         let cable = |i: usize| PulleyCable::of(&inputs.cables[i], &inputs.solvers[i], inputs.up);
+        // Each phase runs in its own pass over the lanes: shorter stretches of code per lane,
+        // so that the CPU overlaps more of neighbouring lanes' dependency chains.
         for (i, lane) in lanes.iter_mut().enumerate() {
             lane.state = LaneState::Scalar;
             let (Some(c), Some(g)) = (cable(i), &inputs.geometries[i]) else {
                 continue;
             };
-            let start = out[i].as_ref().filter(|_| warm);
-            if lane.prepare(&c, &inputs.points_m[i], g, inputs.tensions_n[i], start) {
+            if lane.prepare(&c, &inputs.points_m[i], g, inputs.tensions_n[i]) {
                 lane.state = LaneState::Running;
             }
         }
-        // (Each phase in its own pass over the lanes: shorter stretches of code per lane, so
-        // that the CPU overlaps more of neighbouring lanes' dependency chains.)
+        for (i, lane) in lanes.iter_mut().enumerate() {
+            if let (LaneState::Running, Some(g)) = (lane.state, &inputs.geometries[i]) {
+                if !lane.guess(g, out[i].as_ref().filter(|_| warm)) {
+                    lane.state = LaneState::Scalar;
+                }
+            }
+        }
         for lane in lanes.iter_mut() {
             if let (LaneState::Running, Some(sys)) = (lane.state, &lane.sys) {
                 if !lane.newton.restart(sys, &lane.start) {

@@ -436,7 +436,8 @@ impl Pipeline {
             geometries: &self.ik.pulley_geometry,
             tensions_n: &self.solution.tensions_n,
         };
-        self.pulley_batch.solve_tension(&inputs, warm, &mut self.pulleys);
+        self.pulley_batch
+            .solve_tension(&inputs, warm, &mut self.pulleys);
         for (i, solver) in self.exact.solvers().iter().enumerate() {
             if !self.over_pulley[i] {
                 let tau = self.solution.tensions_n[i];

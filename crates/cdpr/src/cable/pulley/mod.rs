@@ -73,11 +73,15 @@
 //! turned into the pulley plane. If that fails, the exact catenary over the straight span
 //! ([`CableSolver::solve_tension`] / [`CableSolver::solve_length`]) gives the start instead.
 //! The general-axis Newton evaluates the Jacobian only where it takes a step (not at the
-//! converged point) and solves the 4 × 4 step by elimination: from the physical guess
-//! (scaled residual ~1e-4) it takes 2 steps per cable on tho8-pulleys (axes tilted 45°).
+//! converged point) and solves the 4 × 4 step by the adjugate (one division): from the
+//! physical guess (scaled residual ~1e-4) it takes 2 steps per cable on tho8-pulleys (axes
+//! tilted 45°). The pipeline's decoupled solves of a pose's cables run their Newton steps in
+//! lockstep (`batch`, [`PulleyBatch`]), as the cables without pulleys do
+//! ([`super::TensionBatch`]).
 //!
 //! Files: this one (the solutions and the massless closed forms), `span` (the sagging span's
-//! system and its solve), `sensitivity` (derivatives for robot-level Newton methods).
+//! system and its solve), `batch` (a pose's cables in lockstep), `sensitivity` (derivatives
+//! for robot-level Newton methods).
 
 mod batch;
 mod sensitivity;

@@ -464,7 +464,12 @@ impl SpanSystem {
         let (sol_status, x, residual, iterations) = if self.vertical {
             let y0 = Vector3::new(y0[1], y0[2], y0[3]);
             let sol = dogleg::solve(&Vertical(self), y0, settings);
-            (sol.status, self.unvertical(&sol.x), sol.residual, sol.iterations)
+            (
+                sol.status,
+                self.unvertical(&sol.x),
+                sol.residual,
+                sol.iterations,
+            )
         } else {
             let sol = dogleg::solve(&General(self), y0, settings);
             (
@@ -620,7 +625,9 @@ impl SpanNewton {
         }
         let y0 = sys.scale(x0);
         match self {
-            SpanNewton::Vertical(it) => it.restart(&Vertical(sys), Vector3::new(y0[1], y0[2], y0[3])),
+            SpanNewton::Vertical(it) => {
+                it.restart(&Vertical(sys), Vector3::new(y0[1], y0[2], y0[3]))
+            }
             SpanNewton::General(it) => it.restart(sys, &y0),
         }
     }
@@ -667,7 +674,7 @@ impl SpanNewton {
 
 /// [`dogleg::Newton`] on the general-axis system with the Jacobian evaluated only where a
 /// step is taken (not at the converged point): the same iterates, one Jacobian fewer; the
-/// 4 × 4 step by elimination ([`newton_step`]).
+/// 4 × 4 step by the adjugate ([`newton_step`]).
 #[derive(Debug, Clone, Copy)]
 pub(super) struct GeneralNewton {
     /// The current point and the trial, alternating (`at[cur]` the current one).
@@ -717,8 +724,7 @@ impl GeneralNewton {
         if self.res <= settings.ftol {
             return Some(true);
         }
-        if self.iterations >= settings.newton_steps
-            || self.evaluations >= settings.max_evaluations
+        if self.iterations >= settings.newton_steps || self.evaluations >= settings.max_evaluations
         {
             return None;
         }

@@ -601,6 +601,8 @@ impl SpanSystem {
 /// axis the 3 × 3 system by [`dogleg::Newton`], on a general axis the 4 × 4 one by
 /// [`GeneralNewton`]. The scalar solve ([`SpanSystem::solve`]) runs it to its end: the same
 /// arithmetic in the same order either way.
+/// (Unboxed variants: a batch's lanes hold one each, reused in place, with no allocation.)
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy)]
 pub(super) enum SpanNewton {
     Vertical(Newton<3>),

@@ -1,7 +1,7 @@
 //! [`PulleyBatch`]: the given-tension solves of a pose's cables over their pulleys with their
 //! Newton steps in lockstep (one step of each cable in turn), as
 //! [`crate::cable::TensionBatch`] does for cables without pulleys: the long dependency chains
-//! of independent cables (integrals, 4 × 4 elimination) then overlap in the CPU instead of
+//! of independent cables (square roots, divisions, the 4 × 4 step) then overlap in the CPU instead of
 //! following one another. Bit for bit what [`super::solve_tension_at`] gives cable by cable.
 
 use nalgebra::{Vector3, Vector4};

@@ -1,9 +1,9 @@
 //! [`PulleyBatch`]: the given-tension solves of a pose's cables over their pulleys with their
 //! Newton steps in lockstep (one step of each cable in turn), as
 //! [`crate::cable::TensionBatch`] does for cables without pulleys: the long dependency chains
-//! of independent cables (square roots, divisions, the 4 × 4 step) then overlap in the CPU instead of
-//! following one another. Bit for bit what [`super::solve_tension_at`] gives cable by cable.
-
+//! of independent cables (square roots, divisions, the 4 × 4 step) then overlap in the CPU
+//! instead of following one another. Bit for bit what [`super::solve_tension_at`] gives
+//! cable by cable.
 use nalgebra::{Vector3, Vector4};
 
 use super::span::{SpanNewton, SpanSystem};

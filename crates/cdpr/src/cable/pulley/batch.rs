@@ -4,6 +4,7 @@
 //! of independent cables (square roots, divisions, the 4 × 4 step) then overlap in the CPU
 //! instead of following one another. Bit for bit what [`super::solve_tension_at`] gives
 //! cable by cable.
+
 use nalgebra::{Vector3, Vector4};
 
 use super::span::{SpanNewton, SpanSystem};

@@ -8,7 +8,7 @@ use std::cell::Cell;
 use nalgebra::{Matrix3, Matrix4, Vector2, Vector3, Vector4};
 
 use super::{Given, PulleyCable, PulleySolution};
-use crate::cable::dogleg::{self, DoglegSettings, DoglegSolution, DoglegStatus, DoglegSystem};
+use crate::cable::dogleg::{self, DoglegSettings, DoglegStatus, DoglegSystem, Newton};
 use crate::cable::elastic_catenary::{self as ec, Integrals};
 use crate::cable::{
     catenary, trda, CableModel, CableParams, CablePlane, CableSolver, CableState, CableStatus,
@@ -76,6 +76,7 @@ pub(super) struct SpanSystem {
 }
 
 impl SpanSystem {
+    #[inline]
     pub(super) fn new(
         cable: &PulleyCable,
         point: &Vector3<f64>,
@@ -145,6 +146,11 @@ impl SpanSystem {
     pub(super) fn unscale(&self, y: &Vector4<f64>) -> Vector4<f64> {
         let (t0, ls) = (self.force_scale, self.length_scale);
         Vector4::new(y[0], y[1] * t0, y[2] * t0, y[3] * ls)
+    }
+
+    /// The unscaled unknowns of the vertical-axis system's `(a/T₀, b/T₀, L0s/L_s)` (`δ = 0`).
+    fn unvertical(&self, y: &Vector3<f64>) -> Vector4<f64> {
+        self.unscale(&Vector4::new(0.0, y[0], y[1], y[2]))
     }
 
     pub(super) fn scale(&self, x: &Vector4<f64>) -> Vector4<f64> {
@@ -253,7 +259,7 @@ impl SpanSystem {
         self.last.set(Some((x, it)));
         let k = it.phi + c * l0;
         let dz = it.z + 0.5 * c * l0 * (v + va);
-        let pos = (tangent_point + fh * k + z * dz - self.point) / ls;
+        let pos = (tangent_point + fh * k + z * dz - self.point) * (1.0 / ls);
         let closure = match self.given {
             Given::Tension(tau) => it.t / tau - 1.0,
             Given::Length(total) => self.length_closure(total, a, b, l0).0,
@@ -308,20 +314,22 @@ impl SpanSystem {
         let dk_dl = 1.0 / it.ta - w * it.q + c;
         let ddz_dl = va / it.ta + c * va + w * (it.p + c * l0);
         let d_dl = fh * dk_dl + z * ddz_dl;
+        let inv_ls = 1.0 / ls;
         let cols = [
-            (dc_ddelta + g(&du) * a) / ls,
-            (dc_da + g(&u)) * (t0 / ls),
-            (dc_db + g(&e)) * (t0 / ls),
+            (dc_ddelta + g(&du) * a) * inv_ls,
+            (dc_da + g(&u)) * (t0 * inv_ls),
+            (dc_db + g(&e)) * (t0 * inv_ls),
             d_dl,
         ];
         let dclose = match self.given {
             Given::Tension(tau) => {
-                let grad_t = (fh + z * v) / it.t;
+                let inv_t = 1.0 / it.t;
+                let grad_t = (fh + z * v) * (inv_t / tau);
                 [
-                    grad_t.dot(&du) * a / tau,
-                    grad_t.dot(&u) * t0 / tau,
-                    grad_t.dot(&e) * t0 / tau,
-                    w * v / it.t * ls / tau,
+                    grad_t.dot(&du) * a,
+                    grad_t.dot(&u) * t0,
+                    grad_t.dot(&e) * t0,
+                    w * v * inv_t * ls / tau,
                 ]
             }
             Given::Length(total) => {
@@ -337,48 +345,6 @@ impl SpanSystem {
             jac[(3, j)] = dclose[j];
         }
         jac
-    }
-
-    /// [`dogleg::newton`] on the general-axis system with the Jacobian evaluated only where
-    /// a step is taken (not at the converged point): the same iterates, one Jacobian fewer.
-    fn general_newton(
-        &self,
-        y0: &Vector4<f64>,
-        settings: &DoglegSettings,
-    ) -> Option<DoglegSolution<4>> {
-        if !y0.iter().all(|v| v.is_finite()) {
-            return None;
-        }
-        // The current point and the trial, alternating in `at`.
-        let mut at = [FullPoint::default(); 2];
-        let mut cur = 0;
-        let (mut y, mut f) = (*y0, self.residual(y0, &mut at[0])?);
-        let mut res = norm_inf(&f);
-        let (mut iterations, mut evaluations) = (0, 1);
-        while res > settings.ftol {
-            if iterations >= settings.newton_steps || evaluations >= settings.max_evaluations {
-                return None;
-            }
-            // (A non-finite Jacobian gives a non-finite step, which `newton_step` refuses.)
-            let jac = self.jacobian(&at[cur]);
-            let yt = y - newton_step(&jac, &f)?;
-            evaluations += 1;
-            let ft = self.residual(&yt, &mut at[1 - cur])?;
-            let rt = norm_inf(&ft);
-            if rt >= res {
-                return None;
-            }
-            (y, f, res, cur) = (yt, ft, rt, 1 - cur);
-            iterations += 1;
-        }
-        Some(DoglegSolution {
-            status: DoglegStatus::Converged,
-            x: y,
-            f,
-            residual: res,
-            iterations,
-            evaluations,
-        })
     }
 
     /// The starting unknowns (unscaled) from a catenary guess `(H, V, L0s)` over the span
@@ -415,21 +381,7 @@ impl SpanSystem {
             return PulleySolution::failed(solver, CableStatus::InvalidInput, false);
         };
         let mut starts: [Option<Vector4<f64>>; 3] = [None; 3];
-        if let Some(p) = warm.filter(|p| p.status.is_converged() && p.unknowns[3] > 0.0) {
-            let mut x = p.unknowns;
-            // δ is relative to this point's straight swivel.
-            x[0] = if self.vertical {
-                0.0
-            } else {
-                self.delta_of(&p.swivel)
-            };
-            if let Given::Tension(tau) = self.given {
-                let k = tau / p.span.tension_n;
-                x[1] *= k;
-                x[2] *= k;
-            }
-            starts[0] = Some(x);
-        }
+        starts[0] = self.warm_guess(warm);
         starts[1] = self.physical_guess(&plane0, g);
         if let Given::Length(_) = self.given {
             // Force scale from the best start available.
@@ -464,6 +416,39 @@ impl SpanSystem {
         }
     }
 
+    /// A previous solution's unknowns as a start at this point (the swivel's `δ` taken
+    /// relative to this point's straight swivel, the force scaled to the given tension).
+    pub(super) fn warm_guess(&self, warm: Option<&PulleySolution>) -> Option<Vector4<f64>> {
+        let p = warm.filter(|p| p.status.is_converged() && p.unknowns[3] > 0.0)?;
+        let mut x = p.unknowns;
+        x[0] = if self.vertical {
+            0.0
+        } else {
+            self.delta_of(&p.swivel)
+        };
+        if let Given::Tension(tau) = self.given {
+            let k = tau / p.span.tension_n;
+            x[1] *= k;
+            x[2] *= k;
+        }
+        Some(x)
+    }
+
+    /// Newton's fast path from the unscaled start `x0` to its end: the admissible converged
+    /// unknowns, their residual and the steps, or `None` (then the dogleg runs).
+    fn newton(
+        &self,
+        x0: &Vector4<f64>,
+        settings: &DoglegSettings,
+    ) -> Option<(Vector4<f64>, f64, usize)> {
+        let mut it = SpanNewton::for_system(self);
+        if !it.restart(self, x0) {
+            return None;
+        }
+        while !it.advance(self, settings)? {}
+        it.converged(self)
+    }
+
     /// Newton, then the dogleg, from the unscaled start `x0`.
     fn attempt(
         &self,
@@ -471,22 +456,22 @@ impl SpanSystem {
         x0: &Vector4<f64>,
     ) -> (CableStatus, Vector4<f64>, f64, usize) {
         let settings = &solver.settings.dogleg;
+        if let Some((x, residual, iterations)) = self.newton(x0, settings) {
+            return (CableStatus::Converged, x, residual, iterations);
+        }
         let ok = admissible;
         let y0 = self.scale(x0);
         let (sol_status, x, residual, iterations) = if self.vertical {
-            let sys = Vertical(self);
             let y0 = Vector3::new(y0[1], y0[2], y0[3]);
-            let back = |y: &Vector3<f64>| self.unscale(&Vector4::new(0.0, y[0], y[1], y[2]));
-            let sol = dogleg::newton(&sys, y0, settings, settings.newton_steps)
-                .filter(|s| ok(&back(&s.x)))
-                .unwrap_or_else(|| dogleg::solve(&sys, y0, settings));
-            (sol.status, back(&sol.x), sol.residual, sol.iterations)
+            let sol = dogleg::solve(&Vertical(self), y0, settings);
+            (
+                sol.status,
+                self.unvertical(&sol.x),
+                sol.residual,
+                sol.iterations,
+            )
         } else {
-            let sys = General(self);
-            let sol = self
-                .general_newton(&y0, settings)
-                .filter(|s| ok(&self.unscale(&s.x)))
-                .unwrap_or_else(|| dogleg::solve(&sys, y0, settings));
+            let sol = dogleg::solve(&General(self), y0, settings);
             (
                 sol.status,
                 self.unscale(&sol.x),
@@ -611,54 +596,216 @@ impl SpanSystem {
     }
 }
 
+/// Newton's fast path on a span system, one step at a time ([`SpanNewton::advance`]), so
+/// that [`super::batch::PulleyBatch`] can step a pose's cables in lockstep: on the vertical
+/// axis the 3 × 3 system by [`dogleg::Newton`], on a general axis the 4 × 4 one by
+/// [`GeneralNewton`]. The scalar solve ([`SpanSystem::solve`]) runs it to its end: the same
+/// arithmetic in the same order either way.
+/// (Unboxed variants: a batch's lanes hold one each, reused in place, with no allocation.)
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, Copy)]
+pub(super) enum SpanNewton {
+    Vertical(Newton<3>),
+    General(GeneralNewton),
+}
+
+impl SpanNewton {
+    /// A fresh iteration for `sys`'s axis (not started).
+    pub(super) fn for_system(sys: &SpanSystem) -> SpanNewton {
+        if sys.vertical {
+            SpanNewton::Vertical(Newton::default())
+        } else {
+            SpanNewton::General(GeneralNewton::default())
+        }
+    }
+
+    /// Evaluates `sys` at the unscaled start `x0`, in place (a batch's lanes are reused
+    /// from pose to pose); `false` if it cannot be evaluated there.
+    pub(super) fn restart(&mut self, sys: &SpanSystem, x0: &Vector4<f64>) -> bool {
+        if sys.vertical != matches!(self, SpanNewton::Vertical(_)) {
+            *self = SpanNewton::for_system(sys);
+        }
+        let y0 = sys.scale(x0);
+        match self {
+            SpanNewton::Vertical(it) => {
+                it.restart(&Vertical(sys), Vector3::new(y0[1], y0[2], y0[3]))
+            }
+            SpanNewton::General(it) => it.restart(sys, &y0),
+        }
+    }
+
+    /// `Some(true)`: converged; `Some(false)`: one step taken; `None`: the fast path failed.
+    pub(super) fn advance(&mut self, sys: &SpanSystem, settings: &DoglegSettings) -> Option<bool> {
+        if self.propose(sys, settings)? {
+            return Some(true);
+        }
+        self.try_trial(sys)?;
+        Some(false)
+    }
+
+    /// The first half of [`SpanNewton::advance`] (a batch runs each half over all its lanes
+    /// in turn): on a general axis the trial point, on a vertical one the whole step.
+    pub(super) fn propose(&mut self, sys: &SpanSystem, settings: &DoglegSettings) -> Option<bool> {
+        match self {
+            SpanNewton::Vertical(it) => it.advance(&Vertical(sys), settings, settings.newton_steps),
+            SpanNewton::General(it) => it.propose(sys, settings),
+        }
+    }
+
+    /// The second half of [`SpanNewton::advance`]: on a general axis the trial point
+    /// evaluated and taken (`None` if it does not lower the residual).
+    pub(super) fn try_trial(&mut self, sys: &SpanSystem) -> Option<()> {
+        match self {
+            SpanNewton::Vertical(_) => Some(()),
+            SpanNewton::General(it) => it.try_trial(sys),
+        }
+    }
+
+    /// After convergence: the unscaled unknowns if admissible, their residual and the steps.
+    pub(super) fn converged(&self, sys: &SpanSystem) -> Option<(Vector4<f64>, f64, usize)> {
+        let (x, residual, iterations) = match self {
+            SpanNewton::Vertical(it) => {
+                let sol = it.solution();
+                (sys.unvertical(&sol.x), sol.residual, sol.iterations)
+            }
+            SpanNewton::General(it) => (sys.unscale(&it.y), it.res, it.iterations),
+        };
+        admissible(&x).then_some((x, residual, iterations))
+    }
+}
+
+/// [`dogleg::Newton`] on the general-axis system with the Jacobian evaluated only where a
+/// step is taken (not at the converged point): the same iterates, one Jacobian fewer; the
+/// 4 × 4 step by the adjugate ([`newton_step`]).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct GeneralNewton {
+    /// The current point and the trial, alternating (`at[cur]` the current one).
+    at: [FullPoint; 2],
+    cur: usize,
+    y: Vector4<f64>,
+    f: Vector4<f64>,
+    res: f64,
+    /// The next step's trial point ([`GeneralNewton::propose`]).
+    trial: Vector4<f64>,
+    iterations: usize,
+    evaluations: usize,
+}
+
+impl Default for GeneralNewton {
+    fn default() -> Self {
+        GeneralNewton {
+            at: [FullPoint::default(); 2],
+            cur: 0,
+            y: Vector4::zeros(),
+            f: Vector4::zeros(),
+            res: f64::NAN,
+            trial: Vector4::zeros(),
+            iterations: 0,
+            evaluations: 0,
+        }
+    }
+}
+
+impl GeneralNewton {
+    /// Evaluates the residual at the scaled `y0`, in place; `false` unless finite.
+    fn restart(&mut self, sys: &SpanSystem, y0: &Vector4<f64>) -> bool {
+        if !y0.iter().all(|v| v.is_finite()) {
+            return false;
+        }
+        let Some(f) = sys.residual(y0, &mut self.at[0]) else {
+            return false;
+        };
+        (self.cur, self.y, self.f, self.res) = (0, *y0, f, norm_inf(&f));
+        (self.iterations, self.evaluations) = (0, 1);
+        true
+    }
+
+    /// As the start of [`dogleg::Newton::advance`] (`settings.newton_steps` steps at most):
+    /// `Some(true)` converged, `Some(false)` the trial point of the next step computed.
+    fn propose(&mut self, sys: &SpanSystem, settings: &DoglegSettings) -> Option<bool> {
+        if self.res <= settings.ftol {
+            return Some(true);
+        }
+        if self.iterations >= settings.newton_steps || self.evaluations >= settings.max_evaluations
+        {
+            return None;
+        }
+        // (A non-finite Jacobian gives a non-finite step, which `newton_step` refuses.)
+        let jac = sys.jacobian(&self.at[self.cur]);
+        self.trial = self.y - newton_step(&jac, &self.f)?;
+        self.evaluations += 1;
+        Some(false)
+    }
+
+    /// The trial point evaluated and taken if it lowers the residual, else `None`.
+    fn try_trial(&mut self, sys: &SpanSystem) -> Option<()> {
+        let ft = sys.residual(&self.trial, &mut self.at[1 - self.cur])?;
+        let rt = norm_inf(&ft);
+        if rt >= self.res {
+            return None;
+        }
+        (self.y, self.f, self.res, self.cur) = (self.trial, ft, rt, 1 - self.cur);
+        self.iterations += 1;
+        Some(())
+    }
+}
+
 /// `max |v_i|`.
 fn norm_inf(v: &Vector4<f64>) -> f64 {
     v.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
 }
 
-/// The Newton step `J⁻¹ F` by Gaussian elimination with partial pivoting (a quarter of the
-/// instructions of nalgebra's 4 × 4 cofactor inverse); `None` for a singular or
-/// non-finite `J`.
+/// The Newton step `J⁻¹ F` by the adjugate: the 2 × 2 minors of rows 0–1 and 2–3 (Laplace
+/// expansion), one division by the determinant. Short dependency chains (against
+/// elimination's serial pivots and row swaps through memory) and under half the
+/// instructions of nalgebra's cofactor inverse; `None` for a singular or non-finite `J`.
 fn newton_step(jac: &Matrix4<f64>, f: &Vector4<f64>) -> Option<Vector4<f64>> {
-    // Row-major copies: the fixed-size loops unroll.
-    let mut a = [[0.0; 4]; 4];
-    let mut x = [0.0; 4];
-    for i in 0..4 {
-        for j in 0..4 {
-            a[i][j] = jac[(i, j)];
-        }
-        x[i] = f[i];
+    let m = |i: usize, j: usize| jac[(i, j)];
+    let s0 = m(0, 0) * m(1, 1) - m(1, 0) * m(0, 1);
+    let s1 = m(0, 0) * m(1, 2) - m(1, 0) * m(0, 2);
+    let s2 = m(0, 0) * m(1, 3) - m(1, 0) * m(0, 3);
+    let s3 = m(0, 1) * m(1, 2) - m(1, 1) * m(0, 2);
+    let s4 = m(0, 1) * m(1, 3) - m(1, 1) * m(0, 3);
+    let s5 = m(0, 2) * m(1, 3) - m(1, 2) * m(0, 3);
+    let c5 = m(2, 2) * m(3, 3) - m(3, 2) * m(2, 3);
+    let c4 = m(2, 1) * m(3, 3) - m(3, 1) * m(2, 3);
+    let c3 = m(2, 1) * m(3, 2) - m(3, 1) * m(2, 2);
+    let c2 = m(2, 0) * m(3, 3) - m(3, 0) * m(2, 3);
+    let c1 = m(2, 0) * m(3, 2) - m(3, 0) * m(2, 2);
+    let c0 = m(2, 0) * m(3, 1) - m(3, 0) * m(2, 1);
+    let det = s0 * c5 - s1 * c4 + s2 * c3 + s3 * c2 - s4 * c1 + s5 * c0;
+    if det == 0.0 {
+        return None;
     }
-    for k in 0..4 {
-        let mut p = k;
-        for i in (k + 1)..4 {
-            if a[i][k].abs() > a[p][k].abs() {
-                p = i;
-            }
-        }
-        if a[p][k] == 0.0 {
-            return None;
-        }
-        a.swap(p, k);
-        x.swap(p, k);
-        let inv = 1.0 / a[k][k];
-        for i in (k + 1)..4 {
-            let l = a[i][k] * inv;
-            // (Index loops: they unroll; an iterator over the row's tail does not.)
-            #[allow(clippy::needless_range_loop)]
-            for j in (k + 1)..4 {
-                a[i][j] -= l * a[k][j];
-            }
-            x[i] -= l * x[k];
-        }
-    }
-    for k in (0..4).rev() {
-        let mut s = x[k];
-        for j in (k + 1)..4 {
-            s -= a[k][j] * x[j];
-        }
-        x[k] = s / a[k][k];
-    }
+    // The adjugate's rows (row i of adj(J) is column i of the cofactors).
+    let adj = [
+        [
+            m(1, 1) * c5 - m(1, 2) * c4 + m(1, 3) * c3,
+            -m(0, 1) * c5 + m(0, 2) * c4 - m(0, 3) * c3,
+            m(3, 1) * s5 - m(3, 2) * s4 + m(3, 3) * s3,
+            -m(2, 1) * s5 + m(2, 2) * s4 - m(2, 3) * s3,
+        ],
+        [
+            -m(1, 0) * c5 + m(1, 2) * c2 - m(1, 3) * c1,
+            m(0, 0) * c5 - m(0, 2) * c2 + m(0, 3) * c1,
+            -m(3, 0) * s5 + m(3, 2) * s2 - m(3, 3) * s1,
+            m(2, 0) * s5 - m(2, 2) * s2 + m(2, 3) * s1,
+        ],
+        [
+            m(1, 0) * c4 - m(1, 1) * c2 + m(1, 3) * c0,
+            -m(0, 0) * c4 + m(0, 1) * c2 - m(0, 3) * c0,
+            m(3, 0) * s4 - m(3, 1) * s2 + m(3, 3) * s0,
+            -m(2, 0) * s4 + m(2, 1) * s2 - m(2, 3) * s0,
+        ],
+        [
+            -m(1, 0) * c3 + m(1, 1) * c1 - m(1, 2) * c0,
+            m(0, 0) * c3 - m(0, 1) * c1 + m(0, 2) * c0,
+            -m(3, 0) * s3 + m(3, 1) * s1 - m(3, 2) * s0,
+            m(2, 0) * s3 - m(2, 1) * s1 + m(2, 2) * s0,
+        ],
+    ];
+    let inv_det = 1.0 / det;
+    let x = adj.map(|r| (r[0] * f[0] + r[1] * f[1] + r[2] * f[2] + r[3] * f[3]) * inv_det);
     x.iter().all(|v| v.is_finite()).then(|| Vector4::from(x))
 }
 
@@ -720,5 +867,37 @@ pub(super) struct Vertical<'a>(pub(super) &'a SpanSystem);
 impl DoglegSystem<3> for Vertical<'_> {
     fn eval(&self, y: &Vector3<f64>) -> Option<(Vector3<f64>, Matrix3<f64>)> {
         self.0.vertical_eval(y)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn newton_step_solves_the_system() {
+        // Deterministic pseudo-random matrices (diagonally weighted and not), against LU.
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for k in 0..200 {
+            let mut j = Matrix4::from_fn(|_, _| next());
+            if k % 2 == 0 {
+                j += Matrix4::identity() * 3.0;
+            }
+            let f = Vector4::from_fn(|_, _| next());
+            let x = newton_step(&j, &f).expect("regular");
+            let r = j * x - f;
+            assert!(norm_inf(&r) <= 1e-12 * (1.0 + norm_inf(&x)), "{k}: {r}");
+            let lu = j.lu().solve(&f).expect("regular");
+            assert!(norm_inf(&(x - lu)) <= 1e-9 * (1.0 + norm_inf(&lu)), "{k}");
+        }
+        assert!(newton_step(&Matrix4::zeros(), &Vector4::from_element(1.0)).is_none());
+        let nan = Matrix4::from_element(f64::NAN);
+        assert!(newton_step(&nan, &Vector4::from_element(1.0)).is_none());
     }
 }

@@ -570,9 +570,11 @@ struct Lane {
     state: LaneState,
 }
 
+/// Where a lane of a lockstep batch is (this module's [`TensionBatch`], the pulley spans'
+/// `PulleyBatch`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum LaneState {
-    /// Off the fast path, or it failed: the whole [`solve_tension`].
+pub(super) enum LaneState {
+    /// Off the fast path, or it failed: the whole scalar solve (e.g. [`solve_tension`]).
     Scalar,
     /// Newton still stepping.
     Running,

@@ -9,6 +9,7 @@ use nalgebra::{Vector3, Vector4};
 
 use super::span::{SpanNewton, SpanSystem};
 use super::{solve_tension, solve_tension_at, Given, PulleyCable, PulleySolution};
+use crate::cable::trda::LaneState;
 use crate::cable::{CablePlane, CableSolver, CableStatus};
 use crate::kinematics::pulley::PulleyGeometry;
 use crate::model::Cable;
@@ -49,16 +50,6 @@ struct Lane {
     start: Vector4<f64>,
     newton: SpanNewton,
     state: LaneState,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum LaneState {
-    /// Off the fast path, or it failed: the whole scalar solve.
-    Scalar,
-    /// Newton still stepping.
-    Running,
-    /// Newton converged.
-    Converged,
 }
 
 impl Default for Lane {

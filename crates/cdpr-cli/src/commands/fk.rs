@@ -19,8 +19,11 @@ pub struct FkArgs {
     /// Cable lengths, one per cable, m.
     #[arg(long, allow_hyphen_values = true, value_name = "L0,L1,…")]
     pub lengths: String,
-    /// Initial pose x,y,z,rx,ry,rz (default: a closed-form estimate from the lengths, both
-    /// of its roots, then restarts; SPEC §7.2).
+    /// Initial pose x,y,z,rx,ry,rz (default: a search that does not depend on the anchors'
+    /// layout — both roots of a closed-form estimate from the lengths, restarts, and for
+    /// elastic and sagging cables descents to where the platform comes to rest and
+    /// mirror-tilt starts; two distinct poses that fit are `status ambiguous`, the other
+    /// printed as `alternative_pose`; SPEC §7.2).
     #[arg(long, allow_hyphen_values = true, value_name = "x,y,z,rx,ry,rz")]
     pub guess: Option<String>,
     /// Cable model: straight (geometric) | elastic | catenary | elastic-catenary (the platform

@@ -641,10 +641,10 @@ impl SagFkSolver {
         let first_starts = starts.len();
         let mut k = 0;
         while k < starts.len() {
-            let start = &starts[k].clone();
+            let start = starts[k];
             k += 1;
-            if rests.iter().any(|r| pose_gap(&r.pose, start) <= 1e-2)
-                || self.ik.compute(robot, start).is_err()
+            if rests.iter().any(|r| pose_gap(&r.pose, &start) <= 1e-2)
+                || self.ik.compute(robot, &start).is_err()
                 || (k > 1 && self.pulls_up(robot) != Some(true))
             {
                 continue;
@@ -655,7 +655,7 @@ impl SagFkSolver {
                 solvers,
                 lengths_m,
                 load,
-                Some(start),
+                Some(&start),
                 straight,
                 settings,
             );

@@ -123,6 +123,30 @@ fn pose_gap(a: &Pose, b: &Pose) -> f64 {
     dp.max((a.rotation().matrix() - b.rotation().matrix()).amax())
 }
 
+/// Appends `p` to the search's starts unless it is within a centimetre (or 0.01 rad) of one
+/// of them (then it is in that start's basin).
+fn push_start(starts: &mut Vec<Pose>, p: Pose) {
+    if starts.iter().all(|s| pose_gap(s, &p) > 1e-2) {
+        starts.push(p);
+    }
+}
+
+/// The pose with the opposite tilt (angles negated): a platform on sagging or soft cables
+/// can rest tilted either way.
+fn mirror_tilt(p: &Pose) -> Pose {
+    Pose {
+        angles_rad: -p.angles_rad,
+        ..*p
+    }
+}
+
+/// The force residual, N, at which the energy descent from `start` has come to rest.
+fn rest_tolerance(robot: &Robot, start: &Pose, load: &Load) -> f64 {
+    1e-6 * external_wrench(robot, &start.rotation(), load)
+        .norm()
+        .max(1.0)
+}
+
 struct Evaluator<'a> {
     robot: &'a Robot,
     load: &'a Load,
@@ -355,7 +379,9 @@ impl SagFkSolver {
             None => default_starts(robot, lengths_m),
             Some(_) => [None, None],
         };
-        let straight = if guess.is_none() && heavy {
+        let straight = if guess.is_some() {
+            forward_kinematics(robot, lengths_m, guess, &start_fk)?
+        } else if heavy {
             let mut pulling = roots;
             for r in pulling.iter_mut() {
                 let holds = r.as_ref().is_some_and(|p| {
@@ -372,7 +398,7 @@ impl SagFkSolver {
             };
             forward_kinematics_from(robot, lengths_m, from, &start_fk)?
         } else {
-            forward_kinematics(robot, lengths_m, guess, &start_fk)?
+            forward_kinematics_from(robot, lengths_m, &roots, &start_fk)?
         };
         if model == CableModel::Straight {
             return Ok(self.straight(robot, load, straight));
@@ -404,10 +430,7 @@ impl SagFkSolver {
             // The starts in order, the first being the straight pose (or the guess).
             let mut starts: Vec<Pose> = Vec::with_capacity(poses.len() + 2);
             for p in poses.iter().chain(roots.iter().flatten()) {
-                // A start within a centimetre (or 0.01 rad) of an earlier one is in its basin.
-                if starts.iter().all(|s| pose_gap(s, p) > 1e-2) {
-                    starts.push(*p);
-                }
+                push_start(&mut starts, *p);
             }
             // Starts from the lengths alone; mirror starts are appended behind them.
             let first_starts = starts.len();
@@ -498,21 +521,12 @@ impl SagFkSolver {
                         .iter()
                         .all(|(f, _)| pose_gap(&f.pose, &c.pose) > 1e-6)
                     {
-                        // A platform on sagging cables can rest tilted either way: the pose
-                        // with the opposite tilt is one more start (heavy sag or a strong
-                        // tilt, no guess).
-                        let mirror = Pose {
-                            angles_rad: -c.pose.angles_rad,
-                            ..c.pose
-                        };
+                        // The opposite tilt is one more start (heavy sag or a strong tilt, no
+                        // guess).
                         let heavy_sag = sag_ratio(robot, &cables) > MIRROR_SAG_RATIO;
                         let tilted = c.pose.rotation().angle() > MIRROR_TILT_RAD;
-                        if guess.is_none()
-                            && k < first_starts
-                            && (heavy_sag || tilted)
-                            && starts.iter().all(|s| pose_gap(s, &mirror) > 1e-2)
-                        {
-                            starts.push(mirror);
+                        if guess.is_none() && k < first_starts && (heavy_sag || tilted) {
+                            push_start(&mut starts, mirror_tilt(&c.pose));
                         }
                         stable.push((c, cables));
                     }
@@ -527,10 +541,7 @@ impl SagFkSolver {
                 // are followed. (Lengths with two stable rest poses can leave a start
                 // between them.)
                 let (from, dir) = tipping.unwrap_or((start.to_array(), None));
-                let tol = 1e-6
-                    * external_wrench(robot, &start.rotation(), load)
-                        .norm()
-                        .max(1.0);
+                let tol = rest_tolerance(robot, &start, load);
                 let signs: &[f64] = if dir.is_some() { &[1.0, -1.0] } else { &[1.0] };
                 for &sign in signs {
                     let dir = dir.map(|d| d.map(|x| sign * x));
@@ -585,7 +596,7 @@ impl SagFkSolver {
             }
         }
         let out = if model == CableModel::Elastic && guess.is_none() && !robot.has_pulleys() {
-            self.elastic_search(robot, lengths_m, load, &straight, settings)
+            self.elastic_search(robot, lengths_m, load, &straight, &roots, settings)
         } else {
             eliminated(
                 robot,
@@ -620,15 +631,13 @@ impl SagFkSolver {
         lengths_m: &[f64],
         load: &Load,
         straight: &FkSolution,
+        roots: &[Option<Pose>; 2],
         settings: &SagFkSettings,
     ) -> SagFkSolution {
-        let roots = default_starts(robot, lengths_m);
         let mut starts: Vec<Pose> = Vec::with_capacity(4);
         let candidates = [Some(straight.pose), straight.alternative];
         for p in candidates.iter().chain(roots.iter()).flatten() {
-            if starts.iter().all(|s| pose_gap(s, p) > 1e-2) {
-                starts.push(*p);
-            }
+            push_start(&mut starts, *p);
         }
         let model = self.model;
         let stable_at = |out: &SagFkSolution| {
@@ -662,10 +671,7 @@ impl SagFkSolver {
             iterations += out.iterations;
             let mut rests_here = stable_at(&out);
             if !rests_here {
-                let tol = 1e-6
-                    * external_wrench(robot, &start.rotation(), load)
-                        .norm()
-                        .max(1.0);
+                let tol = rest_tolerance(robot, &start, load);
                 let q = start.to_array();
                 let rest = descent::descend(
                     robot,
@@ -698,12 +704,8 @@ impl SagFkSolver {
                 first_miss.get_or_insert(out);
             } else if rests.iter().all(|r| pose_gap(&r.pose, &out.pose) > 1e-6) {
                 // As with sagging cables, a tilted rest pose's mirror tilt is one more start.
-                let mirror = Pose {
-                    angles_rad: -out.pose.angles_rad,
-                    ..out.pose
-                };
-                if k <= first_starts && starts.iter().all(|s| pose_gap(s, &mirror) > 1e-2) {
-                    starts.push(mirror);
+                if k <= first_starts {
+                    push_start(&mut starts, mirror_tilt(&out.pose));
                 }
                 rests.push(out);
             }

@@ -150,6 +150,28 @@ pub fn random_robot(rng: &mut Rng, shape: RobotShape, m: usize) -> Robot {
     Robot::from_spec(spec, "random.toml").expect("generated robot is valid")
 }
 
+/// The forward-kinematics test population (`fk_any_start.rs`, `fk_rest_poses.rs`):
+/// `robots` random robots from `seed` — every third fully constrained, the others suspended;
+/// every fourth with 6–10 cables, the others 8 — each with up to `per` [`feasible_poses`]
+/// (from `40 per` draws); robots without a feasible pose are left out.
+pub fn fk_population(seed: u64, robots: usize, per: usize) -> Vec<(Robot, Vec<Pose>)> {
+    let mut rng = Rng::new(seed);
+    (0..robots)
+        .map(|k| {
+            let shape = if k % 3 == 2 {
+                RobotShape::FullyConstrained
+            } else {
+                RobotShape::Suspended
+            };
+            let m = if k % 4 == 3 { 6 + k % 5 } else { 8 };
+            let robot = random_robot(&mut rng, shape, m);
+            let poses = feasible_poses(&robot, &mut rng, per, 40 * per);
+            (robot, poses)
+        })
+        .filter(|(_, p)| !p.is_empty())
+        .collect()
+}
+
 /// The distance between two poses: the largest position difference, m, and the largest
 /// rotation-matrix entry difference (≈ the rotation angle between them, rad; equal rotations
 /// with other Euler angles, e.g. `rx + 2π`, are the same pose — `angle()` of `R₁ᵀR₂` goes

@@ -1,17 +1,19 @@
 //! `cdpr fk` on lengths with two stable rest poses (SPEC §7.2, issue #15.2): the first random
 //! robot pose (the population of `crates/cdpr/tests/fk_any_start.rs`) whose sagging forward
 //! problem the library reports `ambiguous` is `ambiguous` on the command line too, with the
-//! library's other pose as `alternative_pose` (JSON) and an `also fits:` line (table).
+//! library's other pose as `alternative_pose` (JSON) and an `also fits:` line (table); and
+//! `--spread-starts` reports a second rest pose that the default search does not find.
 
 use std::process::Command;
 
 use cdpr::cable::CableModel;
 use cdpr::kinematics::FkStatus;
 use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
-use cdpr::sag::{sagging_fk, Coupling, SagFkSettings};
+use cdpr::sag::{is_stable_equilibrium, sagging_fk, Coupling, SagFkSettings, SagFkSolution};
 use cdpr::statics::Load;
 use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
-use cdpr_testkit::{feasible_poses, random_robot_spec, Rng, RobotShape};
+use cdpr::Robot;
+use cdpr_testkit::fk_population;
 
 fn temp_file(name: &str, text: &str) -> String {
     cdpr_testkit::temp_file("fk-ambiguous", name, text)
@@ -20,18 +22,27 @@ fn temp_file(name: &str, text: &str) -> String {
         .to_string()
 }
 
-fn fk(robot: &str, lengths: &str, format: &str) -> String {
+fn fk(robot: &str, lengths: &str, format: &str, extra: &[&str]) -> String {
     let o = Command::new(env!("CARGO_BIN_EXE_cdpr"))
         .args(["fk", robot, "--lengths", lengths, "--cable", "catenary"])
         .args(["--format", format])
+        .args(extra)
         .output()
         .expect("run cdpr");
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     String::from_utf8(o.stdout).unwrap()
 }
 
-#[test]
-fn ambiguous_sagging_lengths_print_both_poses() {
+fn array(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+/// The first robot and coupled-IK catenary lengths of the population where `pick` holds.
+fn first_case(pick: impl Fn(&Robot, &[f64]) -> bool) -> Option<(Robot, Vec<f64>)> {
     let settings = PipelineSettings {
         tension: TensionSettings {
             method: TensionMethod::Qpa,
@@ -41,16 +52,7 @@ fn ambiguous_sagging_lengths_print_both_poses() {
         cable: CableModel::Catenary,
         ..PipelineSettings::default()
     };
-    let mut rng = Rng::new(16);
-    for k in 0..240 {
-        let shape = if k % 3 == 2 {
-            RobotShape::FullyConstrained
-        } else {
-            RobotShape::Suspended
-        };
-        let spec = random_robot_spec(&mut rng, shape, if k % 4 == 3 { 6 + k % 5 } else { 8 });
-        let robot = cdpr::Robot::from_spec(spec.clone(), "r.toml").unwrap();
-        let poses = feasible_poses(&robot, &mut rng, 8, 320);
+    for (robot, poses) in fk_population(16, 240, 8) {
         if robot.tension_min_n().iter().any(|&t| t < 1.0) {
             continue;
         }
@@ -61,39 +63,65 @@ fn ambiguous_sagging_lengths_print_both_poses() {
                 continue;
             }
             let lengths: Vec<f64> = r.cables.iter().map(|c| c.length_m).collect();
-            let load = Load::default();
-            let lib = sagging_fk(
-                &robot,
-                CableModel::Catenary,
-                &lengths,
-                &load,
-                None,
-                &SagFkSettings::default(),
-            )
-            .unwrap();
-            if lib.status != FkStatus::Ambiguous {
-                continue;
+            if pick(&robot, &lengths) {
+                return Some((robot, lengths));
             }
-            let file = temp_file("robot.toml", &spec.to_toml());
-            let text: Vec<String> = lengths.iter().map(|l| format!("{l:?}")).collect();
-            let text = text.join(",");
-            let json: serde_json::Value = serde_json::from_str(&fk(&file, &text, "json")).unwrap();
-            assert_eq!(json["status"], "ambiguous", "{json}");
-            let array = |v: &serde_json::Value| -> Vec<f64> {
-                v.as_array()
-                    .unwrap()
-                    .iter()
-                    .map(|x| x.as_f64().unwrap())
-                    .collect()
-            };
-            assert_eq!(array(&json["pose"]), lib.pose.to_array().to_vec());
-            let other = lib.alternative.unwrap().to_array().to_vec();
-            assert_eq!(array(&json["alternative_pose"]), other);
-            let table = fk(&file, &text, "table");
-            assert!(table.contains("status ambiguous"), "{table}");
-            assert!(table.contains("also fits: pose ("), "{table}");
-            return;
         }
     }
-    panic!("no ambiguous sagging lengths among the random robots");
+    None
+}
+
+fn catenary_fk(robot: &Robot, lengths: &[f64], spread_starts: usize) -> SagFkSolution {
+    let settings = SagFkSettings {
+        spread_starts,
+        ..SagFkSettings::default()
+    };
+    let load = Load::default();
+    sagging_fk(robot, CableModel::Catenary, lengths, &load, None, &settings).unwrap()
+}
+
+#[test]
+fn ambiguous_sagging_lengths_print_both_poses() {
+    let ambiguous = |r: &Robot, l: &[f64]| catenary_fk(r, l, 0).status == FkStatus::Ambiguous;
+    let (robot, lengths) =
+        first_case(ambiguous).expect("no ambiguous sagging lengths among the random robots");
+    let lib = catenary_fk(&robot, &lengths, 0);
+    let file = temp_file("robot.toml", &robot.to_toml());
+    let text: Vec<String> = lengths.iter().map(|l| format!("{l:?}")).collect();
+    let text = text.join(",");
+    let json: serde_json::Value = serde_json::from_str(&fk(&file, &text, "json", &[])).unwrap();
+    assert_eq!(json["status"], "ambiguous", "{json}");
+    assert_eq!(array(&json["pose"]), lib.pose.to_array().to_vec());
+    let other = lib.alternative.unwrap().to_array().to_vec();
+    assert_eq!(array(&json["alternative_pose"]), other);
+    let table = fk(&file, &text, "table", &[]);
+    assert!(table.contains("status ambiguous"), "{table}");
+    assert!(table.contains("also fits: pose ("), "{table}");
+}
+
+/// `--spread-starts N`: lengths whose default search ends `converged` but which have a
+/// second rest pose that the spread starts find are `ambiguous`, as in the library.
+#[test]
+fn spread_starts_report_a_rest_pose_the_default_search_misses() {
+    let missed = |r: &Robot, l: &[f64]| {
+        catenary_fk(r, l, 0).status == FkStatus::Converged
+            && catenary_fk(r, l, 16).status == FkStatus::Ambiguous
+    };
+    let (robot, lengths) = first_case(missed).expect("no such lengths among the random robots");
+    let lib = catenary_fk(&robot, &lengths, 16);
+    let file = temp_file("spread.toml", &robot.to_toml());
+    let text: Vec<String> = lengths.iter().map(|l| format!("{l:?}")).collect();
+    let text = text.join(",");
+    let plain: serde_json::Value = serde_json::from_str(&fk(&file, &text, "json", &[])).unwrap();
+    assert_eq!(plain["status"], "converged", "{plain}");
+    let spread = ["--spread-starts", "16"];
+    let json: serde_json::Value = serde_json::from_str(&fk(&file, &text, "json", &spread)).unwrap();
+    assert_eq!(json["status"], "ambiguous", "{json}");
+    // The default search's pose stays the answer; the other is a stable rest pose.
+    assert_eq!(json["pose"], plain["pose"]);
+    let other = lib.alternative.unwrap();
+    assert_eq!(array(&json["alternative_pose"]), other.to_array().to_vec());
+    let load = Load::default();
+    let stable = is_stable_equilibrium(&robot, CableModel::Catenary, &lengths, &load, &other);
+    assert_eq!(stable, Some(true));
 }

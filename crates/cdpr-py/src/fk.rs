@@ -93,11 +93,11 @@ fn solve(
     load: &Load,
     lengths: Arg<'_>,
     guess: Option<Arg<'_>>,
+    settings: &SagFkSettings,
 ) -> Result<SagFkSolution, RequestError> {
     let lengths = request::lengths(lengths, robot)?;
     let guess = request::guess(guess, robot)?;
-    let settings = SagFkSettings::default();
-    sagging_fk(robot, model, &lengths, load, guess.as_ref(), &settings)
+    sagging_fk(robot, model, &lengths, load, guess.as_ref(), settings)
         .map_err(|e| RequestError::new(opt::LENGTHS, e.to_string()))
 }
 
@@ -109,6 +109,7 @@ pub fn run(
     load: &Load,
     lengths: &FloatsLike<'_>,
     guess: Option<&FloatsLike<'_>>,
+    settings: &SagFkSettings,
 ) -> PyResult<FkSolution> {
     let m = robot.cable_count();
     let flat = |a: &FloatsLike<'_>| -> Vec<f64> { a.as_array().iter().copied().collect() };
@@ -127,7 +128,7 @@ pub fn run(
             let v = flat(lengths);
             let g = guess_flat.as_deref().map(Arg::Numbers);
             let sol = py
-                .detach(|| solve(robot, model, load, Arg::Numbers(&v), g))
+                .detach(|| solve(robot, model, load, Arg::Numbers(&v), g, settings))
                 .map_err(req)?;
             let per = |f: fn(&CableSolution) -> f64| {
                 PyArray1::from_iter(py, sol.cables.iter().map(f))
@@ -187,6 +188,7 @@ pub fn run(
                             load,
                             Arg::Numbers(&v[m * i..m * (i + 1)]),
                             guess,
+                            settings,
                         )
                     })
                     .collect()

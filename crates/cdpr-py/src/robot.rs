@@ -212,7 +212,11 @@ impl Robot {
     /// §7.2): `(6,)`, or `(N, 6)` one per row. For `(N, m)` lengths the results gain a
     /// leading `N` axis and a row that cannot be solved (a NaN length, a guess outside the
     /// motion pattern) has status `"error"` and a message instead of raising.
-    #[pyo3(signature = (lengths, cable = "straight", guess = None, payload_kg = 0.0, wrench = None))]
+    /// `spread_starts` (no guess, elastic and sagging cables without pulleys): this many more
+    /// starts over the anchors' box and tilts up to ±0.6 rad, for rest poses the default
+    /// search does not look for (`cdpr fk --spread-starts`); one more makes the status
+    /// `"ambiguous"`.
+    #[pyo3(signature = (lengths, cable = "straight", guess = None, payload_kg = 0.0, wrench = None, spread_starts = 0))]
     fn fk(
         &self,
         py: Python<'_>,
@@ -221,11 +225,24 @@ impl Robot {
         guess: Option<FloatsLike<'_>>,
         payload_kg: f64,
         wrench: Option<FloatsLike<'_>>,
+        spread_starts: usize,
     ) -> PyResult<FkSolution> {
         let model = request::cable_model(cable).map_err(req)?;
         let wrench = optional_flat(wrench, opt::WRENCH)?;
         let load = request::load(payload_kg, wrench.as_deref().map(Arg::Numbers)).map_err(req)?;
-        crate::fk::run(py, &self.inner, model, &load, &lengths, guess.as_ref())
+        let settings = cdpr::sag::SagFkSettings {
+            spread_starts,
+            ..Default::default()
+        };
+        crate::fk::run(
+            py,
+            &self.inner,
+            model,
+            &load,
+            &lengths,
+            guess.as_ref(),
+            &settings,
+        )
     }
 
     /// One cable of this robot under `cdpr sag --robot … --cable-index i`: vectorised over

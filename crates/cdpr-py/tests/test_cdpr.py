@@ -399,6 +399,21 @@ def test_fk_ambiguous_carries_the_other_pose(tho8):
     assert plain.alternative_pose.shape == (2, 6) and np.isnan(plain.alternative_pose).all()
 
 
+def test_fk_spread_starts_agree_with_the_cli(tho8):
+    """`spread_starts` is `cdpr fk --spread-starts`: the same status and pose; on tho8's
+    lengths no second rest pose, so the default search's answer."""
+    lengths = np.ravel(tho8.ik([0.1, 0.0, 1.0, 0, 0, 0], cable="catenary", coupling="coupled").length_m)
+    text = ",".join(repr(float(v)) for v in lengths)
+    fk = tho8.fk(lengths, cable="catenary", spread_starts=6)
+    r = json.loads(run_cli("fk", "tho8", "--lengths", text, "--cable", "catenary",
+                           "--spread-starts", "6", "--format", "json").stdout)
+    assert fk.status == r["status"] == "converged"
+    np.testing.assert_allclose(fk.pose, r["pose"], rtol=1e-13, atol=1e-15)
+    np.testing.assert_allclose(fk.pose, tho8.fk(lengths, cable="catenary").pose, atol=1e-12)
+    with pytest.raises(OverflowError):
+        tho8.fk(lengths, cable="catenary", spread_starts=-1)
+
+
 def test_fk_bad_input(tho8):
     with pytest.raises(cdpr.Error, match="lengths=: robot tho8 has 8 cables, got 3 lengths"):
         tho8.fk([4.0, 4.0, 4.0])

@@ -16,12 +16,14 @@
 //! - where the IK pose is the only rest pose found, the default start returns it exactly.
 //!
 //! The default start's search does not look for flipped platforms: a `converged` answer can
-//! hide a second rest pose far off in orientation (counts in the test).
+//! hide a second rest pose far off in orientation (counts in the test). The FK's spread
+//! starts (`SagFkSettings::spread_starts`, `cdpr fk --spread-starts N`) look for them; the
+//! test runs both.
 
 use cdpr::cable::CableModel;
 use cdpr::kinematics::FkStatus;
 use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
-use cdpr::sag::{is_stable_equilibrium, sagging_fk, Coupling, SagFkSettings};
+use cdpr::sag::{is_stable_equilibrium, sagging_fk, Coupling, SagFkSettings, SagFkSolution};
 use cdpr::statics::Load;
 use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
 use cdpr::{Pose, Robot};
@@ -29,6 +31,9 @@ use cdpr_testkit::{anchor_box, fk_population, pose_distance, Rng};
 
 /// Random starts per case.
 const STARTS: usize = 24;
+
+/// The FK's own spread starts (`SagFkSettings::spread_starts`) in the second run.
+const SPREAD: usize = 16;
 
 /// A start anywhere in the anchors' box (tilts up to ±0.6 rad; components outside the motion
 /// pattern 0).
@@ -76,6 +81,45 @@ struct Tally {
     ambiguous_without_pose: usize,
 }
 
+impl Tally {
+    /// One case: the FK's answer `fk` for the lengths of `pose`, whose known rest poses are
+    /// `found` (the IK pose first).
+    fn add(&mut self, fk: &SagFkSolution, pose: &Pose, found: &[Pose]) {
+        let at_pose = pose_distance(&fk.pose, pose) <= 1e-9;
+        let alt_at_pose = fk
+            .alternative
+            .is_some_and(|a| pose_distance(&a, pose) <= 1e-9);
+        self.cases += 1;
+        let several = found.len() > 1;
+        self.several += usize::from(several);
+        match (several, fk.status) {
+            (false, FkStatus::Converged) if at_pose => self.unique_exact += 1,
+            (false, FkStatus::Converged) => self.unique_elsewhere += 1,
+            (false, _) => self.unique_other += 1,
+            (true, FkStatus::Ambiguous) if at_pose || alt_at_pose => self.several_ambiguous += 1,
+            (true, FkStatus::Ambiguous) => self.ambiguous_without_pose += 1,
+            (true, FkStatus::Converged) if at_pose => {
+                self.several_converged += 1;
+                let other = found.iter().skip(1).map(|f| pose_distance(f, pose));
+                let gap = other.fold(f64::INFINITY, f64::min);
+                self.several_converged_near += usize::from(gap <= NEAR);
+            }
+            (true, FkStatus::Converged) => self.several_elsewhere += 1,
+            (true, _) => self.several_other += 1,
+        }
+    }
+
+    /// Never `converged` at a pose that is not the IK's; `ambiguous` always with it.
+    fn check_honest(&self) {
+        assert_eq!(
+            self.unique_elsewhere + self.several_elsewhere,
+            0,
+            "{self:?}"
+        );
+        assert_eq!(self.ambiguous_without_pose, 0, "{self:?}");
+    }
+}
+
 fn rest_poses_of(
     robot: &Robot,
     model: CableModel,
@@ -117,7 +161,7 @@ fn default_start_reports_every_second_rest_pose_the_multi_start_finds() {
         ..PipelineSettings::default()
     };
     let mut rng = Rng::new(1601);
-    let mut tally = Tally::default();
+    let (mut tally, mut wide_tally) = (Tally::default(), Tally::default());
     let load = Load::default();
     // Every third robot of fk_any_start's population (both shapes, 6–10 cables).
     for (robot, poses) in fk_population(16, 240, 8).into_iter().step_by(3) {
@@ -141,62 +185,48 @@ fn default_start_reports_every_second_rest_pose_the_multi_start_finds() {
                 }
                 let s = SagFkSettings::default();
                 let fk = sagging_fk(&robot, model, &lengths, &load, None, &s).unwrap();
+                let wide = SagFkSettings {
+                    spread_starts: SPREAD,
+                    ..s
+                };
+                let fk_wide = sagging_fk(&robot, model, &lengths, &load, None, &wide).unwrap();
                 let mut found = vec![*pose];
                 rest_poses_of(&robot, model, &lengths, &mut rng, &mut found);
-                // The default start's own answers are rest poses too (checked in
-                // fk_any_start.rs); a second one it reports counts as known.
-                if fk.status == FkStatus::Ambiguous {
-                    for p in [Some(fk.pose), fk.alternative].into_iter().flatten() {
-                        if found.iter().all(|f| pose_distance(f, &p) > 1e-6) {
-                            found.push(p);
+                // Both answers' `ambiguous` poses are rest poses too (checked in
+                // fk_any_start.rs, and by the spread search): they count as known.
+                for f in [&fk, &fk_wide] {
+                    if f.status == FkStatus::Ambiguous {
+                        for p in [Some(f.pose), f.alternative].into_iter().flatten() {
+                            if found.iter().all(|k| pose_distance(k, &p) > 1e-6) {
+                                found.push(p);
+                            }
                         }
                     }
                 }
-                let at_pose = pose_distance(&fk.pose, pose) <= 1e-9;
-                let alt_at_pose = fk
-                    .alternative
-                    .is_some_and(|a| pose_distance(&a, pose) <= 1e-9);
-                tally.cases += 1;
-                let several = found.len() > 1;
-                tally.several += usize::from(several);
-                match (several, fk.status) {
-                    (false, FkStatus::Converged) if at_pose => tally.unique_exact += 1,
-                    (false, FkStatus::Converged) => tally.unique_elsewhere += 1,
-                    (false, _) => tally.unique_other += 1,
-                    (true, FkStatus::Ambiguous) if at_pose || alt_at_pose => {
-                        tally.several_ambiguous += 1
-                    }
-                    (true, FkStatus::Ambiguous) => tally.ambiguous_without_pose += 1,
-                    (true, FkStatus::Converged) if at_pose => {
-                        tally.several_converged += 1;
-                        let other = found.iter().skip(1).map(|f| pose_distance(f, pose));
-                        let gap = other.fold(f64::INFINITY, f64::min);
-                        tally.several_converged_near += usize::from(gap <= NEAR);
-                    }
-                    (true, FkStatus::Converged) => tally.several_elsewhere += 1,
-                    (true, _) => tally.several_other += 1,
-                }
+                tally.add(&fk, pose, &found);
+                wide_tally.add(&fk_wide, pose, &found);
             }
         }
     }
-    println!("{tally:?}");
+    println!("default start: {tally:?}");
+    println!("{SPREAD} spread starts: {wide_tally:?}");
     assert!(tally.cases >= 150, "{tally:?}");
-    // Never `converged` at a pose that is not the IK's.
-    assert_eq!(
-        tally.unique_elsewhere + tally.several_elsewhere,
-        0,
-        "{tally:?}"
-    );
-    assert_eq!(tally.ambiguous_without_pose, 0, "{tally:?}");
-    // Measured (seed 16, every third robot): 189 cases; 166 where the multi-start finds no
-    // rest pose but the IK's, 165 of them returned exactly, 1 other status. 23 (12 %) have a
-    // second stable rest pose: 6 reported `ambiguous` with the IK pose, 1 other status, and 16
-    // `converged` at the IK pose without the second — 13 of those at tilts 0.7–3 rad from it
-    // (a flipped platform), 3 within 0.5 (0.17–0.38 m / rad away). Guards at these counts.
+    tally.check_honest();
+    wide_tally.check_honest();
+    // Measured (seed 16, every third robot): 189 cases. The more starts, the more rest poses:
+    // with this test's 24 random starts and the FK's 16 spread starts, 25 cases (13 %) have a
+    // second stable rest pose; the default start reports 6 of them `ambiguous` (with the IK
+    // pose), 1 other status and 18 `converged` at the IK pose — 15 of those with the other
+    // rest pose at tilts 0.7–3 rad from it (a flipped platform), 3 within 0.5 (0.17–0.38 m /
+    // rad away); with the 16 spread starts 12 are `ambiguous` and 13 `converged`. (With 48
+    // spread starts: 35 cases with a second rest pose, 29 of them reported `ambiguous`.) Of
+    // the 164 cases with one rest pose known, 163 are returned exactly, 1 has another status
+    // (heavy sag). Guards at these counts.
     let unique = tally.cases - tally.several;
     assert!(
         tally.unique_exact as f64 >= 0.99 * unique as f64,
         "{tally:?}"
     );
     assert!(tally.several_converged_near <= 3, "{tally:?}");
+    assert!(wide_tally.several_ambiguous >= 12, "{wide_tally:?}");
 }

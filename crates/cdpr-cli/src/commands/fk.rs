@@ -1,4 +1,4 @@
-//! `cdpr fk ROBOT --lengths L0,…,Lm-1 [--guess POSE]`.
+//! `cdpr fk ROBOT --lengths L0,…,Lm-1 [--guess POSE] [--spread-starts N]`.
 
 use clap::Args;
 use serde::Serialize;
@@ -36,6 +36,13 @@ pub struct FkArgs {
     /// Extra wrench at the platform origin: fx,fy,fz,mx,my,mz (sagging models).
     #[arg(long, allow_hyphen_values = true, value_name = "fx,fy,fz,mx,my,mz")]
     pub wrench: Option<String>,
+    /// Without --guess, this many more starts spread over the anchors' box and tilts up to
+    /// ±0.6 rad (deterministic), for rest poses the default search does not look for (a
+    /// flipped platform, a second rest pose far from every estimate): one more makes the status
+    /// `ambiguous`. Elastic and sagging cables without pulleys; each start costs about one
+    /// solve from a guess.
+    #[arg(long, default_value_t = 0, value_name = "N")]
+    pub spread_starts: usize,
     /// Output format.
     #[arg(long, value_enum, default_value = "table")]
     pub format: Format,
@@ -76,15 +83,12 @@ pub fn run(a: &FkArgs) -> Result<(), CliError> {
     let load = crate::args::load_from(a.payload_kg, a.wrench.as_deref())?;
     let lengths = request::lengths(Arg::Text(&a.lengths), &robot)?;
     let guess = request::guess(a.guess.as_deref().map(Arg::Text), &robot)?;
-    let sol = sagging_fk(
-        &robot,
-        model,
-        &lengths,
-        &load,
-        guess.as_ref(),
-        &SagFkSettings::default(),
-    )
-    .map_err(|e| RequestError::new(opt::LENGTHS, e.to_string()))?;
+    let settings = SagFkSettings {
+        spread_starts: a.spread_starts,
+        ..SagFkSettings::default()
+    };
+    let sol = sagging_fk(&robot, model, &lengths, &load, guess.as_ref(), &settings)
+        .map_err(|e| RequestError::new(opt::LENGTHS, e.to_string()))?;
     let report = FkReport {
         pose: sol.pose.to_array(),
         status: sol.status.name(),

@@ -99,6 +99,7 @@ class Robot:
         guess: Optional[_ArrayLike] = None,
         payload_kg: float = 0.0,
         wrench: Optional[_ArrayLike] = None,
+        spread_starts: int = 0,
     ) -> FkSolution:
         """Forward kinematics (``cdpr fk``) for ``(m,)`` unstrained lengths (m), or for every
         row of ``(N, m)`` lengths (in parallel, without the GIL; the results gain a leading
@@ -106,7 +107,10 @@ class Robot:
 
         A sagging ``cable`` model lets the platform settle under the cables' end forces and
         the load. ``guess``: initial pose ``(6,)`` (default: a closed-form estimate from the
-        lengths, SPEC §7.2), or ``(N, 6)`` one per row.
+        lengths, SPEC §7.2), or ``(N, 6)`` one per row. ``spread_starts`` (no guess, elastic
+        and sagging cables without pulleys): this many more starts over the anchors' box and
+        tilts up to ±0.6 rad, for rest poses the default search does not look for
+        (``cdpr fk --spread-starts``); one more makes the status ``"ambiguous"``.
         """
     def cspa_dataset(
         self,

@@ -20,6 +20,7 @@
 
 mod descent;
 mod joint;
+mod spread;
 mod warm;
 
 pub use descent::is_stable_equilibrium;
@@ -82,6 +83,12 @@ pub struct SagFkSettings {
     /// near-mechanism: other equilibria within that distance fit the lengths as well).
     /// Default `1e-6`.
     pub indeterminate_m: f64,
+    /// Without a guess, this many more starts spread over the anchors' box and tilts up to
+    /// ±0.6 rad (a Halton sequence: deterministic), for rest poses the default search does
+    /// not look for — a flipped platform, a second rest pose no start's basin reaches; one
+    /// more makes the answer [`FkStatus::Ambiguous`] (`spread.rs`). Sagging and elastic
+    /// models without pulleys; each start costs about one solve from a guess. Default 0.
+    pub spread_starts: usize,
 }
 
 impl Default for SagFkSettings {
@@ -92,6 +99,7 @@ impl Default for SagFkSettings {
             max_step: 0.05,
             step_tolerance: 1e-12,
             indeterminate_m: 1e-6,
+            spread_starts: 0,
         }
     }
 }
@@ -314,6 +322,30 @@ impl SagFkSolver {
     /// Solves for the winch commands `lengths_m` under `load` (see the type docs and
     /// [`sagging_fk`]; the cables' `length_offset_m` are added here).
     pub fn solve(
+        &mut self,
+        robot: &Robot,
+        lengths_m: &[f64],
+        load: &Load,
+        guess: Option<&Pose>,
+        settings: &SagFkSettings,
+    ) -> Result<SagFkSolution, PoseError> {
+        let found = self.search(robot, lengths_m, load, guess, settings)?;
+        let spread = settings.spread_starts > 0
+            && guess.is_none()
+            && self.model != CableModel::Straight
+            && !robot.has_pulleys();
+        if !spread {
+            return Ok(found);
+        }
+        // (The stability check takes the true unstrained lengths.)
+        let true_lengths: Vec<f64> = (lengths_m.iter().zip(robot.cables()))
+            .map(|(l, c)| l + c.length_offset_m)
+            .collect();
+        Ok(self.with_spread_starts(robot, lengths_m, &true_lengths, load, settings, found))
+    }
+
+    /// The default start's search (the type docs), or the solve from `guess`.
+    fn search(
         &mut self,
         robot: &Robot,
         lengths_m: &[f64],

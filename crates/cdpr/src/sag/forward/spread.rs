@@ -84,7 +84,7 @@ impl SagFkSolver {
         let model = self.model;
         let own = SagFkSettings {
             spread_starts: 0,
-            ..settings.clone()
+            ..*settings
         };
         let rests_found = matches!(found.status, FkStatus::Converged | FkStatus::Ambiguous);
         // Rest poses known so far (the default search's are checked by it), and the first

@@ -217,6 +217,7 @@ impl Robot {
     /// search does not look for (`cdpr fk --spread-starts`); one more makes the status
     /// `"ambiguous"`.
     #[pyo3(signature = (lengths, cable = "straight", guess = None, payload_kg = 0.0, wrench = None, spread_starts = 0))]
+    #[allow(clippy::too_many_arguments)] // the Python keyword arguments
     fn fk(
         &self,
         py: Python<'_>,

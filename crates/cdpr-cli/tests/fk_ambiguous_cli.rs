@@ -33,6 +33,12 @@ fn fk(robot: &str, lengths: &str, format: &str, extra: &[&str]) -> String {
     String::from_utf8(o.stdout).unwrap()
 }
 
+/// The robot written to `name` in the test's folder, and the lengths as `--lengths` text.
+fn cli_inputs(name: &str, robot: &Robot, lengths: &[f64]) -> (String, String) {
+    let text: Vec<String> = lengths.iter().map(|l| format!("{l:?}")).collect();
+    (temp_file(name, &robot.to_toml()), text.join(","))
+}
+
 fn array(v: &serde_json::Value) -> Vec<f64> {
     v.as_array()
         .unwrap()
@@ -86,9 +92,7 @@ fn ambiguous_sagging_lengths_print_both_poses() {
     let (robot, lengths) =
         first_case(ambiguous).expect("no ambiguous sagging lengths among the random robots");
     let lib = catenary_fk(&robot, &lengths, 0);
-    let file = temp_file("robot.toml", &robot.to_toml());
-    let text: Vec<String> = lengths.iter().map(|l| format!("{l:?}")).collect();
-    let text = text.join(",");
+    let (file, text) = cli_inputs("robot.toml", &robot, &lengths);
     let json: serde_json::Value = serde_json::from_str(&fk(&file, &text, "json", &[])).unwrap();
     assert_eq!(json["status"], "ambiguous", "{json}");
     assert_eq!(array(&json["pose"]), lib.pose.to_array().to_vec());
@@ -109,9 +113,7 @@ fn spread_starts_report_a_rest_pose_the_default_search_misses() {
     };
     let (robot, lengths) = first_case(missed).expect("no such lengths among the random robots");
     let lib = catenary_fk(&robot, &lengths, 16);
-    let file = temp_file("spread.toml", &robot.to_toml());
-    let text: Vec<String> = lengths.iter().map(|l| format!("{l:?}")).collect();
-    let text = text.join(",");
+    let (file, text) = cli_inputs("spread.toml", &robot, &lengths);
     let plain: serde_json::Value = serde_json::from_str(&fk(&file, &text, "json", &[])).unwrap();
     assert_eq!(plain["status"], "converged", "{plain}");
     let spread = ["--spread-starts", "16"];

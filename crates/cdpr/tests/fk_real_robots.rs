@@ -2,7 +2,10 @@
 //! #15.2): the built-ins and the two imported published robots (CoGiRo, IPAnema 1) at random
 //! wrench-feasible poses; the round trip ik → fk returns the pose to 1e-9 m with every cable
 //! model (lengths from the coupled IK for the sagging ones, which leaves no model error).
-//! Random robots (`fk_any_start.rs`) have lengths with two stable rest poses; these do not.
+//! The lengths of random robots (`fk_any_start.rs`) often have a second stable rest pose near
+//! the first that the default search finds (`ambiguous`); these have none near. With spread
+//! starts (`SagFkSettings::spread_starts`) the answer stays the same, and some lengths turn
+//! out to have a second rest pose far off in orientation (counts in the test).
 
 use cdpr::cable::CableModel;
 use cdpr::kinematics::FkStatus;
@@ -36,7 +39,8 @@ fn fk_from_the_default_start_finds_the_pose_on_real_robots() {
         CableModel::ElasticCatenary,
     ];
     let mut report = Vec::new();
-    let (mut total, mut exact) = (0, 0);
+    let (mut total, mut exact, mut seconds) = (0, 0, 0);
+    let mut tilts = Vec::new();
     for (name, robot) in robots() {
         let poses = feasible_poses(&robot, &mut rng, 60, 6000);
         for model in models {
@@ -55,6 +59,7 @@ fn fk_from_the_default_start_finds_the_pose_on_real_robots() {
             };
             let mut ik = Pipeline::new(&robot, settings);
             let (mut n, mut ok, mut statuses) = (0, 0, std::collections::BTreeMap::new());
+            let mut second = 0;
             for pose in &poses {
                 let r = ik.solve(&robot, &pose.to_array());
                 if r.status != IkStatus::Ok {
@@ -82,13 +87,41 @@ fn fk_from_the_default_start_finds_the_pose_on_real_robots() {
                 if !hit {
                     *statuses.entry(fk.status.name()).or_insert(0) += 1;
                 }
+                // With spread starts: the same answer, `ambiguous` where they find another
+                // stable rest pose.
+                if model != CableModel::Straight {
+                    let wide = SagFkSettings {
+                        spread_starts: 16,
+                        ..SagFkSettings::default()
+                    };
+                    let more = sagging_fk(&robot, model, &lengths, &load, None, &wide).unwrap();
+                    assert_eq!(more.pose, fk.pose, "{name} {model}");
+                    if let Some(other) = more.alternative.filter(|_| fk.alternative.is_none()) {
+                        assert_eq!(more.status, FkStatus::Ambiguous);
+                        let stable = is_stable_equilibrium(&robot, model, &lengths, &load, &other);
+                        assert_eq!(stable, Some(true), "{name} {model}");
+                        second += 1;
+                        tilts.push(other.rotation().angle());
+                    }
+                }
             }
-            report.push(format!("{name} {model}: {ok}/{n} {statuses:?}"));
-            (total, exact) = (total + n, exact + ok);
+            let tilts_text: Vec<String> = tilts.iter().map(|t| format!("{t:.2}")).collect();
+            tilts.clear();
+            report.push(format!(
+                "{name} {model}: {ok}/{n} {statuses:?}; spread starts: {second} with a second \
+                 rest pose, tilted {}",
+                tilts_text.join(" ")
+            ));
+            (total, exact, seconds) = (total + n, exact + ok, seconds + second);
         }
     }
     println!("{}", report.join("\n"));
     println!("{exact} of {total} exact");
     assert!(total >= 1000, "{total}");
     assert_eq!(exact, total, "{}", report.join("\n"));
+    // Measured: 16 spread starts find a second stable rest pose for 1 of tho8's 60 catenary
+    // poses, 8 of its elastic catenary ones (tilted 0.8–1.2 rad, poses near the top of the
+    // workspace) and 4 of planar4's 60 elastic ones (upside down, 2.9–3.1 rad); none on the
+    // others. The default search's answer is the IK pose for all.
+    assert!(seconds >= 10, "{seconds}: {}", report.join("\n"));
 }

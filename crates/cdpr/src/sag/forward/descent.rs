@@ -5,7 +5,9 @@
 //! The platform's potential energy `V(q)` decreases along the generalised force
 //! `Q = −∇V = [F ; Eᵀ M]` (the wrench on the platform, its moment taken along each angle's
 //! axis, the columns `e_k` of `E(α)`), with each cable solved for its fixed `L0` at every
-//! trial pose ([`crate::cable::CableSolver::solve_length`]). A step is Newton's on `Q = 0`
+//! trial pose ([`crate::cable::CableSolver::solve_length`]; a cable over a guide pulley,
+//! SPEC §7.3, by [`crate::cable::pulley::solve_length`], its stiffness with the swivel and the
+//! wrap moving, [`crate::cable::pulley::sensitivity`]). A step is Newton's on `Q = 0`
 //! with the stiffness `K = −∂Q/∂q` made positive definite (its eigenvalues replaced by their
 //! absolute values, floored at `1e-8` of the largest): `δq = K₊⁻¹ Q`, a descent direction for
 //! `V`. A step is accepted when the energy falls, `ΔV ≈ −½ (Q₀ + Q₁)·δq < 0` (trapezoidal
@@ -15,7 +17,9 @@
 
 use nalgebra::{DMatrix, DVector, Vector3};
 
+use super::super::equilibrium::CablePull;
 use super::SagFkSettings;
+use crate::cable::pulley::{self, PulleyCable, PulleySolution};
 use crate::cable::{CablePlane, CableSolver, CableState, CableStatus};
 use crate::kinematics::euler_rate_matrix;
 use crate::statics::{external_wrench, Load};
@@ -35,6 +39,8 @@ struct Evaluator<'a> {
     lengths: &'a [f64],
     load: &'a Load,
     warm: Vec<Option<CableState>>,
+    /// Cables over guide pulleys: the last converged solution (warm starts).
+    pulley_warm: Vec<Option<PulleySolution>>,
 }
 
 impl Evaluator<'_> {
@@ -50,23 +56,36 @@ impl Evaluator<'_> {
         let mut hv = Vec::with_capacity(self.lengths.len());
         for (i, c) in robot.cables().iter().enumerate() {
             let rb = rot * c.attachment_m;
-            let plane = CablePlane::with_up(&c.anchor_m, &(pose.position_m + rb), &up)?;
-            let (x, z, l0) = (plane.x_m, plane.z_m, self.lengths[i]);
-            let sol = match &self.warm[i] {
-                Some(s) => self.solvers[i].solve_length_warm(x, z, l0, s),
-                None => self.solvers[i].solve_length(x, z, l0),
+            let point = pose.position_m + rb;
+            let l0 = self.lengths[i];
+            let (f, k) = if let Some(cable) = PulleyCable::of(c, &self.solvers[i], up) {
+                // Over a guide pulley: the whole length from the entry point, the free span's
+                // pull and its stiffness with the swivel and the wrap moving.
+                let sol = pulley::solve_length(&cable, &point, l0, self.pulley_warm[i].as_ref());
+                let pull = CablePull::over_pulley(&cable, &point, &sol)?;
+                self.pulley_warm[i] = sol.status.is_converged().then_some(sol);
+                hv.push((sol.span.h_n, sol.span.v_n));
+                (pull.force_n, pull.d_force_d_point)
+            } else {
+                let plane = CablePlane::with_up(&c.anchor_m, &point, &up)?;
+                let (x, z) = (plane.x_m, plane.z_m);
+                let sol = match &self.warm[i] {
+                    Some(s) => self.solvers[i].solve_length_warm(x, z, l0, s),
+                    None => self.solvers[i].solve_length(x, z, l0),
+                };
+                let fk = match sol.status {
+                    CableStatus::Converged => {
+                        let sens = self.solvers[i].sensitivity(&sol)?;
+                        let (k, _) = plane.force_jacobian(sol.h_n, &sens);
+                        (plane.force_on_platform(sol.h_n, sol.v_n), k)
+                    }
+                    CableStatus::Slack => (Vector3::zeros(), nalgebra::Matrix3::zeros()),
+                    _ => return None,
+                };
+                self.warm[i] = sol.status.is_converged().then(|| sol.state());
+                hv.push((sol.h_n, sol.v_n));
+                fk
             };
-            let (f, k) = match sol.status {
-                CableStatus::Converged => {
-                    let sens = self.solvers[i].sensitivity(&sol)?;
-                    let (k, _) = plane.force_jacobian(sol.h_n, &sens);
-                    (plane.force_on_platform(sol.h_n, sol.v_n), k)
-                }
-                CableStatus::Slack => (Vector3::zeros(), nalgebra::Matrix3::zeros()),
-                _ => return None,
-            };
-            self.warm[i] = sol.status.is_converged().then(|| sol.state());
-            hv.push((sol.h_n, sol.v_n));
             let m = rb.cross(&f);
             for a in 0..3 {
                 w[a] += f[a];
@@ -148,6 +167,7 @@ pub(super) fn descend(
         lengths,
         load,
         warm: vec![None; robot.cable_count()],
+        pulley_warm: vec![None; robot.cable_count()],
     };
     let work = |s0: &State, s1: &State, dq: &[f64]| -> f64 {
         // ΔV ≈ −½ (Q₀ + Q₁)·δq
@@ -242,6 +262,7 @@ pub fn is_stable_equilibrium(
         lengths: lengths_m,
         load,
         warm: vec![None; robot.cable_count()],
+        pulley_warm: vec![None; robot.cable_count()],
     };
     let state = ev.state(&pose.to_array())?;
     let sym = (&state.stiffness + state.stiffness.transpose()) * 0.5;

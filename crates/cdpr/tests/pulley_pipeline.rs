@@ -10,7 +10,7 @@ use cdpr::cable::CableModel;
 use cdpr::kinematics::pulley::pulley_geometry;
 use cdpr::kinematics::{forward_kinematics, FkSettings, FkStatus};
 use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
-use cdpr::sag::{sagging_fk, Coupling, SagFkSettings};
+use cdpr::sag::{is_stable_equilibrium, sagging_fk, Coupling, SagFkSettings};
 use cdpr::statics::Load;
 use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
 use cdpr::{Pose, Robot, StraightIk};
@@ -179,6 +179,13 @@ fn coupled_ik_over_pulleys_is_in_equilibrium_and_sagging_fk_inverts_it() {
                 .iter()
                 .all(|c| c.wrap_m.is_some_and(|w| w >= 0.0)));
             let lengths: Vec<f64> = report.cables.iter().map(|c| c.length_m).collect();
+            // An IK pose that is an unstable equilibrium of its lengths is no rest pose: the
+            // FK reports it `unstable`, never `converged`.
+            let model = CableModel::ElasticCatenary;
+            if is_stable_equilibrium(&robot, model, &lengths, &Load::default(), pose) != Some(true)
+            {
+                continue;
+            }
             let fk = sagging_fk(
                 &robot,
                 CableModel::ElasticCatenary,

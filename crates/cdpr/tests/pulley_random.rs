@@ -15,12 +15,17 @@
 //!   `≥ 0`, straight `length = chord + wrap`, elastic `length = (chord + wrap)/(1 + τ/EA)`;
 //! - the forward kinematics of the IK lengths returns the pose wherever the IK is in
 //!   equilibrium (straight FK for straight cables, the sagging FK for elastic and the coupled
-//!   sagging models), counted as exact / not converged / wrong (converged elsewhere). The
-//!   straight round trip is always exact; the sagging FK from a guess 1 cm off is not: on
-//!   this seed (58 poses) elastic 45 / 3 / 10, coupled catenary 22 / 35 / 1, coupled
-//!   elastic catenary 49 / 0 / 9; the same robots without pulleys (57 poses) give elastic
-//!   49 / 0 / 8, catenary 53 / 4 / 0 and elastic catenary 37 / 13 / 7 (`unstable`,
-//!   `ambiguous`), so the inextensible catenary's FK over pulleys is the weak case. The test
+//!   sagging models) and, for the sagging models, that equilibrium is stable (IK poses that
+//!   are unstable equilibria of their own lengths are counted apart: the platform would not
+//!   rest there), counted as exact / not converged / wrong (converged elsewhere). The
+//!   straight round trip is always exact. The sagging FK from a guess 1 cm off (seed 16,
+//!   58 poses; 19 elastic and 19 elastic-catenary IK poses unstable), with the search over
+//!   pulleys (`sag/forward/over_pulleys.rs`: stability checked, descent where Newton ends
+//!   unstable or nowhere): elastic 38 / 0 / 1, coupled catenary 22 / 36 / 0, coupled
+//!   elastic catenary 38 / 1 / 0. Before it (the eliminating method alone, which returned
+//!   unstable equilibria as `converged`): 28 / 3 / 8, 22 / 35 / 1, 32 / 0 / 7 on the same
+//!   stable poses. The inextensible catenary's FK over pulleys is the weak case (from a
+//!   start where some cable cannot reach, the eliminating method cannot evaluate). The test
 //!   guards these counts against regressions.
 //!
 //! A seeded loop, about a second in release.
@@ -28,7 +33,7 @@
 use cdpr::cable::CableModel;
 use cdpr::kinematics::{forward_kinematics, FkSettings, FkStatus};
 use cdpr::pipeline::{IkReport, IkStatus, Pipeline, PipelineSettings};
-use cdpr::sag::{sagging_fk, CoupledSettings, Coupling, SagFkSettings};
+use cdpr::sag::{is_stable_equilibrium, sagging_fk, CoupledSettings, Coupling, SagFkSettings};
 use cdpr::statics::Load;
 use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
 use cdpr::{Pose, Robot};
@@ -147,6 +152,9 @@ struct FkCounts {
     exact: usize,
     not_converged: usize,
     wrong: usize,
+    /// Sagging models: IK poses that are unstable equilibria of their own lengths (not
+    /// counted above: the platform would not rest there).
+    unstable: usize,
     worst_exact_m: f64,
 }
 
@@ -158,14 +166,20 @@ fn round_trip(robot: &Robot, cable: CableModel, pose: &Pose, r: &IkReport, n: &m
     g[2] -= 0.005;
     g[5] += 0.005;
     let guess = Pose::from_slice(&g).unwrap();
+    let load = Load::default();
+    let stable = || is_stable_equilibrium(robot, cable, &lengths, &load, pose) == Some(true);
+    if cable != CableModel::Straight && !stable() {
+        n.unstable += 1;
+        return;
+    }
     let (status, found) = if cable == CableModel::Straight {
         let fk = forward_kinematics(robot, &lengths, Some(&guess), &FkSettings::default())
             .expect("a valid guess");
         (fk.status, fk.pose)
     } else {
         let s = SagFkSettings::default();
-        let fk = sagging_fk(robot, cable, &lengths, &Load::default(), Some(&guess), &s)
-            .expect("a valid guess");
+        let fk =
+            sagging_fk(robot, cable, &lengths, &load, Some(&guess), &s).expect("a valid guess");
         (fk.status, fk.pose)
     };
     let err = (found.position_m - pose.position_m).norm()
@@ -231,9 +245,9 @@ fn ik_over_random_pulleys_balances_bounds_and_inverts() {
         "{straight:?}"
     );
     // Regression guards (the counts of this seed; see the module docs): the sagging FK
-    // from a guess 1 cm off may stop or settle on another equilibrium.
+    // from a guess 1 cm off may stop or, rarely, settle on another stable equilibrium.
     let guard = |n: &FkCounts, exact: usize, wrong: usize| n.exact >= exact && n.wrong <= wrong;
-    assert!(guard(elastic, 40, 12), "{elastic:?}");
-    assert!(guard(catenary, 18, 2), "{catenary:?}");
-    assert!(guard(elastic_catenary, 45, 11), "{elastic_catenary:?}");
+    assert!(guard(elastic, 36, 1), "{elastic:?}");
+    assert!(guard(catenary, 20, 0), "{catenary:?}");
+    assert!(guard(elastic_catenary, 36, 0), "{elastic_catenary:?}");
 }

@@ -20,6 +20,7 @@
 
 mod descent;
 mod joint;
+mod over_pulleys;
 mod warm;
 
 pub use descent::is_stable_equilibrium;
@@ -595,7 +596,9 @@ impl SagFkSolver {
                 });
             }
         }
-        let out = if model == CableModel::Elastic && guess.is_none() && !robot.has_pulleys() {
+        let out = if robot.has_pulleys() {
+            self.over_pulleys(robot, lengths_m, load, guess, &straight, &roots, settings)
+        } else if model == CableModel::Elastic && guess.is_none() {
             self.elastic_search(robot, lengths_m, load, &straight, &roots, settings)
         } else {
             eliminated(

@@ -270,3 +270,47 @@ pub fn is_stable_equilibrium(
     let top = eig.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
     Some(eig.iter().all(|v| *v > -1e-9 * top))
 }
+
+/// Whether `pose` is a stable rest pose (as [`is_stable_equilibrium`], with the caller's
+/// solvers): `None` if it is, `Some(d)` with `d` the pose direction (all six components,
+/// largest entry 1) of its most negative stiffness if not — where the descent starts off
+/// it —; with the smallest eigenvalue of the stiffness' symmetric part. `None` if a cable
+/// has no solution there.
+pub(super) fn instability(
+    robot: &Robot,
+    solvers: &[CableSolver],
+    lengths_m: &[f64],
+    load: &Load,
+    pose: &Pose,
+) -> Option<(Option<[f64; 6]>, f64)> {
+    let mut ev = Evaluator {
+        robot,
+        solvers,
+        lengths: lengths_m,
+        load,
+        warm: vec![None; robot.cable_count()],
+        pulley_warm: vec![None; robot.cable_count()],
+    };
+    let state = ev.state(&pose.to_array())?;
+    let sym = (&state.stiffness + state.stiffness.transpose()) * 0.5;
+    let eig = sym.symmetric_eigen();
+    let top = eig.eigenvalues.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+    let (worst, value) =
+        (eig.eigenvalues.iter().enumerate()).fold((0, f64::INFINITY), |a, (i, v)| {
+            if *v < a.1 {
+                (i, *v)
+            } else {
+                a
+            }
+        });
+    if value > -1e-9 * top {
+        return Some((None, value));
+    }
+    let v = eig.eigenvectors.column(worst);
+    let big = v.amax().max(1e-300);
+    let mut out = [0.0; 6];
+    for (c, &k) in robot.motion().rows().iter().enumerate() {
+        out[k] = v[c] / big;
+    }
+    Some((Some(out), value))
+}

@@ -1,0 +1,188 @@
+//! The sagging forward kinematics from the default start on random robots with guide pulleys
+//! (SPEC §7.2 and §7.3, issue #15.2): robots of `cdpr_testkit` (anchors around a box, random
+//! attachments) with a random pulley at every anchor (`PulleyAxes::Mixed`: vertical or tilted
+//! swivel axes per cable), random wrench-feasible poses. Lengths from the IK (coupled for the
+//! catenary models, which leaves no model error; the decoupled IK is exact for the massless
+//! elastic model), then the FK of those lengths with no guess, counted as exact (`converged`
+//! within 1e-9 m), `ambiguous` with the IK pose one of its two stable equilibria (the other
+//! checked to be one), `converged` elsewhere, other statuses. IK poses that are unstable
+//! equilibria of their own lengths are skipped (no forward solve should return them).
+
+use std::collections::BTreeMap;
+
+use cdpr::cable::CableModel;
+use cdpr::kinematics::FkStatus;
+use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
+use cdpr::sag::{is_stable_equilibrium, sagging_fk, Coupling, SagFkSettings};
+use cdpr::statics::Load;
+use cdpr::stiffness::{StiffnessSettings, StiffnessSolver, StiffnessStatus};
+use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
+use cdpr::{Pose, Robot};
+use cdpr_testkit::{
+    feasible_poses, pose_distance, random_robot_spec, with_random_pulleys, PulleyAxes, Rng,
+    RobotShape,
+};
+
+/// Random pulley robots of both shapes with up to `per` feasible poses each.
+fn cases(seed: u64, robots: usize, per: usize) -> Vec<(Robot, Vec<Pose>)> {
+    let mut rng = Rng::new(seed);
+    let mut out = Vec::new();
+    for k in 0..robots {
+        let shape = if k % 3 == 2 {
+            RobotShape::FullyConstrained
+        } else {
+            RobotShape::Suspended
+        };
+        let m = if k % 4 == 3 { 6 + k % 3 } else { 8 };
+        let spec = random_robot_spec(&mut rng, shape, m);
+        let spec = with_random_pulleys(&spec, &mut rng, PulleyAxes::Mixed);
+        let robot = Robot::from_spec(spec, "random.toml").expect("valid pulley robot");
+        let poses = feasible_poses(&robot, &mut rng, per, 40 * per);
+        if !poses.is_empty() {
+            out.push((robot, poses));
+        }
+    }
+    out
+}
+
+/// Round-trip counts of one model (module docs).
+#[derive(Debug, Default)]
+struct Counts {
+    poses: usize,
+    exact: usize,
+    ambiguous: usize,
+    elsewhere: usize,
+    other: usize,
+    unstable_skipped: usize,
+}
+
+/// The round trip ik → fk (no guess) of `model` over the random pulley robots.
+fn round_trips(model: CableModel) -> Counts {
+    let mut n = Counts::default();
+    let mut statuses = BTreeMap::new();
+    let settings = PipelineSettings {
+        tension: TensionSettings {
+            method: TensionMethod::Qpa,
+            reference: TensionReference::Min,
+        },
+        cable: model,
+        coupling: if model.is_heavy() {
+            Coupling::Coupled
+        } else {
+            Coupling::Decoupled
+        },
+        ..PipelineSettings::default()
+    };
+    let load = Load::default();
+    for (robot, poses) in cases(17, 120, 6) {
+        // A sagging cable cannot hang at 0 N (SPEC §7.1).
+        if model.is_heavy() && robot.tension_min_n().iter().any(|&t| t < 1.0) {
+            continue;
+        }
+        let mut ik = Pipeline::new(&robot, settings.clone());
+        let mut stiffness = StiffnessSolver::new(
+            &robot,
+            StiffnessSettings {
+                pipeline: settings.clone(),
+                wrench: None,
+            },
+        );
+        for pose in &poses {
+            let r = ik.solve(&robot, &pose.to_array());
+            if r.status != IkStatus::Ok {
+                continue;
+            }
+            let lengths: Vec<f64> = r.cables.iter().map(|c| c.length_m).collect();
+            let stable = is_stable_equilibrium(&robot, model, &lengths, &load, pose);
+            // The stability over pulleys agrees with the tangent stiffness (`cdpr stiffness`).
+            let k = stiffness.solve(&robot, &pose.to_array()).status;
+            if matches!(k, StiffnessStatus::Ok | StiffnessStatus::Unstable) {
+                let agree = stable == Some(k == StiffnessStatus::Ok);
+                assert!(
+                    agree,
+                    "{model}: {stable:?} vs {k:?} at {:?}",
+                    pose.to_array()
+                );
+            }
+            if stable != Some(true) {
+                n.unstable_skipped += 1;
+                continue;
+            }
+            let s = SagFkSettings::default();
+            let fk = sagging_fk(&robot, model, &lengths, &load, None, &s).unwrap();
+            *statuses.entry(fk.status.name()).or_insert(0) += 1;
+            n.poses += 1;
+            let err = pose_distance(&fk.pose, pose);
+            match fk.status {
+                FkStatus::Converged if err <= 1e-9 => n.exact += 1,
+                FkStatus::Converged => {
+                    n.elsewhere += 1;
+                    println!(
+                        "{model}: converged {err:.3e} m away from {:?}",
+                        pose.to_array()
+                    );
+                }
+                FkStatus::Ambiguous => {
+                    let other = fk.alternative.expect("ambiguous carries the other pose");
+                    assert!(pose_distance(&other, &fk.pose) > 1e-6);
+                    for p in [&fk.pose, &other] {
+                        let stable = is_stable_equilibrium(&robot, model, &lengths, &load, p);
+                        assert_eq!(stable, Some(true), "{model}: {:?}", p.to_array());
+                    }
+                    // From the other pose as the guess, the FK stays there.
+                    let at = sagging_fk(&robot, model, &lengths, &load, Some(&other), &s);
+                    let at = at.unwrap();
+                    assert_eq!(at.status, FkStatus::Converged, "{model}");
+                    assert!(pose_distance(&at.pose, &other) <= 1e-9, "{:?}", at.pose);
+                    if err.min(pose_distance(&other, pose)) <= 1e-9 {
+                        n.ambiguous += 1;
+                    } else {
+                        n.other += 1;
+                    }
+                }
+                _ => n.other += 1,
+            }
+        }
+    }
+    println!("{model}: {n:?}; statuses {statuses:?}");
+    n
+}
+
+/// `exact + ambiguous` (the pose returned, alone or as one of two) over the poses.
+fn returned(n: &Counts) -> f64 {
+    (n.exact + n.ambiguous) as f64 / n.poses as f64
+}
+
+// Measured (seed 17, 120 robots, 6 poses each). Before the search (the eliminating method
+// from the straight fit alone): elastic 228 poses, 197 exact / 0 ambiguous / 14 converged
+// elsewhere / 17 other; catenary 155: 77 / 0 / 5 / 73; elastic catenary 102: 89 / 0 / 5 / 8.
+
+#[test]
+fn elastic_fk_over_pulleys_from_the_default_start() {
+    let n = round_trips(CableModel::Elastic);
+    assert!(n.poses >= 200, "{n:?}");
+    // 147 exact, 79 ambiguous, 2 other: soft massless cables can hold the platform at a
+    // second stable pose (tilted, some cables slack), found by the mirror-tilt starts.
+    assert!(returned(&n) >= 0.98, "{n:?}");
+    assert_eq!(n.elsewhere, 0, "{n:?}");
+}
+
+#[test]
+fn catenary_fk_over_pulleys_from_the_default_start() {
+    let n = round_trips(CableModel::Catenary);
+    assert!(n.poses >= 140, "{n:?}");
+    // 91 exact, 64 other (25 `max_iterations`, 37 `singular`, 2 `unstable`): the weak case —
+    // inextensible catenaries over pulleys whose lengths no cable reaches at the straight
+    // fit, where the eliminating method and the descent cannot evaluate. A regression guard.
+    assert!(returned(&n) >= 0.55, "{n:?}");
+    assert_eq!(n.elsewhere, 0, "{n:?}");
+}
+
+#[test]
+fn elastic_catenary_fk_over_pulleys_from_the_default_start() {
+    let n = round_trips(CableModel::ElasticCatenary);
+    assert!(n.poses >= 90, "{n:?}");
+    // 70 exact, 32 ambiguous, none other.
+    assert!(returned(&n) >= 0.98, "{n:?}");
+    assert_eq!(n.elsewhere, 0, "{n:?}");
+}

@@ -82,7 +82,7 @@ impl SagFkSolver {
             {
                 continue;
             }
-            let found = search.from_start(&self.solvers, &start);
+            let found = search.run_start(&self.solvers, &start);
             if guess.is_some() && !search.rests.is_empty() {
                 break;
             }
@@ -213,7 +213,7 @@ impl Search<'_> {
     }
 
     /// One start (module docs): the rest poses it finds that were not known.
-    fn from_start(
+    fn run_start(
         &mut self,
         solvers: &[crate::cable::CableSolver],
         start: &Pose,

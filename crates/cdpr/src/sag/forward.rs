@@ -250,7 +250,9 @@ pub fn sagging_fk(
 /// massless elastic model (whose cables may be slack), use the eliminating method: each
 /// cable's given-length solve at every trial pose, damped Newton on the equilibrium alone
 /// (robust, ~10× slower). Massless straight cables are the geometric forward kinematics;
-/// when it is ambiguous, the pose whose load the cables can hold (qpa) is kept.
+/// when it is ambiguous, the pose whose load the cables can hold (qpa) is kept. A robot with
+/// guide pulleys runs this search with the eliminating method, with or without a guess
+/// (`over_pulleys.rs`).
 ///
 /// **Warm start** ([`SagFkSolver::with_warm_start`]): given a guess, the previous converged
 /// solution's cable forces are the start and the straight kinematics is skipped; when the

@@ -212,7 +212,7 @@ impl Robot {
     /// §7.2): `(6,)`, or `(N, 6)` one per row. For `(N, m)` lengths the results gain a
     /// leading `N` axis and a row that cannot be solved (a NaN length, a guess outside the
     /// motion pattern) has status `"error"` and a message instead of raising.
-    /// `spread_starts` (no guess, elastic and sagging cables without pulleys): this many more
+    /// `spread_starts` (no guess, elastic and sagging cables): this many more
     /// starts over the anchors' box and tilts up to ±0.6 rad, for rest poses the default
     /// search does not look for (`cdpr fk --spread-starts`); one more makes the status
     /// `"ambiguous"`.

@@ -39,8 +39,8 @@ pub struct FkArgs {
     /// Without --guess, this many more starts spread over the anchors' box and tilts up to
     /// ±0.6 rad (deterministic), for rest poses the default search does not look for (a
     /// flipped platform, a second rest pose far from every estimate): one more makes the status
-    /// `ambiguous`. Elastic and sagging cables without pulleys; each start costs about one
-    /// solve from a guess.
+    /// `ambiguous`. Elastic and sagging cables; each start costs about one solve from a
+    /// guess.
     #[arg(long, default_value_t = 0, value_name = "N")]
     pub spread_starts: usize,
     /// Output format.

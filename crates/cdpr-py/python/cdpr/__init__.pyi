@@ -108,7 +108,7 @@ class Robot:
         A sagging ``cable`` model lets the platform settle under the cables' end forces and
         the load. ``guess``: initial pose ``(6,)`` (default: a closed-form estimate from the
         lengths, SPEC §7.2), or ``(N, 6)`` one per row. ``spread_starts`` (no guess, elastic
-        and sagging cables without pulleys): this many more starts over the anchors' box and
+        and sagging cables): this many more starts over the anchors' box and
         tilts up to ±0.6 rad, for rest poses the default search does not look for
         (``cdpr fk --spread-starts``); one more makes the status ``"ambiguous"``.
         """

@@ -20,6 +20,7 @@
 
 mod descent;
 mod joint;
+mod over_pulleys;
 mod spread;
 mod warm;
 
@@ -87,7 +88,7 @@ pub struct SagFkSettings {
     /// ±0.6 rad (a Halton sequence: deterministic), for rest poses the default search does
     /// not look for — a flipped platform, a second rest pose no start's basin reaches; one
     /// more makes the answer [`FkStatus::Ambiguous`] (`spread.rs`). Sagging and elastic
-    /// models without pulleys; each start costs about one solve from a guess. Default 0.
+    /// models; each start costs about one solve from a guess. Default 0.
     pub spread_starts: usize,
 }
 
@@ -257,7 +258,9 @@ pub fn sagging_fk(
 /// massless elastic model (whose cables may be slack), use the eliminating method: each
 /// cable's given-length solve at every trial pose, damped Newton on the equilibrium alone
 /// (robust, ~10× slower). Massless straight cables are the geometric forward kinematics;
-/// when it is ambiguous, the pose whose load the cables can hold (qpa) is kept.
+/// when it is ambiguous, the pose whose load the cables can hold (qpa) is kept. A robot with
+/// guide pulleys runs this search with the eliminating method, with or without a guess
+/// (`over_pulleys.rs`).
 ///
 /// **Warm start** ([`SagFkSolver::with_warm_start`]): given a guess, the previous converged
 /// solution's cable forces are the start and the straight kinematics is skipped; when the
@@ -330,10 +333,8 @@ impl SagFkSolver {
         settings: &SagFkSettings,
     ) -> Result<SagFkSolution, PoseError> {
         let found = self.search(robot, lengths_m, load, guess, settings)?;
-        let spread = settings.spread_starts > 0
-            && guess.is_none()
-            && self.model != CableModel::Straight
-            && !robot.has_pulleys();
+        let spread =
+            settings.spread_starts > 0 && guess.is_none() && self.model != CableModel::Straight;
         if !spread {
             return Ok(found);
         }
@@ -627,7 +628,9 @@ impl SagFkSolver {
                 });
             }
         }
-        let out = if model == CableModel::Elastic && guess.is_none() && !robot.has_pulleys() {
+        let out = if robot.has_pulleys() {
+            self.over_pulleys(robot, lengths_m, load, guess, &straight, &roots, settings)
+        } else if model == CableModel::Elastic && guess.is_none() {
             self.elastic_search(robot, lengths_m, load, &straight, &roots, settings)
         } else {
             eliminated(

@@ -380,21 +380,27 @@ impl SpanSystem {
         let Some(plane0) = self.straight_plane(g) else {
             return PulleySolution::failed(solver, CableStatus::InvalidInput, false);
         };
+        // Starts: the warm one, the physical guess, the exact guess — each computed only when
+        // the ones before it fail (the physical guess first where the warm start gives no
+        // force scale).
         let mut starts: [Option<Vector4<f64>>; 3] = [None; 3];
         starts[0] = self.warm_guess(warm);
-        starts[1] = self.physical_guess(&plane0, g);
+        let force = |x: &Vector4<f64>| Some(x[1].hypot(x[2])).filter(|t| t.is_finite() && *t > 0.0);
         if let Given::Length(_) = self.given {
             // Force scale from the best start available.
-            let t = starts
-                .iter()
-                .flatten()
-                .map(|x| x[1].hypot(x[2]))
-                .find(|t| t.is_finite() && *t > 0.0);
+            let mut t = starts[0].as_ref().and_then(force);
+            if t.is_none() {
+                starts[1] = self.physical_guess(&plane0, g);
+                t = starts[1].as_ref().and_then(force);
+            }
             self.force_scale = t.unwrap_or(self.w * self.length_scale).max(1e-300);
         }
         let mut best: Option<(CableStatus, Vector4<f64>, f64, usize)> = None;
         let mut iterations = 0;
         for k in 0..3 {
+            if k == 1 && starts[1].is_none() {
+                starts[1] = self.physical_guess(&plane0, g);
+            }
             if k == 2 {
                 starts[2] = self.exact_guess(&plane0, g);
             }

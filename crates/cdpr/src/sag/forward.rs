@@ -18,6 +18,7 @@
 //! cable longer than its chord is slack (zero force); a straight (rigid) cable model has no
 //! force law, so it is the geometric forward kinematics.
 
+mod continuation;
 mod descent;
 mod joint;
 mod warm;
@@ -123,6 +124,19 @@ fn pose_gap(a: &Pose, b: &Pose) -> f64 {
     dp.max((a.rotation().matrix() - b.rotation().matrix()).amax())
 }
 
+/// How far a rest pose of heavily sagging cables is pushed along its softest direction
+/// (largest component, m or rad), both ways, to look for another rest pose nearby.
+const SOFT_PUSHES: [f64; 4] = [0.03, -0.03, 0.1, -0.1];
+
+/// The most starts the search appends around the rest poses it finds (each rest pose of
+/// heavily sagging cables, or strongly tilted, adds up to seven).
+const MAX_SPAWNED: usize = 21;
+
+/// A trial pose this close (m, or rad of rotation-matrix entries) to a rest pose already
+/// found is in that pose's basin: the search's starts and Newton's iterates stop there.
+/// (Lengths of heavily sagging cables can have two rest poses 2 cm apart.)
+const JOIN_RADIUS: f64 = 3e-3;
+
 /// Appends `p` to the search's starts unless it is within a centimetre (or 0.01 rad) of one
 /// of them (then it is in that start's basin).
 fn push_start(starts: &mut Vec<Pose>, p: Pose) {
@@ -138,6 +152,22 @@ fn mirror_tilt(p: &Pose) -> Pose {
         angles_rad: -p.angles_rad,
         ..*p
     }
+}
+
+/// The pose with its tilt (angles) scaled by `factor` (0: level).
+fn scaled_tilt(p: &Pose, factor: f64) -> Pose {
+    Pose {
+        angles_rad: p.angles_rad * factor,
+        ..*p
+    }
+}
+
+/// Appends the starts around a pose of heavily sagging cables: its mirror tilt, the level
+/// pose at its position and the pose with half its tilt.
+fn push_tilts(starts: &mut Vec<Pose>, p: &Pose) {
+    push_start(starts, mirror_tilt(p));
+    push_start(starts, scaled_tilt(p, 0.0));
+    push_start(starts, scaled_tilt(p, 0.5));
 }
 
 /// The force residual, N, at which the energy descent from `start` has come to rest.
@@ -272,6 +302,9 @@ pub struct SagFkSolver {
     history: warm::History,
     /// The warm start's cable forces (scratch).
     start_hv: Vec<(f64, f64)>,
+    /// The coupled IK of the continuation starts and its cables (`continuation.rs`; made
+    /// when first needed).
+    coupled: Option<(super::CoupledSolver, Vec<CableSolution>)>,
 }
 
 impl SagFkSolver {
@@ -300,6 +333,7 @@ impl SagFkSolver {
             warm_start: false,
             history: warm::History::default(),
             start_hv: Vec::new(),
+            coupled: None,
         }
     }
 
@@ -442,7 +476,7 @@ impl SagFkSolver {
                 // A start within a centimetre of a rest pose already found is in its basin.
                 if stable
                     .iter()
-                    .any(|(c, _)| pose_gap(&c.pose, &start) <= 1e-2)
+                    .any(|(c, _)| pose_gap(&c.pose, &start) <= JOIN_RADIUS)
                 {
                     continue;
                 }
@@ -525,8 +559,12 @@ impl SagFkSolver {
                         // guess).
                         let heavy_sag = sag_ratio(robot, &cables) > MIRROR_SAG_RATIO;
                         let tilted = c.pose.rotation().angle() > MIRROR_TILT_RAD;
-                        if guess.is_none() && k < first_starts && (heavy_sag || tilted) {
-                            push_start(&mut starts, mirror_tilt(&c.pose));
+                        if guess.is_none()
+                            && starts.len() < first_starts + MAX_SPAWNED
+                            && (heavy_sag || tilted)
+                        {
+                            push_tilts(&mut starts, &c.pose);
+                            self.push_soft(robot, lengths_m, load, &mut starts, &c.pose);
                         }
                         stable.push((c, cables));
                     }
@@ -541,6 +579,11 @@ impl SagFkSolver {
                 // are followed. (Lengths with two stable rest poses can leave a start
                 // between them.)
                 let (from, dir) = tipping.unwrap_or((start.to_array(), None));
+                if guess.is_none() && k < first_starts {
+                    if let Ok(p) = Pose::from_slice(&from) {
+                        push_tilts(&mut starts, &p);
+                    }
+                }
                 let tol = rest_tolerance(robot, &start, load);
                 let signs: &[f64] = if dir.is_some() { &[1.0, -1.0] } else { &[1.0] };
                 for &sign in signs {
@@ -555,6 +598,34 @@ impl SagFkSolver {
                         settings,
                         &mut iterations,
                     );
+                    if let Some(c) = rest {
+                        if stable
+                            .iter()
+                            .all(|(f, _)| pose_gap(&f.pose, &c.0.pose) > 1e-6)
+                        {
+                            let heavy_sag = sag_ratio(robot, &c.1) > MIRROR_SAG_RATIO;
+                            let tilted = c.0.pose.rotation().angle() > MIRROR_TILT_RAD;
+                            if guess.is_none()
+                                && starts.len() < first_starts + MAX_SPAWNED
+                                && (heavy_sag || tilted)
+                            {
+                                push_tilts(&mut starts, &c.0.pose);
+                                self.push_soft(robot, lengths_m, load, &mut starts, &c.0.pose);
+                            }
+                            stable.push(c);
+                        }
+                    }
+                }
+            }
+            // Heavily sagging cables (no rest pose found, or one whose cables sag heavily):
+            // also where the equilibrium at each first start ends when the lengths move to
+            // the commanded ones (`continuation.rs`).
+            let sagging = stable.is_empty()
+                || (stable.iter()).any(|(_, cables)| sag_ratio(robot, cables) > MIRROR_SAG_RATIO);
+            if guess.is_none() && sagging {
+                for start in starts[..first_starts].to_vec() {
+                    let rest =
+                        self.continued(robot, lengths_m, load, &start, settings, &mut iterations);
                     if let Some(c) = rest {
                         if stable
                             .iter()
@@ -721,6 +792,30 @@ impl SagFkSolver {
         }
         out.iterations = iterations;
         out
+    }
+
+    /// Appends the starts `p` pushed along its softest direction, both ways
+    /// ([`SOFT_PUSHES`]): heavily sagging cables can leave two rest poses a few centimetres
+    /// apart, with a shallow barrier between.
+    fn push_soft(
+        &self,
+        robot: &Robot,
+        lengths_m: &[f64],
+        load: &Load,
+        starts: &mut Vec<Pose>,
+        p: &Pose,
+    ) {
+        let q = p.to_array();
+        let solvers = &self.solvers;
+        let Some(v) = descent::softest_direction(robot, solvers, lengths_m, load, &q) else {
+            return;
+        };
+        for push in SOFT_PUSHES {
+            let to: [f64; 6] = std::array::from_fn(|k| q[k] + push * v[k]);
+            if let Ok(pushed) = Pose::from_slice(&to) {
+                push_start(starts, pushed);
+            }
+        }
     }
 
     /// Where the platform comes to rest from `from` (first along `direction`, off an unstable

@@ -249,3 +249,40 @@ pub fn is_stable_equilibrium(
     let top = eig.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
     Some(eig.iter().all(|v| *v > -1e-9 * top))
 }
+
+/// The pose direction (full six components, largest entry 1) of the smallest stiffness at
+/// `q` (module docs): where a platform on heavily sagging cables can swing furthest, and
+/// where another rest pose of the same lengths lies if one is near. `None` if a cable has no
+/// solution there.
+pub(super) fn softest_direction(
+    robot: &Robot,
+    solvers: &[CableSolver],
+    lengths: &[f64],
+    load: &Load,
+    q: &[f64; 6],
+) -> Option<[f64; 6]> {
+    let mut ev = Evaluator {
+        robot,
+        solvers,
+        lengths,
+        load,
+        warm: vec![None; robot.cable_count()],
+    };
+    let state = ev.state(q)?;
+    let sym = (&state.stiffness + state.stiffness.transpose()) * 0.5;
+    let eig = sym.symmetric_eigen();
+    let (soft, _) = (eig.eigenvalues.iter().enumerate()).fold((0, f64::INFINITY), |a, (i, v)| {
+        if *v < a.1 {
+            (i, *v)
+        } else {
+            a
+        }
+    });
+    let v = eig.eigenvectors.column(soft);
+    let big = v.amax().max(1e-300);
+    let mut out = [0.0; 6];
+    for (c, &k) in robot.motion().rows().iter().enumerate() {
+        out[k] = v[c] / big;
+    }
+    Some(out)
+}

@@ -366,7 +366,11 @@ impl Joint {
             (eq, score) = (e2, s2);
             if !self.known.is_empty() {
                 let pose = Pose::from_slice(&q).ok()?;
-                if self.known.iter().any(|k| super::pose_gap(k, &pose) <= 1e-2) {
+                if self
+                    .known
+                    .iter()
+                    .any(|k| super::pose_gap(k, &pose) <= super::JOIN_RADIUS)
+                {
                     self.joined = true;
                     return None;
                 }

@@ -1,0 +1,160 @@
+//! A start for heavily sagging cables: the equilibrium at a start pose, carried along the
+//! change of lengths to the commanded ones.
+//!
+//! At the start pose the coupled sag IK (the library's tension method, within the robot's
+//! lower bounds and no upper bound) gives the unstrained lengths `L_s` for which the platform
+//! rests there, and the cables' forces. The lengths are then moved to the commanded `L` in
+//! steps, `L(t) = L_s + t (L − L_s)`, the joint Newton from each step's stable equilibrium
+//! to the next's (the step halved where Newton fails or ends at an unstable equilibrium):
+//! the rest pose the platform reaches when its winches move from `L_s` to `L` slowly.
+//! Where cables sag heavily, Newton from a straight-cable estimate often ends at an unstable
+//! equilibrium or none, while the lengths of a nearby pose's IK differ little from `L`.
+
+use super::{joint, SagFkSolver};
+use crate::cable::{CablePlane, CableSolution};
+use crate::kinematics::{forward_kinematics, FkSettings};
+use crate::sag::{CoupledProblem, CoupledSettings, CoupledSolver, CoupledStatus};
+use crate::statics::{external_wrench, reduce_wrench, Load};
+use crate::tension::TensionProblem;
+use crate::{Pose, Robot};
+
+/// The first step in `t`, and the smallest before the continuation gives up.
+const FIRST_STEP: f64 = 0.25;
+const SMALLEST_STEP: f64 = 1.0 / 64.0;
+
+/// Rounds of moving the start to where the IK's lengths fit better.
+const FIT_ROUNDS: usize = 6;
+
+impl SagFkSolver {
+    /// The stable rest pose reached from the equilibrium at `start` (module docs), with its
+    /// cables; `None` where the coupled IK at `start` or a step fails.
+    pub(super) fn continued(
+        &mut self,
+        robot: &Robot,
+        lengths_m: &[f64],
+        load: &Load,
+        start: &Pose,
+        settings: &super::SagFkSettings,
+        iterations: &mut usize,
+    ) -> Option<(joint::Converged, Vec<CableSolution>)> {
+        let m = robot.cable_count();
+        // The start moved to where the IK's lengths fit the commanded ones better: the
+        // straight fit of the chords changed by the lengths' mismatch (Gauss–Newton on the
+        // IK's lengths with the straight length Jacobian), a few rounds.
+        let mut q = *start;
+        let (mut from, mut hv) = self.coupled_at(robot, load, &q, iterations)?;
+        let scale = lengths_m.iter().sum::<f64>() / m as f64;
+        let gap = |from: &[f64]| -> f64 {
+            (from.iter().zip(lengths_m)).fold(0.0_f64, |a, (f, l)| a.max((f - l).abs()))
+        };
+        for _ in 0..FIT_ROUNDS {
+            let now = gap(&from);
+            if now <= 1e-9 * scale {
+                break;
+            }
+            let chords: Vec<f64> = (self.ik.chord_m.iter().zip(lengths_m).zip(&from))
+                .map(|((c, l), f)| c + l - f)
+                .collect();
+            let Ok(fit) = forward_kinematics(robot, &chords, Some(&q), &FkSettings::default())
+            else {
+                break;
+            };
+            *iterations += fit.iterations;
+            let Some((f2, hv2)) = self.coupled_at(robot, load, &fit.pose, iterations) else {
+                break;
+            };
+            if gap(&f2) >= now {
+                break;
+            }
+            (q, from, hv) = (fit.pose, f2, hv2);
+        }
+        let mut q = q.to_array();
+        let (mut t, mut dt) = (0.0, FIRST_STEP);
+        let mut at = vec![0.0; m];
+        let solvers = &self.solvers;
+        loop {
+            let next = (t + dt).min(1.0);
+            for ((a, f), l) in at.iter_mut().zip(&from).zip(lengths_m) {
+                *a = if next == 1.0 { *l } else { f + next * (l - f) };
+            }
+            let mut it = 0;
+            let out = self
+                .joint
+                .solve(robot, solvers, &at, load, &q, &hv, settings, &mut it);
+            *iterations += it;
+            match out {
+                Some(c) if c.stable() => {
+                    if next == 1.0 {
+                        let cables = self.joint.cables(solvers, lengths_m, it);
+                        return Some((c, cables));
+                    }
+                    (q, hv, t) = (c.pose.to_array(), c.forces, next);
+                    dt = (2.0 * dt).min(FIRST_STEP);
+                }
+                _ => {
+                    dt *= 0.5;
+                    if dt < SMALLEST_STEP {
+                        return None;
+                    }
+                }
+            }
+        }
+    }
+
+    /// The coupled IK at `pose` (the library's tension method, the robot's lower bounds, no
+    /// upper bound): each cable's unstrained length and `(H, V)`; `None` where it does not
+    /// converge. Leaves the pose's straight kinematics in `self.ik`.
+    fn coupled_at(
+        &mut self,
+        robot: &Robot,
+        load: &Load,
+        pose: &Pose,
+        iterations: &mut usize,
+    ) -> Option<(Vec<f64>, Vec<(f64, f64)>)> {
+        let m = robot.cable_count();
+        self.ik.compute(robot, pose).ok()?;
+        let up = CablePlane::up(robot.gravity_m_s2())?;
+        let planes: Vec<CablePlane> = (robot.cables().iter().zip(&self.ik.platform_point_m))
+            .map(|(c, p)| CablePlane::with_up(&c.anchor_m, p, &up))
+            .collect::<Option<_>>()?;
+        let w6 = external_wrench(robot, &self.ik.rotation, load);
+        reduce_wrench(robot, &w6, &mut self.wrench);
+        let floor = 1e-3 * w6.norm() / m as f64;
+        let lo: Vec<f64> = robot.tension_min_n().iter().map(|t| t.max(floor)).collect();
+        let hi = vec![super::MAX_TENSION_N; m];
+        let problem = TensionProblem {
+            structure: &self.ik.structure,
+            wrench: &self.wrench,
+            tension_min_n: &lo,
+            tension_max_n: &hi,
+        };
+        self.tension.reset_warm_start();
+        self.tension.solve(&problem, &mut self.solution);
+        let solvers = &self.solvers;
+        let (coupled, cables) = self.coupled.get_or_insert_with(|| {
+            let placeholder = solvers.iter().map(|s| s.forward(1.0, 0.0, 1.0)).collect();
+            (
+                CoupledSolver::new(robot, CoupledSettings::default()),
+                placeholder,
+            )
+        });
+        let problem = CoupledProblem {
+            robot,
+            ik: &self.ik,
+            planes: &planes,
+            solvers: &self.solvers,
+            w6: &w6,
+            wrench: &self.wrench,
+            tension_min_n: &lo,
+            tension_max_n: &hi,
+        };
+        let out = coupled.solve(&problem, &mut self.tension, &mut self.solution, cables);
+        *iterations += out.iterations;
+        if out.status != CoupledStatus::Converged {
+            return None;
+        }
+        let lengths = cables.iter().map(|c| c.length_m).collect();
+        let hv = cables.iter().map(|c| (c.h_n, c.v_n)).collect();
+        Some((lengths, hv))
+    }
+}

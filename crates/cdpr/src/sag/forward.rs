@@ -129,8 +129,8 @@ fn pose_gap(a: &Pose, b: &Pose) -> f64 {
 const SOFT_PUSHES: [f64; 4] = [0.03, -0.03, 0.1, -0.1];
 
 /// The most starts the search appends around the rest poses it finds (each rest pose of
-/// heavily sagging cables, or strongly tilted, adds up to seven).
-const MAX_SPAWNED: usize = 21;
+/// heavily sagging cables, or strongly tilted, adds up to nine).
+const MAX_SPAWNED: usize = 27;
 
 /// A trial pose this close (m, or rad of rotation-matrix entries) to a rest pose already
 /// found is in that pose's basin: the search's starts and Newton's iterates stop there.
@@ -162,10 +162,16 @@ fn scaled_tilt(p: &Pose, factor: f64) -> Pose {
     }
 }
 
-/// Appends the starts around a pose of heavily sagging cables: its mirror tilt, the level
-/// pose at its position and the pose with half its tilt.
+/// Appends the starts around a pose of heavily sagging cables: its mirror tilt, the pose
+/// with its roll or its pitch alone negated, the level pose at its position and the pose
+/// with half its tilt.
 fn push_tilts(starts: &mut Vec<Pose>, p: &Pose) {
     push_start(starts, mirror_tilt(p));
+    for axis in 0..2 {
+        let mut one = *p;
+        one.angles_rad[axis] = -one.angles_rad[axis];
+        push_start(starts, one);
+    }
     push_start(starts, scaled_tilt(p, 0.0));
     push_start(starts, scaled_tilt(p, 0.5));
 }
@@ -635,6 +641,18 @@ impl SagFkSolver {
                         }
                     }
                 }
+            }
+            // Of three or more rest poses, those whose cables stay within the robot's tension
+            // bounds (the wrench-feasible workspace the lengths were commanded in) first.
+            if stable.len() > 2 {
+                let (tmin, tmax) = (robot.tension_min_n(), robot.tension_max_n());
+                let outside = |cables: &[CableSolution]| {
+                    !(cables.iter().enumerate()).all(|(i, c)| {
+                        c.tension_n >= tmin[i] * (1.0 - 1e-6)
+                            && c.tension_n.max(c.tension_anchor_n) <= tmax[i] * (1.0 + 1e-6)
+                    })
+                };
+                stable.sort_by_key(|(_, cables)| outside(cables));
             }
             let alternative = stable.get(1).map(|(c, _)| c.pose);
             let pick = match (stable.len(), unstable) {

@@ -85,12 +85,14 @@ fn straight_fk_from_the_default_start_finds_the_pose_on_random_robots() {
 }
 
 /// Round-trip counts of one population: poses, exact (`converged` within 1e-9), `ambiguous`
-/// with the pose as one of its two equilibria, `converged` elsewhere.
+/// with the pose as one of its two equilibria, `ambiguous` with neither (lengths with three
+/// or more rest poses), `converged` elsewhere.
 #[derive(Debug, Default)]
 struct Counts {
     poses: usize,
     exact: usize,
     ambiguous: usize,
+    neither: usize,
     elsewhere: usize,
 }
 
@@ -106,7 +108,11 @@ impl Counts {
                     .alternative
                     .as_ref()
                     .map_or(f64::INFINITY, |a| pose_distance(a, pose));
-                self.ambiguous += usize::from(err.min(other) <= 1e-9);
+                if err.min(other) <= 1e-9 {
+                    self.ambiguous += 1;
+                } else {
+                    self.neither += 1;
+                }
             }
             _ => {}
         }
@@ -218,16 +224,21 @@ fn round_trips(models: &[CableModel]) -> (Counts, Counts) {
 fn sagging_fk_from_the_default_start_finds_the_pose_on_random_robots() {
     let (all, taut) = round_trips(&[CableModel::Catenary, CableModel::ElasticCatenary]);
     assert!(all.poses >= 500 && taut.poses >= 350, "{all:?} {taut:?}");
-    // Measured (seed 16): of 511 poses, 483 exact and 22 `ambiguous` with the pose as one of
-    // the two equilibria (98.8 % returned), none converged elsewhere, 6 other statuses (all
-    // with cables sagging heavily, w·chord/τ ≥ 0.26). The ambiguous ones are lengths with two
-    // stable rest poses (both checked above), which no forward solve can tell apart; hence
-    // short of issue #15's ≥ 99.9 % exact. Before the descents from failed and unstable starts
-    // and the mirror-tilt starts: 486 exact, 9 ambiguous, 6 elsewhere, 10 other.
+    // Measured (seed 16): of 511 poses, 476 exact and 30 `ambiguous` with the pose as one of
+    // the two equilibria (99.0 % returned; all 404 taut ones), none ambiguous with neither or
+    // converged elsewhere, 5 other statuses (all with cables sagging heavily, w·chord/τ ≥
+    // 0.26). The ambiguous ones are lengths with two or more stable rest poses (both reported
+    // ones checked above), which no forward solve can tell apart; hence short of issue #15's
+    // ≥ 99.9 % exact. Of three or more, those within the tension bounds are reported first.
+    // Before the starts around heavily sagging rest poses (level, half, roll-, pitch-negated
+    // tilts, pushes along the softest direction) and the continuation from the coupled IK at
+    // the first starts: 483 exact, 22 ambiguous, 6 other. Held-out seeds (local runs, not
+    // committed) 17 and 18: 553/43/1 neither/1 elsewhere/3 other of 598 (before 557/28/3/2/8)
+    // and 573/87/0/0/2 of 662 (before 587/64/1/4/6).
     let returned = |c: &Counts| (c.exact + c.ambiguous) as f64;
-    assert!(returned(&all) >= 0.98 * all.poses as f64, "{all:?}");
-    assert!(returned(&taut) >= 0.99 * taut.poses as f64, "{taut:?}");
-    assert_eq!(all.elsewhere, 0, "{all:?}");
+    assert!(returned(&all) >= 0.99 * all.poses as f64, "{all:?}");
+    assert_eq!(returned(&taut), taut.poses as f64, "{taut:?}");
+    assert_eq!(all.elsewhere + all.neither, 0, "{all:?}");
 }
 
 #[test]
@@ -242,4 +253,5 @@ fn elastic_fk_from_the_default_start_finds_the_pose_on_random_robots() {
     let returned = (all.exact + all.ambiguous) as f64;
     assert!(returned >= 0.98 * all.poses as f64, "{all:?}");
     assert!(all.elsewhere * 100 <= all.poses, "{all:?}");
+    assert_eq!(all.neither, 0, "{all:?}");
 }

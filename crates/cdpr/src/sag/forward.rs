@@ -496,6 +496,24 @@ impl SagFkSolver {
                 if k > 0 && self.pulls_up(robot) != Some(true) {
                     continue;
                 }
+                // A guess first with each cable's forces for its length at the guess (exact
+                // where the guess is a rest pose: Newton stays there).
+                if k == 0 && guess.is_some() {
+                    let q = start.to_array();
+                    let solvers = &self.solvers;
+                    if let Some(hv) = descent::length_forces(robot, solvers, lengths_m, load, &q) {
+                        let mut it = 0;
+                        let out = self
+                            .joint
+                            .solve(robot, solvers, lengths_m, load, &q, &hv, settings, &mut it);
+                        iterations += it;
+                        if let Some(c) = out.filter(|c| c.stable()) {
+                            let cables = self.joint.cables(solvers, lengths_m, it);
+                            stable.push((c, cables));
+                            continue;
+                        }
+                    }
+                }
                 // This start's outcome: a stable equilibrium, else the first unstable one.
                 let (mut rests, mut tipping) = (false, None);
                 for stiff in [false, true] {

@@ -286,3 +286,22 @@ pub(super) fn softest_direction(
     }
     Some(out)
 }
+
+/// Each cable's `(H, V)` for its unstrained length at the pose `q` (its given-length solve);
+/// `None` if a cable has no solution there.
+pub(super) fn length_forces(
+    robot: &Robot,
+    solvers: &[CableSolver],
+    lengths: &[f64],
+    load: &Load,
+    q: &[f64; 6],
+) -> Option<Vec<(f64, f64)>> {
+    let mut ev = Evaluator {
+        robot,
+        solvers,
+        lengths,
+        load,
+        warm: vec![None; robot.cable_count()],
+    };
+    ev.state(q).map(|s| s.hv)
+}

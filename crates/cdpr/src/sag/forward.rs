@@ -273,15 +273,24 @@ pub fn sagging_fk(
 /// load per cable, and each cable's physical guess at its tension), Newton's method on the
 /// pose and all cable forces together (`joint.rs`: one evaluation of each cable per step).
 /// Without a guess, also from the straight solution's alternative, from each root of the
-/// closed-form estimate (starts within 1 cm of an earlier
-/// one skipped, and those where no cable pulls against gravity), and — where a rest pose
-/// found has heavily sagging cables (`w·chord/τ > 0.25`) or is tilted by more than 0.5 rad —
-/// from that pose with the opposite tilt (angles negated): sagging cables' lengths can
-/// have several stable equilibria, and two distinct ones are [`FkStatus::Ambiguous`]
-/// ([`SagFkSolution::alternative`] holds the second). A start whose Newton ends at an
+/// closed-form estimate (starts within 1 cm of an earlier one skipped, those within 3 mm of
+/// a rest pose found, and those where no cable pulls against gravity). Sagging cables'
+/// lengths can have several stable equilibria, so around each rest pose found whose cables
+/// sag heavily (`w·chord/τ > 0.25`) or that is tilted by more than 0.5 rad, and each
+/// unstable equilibrium Newton ends at from a first start, more starts (at most 27 in all):
+/// the opposite tilt (angles negated), the roll or the pitch alone negated, the level pose
+/// and half the tilt at its position, and (rest poses) pushes of ±0.03 and ±0.1 along its
+/// softest stiffness direction. Where cables sag heavily, also the equilibrium of the
+/// coupled IK at each first start (the library's tension method, no upper bound; the start
+/// first moved to where the IK's lengths fit the commanded ones better) carried along the
+/// change of lengths to the commanded ones (`continuation.rs`). Two distinct stable
+/// equilibria are [`FkStatus::Ambiguous`] ([`SagFkSolution::alternative`] holds the
+/// second); of three or more, those whose cables stay within the robot's tension bounds
+/// come first. A start whose Newton ends at an
 /// unstable equilibrium, or at none, is followed by the energy descent to where the platform
 /// released there comes to rest (`descent.rs`; both ways off an unstable equilibrium), then
-/// Newton again. A heavy model whose joint Newton does not converge, and the
+/// Newton again. A guess is first tried with each cable's forces for its length there (a
+/// guess that is a rest pose stays). A heavy model whose joint Newton does not converge, and the
 /// massless elastic model (whose cables may be slack), use the eliminating method: each
 /// cable's given-length solve at every trial pose, damped Newton on the equilibrium alone
 /// (robust, ~10× slower). Massless straight cables are the geometric forward kinematics;
@@ -475,178 +484,188 @@ impl SagFkSolver {
             // Starts from the lengths alone; mirror starts are appended behind them.
             let first_starts = starts.len();
             let mut k = 0;
-            while k < starts.len() {
-                let start = starts[k];
-                k += 1;
-                let k = k - 1;
-                // A start within a centimetre of a rest pose already found is in its basin.
-                if stable
-                    .iter()
-                    .any(|(c, _)| pose_gap(&c.pose, &start) <= JOIN_RADIUS)
-                {
-                    continue;
-                }
-                // The straight kinematics of the start (`self.ik`, for the start's forces).
-                if self.ik.compute(robot, &start).is_err() {
-                    continue;
-                }
-                // None where no cable pulls against gravity at all (the mirror image above a
-                // suspended robot's anchors: Newton would walk metres at `max_step` per step
-                // to end where the other starts end).
-                if k > 0 && self.pulls_up(robot) != Some(true) {
-                    continue;
-                }
-                // A guess first with each cable's forces for its length at the guess (exact
-                // where the guess is a rest pose: Newton stays there).
-                if k == 0 && guess.is_some() {
-                    let q = start.to_array();
-                    let solvers = &self.solvers;
-                    if let Some(hv) = descent::length_forces(robot, solvers, lengths_m, load, &q) {
-                        let mut it = 0;
-                        let out = self
-                            .joint
-                            .solve(robot, solvers, lengths_m, load, &q, &hv, settings, &mut it);
-                        iterations += it;
-                        if let Some(c) = out.filter(|c| c.stable()) {
-                            let cables = self.joint.cables(solvers, lengths_m, it);
-                            stable.push((c, cables));
-                            continue;
-                        }
-                    }
-                }
-                // This start's outcome: a stable equilibrium, else the first unstable one.
-                let (mut rests, mut tipping) = (false, None);
-                for stiff in [false, true] {
-                    let Some((hv, holds)) = self.start_forces(robot, load, stiff) else {
+            // Rounds: the starts, then (heavily sagging cables) the continuation's, then the
+            // starts its rest poses added.
+            let mut continued = false;
+            loop {
+                while k < starts.len() {
+                    let start = starts[k];
+                    k += 1;
+                    let k = k - 1;
+                    // A start within a centimetre of a rest pose already found is in its basin.
+                    if stable
+                        .iter()
+                        .any(|(c, _)| pose_gap(&c.pose, &start) <= JOIN_RADIUS)
+                    {
                         continue;
-                    };
-                    // Where straight cables cannot hold the load, one try without the stiff
-                    // retry.
-                    if k > 0 && !holds && stiff {
-                        break;
                     }
-                    let (q, mut it) = (start.to_array(), 0);
-                    let solvers = &self.solvers;
-                    // Newton stops where it joins a rest pose already found.
-                    let known = stable.iter().map(|(c, _)| c.pose);
-                    self.joint.known.extend(known);
-                    let mut out = self
-                        .joint
-                        .solve(robot, solvers, lengths_m, load, &q, &hv, settings, &mut it);
-                    self.joint.known.clear();
-                    if self.joint.joined {
-                        iterations += it;
-                        rests = true;
-                        break;
+                    // The straight kinematics of the start (`self.ik`, for the start's forces).
+                    if self.ik.compute(robot, &start).is_err() {
+                        continue;
                     }
-                    let mut cables = out
-                        .as_ref()
-                        .map(|_| self.joint.cables(solvers, lengths_m, it));
-                    // Elastic cables, where that fails or ends unstable: the weightless
-                    // springs' equilibrium first (the straight pose of stretched lengths can be
-                    // centimetres off), then the catenaries from there. Only as the second
-                    // try: where the stretch is small, the springs (slack at the sagging
-                    // lengths) cost more steps than they save.
-                    let settled = out.as_ref().is_some_and(|c| c.stable());
-                    if let (Some(springs), false) = (&self.springs, settled) {
-                        let light = self
-                            .joint
-                            .solve(robot, springs, lengths_m, load, &q, &hv, settings, &mut it);
-                        if let Some(c) = light {
-                            let (q, hv) = (c.pose.to_array(), c.forces);
-                            let retry = self
+                    // None where no cable pulls against gravity at all (the mirror image above a
+                    // suspended robot's anchors: Newton would walk metres at `max_step` per step
+                    // to end where the other starts end).
+                    if k > 0 && self.pulls_up(robot) != Some(true) {
+                        continue;
+                    }
+                    // A guess first with each cable's forces for its length at the guess (exact
+                    // where the guess is a rest pose: Newton stays there).
+                    if k == 0 && guess.is_some() {
+                        let q = start.to_array();
+                        let solvers = &self.solvers;
+                        if let Some(hv) =
+                            descent::length_forces(robot, solvers, lengths_m, load, &q)
+                        {
+                            let mut it = 0;
+                            let out = self
                                 .joint
                                 .solve(robot, solvers, lengths_m, load, &q, &hv, settings, &mut it);
-                            if retry.is_some() {
-                                cables = Some(self.joint.cables(solvers, lengths_m, it));
-                                out = retry;
+                            iterations += it;
+                            if let Some(c) = out.filter(|c| c.stable()) {
+                                let cables = self.joint.cables(solvers, lengths_m, it);
+                                stable.push((c, cables));
+                                continue;
                             }
                         }
                     }
-                    iterations += it;
-                    let (Some(c), Some(cables)) = (out, cables) else {
-                        continue;
-                    };
-                    if !c.stable() {
-                        if tipping.is_none() {
-                            tipping = Some((c.pose.to_array(), c.unstable_direction));
+                    // This start's outcome: a stable equilibrium, else the first unstable one.
+                    let (mut rests, mut tipping) = (false, None);
+                    for stiff in [false, true] {
+                        let Some((hv, holds)) = self.start_forces(robot, load, stiff) else {
+                            continue;
+                        };
+                        // Where straight cables cannot hold the load, one try without the stiff
+                        // retry.
+                        if k > 0 && !holds && stiff {
+                            break;
                         }
-                        unstable.get_or_insert((c, cables));
-                        continue;
-                    }
-                    rests = true;
-                    if stable
-                        .iter()
-                        .all(|(f, _)| pose_gap(&f.pose, &c.pose) > 1e-6)
-                    {
-                        // The opposite tilt is one more start (heavy sag or a strong tilt, no
-                        // guess).
-                        let heavy_sag = sag_ratio(robot, &cables) > MIRROR_SAG_RATIO;
-                        let tilted = c.pose.rotation().angle() > MIRROR_TILT_RAD;
-                        if guess.is_none()
-                            && starts.len() < first_starts + MAX_SPAWNED
-                            && (heavy_sag || tilted)
-                        {
-                            push_tilts(&mut starts, &c.pose);
-                            self.push_soft(robot, lengths_m, load, &mut starts, &c.pose);
+                        let (q, mut it) = (start.to_array(), 0);
+                        let solvers = &self.solvers;
+                        // Newton stops where it joins a rest pose already found.
+                        let known = stable.iter().map(|(c, _)| c.pose);
+                        self.joint.known.extend(known);
+                        let mut out = self
+                            .joint
+                            .solve(robot, solvers, lengths_m, load, &q, &hv, settings, &mut it);
+                        self.joint.known.clear();
+                        if self.joint.joined {
+                            iterations += it;
+                            rests = true;
+                            break;
                         }
-                        stable.push((c, cables));
-                    }
-                    break;
-                }
-                if rests {
-                    continue;
-                }
-                // Newton ended at an unstable equilibrium from this start, or found none (a
-                // start far from every equilibrium): where the platform comes to rest from
-                // there — off an unstable equilibrium the energy falls both ways, and both
-                // are followed. (Lengths with two stable rest poses can leave a start
-                // between them.)
-                let (from, dir) = tipping.unwrap_or((start.to_array(), None));
-                if guess.is_none() && k < first_starts {
-                    if let Ok(p) = Pose::from_slice(&from) {
-                        push_tilts(&mut starts, &p);
-                    }
-                }
-                let tol = rest_tolerance(robot, &start, load);
-                let signs: &[f64] = if dir.is_some() { &[1.0, -1.0] } else { &[1.0] };
-                for &sign in signs {
-                    let dir = dir.map(|d| d.map(|x| sign * x));
-                    let rest = self.rest_from(
-                        robot,
-                        lengths_m,
-                        load,
-                        &from,
-                        dir,
-                        tol,
-                        settings,
-                        &mut iterations,
-                    );
-                    if let Some(c) = rest {
+                        let mut cables = out
+                            .as_ref()
+                            .map(|_| self.joint.cables(solvers, lengths_m, it));
+                        // Elastic cables, where that fails or ends unstable: the weightless
+                        // springs' equilibrium first (the straight pose of stretched lengths can be
+                        // centimetres off), then the catenaries from there. Only as the second
+                        // try: where the stretch is small, the springs (slack at the sagging
+                        // lengths) cost more steps than they save.
+                        let settled = out.as_ref().is_some_and(|c| c.stable());
+                        if let (Some(springs), false) = (&self.springs, settled) {
+                            let light = self
+                                .joint
+                                .solve(robot, springs, lengths_m, load, &q, &hv, settings, &mut it);
+                            if let Some(c) = light {
+                                let (q, hv) = (c.pose.to_array(), c.forces);
+                                let retry = self.joint.solve(
+                                    robot, solvers, lengths_m, load, &q, &hv, settings, &mut it,
+                                );
+                                if retry.is_some() {
+                                    cables = Some(self.joint.cables(solvers, lengths_m, it));
+                                    out = retry;
+                                }
+                            }
+                        }
+                        iterations += it;
+                        let (Some(c), Some(cables)) = (out, cables) else {
+                            continue;
+                        };
+                        if !c.stable() {
+                            if tipping.is_none() {
+                                tipping = Some((c.pose.to_array(), c.unstable_direction));
+                            }
+                            unstable.get_or_insert((c, cables));
+                            continue;
+                        }
+                        rests = true;
                         if stable
                             .iter()
-                            .all(|(f, _)| pose_gap(&f.pose, &c.0.pose) > 1e-6)
+                            .all(|(f, _)| pose_gap(&f.pose, &c.pose) > 1e-6)
                         {
-                            let heavy_sag = sag_ratio(robot, &c.1) > MIRROR_SAG_RATIO;
-                            let tilted = c.0.pose.rotation().angle() > MIRROR_TILT_RAD;
+                            // The opposite tilt is one more start (heavy sag or a strong tilt, no
+                            // guess).
+                            let heavy_sag = sag_ratio(robot, &cables) > MIRROR_SAG_RATIO;
+                            let tilted = c.pose.rotation().angle() > MIRROR_TILT_RAD;
                             if guess.is_none()
                                 && starts.len() < first_starts + MAX_SPAWNED
                                 && (heavy_sag || tilted)
                             {
-                                push_tilts(&mut starts, &c.0.pose);
-                                self.push_soft(robot, lengths_m, load, &mut starts, &c.0.pose);
+                                push_tilts(&mut starts, &c.pose);
+                                self.push_soft(robot, lengths_m, load, &mut starts, &c.pose);
                             }
-                            stable.push(c);
+                            stable.push((c, cables));
+                        }
+                        break;
+                    }
+                    if rests {
+                        continue;
+                    }
+                    // Newton ended at an unstable equilibrium from this start, or found none (a
+                    // start far from every equilibrium): where the platform comes to rest from
+                    // there — off an unstable equilibrium the energy falls both ways, and both
+                    // are followed. (Lengths with two stable rest poses can leave a start
+                    // between them.)
+                    let (from, dir) = tipping.unwrap_or((start.to_array(), None));
+                    if guess.is_none() && k < first_starts {
+                        if let Ok(p) = Pose::from_slice(&from) {
+                            push_tilts(&mut starts, &p);
+                        }
+                    }
+                    let tol = rest_tolerance(robot, &start, load);
+                    let signs: &[f64] = if dir.is_some() { &[1.0, -1.0] } else { &[1.0] };
+                    for &sign in signs {
+                        let dir = dir.map(|d| d.map(|x| sign * x));
+                        let rest = self.rest_from(
+                            robot,
+                            lengths_m,
+                            load,
+                            &from,
+                            dir,
+                            tol,
+                            settings,
+                            &mut iterations,
+                        );
+                        if let Some(c) = rest {
+                            if stable
+                                .iter()
+                                .all(|(f, _)| pose_gap(&f.pose, &c.0.pose) > 1e-6)
+                            {
+                                let heavy_sag = sag_ratio(robot, &c.1) > MIRROR_SAG_RATIO;
+                                let tilted = c.0.pose.rotation().angle() > MIRROR_TILT_RAD;
+                                if guess.is_none()
+                                    && starts.len() < first_starts + MAX_SPAWNED
+                                    && (heavy_sag || tilted)
+                                {
+                                    push_tilts(&mut starts, &c.0.pose);
+                                    self.push_soft(robot, lengths_m, load, &mut starts, &c.0.pose);
+                                }
+                                stable.push(c);
+                            }
                         }
                     }
                 }
-            }
-            // Heavily sagging cables (no rest pose found, or one whose cables sag heavily):
-            // also where the equilibrium at each first start ends when the lengths move to
-            // the commanded ones (`continuation.rs`).
-            let sagging = stable.is_empty()
-                || (stable.iter()).any(|(_, cables)| sag_ratio(robot, cables) > MIRROR_SAG_RATIO);
-            if guess.is_none() && sagging {
+                // Heavily sagging cables (no rest pose found, or one whose cables sag heavily):
+                // also where the equilibrium at each first start ends when the lengths move to
+                // the commanded ones (`continuation.rs`), once.
+                let sagging = stable.is_empty()
+                    || (stable.iter())
+                        .any(|(_, cables)| sag_ratio(robot, cables) > MIRROR_SAG_RATIO);
+                if continued || guess.is_some() || !sagging {
+                    break;
+                }
+                continued = true;
                 for start in starts[..first_starts].to_vec() {
                     let rest =
                         self.continued(robot, lengths_m, load, &start, settings, &mut iterations);
@@ -655,6 +674,10 @@ impl SagFkSolver {
                             .iter()
                             .all(|(f, _)| pose_gap(&f.pose, &c.0.pose) > 1e-6)
                         {
+                            if starts.len() < first_starts + MAX_SPAWNED {
+                                push_tilts(&mut starts, &c.0.pose);
+                                self.push_soft(robot, lengths_m, load, &mut starts, &c.0.pose);
+                            }
                             stable.push(c);
                         }
                     }

@@ -226,8 +226,8 @@ fn sagging_fk_from_the_default_start_finds_the_pose_on_random_robots() {
     assert!(all.poses >= 500 && taut.poses >= 350, "{all:?} {taut:?}");
     // Measured (seed 16): of 511 poses, 476 exact and 30 `ambiguous` with the pose as one of
     // the two equilibria (99.0 % returned; all 404 taut ones), none ambiguous with neither or
-    // converged elsewhere, 5 other statuses (all with cables sagging heavily, w·chord/τ ≥
-    // 0.26). The ambiguous ones are lengths with two or more stable rest poses (both reported
+    // converged elsewhere, 5 other statuses (all with cables sagging very heavily, w·chord/τ ≥
+    // 1.1). The ambiguous ones are lengths with two or more stable rest poses (both reported
     // ones checked above), which no forward solve can tell apart; hence short of issue #15's
     // ≥ 99.9 % exact. Of three or more, those within the tension bounds are reported first.
     // Before the starts around heavily sagging rest poses (level, half, roll-, pitch-negated

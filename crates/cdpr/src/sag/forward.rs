@@ -666,7 +666,8 @@ impl SagFkSolver {
                     break;
                 }
                 continued = true;
-                for start in starts[..first_starts].to_vec() {
+                for first in 0..first_starts {
+                    let start = starts[first];
                     let rest =
                         self.continued(robot, lengths_m, load, &start, settings, &mut iterations);
                     if let Some(c) = rest {

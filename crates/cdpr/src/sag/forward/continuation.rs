@@ -22,6 +22,9 @@ use crate::{Pose, Robot};
 const FIRST_STEP: f64 = 0.25;
 const SMALLEST_STEP: f64 = 1.0 / 64.0;
 
+/// Each cable's unstrained length, m, and `(H, V)`, N.
+type LengthsAndForces = (Vec<f64>, Vec<(f64, f64)>);
+
 /// Rounds of moving the start to where the IK's lengths fit better.
 const FIT_ROUNDS: usize = 6;
 
@@ -110,7 +113,7 @@ impl SagFkSolver {
         load: &Load,
         pose: &Pose,
         iterations: &mut usize,
-    ) -> Option<(Vec<f64>, Vec<(f64, f64)>)> {
+    ) -> Option<LengthsAndForces> {
         let m = robot.cable_count();
         self.ik.compute(robot, pose).ok()?;
         let up = CablePlane::up(robot.gravity_m_s2())?;

@@ -233,7 +233,7 @@ fn sagging_fk_from_the_default_start_finds_the_pose_on_random_robots() {
     // Before the starts around heavily sagging rest poses (level, half, roll-, pitch-negated
     // tilts, pushes along the softest direction) and the continuation from the coupled IK at
     // the first starts: 483 exact, 22 ambiguous, 6 other. Held-out seeds (local runs, not
-    // committed) 17 and 18: 553/43/1 neither/1 elsewhere/3 other of 598 (before 557/28/3/2/8)
+    // committed) 17 and 18: 550/43/1 neither/1 elsewhere/3 other of 598 (before 557/28/3/2/8)
     // and 573/87/0/0/2 of 662 (before 587/64/1/4/6).
     let returned = |c: &Counts| (c.exact + c.ambiguous) as f64;
     assert!(returned(&all) >= 0.99 * all.poses as f64, "{all:?}");

@@ -214,19 +214,19 @@ fn default_start_reports_every_second_rest_pose_the_multi_start_finds() {
     tally.check_honest();
     wide_tally.check_honest();
     // Measured (seed 16, every third robot): 189 cases. The more starts, the more rest poses:
-    // with this test's 24 random starts and the FK's 16 spread starts, 25 cases (13 %) have a
-    // second stable rest pose; the default start reports 6 of them `ambiguous` (with the IK
-    // pose), 1 other status and 18 `converged` at the IK pose — 15 of those with the other
-    // rest pose at tilts 0.7–3 rad from it (a flipped platform), 3 within 0.5 (0.17–0.38 m /
-    // rad away); with the 16 spread starts 12 are `ambiguous` and 13 `converged`. (With 48
-    // spread starts: 35 cases with a second rest pose, 29 of them reported `ambiguous`.) Of
-    // the 164 cases with one rest pose known, 163 are returned exactly, 1 has another status
+    // with this test's 24 random starts and the FK's 16 spread starts, 24 cases (13 %) have a
+    // second stable rest pose; the default start reports 7 of them `ambiguous` (with the IK
+    // pose), 1 other status and 16 `converged` at the IK pose — 14 of those with the other
+    // rest pose at tilts 0.7–3 rad from it (a flipped platform), 2 within 0.5 of it (m or
+    // rad); with the 16 spread starts 13 are `ambiguous` and 11 `converged`. (With 48
+    // spread starts: 34 cases with a second rest pose, 29 of them reported `ambiguous`.) Of
+    // the 165 cases with one rest pose known, 164 are returned exactly, 1 has another status
     // (heavy sag). Guards at these counts.
     let unique = tally.cases - tally.several;
     assert!(
         tally.unique_exact as f64 >= 0.99 * unique as f64,
         "{tally:?}"
     );
-    assert!(tally.several_converged_near <= 3, "{tally:?}");
-    assert!(wide_tally.several_ambiguous >= 12, "{wide_tally:?}");
+    assert!(tally.several_converged_near <= 2, "{tally:?}");
+    assert!(wide_tally.several_ambiguous >= 13, "{wide_tally:?}");
 }

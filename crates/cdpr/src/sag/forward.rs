@@ -18,6 +18,7 @@
 //! cable longer than its chord is slack (zero force); a straight (rigid) cable model has no
 //! force law, so it is the geometric forward kinematics.
 
+mod continuation;
 mod descent;
 mod joint;
 mod over_pulleys;
@@ -132,6 +133,19 @@ fn pose_gap(a: &Pose, b: &Pose) -> f64 {
     dp.max((a.rotation().matrix() - b.rotation().matrix()).amax())
 }
 
+/// How far a rest pose of heavily sagging cables is pushed along its softest direction
+/// (largest component, m or rad), both ways, to look for another rest pose nearby.
+const SOFT_PUSHES: [f64; 4] = [0.03, -0.03, 0.1, -0.1];
+
+/// The most starts the search appends around the rest poses it finds (each rest pose of
+/// heavily sagging cables, or strongly tilted, adds up to nine).
+const MAX_SPAWNED: usize = 27;
+
+/// A trial pose this close (m, or rad of rotation-matrix entries) to a rest pose already
+/// found is in that pose's basin: the search's starts and Newton's iterates stop there.
+/// (Lengths of heavily sagging cables can have two rest poses 2 cm apart.)
+const JOIN_RADIUS: f64 = 3e-3;
+
 /// Appends `p` to the search's starts unless it is within a centimetre (or 0.01 rad) of one
 /// of them (then it is in that start's basin).
 fn push_start(starts: &mut Vec<Pose>, p: Pose) {
@@ -147,6 +161,28 @@ fn mirror_tilt(p: &Pose) -> Pose {
         angles_rad: -p.angles_rad,
         ..*p
     }
+}
+
+/// The pose with its tilt (angles) scaled by `factor` (0: level).
+fn scaled_tilt(p: &Pose, factor: f64) -> Pose {
+    Pose {
+        angles_rad: p.angles_rad * factor,
+        ..*p
+    }
+}
+
+/// Appends the starts around a pose of heavily sagging cables: its mirror tilt, the pose
+/// with its roll or its pitch alone negated, the level pose at its position and the pose
+/// with half its tilt.
+fn push_tilts(starts: &mut Vec<Pose>, p: &Pose) {
+    push_start(starts, mirror_tilt(p));
+    for axis in 0..2 {
+        let mut one = *p;
+        one.angles_rad[axis] = -one.angles_rad[axis];
+        push_start(starts, one);
+    }
+    push_start(starts, scaled_tilt(p, 0.0));
+    push_start(starts, scaled_tilt(p, 0.5));
 }
 
 /// The force residual, N, at which the energy descent from `start` has come to rest.
@@ -246,15 +282,24 @@ pub fn sagging_fk(
 /// load per cable, and each cable's physical guess at its tension), Newton's method on the
 /// pose and all cable forces together (`joint.rs`: one evaluation of each cable per step).
 /// Without a guess, also from the straight solution's alternative, from each root of the
-/// closed-form estimate (starts within 1 cm of an earlier
-/// one skipped, and those where no cable pulls against gravity), and — where a rest pose
-/// found has heavily sagging cables (`w·chord/τ > 0.25`) or is tilted by more than 0.5 rad —
-/// from that pose with the opposite tilt (angles negated): sagging cables' lengths can
-/// have several stable equilibria, and two distinct ones are [`FkStatus::Ambiguous`]
-/// ([`SagFkSolution::alternative`] holds the second). A start whose Newton ends at an
+/// closed-form estimate (starts within 1 cm of an earlier one skipped, those within 3 mm of
+/// a rest pose found, and those where no cable pulls against gravity). Sagging cables'
+/// lengths can have several stable equilibria, so around each rest pose found whose cables
+/// sag heavily (`w·chord/τ > 0.25`) or that is tilted by more than 0.5 rad, and each
+/// unstable equilibrium Newton ends at from a first start, more starts (at most 27 in all):
+/// the opposite tilt (angles negated), the roll or the pitch alone negated, the level pose
+/// and half the tilt at its position, and (rest poses) pushes of ±0.03 and ±0.1 along its
+/// softest stiffness direction. Where cables sag heavily, also the equilibrium of the
+/// coupled IK at each first start (the library's tension method, no upper bound; the start
+/// first moved to where the IK's lengths fit the commanded ones better) carried along the
+/// change of lengths to the commanded ones (`continuation.rs`). Two distinct stable
+/// equilibria are [`FkStatus::Ambiguous`] ([`SagFkSolution::alternative`] holds the
+/// second); of three or more, those whose cables stay within the robot's tension bounds
+/// come first. A start whose Newton ends at an
 /// unstable equilibrium, or at none, is followed by the energy descent to where the platform
 /// released there comes to rest (`descent.rs`; both ways off an unstable equilibrium), then
-/// Newton again. A heavy model whose joint Newton does not converge, and the
+/// Newton again. A guess is first tried with each cable's forces for its length there (a
+/// guess that is a rest pose stays). A heavy model whose joint Newton does not converge, and the
 /// massless elastic model (whose cables may be slack), use the eliminating method: each
 /// cable's given-length solve at every trial pose, damped Newton on the equilibrium alone
 /// (robust, ~10× slower). Massless straight cables are the geometric forward kinematics;
@@ -283,6 +328,9 @@ pub struct SagFkSolver {
     history: warm::History,
     /// The warm start's cable forces (scratch).
     start_hv: Vec<(f64, f64)>,
+    /// The coupled IK of the continuation starts and its cables (`continuation.rs`; made
+    /// when first needed).
+    coupled: Option<(super::CoupledSolver, Vec<CableSolution>)>,
 }
 
 impl SagFkSolver {
@@ -311,6 +359,7 @@ impl SagFkSolver {
             warm_start: false,
             history: warm::History::default(),
             start_hv: Vec::new(),
+            coupled: None,
         }
     }
 
@@ -468,135 +517,217 @@ impl SagFkSolver {
             // Starts from the lengths alone; mirror starts are appended behind them.
             let first_starts = starts.len();
             let mut k = 0;
-            while k < starts.len() {
-                let start = starts[k];
-                k += 1;
-                let k = k - 1;
-                // A start within a centimetre of a rest pose already found is in its basin.
-                if stable
-                    .iter()
-                    .any(|(c, _)| pose_gap(&c.pose, &start) <= 1e-2)
-                {
-                    continue;
-                }
-                // The straight kinematics of the start (`self.ik`, for the start's forces).
-                if self.ik.compute(robot, &start).is_err() {
-                    continue;
-                }
-                // None where no cable pulls against gravity at all (the mirror image above a
-                // suspended robot's anchors: Newton would walk metres at `max_step` per step
-                // to end where the other starts end).
-                if k > 0 && self.pulls_up(robot) != Some(true) {
-                    continue;
-                }
-                // This start's outcome: a stable equilibrium, else the first unstable one.
-                let (mut rests, mut tipping) = (false, None);
-                for stiff in [false, true] {
-                    let Some((hv, holds)) = self.start_forces(robot, load, stiff) else {
+            // Rounds: the starts, then (heavily sagging cables) the continuation's, then the
+            // starts its rest poses added.
+            let mut continued = false;
+            loop {
+                while k < starts.len() {
+                    let start = starts[k];
+                    k += 1;
+                    let k = k - 1;
+                    // A start within a centimetre of a rest pose already found is in its basin.
+                    if stable
+                        .iter()
+                        .any(|(c, _)| pose_gap(&c.pose, &start) <= JOIN_RADIUS)
+                    {
                         continue;
-                    };
-                    // Where straight cables cannot hold the load, one try without the stiff
-                    // retry.
-                    if k > 0 && !holds && stiff {
-                        break;
                     }
-                    let (q, mut it) = (start.to_array(), 0);
-                    let solvers = &self.solvers;
-                    // Newton stops where it joins a rest pose already found.
-                    let known = stable.iter().map(|(c, _)| c.pose);
-                    self.joint.known.extend(known);
-                    let mut out = self
-                        .joint
-                        .solve(robot, solvers, lengths_m, load, &q, &hv, settings, &mut it);
-                    self.joint.known.clear();
-                    if self.joint.joined {
-                        iterations += it;
-                        rests = true;
-                        break;
+                    // The straight kinematics of the start (`self.ik`, for the start's forces).
+                    if self.ik.compute(robot, &start).is_err() {
+                        continue;
                     }
-                    let mut cables = out
-                        .as_ref()
-                        .map(|_| self.joint.cables(solvers, lengths_m, it));
-                    // Elastic cables, where that fails or ends unstable: the weightless
-                    // springs' equilibrium first (the straight pose of stretched lengths can be
-                    // centimetres off), then the catenaries from there. Only as the second
-                    // try: where the stretch is small, the springs (slack at the sagging
-                    // lengths) cost more steps than they save.
-                    let settled = out.as_ref().is_some_and(|c| c.stable());
-                    if let (Some(springs), false) = (&self.springs, settled) {
-                        let light = self
-                            .joint
-                            .solve(robot, springs, lengths_m, load, &q, &hv, settings, &mut it);
-                        if let Some(c) = light {
-                            let (q, hv) = (c.pose.to_array(), c.forces);
-                            let retry = self
+                    // None where no cable pulls against gravity at all (the mirror image above a
+                    // suspended robot's anchors: Newton would walk metres at `max_step` per step
+                    // to end where the other starts end).
+                    if k > 0 && self.pulls_up(robot) != Some(true) {
+                        continue;
+                    }
+                    // A guess first with each cable's forces for its length at the guess (exact
+                    // where the guess is a rest pose: Newton stays there).
+                    if k == 0 && guess.is_some() {
+                        let q = start.to_array();
+                        let solvers = &self.solvers;
+                        if let Some(hv) =
+                            descent::length_forces(robot, solvers, lengths_m, load, &q)
+                        {
+                            let mut it = 0;
+                            let out = self
                                 .joint
                                 .solve(robot, solvers, lengths_m, load, &q, &hv, settings, &mut it);
-                            if retry.is_some() {
-                                cables = Some(self.joint.cables(solvers, lengths_m, it));
-                                out = retry;
+                            iterations += it;
+                            if let Some(c) = out.filter(|c| c.stable()) {
+                                let cables = self.joint.cables(solvers, lengths_m, it);
+                                stable.push((c, cables));
+                                continue;
                             }
                         }
                     }
-                    iterations += it;
-                    let (Some(c), Some(cables)) = (out, cables) else {
-                        continue;
-                    };
-                    if !c.stable() {
-                        if tipping.is_none() {
-                            tipping = Some((c.pose.to_array(), c.unstable_direction));
+                    // This start's outcome: a stable equilibrium, else the first unstable one.
+                    let (mut rests, mut tipping) = (false, None);
+                    for stiff in [false, true] {
+                        let Some((hv, holds)) = self.start_forces(robot, load, stiff) else {
+                            continue;
+                        };
+                        // Where straight cables cannot hold the load, one try without the stiff
+                        // retry.
+                        if k > 0 && !holds && stiff {
+                            break;
                         }
-                        unstable.get_or_insert((c, cables));
+                        let (q, mut it) = (start.to_array(), 0);
+                        let solvers = &self.solvers;
+                        // Newton stops where it joins a rest pose already found.
+                        let known = stable.iter().map(|(c, _)| c.pose);
+                        self.joint.known.extend(known);
+                        let mut out = self
+                            .joint
+                            .solve(robot, solvers, lengths_m, load, &q, &hv, settings, &mut it);
+                        self.joint.known.clear();
+                        if self.joint.joined {
+                            iterations += it;
+                            rests = true;
+                            break;
+                        }
+                        let mut cables = out
+                            .as_ref()
+                            .map(|_| self.joint.cables(solvers, lengths_m, it));
+                        // Elastic cables, where that fails or ends unstable: the weightless
+                        // springs' equilibrium first (the straight pose of stretched lengths can be
+                        // centimetres off), then the catenaries from there. Only as the second
+                        // try: where the stretch is small, the springs (slack at the sagging
+                        // lengths) cost more steps than they save.
+                        let settled = out.as_ref().is_some_and(|c| c.stable());
+                        if let (Some(springs), false) = (&self.springs, settled) {
+                            let light = self
+                                .joint
+                                .solve(robot, springs, lengths_m, load, &q, &hv, settings, &mut it);
+                            if let Some(c) = light {
+                                let (q, hv) = (c.pose.to_array(), c.forces);
+                                let retry = self.joint.solve(
+                                    robot, solvers, lengths_m, load, &q, &hv, settings, &mut it,
+                                );
+                                if retry.is_some() {
+                                    cables = Some(self.joint.cables(solvers, lengths_m, it));
+                                    out = retry;
+                                }
+                            }
+                        }
+                        iterations += it;
+                        let (Some(c), Some(cables)) = (out, cables) else {
+                            continue;
+                        };
+                        if !c.stable() {
+                            if tipping.is_none() {
+                                tipping = Some((c.pose.to_array(), c.unstable_direction));
+                            }
+                            unstable.get_or_insert((c, cables));
+                            continue;
+                        }
+                        rests = true;
+                        if stable
+                            .iter()
+                            .all(|(f, _)| pose_gap(&f.pose, &c.pose) > 1e-6)
+                        {
+                            // The opposite tilt is one more start (heavy sag or a strong tilt, no
+                            // guess).
+                            let heavy_sag = sag_ratio(robot, &cables) > MIRROR_SAG_RATIO;
+                            let tilted = c.pose.rotation().angle() > MIRROR_TILT_RAD;
+                            if guess.is_none()
+                                && starts.len() < first_starts + MAX_SPAWNED
+                                && (heavy_sag || tilted)
+                            {
+                                push_tilts(&mut starts, &c.pose);
+                                self.push_soft(robot, lengths_m, load, &mut starts, &c.pose);
+                            }
+                            stable.push((c, cables));
+                        }
+                        break;
+                    }
+                    if rests {
                         continue;
                     }
-                    rests = true;
-                    if stable
-                        .iter()
-                        .all(|(f, _)| pose_gap(&f.pose, &c.pose) > 1e-6)
-                    {
-                        // The opposite tilt is one more start (heavy sag or a strong tilt, no
-                        // guess).
-                        let heavy_sag = sag_ratio(robot, &cables) > MIRROR_SAG_RATIO;
-                        let tilted = c.pose.rotation().angle() > MIRROR_TILT_RAD;
-                        if guess.is_none() && k < first_starts && (heavy_sag || tilted) {
-                            push_start(&mut starts, mirror_tilt(&c.pose));
+                    // Newton ended at an unstable equilibrium from this start, or found none (a
+                    // start far from every equilibrium): where the platform comes to rest from
+                    // there — off an unstable equilibrium the energy falls both ways, and both
+                    // are followed. (Lengths with two stable rest poses can leave a start
+                    // between them.)
+                    let (from, dir) = tipping.unwrap_or((start.to_array(), None));
+                    if guess.is_none() && k < first_starts {
+                        if let Ok(p) = Pose::from_slice(&from) {
+                            push_tilts(&mut starts, &p);
                         }
-                        stable.push((c, cables));
                     }
+                    let tol = rest_tolerance(robot, &start, load);
+                    let signs: &[f64] = if dir.is_some() { &[1.0, -1.0] } else { &[1.0] };
+                    for &sign in signs {
+                        let dir = dir.map(|d| d.map(|x| sign * x));
+                        let rest = self.rest_from(
+                            robot,
+                            lengths_m,
+                            load,
+                            &from,
+                            dir,
+                            tol,
+                            settings,
+                            &mut iterations,
+                        );
+                        if let Some(c) = rest {
+                            if stable
+                                .iter()
+                                .all(|(f, _)| pose_gap(&f.pose, &c.0.pose) > 1e-6)
+                            {
+                                let heavy_sag = sag_ratio(robot, &c.1) > MIRROR_SAG_RATIO;
+                                let tilted = c.0.pose.rotation().angle() > MIRROR_TILT_RAD;
+                                if guess.is_none()
+                                    && starts.len() < first_starts + MAX_SPAWNED
+                                    && (heavy_sag || tilted)
+                                {
+                                    push_tilts(&mut starts, &c.0.pose);
+                                    self.push_soft(robot, lengths_m, load, &mut starts, &c.0.pose);
+                                }
+                                stable.push(c);
+                            }
+                        }
+                    }
+                }
+                // Heavily sagging cables (no rest pose found, or one whose cables sag heavily):
+                // also where the equilibrium at each first start ends when the lengths move to
+                // the commanded ones (`continuation.rs`), once.
+                let sagging = stable.is_empty()
+                    || (stable.iter())
+                        .any(|(_, cables)| sag_ratio(robot, cables) > MIRROR_SAG_RATIO);
+                if continued || guess.is_some() || !sagging {
                     break;
                 }
-                if rests {
-                    continue;
-                }
-                // Newton ended at an unstable equilibrium from this start, or found none (a
-                // start far from every equilibrium): where the platform comes to rest from
-                // there — off an unstable equilibrium the energy falls both ways, and both
-                // are followed. (Lengths with two stable rest poses can leave a start
-                // between them.)
-                let (from, dir) = tipping.unwrap_or((start.to_array(), None));
-                let tol = rest_tolerance(robot, &start, load);
-                let signs: &[f64] = if dir.is_some() { &[1.0, -1.0] } else { &[1.0] };
-                for &sign in signs {
-                    let dir = dir.map(|d| d.map(|x| sign * x));
-                    let rest = self.rest_from(
-                        robot,
-                        lengths_m,
-                        load,
-                        &from,
-                        dir,
-                        tol,
-                        settings,
-                        &mut iterations,
-                    );
+                continued = true;
+                for first in 0..first_starts {
+                    let start = starts[first];
+                    let rest =
+                        self.continued(robot, lengths_m, load, &start, settings, &mut iterations);
                     if let Some(c) = rest {
                         if stable
                             .iter()
                             .all(|(f, _)| pose_gap(&f.pose, &c.0.pose) > 1e-6)
                         {
+                            if starts.len() < first_starts + MAX_SPAWNED {
+                                push_tilts(&mut starts, &c.0.pose);
+                                self.push_soft(robot, lengths_m, load, &mut starts, &c.0.pose);
+                            }
                             stable.push(c);
                         }
                     }
                 }
+            }
+            // Of three or more rest poses, those whose cables stay within the robot's tension
+            // bounds (the wrench-feasible workspace the lengths were commanded in) first.
+            if stable.len() > 2 {
+                let (tmin, tmax) = (robot.tension_min_n(), robot.tension_max_n());
+                let outside = |cables: &[CableSolution]| {
+                    !(cables.iter().enumerate()).all(|(i, c)| {
+                        c.tension_n >= tmin[i] * (1.0 - 1e-6)
+                            && c.tension_n.max(c.tension_anchor_n) <= tmax[i] * (1.0 + 1e-6)
+                    })
+                };
+                stable.sort_by_key(|(_, cables)| outside(cables));
             }
             let alternative = stable.get(1).map(|(c, _)| c.pose);
             let pick = match (stable.len(), unstable) {
@@ -756,6 +887,30 @@ impl SagFkSolver {
         }
         out.iterations = iterations;
         out
+    }
+
+    /// Appends the starts `p` pushed along its softest direction, both ways
+    /// ([`SOFT_PUSHES`]): heavily sagging cables can leave two rest poses a few centimetres
+    /// apart, with a shallow barrier between.
+    fn push_soft(
+        &self,
+        robot: &Robot,
+        lengths_m: &[f64],
+        load: &Load,
+        starts: &mut Vec<Pose>,
+        p: &Pose,
+    ) {
+        let q = p.to_array();
+        let solvers = &self.solvers;
+        let Some(v) = descent::softest_direction(robot, solvers, lengths_m, load, &q) else {
+            return;
+        };
+        for push in SOFT_PUSHES {
+            let to: [f64; 6] = std::array::from_fn(|k| q[k] + push * v[k]);
+            if let Ok(pushed) = Pose::from_slice(&to) {
+                push_start(starts, pushed);
+            }
+        }
     }
 
     /// Where the platform comes to rest from `from` (first along `direction`, off an unstable

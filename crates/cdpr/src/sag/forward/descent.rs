@@ -271,6 +271,45 @@ pub fn is_stable_equilibrium(
     Some(eig.iter().all(|v| *v > -1e-9 * top))
 }
 
+/// The smallest eigenvalue of the stiffness' symmetric part at `q` (module docs), its pose
+/// direction (all six components, largest entry 1) and the largest eigenvalue magnitude;
+/// `None` if a cable has no solution there.
+fn softest_mode(
+    robot: &Robot,
+    solvers: &[CableSolver],
+    lengths: &[f64],
+    load: &Load,
+    q: &[f64; 6],
+) -> Option<([f64; 6], f64, f64)> {
+    let mut ev = Evaluator {
+        robot,
+        solvers,
+        lengths,
+        load,
+        warm: vec![None; robot.cable_count()],
+        pulley_warm: vec![None; robot.cable_count()],
+    };
+    let state = ev.state(q)?;
+    let sym = (&state.stiffness + state.stiffness.transpose()) * 0.5;
+    let eig = sym.symmetric_eigen();
+    let top = eig.eigenvalues.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+    let (soft, value) =
+        (eig.eigenvalues.iter().enumerate()).fold((0, f64::INFINITY), |a, (i, v)| {
+            if *v < a.1 {
+                (i, *v)
+            } else {
+                a
+            }
+        });
+    let v = eig.eigenvectors.column(soft);
+    let big = v.amax().max(1e-300);
+    let mut out = [0.0; 6];
+    for (c, &k) in robot.motion().rows().iter().enumerate() {
+        out[k] = v[c] / big;
+    }
+    Some((out, value, top))
+}
+
 /// Whether `pose` is a stable rest pose (as [`is_stable_equilibrium`], with the caller's
 /// solvers): `None` if it is, `Some(d)` with `d` the pose direction (all six components,
 /// largest entry 1) of its most negative stiffness if not — where the descent starts off
@@ -283,34 +322,40 @@ pub(super) fn instability(
     load: &Load,
     pose: &Pose,
 ) -> Option<(Option<[f64; 6]>, f64)> {
+    let (dir, value, top) = softest_mode(robot, solvers, lengths_m, load, &pose.to_array())?;
+    Some(((value <= -1e-9 * top).then_some(dir), value))
+}
+
+/// The pose direction (full six components, largest entry 1) of the smallest stiffness at
+/// `q` (module docs): where a platform on heavily sagging cables can swing furthest, and
+/// where another rest pose of the same lengths lies if one is near. `None` if a cable has no
+/// solution there.
+pub(super) fn softest_direction(
+    robot: &Robot,
+    solvers: &[CableSolver],
+    lengths: &[f64],
+    load: &Load,
+    q: &[f64; 6],
+) -> Option<[f64; 6]> {
+    softest_mode(robot, solvers, lengths, load, q).map(|(d, _, _)| d)
+}
+
+/// Each cable's `(H, V)` for its unstrained length at the pose `q` (its given-length solve);
+/// `None` if a cable has no solution there.
+pub(super) fn length_forces(
+    robot: &Robot,
+    solvers: &[CableSolver],
+    lengths: &[f64],
+    load: &Load,
+    q: &[f64; 6],
+) -> Option<Vec<(f64, f64)>> {
     let mut ev = Evaluator {
         robot,
         solvers,
-        lengths: lengths_m,
+        lengths,
         load,
         warm: vec![None; robot.cable_count()],
         pulley_warm: vec![None; robot.cable_count()],
     };
-    let state = ev.state(&pose.to_array())?;
-    let sym = (&state.stiffness + state.stiffness.transpose()) * 0.5;
-    let eig = sym.symmetric_eigen();
-    let top = eig.eigenvalues.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
-    let (worst, value) =
-        (eig.eigenvalues.iter().enumerate()).fold((0, f64::INFINITY), |a, (i, v)| {
-            if *v < a.1 {
-                (i, *v)
-            } else {
-                a
-            }
-        });
-    if value > -1e-9 * top {
-        return Some((None, value));
-    }
-    let v = eig.eigenvectors.column(worst);
-    let big = v.amax().max(1e-300);
-    let mut out = [0.0; 6];
-    for (c, &k) in robot.motion().rows().iter().enumerate() {
-        out[k] = v[c] / big;
-    }
-    Some((Some(out), value))
+    ev.state(q).map(|s| s.hv)
 }

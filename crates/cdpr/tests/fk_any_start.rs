@@ -11,34 +11,15 @@ use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
 use cdpr::sag::{is_stable_equilibrium, sagging_fk, Coupling, SagFkSettings, SagFkSolution};
 use cdpr::statics::Load;
 use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
-use cdpr::{Pose, Robot, StraightIk};
-use cdpr_testkit::{feasible_poses, pose_distance, random_robot, Rng, RobotShape};
-
-/// Random robots of both shapes with up to `per` feasible poses each.
-fn cases(seed: u64, robots: usize, per: usize) -> Vec<(Robot, Vec<Pose>)> {
-    let mut rng = Rng::new(seed);
-    (0..robots)
-        .map(|k| {
-            let shape = if k % 3 == 2 {
-                RobotShape::FullyConstrained
-            } else {
-                RobotShape::Suspended
-            };
-            let m = if k % 4 == 3 { 6 + k % 5 } else { 8 };
-            let robot = random_robot(&mut rng, shape, m);
-            let poses = feasible_poses(&robot, &mut rng, per, 40 * per);
-            (robot, poses)
-        })
-        .filter(|(_, p)| !p.is_empty())
-        .collect()
-}
+use cdpr::{Pose, StraightIk};
+use cdpr_testkit::{fk_population, pose_distance};
 
 #[test]
 fn straight_fk_from_the_default_start_finds_the_pose_on_random_robots() {
     let (mut total, mut exact, mut wrong_converged) = (0, 0, 0);
     let mut statuses = std::collections::BTreeMap::new();
     let mut ambiguous_by_cables = std::collections::BTreeMap::new();
-    for (robot, poses) in cases(15, 140, 20) {
+    for (robot, poses) in fk_population(15, 140, 20) {
         let mut ik = StraightIk::new(&robot);
         for pose in &poses {
             ik.compute(&robot, pose).unwrap();
@@ -135,7 +116,7 @@ fn round_trips(models: &[CableModel]) -> (Counts, Counts) {
         coupling: Coupling::Coupled,
         ..PipelineSettings::default()
     };
-    for (robot, poses) in cases(16, 240, 8) {
+    for (robot, poses) in fk_population(16, 240, 8) {
         // A sagging cable cannot hang at 0 N (SPEC §7.1).
         if robot.tension_min_n().iter().any(|&t| t < 1.0) {
             continue;

@@ -158,8 +158,11 @@ impl StraightIk {
             let u = l / len;
             let mom = rb.cross(&u);
             let col = [u.x, u.y, u.z, mom.x, mom.y, mom.z];
-            for (r, &k) in rows.iter().enumerate() {
-                self.structure[(r, i)] = col[k];
+            // Column i of the column-major `A` (n = the pattern's rows).
+            let n = rows.len();
+            let column = &mut self.structure.as_mut_slice()[i * n..(i + 1) * n];
+            for (a, &k) in column.iter_mut().zip(rows) {
+                *a = col[k];
             }
             self.rb[i] = rb;
             self.platform_point_m[i] = point;

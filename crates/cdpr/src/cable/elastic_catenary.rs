@@ -190,7 +190,7 @@ pub fn end_point(h: f64, v: f64, l0: f64, w: f64, c: f64) -> Vector2<f64> {
     end_point_from(&it, h, v, l0, c)
 }
 
-fn end_point_from(it: &Integrals, h: f64, v: f64, l0: f64, c: f64) -> Vector2<f64> {
+pub(crate) fn end_point_from(it: &Integrals, h: f64, v: f64, l0: f64, c: f64) -> Vector2<f64> {
     let xc = if h == 0.0 { 0.0 } else { h * it.phi };
     Vector2::new(xc + c * h * l0, it.z + 0.5 * c * l0 * (v + it.va))
 }

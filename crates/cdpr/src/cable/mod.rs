@@ -549,6 +549,7 @@ impl CableSolver {
     /// integrals `it` at `st` ([`elastic_catenary`]'s) and the scaled residual the caller
     /// solved the end point to: every SPEC §1 quantity, status converged (invalid input if
     /// not finite or the residual exceeds the tolerance, as for every solve).
+    #[inline]
     pub(crate) fn solution_from(
         &self,
         st: CableState,

@@ -184,6 +184,7 @@ pub(super) fn heavy_solution(
 
 /// [`heavy_solution`] from the integrals at `st`.
 #[allow(clippy::too_many_arguments)]
+#[inline]
 pub(crate) fn heavy_solution_from(
     solver: &CableSolver,
     status: CableStatus,
@@ -239,11 +240,9 @@ fn valid_end(x: f64, z: f64) -> bool {
     finite_nonneg(x) && z.is_finite() && chord > 0.0 && chord.is_finite()
 }
 
-/// `√(x² + z²)`: cable geometry is far from overflow, and `hypot` costs several times more
-/// on the per-cable hot path.
-#[inline]
 /// A converged answer must be finite and within tolerance; inputs so extreme that the
 /// equations overflow are reported as [`CableStatus::InvalidInput`] instead.
+#[inline]
 pub(crate) fn finalize(solver: &CableSolver, mut sol: CableSolution) -> CableSolution {
     let tol = solver.settings.dogleg.ftol.max(1e-12);
     let finite = [

@@ -359,10 +359,13 @@ impl Pipeline {
             }
         }
         for (i, c) in self.cables.iter().enumerate() {
-            self.forces[i] = match c.status {
-                CableStatus::Converged => self.planes[i].force_on_platform(c.h_n, c.v_n),
-                _ => Vector3::from_element(f64::NAN),
-            };
+            // The coupled solve computed its residual with its own forces.
+            if !coupled {
+                self.forces[i] = match c.status {
+                    CableStatus::Converged => self.planes[i].force_on_platform(c.h_n, c.v_n),
+                    _ => Vector3::from_element(f64::NAN),
+                };
+            }
             if status == IkStatus::Ok && !c.status.is_converged() {
                 status = IkStatus::Infeasible;
                 message = Some(format!(

@@ -236,6 +236,8 @@ pub struct CoupledSolver {
     warm_start: bool,
     lanes: Vec<Lane>,
     saved: Vec<CableState>,
+    /// The Newton step's change of each cable's state (`a + b δτ`).
+    directions: Vec<Vector3<f64>>,
     origin: Vec<CableState>,
     states: Vec<VarState>,
     delta_tau: Vec<f64>,
@@ -265,6 +267,7 @@ impl CoupledSolver {
             warm_start: false,
             lanes: vec![Lane::default(); m],
             saved: Vec::with_capacity(m),
+            directions: Vec::with_capacity(m),
             origin: Vec::with_capacity(m),
             states: vec![VarState::Basic; m],
             delta_tau: vec![0.0; m],
@@ -472,6 +475,7 @@ impl CoupledSolver {
         let m = p.robot.cable_count();
         let n = p.robot.dof();
         let rows = p.robot.motion().rows();
+        let rows = (rows != [0, 1, 2, 3, 4, 5]).then_some(rows);
         let (lo, hi) = (p.tension_min_n, p.tension_max_n);
         self.iterations = 0;
         for k in 0..m {
@@ -496,7 +500,10 @@ impl CoupledSolver {
         wrench[..n].copy_from_slice(&p.wrench[..n]);
         let b_max = p.wrench.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
         let r_max = self.reference.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
-        let bound_max = lo.iter().chain(hi).fold(0.0_f64, |a, x| a.max(x.abs()));
+        let mut bound_max = 0.0_f64;
+        for (l, h) in lo.iter().zip(hi) {
+            bound_max = bound_max.max(l.abs()).max(h.abs());
+        }
         let scale = 1.0 + bound_max.max(b_max);
         let tol_p = 1e-10
             * if kind == Kind::MinNorm {
@@ -617,7 +624,10 @@ impl CoupledSolver {
         optimal(&sys, &self.lanes, &self.lambda, tol_p, 1e-11)
     }
 
-    /// Newton on the current active set from the evaluated lanes.
+    /// Newton on the current active set from the evaluated and linearised lanes. On
+    /// [`Run::Converged`] the lanes are evaluated at the solution but not linearised there
+    /// (nothing reads the linearisation of a converged point; a caller that steps on from it
+    /// evaluates again).
     fn newton(&mut self, kind: Kind, lo: &[f64], hi: &[f64], w: &Vect, n: usize, f: f64) -> Run {
         let cable_tol = 1e-13;
         let sys = System {
@@ -658,19 +668,27 @@ impl CoupledSolver {
             let merit = res.merit(f);
             self.saved.clear();
             self.saved.extend(self.lanes.iter().map(|l| l.state));
+            // The Newton direction of every cable, fixed for the line search (a trial's
+            // linearisation, where one is made, is the next step's).
+            self.directions.clear();
+            (self.directions).extend(self.lanes.iter().zip(&self.delta_tau).map(|(l, &d)| l.direction(d)));
             let mut alpha = 1.0;
             let mut accepted = None;
             for _ in 0..12 {
                 for (k, lane) in self.lanes.iter_mut().enumerate() {
-                    lane.advance(&self.saved[k], alpha, self.delta_tau[k]);
+                    lane.advance(&self.saved[k], alpha, &self.directions[k]);
                 }
-                if self.lanes.iter_mut().all(|l| l.evaluate()) {
+                // The trial's linearisation only where Newton steps on from it: a converged
+                // point needs none.
+                if self.lanes.iter_mut().all(|l| l.evaluate_point()) {
                     let mut lambda = self.lambda;
                     for i in 0..NMAX {
                         lambda[i] += alpha * dl[i];
                     }
                     let r = sys.residuals(&mut self.lanes, &lambda);
-                    if r.merit(f) < merit || converged(&r, &self.settings, cable_tol) {
+                    if converged(&r, &self.settings, cable_tol)
+                        || (r.merit(f) < merit && self.lanes.iter_mut().all(|l| l.linearise()))
+                    {
                         accepted = Some((r, lambda));
                         break;
                     }
@@ -805,8 +823,8 @@ impl CoupledSolver {
             let mut accepted = false;
             for _ in 0..12 {
                 for (k, lane) in self.lanes.iter_mut().enumerate() {
-                    let d = self.next.tensions_n[k] - lane_tau(&self.saved[k]);
-                    lane.advance(&self.saved[k], alpha, d);
+                    let d = lane.direction(self.next.tensions_n[k] - lane_tau(&self.saved[k]));
+                    lane.advance(&self.saved[k], alpha, &d);
                 }
                 if self.lanes.iter_mut().all(|l| l.evaluate()) {
                     let e = equilibrium(&self.lanes, w);
@@ -842,7 +860,8 @@ impl CoupledSolver {
         cables: &mut [CableSolution],
     ) -> CoupledOutcome {
         for (k, lane) in self.lanes.iter().enumerate() {
-            let sol = p.solvers[k].solution_from(
+            let sol = &mut cables[k];
+            *sol = p.solvers[k].solution_from(
                 lane.state,
                 &lane.it,
                 lane.end,
@@ -852,7 +871,6 @@ impl CoupledSolver {
             if !(sol.status.is_converged() && lane.state.h_n >= 0.0) {
                 return self.fail(p, outcome, CoupledStatus::CableFailure, solution, cables);
             }
-            cables[k] = sol;
             self.forces[k] = p.planes[k].force_on_platform(sol.h_n, sol.v_n);
         }
         outcome.status = CoupledStatus::Converged;

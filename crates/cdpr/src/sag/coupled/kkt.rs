@@ -34,7 +34,9 @@
 
 use nalgebra::Vector3;
 
-use crate::cable::elastic_catenary::{end_point_jacobian_from, integrals, Integrals};
+use crate::cable::elastic_catenary::{
+    end_point_from, end_point_jacobian_from, integrals, Integrals,
+};
 use crate::cable::{CablePlane, CableSolver, CableState};
 use crate::tension::VarState;
 
@@ -87,6 +89,8 @@ pub(super) struct Lane {
     g: (f64, f64, f64),
     /// `max(|Δx|, |Δz|)/L_s` of the end point.
     pub end_residual: f64,
+    /// The end point's miss `(Δx, Δz)`, m.
+    r: (f64, f64),
     a: Vector3<f64>,
     b: Vector3<f64>,
     /// Column of `A_cat`: the pull's unit wrench.
@@ -118,6 +122,7 @@ impl Default for Lane {
             inv_tau: 0.0,
             g: (0.0, 0.0, 0.0),
             end_residual: f64::NAN,
+            r: (0.0, 0.0),
             a: Vector3::zeros(),
             b: Vector3::zeros(),
             col: [0.0; NMAX],
@@ -129,12 +134,13 @@ impl Default for Lane {
 
 impl Lane {
     /// Sets the pose-dependent data: the cable plane, `R b` and the solver's weight and
-    /// compliance.
+    /// compliance. `rows`: the motion pattern's rows of the wrench, `None` for all six.
+    #[inline(always)]
     pub fn set_geometry(
         &mut self,
         plane: &CablePlane,
         rb: &Vector3<f64>,
-        rows: &[usize],
+        rows: Option<&[usize]>,
         solver: &CableSolver,
     ) {
         self.end = (plane.x_m, plane.z_m);
@@ -148,10 +154,10 @@ impl Lane {
         let (mx, mz) = (rb.cross(&fx), rb.cross(&fz));
         let full_h = [fx.x, fx.y, fx.z, mx.x, mx.y, mx.z];
         let full_v = [fz.x, fz.y, fz.z, mz.x, mz.y, mz.z];
-        if rows == [0, 1, 2, 3, 4, 5] {
+        let Some(rows) = rows else {
             (self.gh, self.gv) = (full_h, full_v);
             return;
-        }
+        };
         self.gh = [0.0; NMAX];
         self.gv = [0.0; NMAX];
         for (r, &k) in rows.iter().enumerate() {
@@ -160,10 +166,19 @@ impl Lane {
         }
     }
 
-    /// Evaluates the cable at `state`; `false` if the state is not a usable catenary
-    /// (non-finite, non-positive tension or length, singular given-tension matrix).
+    /// Evaluates the cable at `state` and linearises it there ([`Lane::evaluate_point`],
+    /// then [`Lane::linearise`]).
     #[inline(always)]
     pub fn evaluate(&mut self) -> bool {
+        self.evaluate_point() && self.linearise()
+    }
+
+    /// Evaluates the cable at `state` — its integrals, tensions, end-point residual and
+    /// column of `A_cat`, what the residuals and the report read — without the
+    /// linearisation a Newton step needs; `false` if the state is not a usable catenary
+    /// (non-finite, non-positive tension or length).
+    #[inline(always)]
+    pub fn evaluate_point(&mut self) -> bool {
         let CableState {
             h_n: h,
             v_n: v,
@@ -173,17 +188,41 @@ impl Lane {
             return false;
         }
         self.it = integrals(h, v, l, self.w);
-        let (e, j) = end_point_jacobian_from(&self.it, h, v, l, self.c);
+        let e = end_point_from(&self.it, h, v, l, self.c);
         let tau = self.it.t;
         if !(tau > 0.0 && tau.is_finite()) {
             return false;
         }
         let (rx, rz) = (e.x - self.end.0, e.y - self.end.1);
+        let inv_tau = 1.0 / tau;
+        let u = (h * inv_tau, v * inv_tau);
+        self.r = (rx, rz);
+        self.tau = tau;
+        self.tau_a = self.it.ta;
+        self.u = u;
+        self.inv_tau = inv_tau;
+        self.end_residual = rx.abs().max(rz.abs()) / self.chord;
+        for i in 0..NMAX {
+            self.col[i] = self.gh[i] * u.0 + self.gv[i] * u.1;
+        }
+        self.end_residual.is_finite() && self.tau_a.is_finite()
+    }
+
+    /// The linearisation at the last [`Lane::evaluate_point`]: the end-point correction `a`
+    /// and `b = ∂s/∂τ`, and their pulls `G a`, `G b`; `false` if the given-tension matrix is
+    /// singular or the result not finite.
+    #[inline(always)]
+    pub fn linearise(&mut self) -> bool {
+        let CableState {
+            h_n: h,
+            v_n: v,
+            length_m: l,
+        } = self.state;
+        let j = end_point_jacobian_from(&self.it, h, v, l, self.c).1;
+        let ((rx, rz), u) = (self.r, self.u);
         // The given-tension matrix M = [E_(H,V,L0) ; (uᵀ, 0)] by its adjugate (M₃₃ = 0):
         // a = −M⁻¹ (rx, rz, 0), b = M⁻¹ (0, 0, 1). The (H, V) part of `a` keeps the
         // tension: it is normal to u.
-        let inv_tau = 1.0 / tau;
-        let u = (h * inv_tau, v * inv_tau);
         let (j00, j01, j02) = (j[(0, 0)], j[(0, 1)], j[(0, 2)]);
         let (j10, j11, j12) = (j[(1, 0)], j[(1, 1)], j[(1, 2)]);
         let det = u.0 * (j01 * j12 - j11 * j02) + u.1 * (j02 * j10 - j00 * j12);
@@ -202,20 +241,11 @@ impl Lane {
             (j02 * j10 - j00 * j12) * inv_det,
             (j00 * j11 - j10 * j01) * inv_det,
         );
-        self.tau = tau;
-        self.tau_a = self.it.ta;
-        self.u = u;
-        self.inv_tau = inv_tau;
-        self.end_residual = rx.abs().max(rz.abs()) / self.chord;
         for i in 0..NMAX {
-            self.col[i] = self.gh[i] * u.0 + self.gv[i] * u.1;
             self.gt[i] = self.gh[i] * self.b.x + self.gv[i] * self.b.y;
             self.ga[i] = self.gh[i] * self.a.x + self.gv[i] * self.a.y;
         }
-        let finite = self.a.iter().chain(self.b.iter()).all(|x| x.is_finite())
-            && self.end_residual.is_finite()
-            && self.tau_a.is_finite();
-        finite
+        self.a.iter().chain(self.b.iter()).all(|x| x.is_finite())
     }
 
     /// Whether the cable model is massless (its pull does not turn with the tension).
@@ -278,9 +308,14 @@ impl Lane {
         out
     }
 
-    /// Moves the state by `α (a + b δτ)`.
-    pub fn advance(&mut self, from: &CableState, alpha: f64, delta_tau: f64) {
-        let d = (self.a + self.b * delta_tau) * alpha;
+    /// The change of state `a + b δτ` for a tension change `δτ`, at the last linearisation.
+    pub fn direction(&self, delta_tau: f64) -> Vector3<f64> {
+        self.a + self.b * delta_tau
+    }
+
+    /// Moves the state to `from + α d`.
+    pub fn advance(&mut self, from: &CableState, alpha: f64, d: &Vector3<f64>) {
+        let d = d * alpha;
         self.state = CableState {
             h_n: from.h_n + d.x,
             v_n: from.v_n + d.y,

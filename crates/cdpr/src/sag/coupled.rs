@@ -236,8 +236,6 @@ pub struct CoupledSolver {
     warm_start: bool,
     lanes: Vec<Lane>,
     saved: Vec<CableState>,
-    /// The Newton step's change of each cable's state (`a + b δτ`).
-    directions: Vec<Vector3<f64>>,
     origin: Vec<CableState>,
     states: Vec<VarState>,
     delta_tau: Vec<f64>,
@@ -267,7 +265,6 @@ impl CoupledSolver {
             warm_start: false,
             lanes: vec![Lane::default(); m],
             saved: Vec::with_capacity(m),
-            directions: Vec::with_capacity(m),
             origin: Vec::with_capacity(m),
             states: vec![VarState::Basic; m],
             delta_tau: vec![0.0; m],
@@ -668,15 +665,16 @@ impl CoupledSolver {
             let merit = res.merit(f);
             self.saved.clear();
             self.saved.extend(self.lanes.iter().map(|l| l.state));
-            // The Newton direction of every cable, fixed for the line search (a trial's
-            // linearisation, where one is made, is the next step's).
-            self.directions.clear();
-            (self.directions).extend(self.lanes.iter().zip(&self.delta_tau).map(|(l, &d)| l.direction(d)));
+            // The Newton direction, fixed for the line search (a trial's linearisation, where
+            // one is made, is the next step's).
+            for (lane, &d) in self.lanes.iter_mut().zip(&self.delta_tau) {
+                lane.set_step(d);
+            }
             let mut alpha = 1.0;
             let mut accepted = None;
             for _ in 0..12 {
                 for (k, lane) in self.lanes.iter_mut().enumerate() {
-                    lane.advance(&self.saved[k], alpha, &self.directions[k]);
+                    lane.advance(&self.saved[k], alpha);
                 }
                 // The trial's linearisation only where Newton steps on from it: a converged
                 // point needs none.
@@ -823,8 +821,8 @@ impl CoupledSolver {
             let mut accepted = false;
             for _ in 0..12 {
                 for (k, lane) in self.lanes.iter_mut().enumerate() {
-                    let d = lane.direction(self.next.tensions_n[k] - lane_tau(&self.saved[k]));
-                    lane.advance(&self.saved[k], alpha, &d);
+                    lane.set_step(self.next.tensions_n[k] - lane_tau(&self.saved[k]));
+                    lane.advance(&self.saved[k], alpha);
                 }
                 if self.lanes.iter_mut().all(|l| l.evaluate()) {
                     let e = equilibrium(&self.lanes, w);

@@ -93,6 +93,8 @@ pub(super) struct Lane {
     r: (f64, f64),
     a: Vector3<f64>,
     b: Vector3<f64>,
+    /// The state's step in a line search ([`Lane::set_step`]).
+    step: Vector3<f64>,
     /// Column of `A_cat`: the pull's unit wrench.
     pub col: Vect,
     /// `G b`: the pull's change per newton of tension.
@@ -125,6 +127,7 @@ impl Default for Lane {
             r: (0.0, 0.0),
             a: Vector3::zeros(),
             b: Vector3::zeros(),
+            step: Vector3::zeros(),
             col: [0.0; NMAX],
             gt: [0.0; NMAX],
             ga: [0.0; NMAX],
@@ -308,14 +311,15 @@ impl Lane {
         out
     }
 
-    /// The change of state `a + b δτ` for a tension change `δτ`, at the last linearisation.
-    pub fn direction(&self, delta_tau: f64) -> Vector3<f64> {
-        self.a + self.b * delta_tau
+    /// Sets the step [`Lane::advance`] moves along: `a + b δτ` at the last linearisation for
+    /// a tension change `δτ`.
+    pub fn set_step(&mut self, delta_tau: f64) {
+        self.step = self.a + self.b * delta_tau;
     }
 
-    /// Moves the state to `from + α d`.
-    pub fn advance(&mut self, from: &CableState, alpha: f64, d: &Vector3<f64>) {
-        let d = d * alpha;
+    /// Moves the state to `from + α` times the step of [`Lane::set_step`].
+    pub fn advance(&mut self, from: &CableState, alpha: f64) {
+        let d = self.step * alpha;
         self.state = CableState {
             h_n: from.h_n + d.x,
             v_n: from.v_n + d.y,

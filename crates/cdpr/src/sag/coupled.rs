@@ -50,6 +50,13 @@ use crate::tension::{
 use crate::{Robot, StraightIk};
 use kkt::{equilibrium, optimal, Kind, Lane, Residuals, System, Vect, NMAX};
 
+/// The largest `w L0/τ` of a cold start's cables for which the start's end points are
+/// corrected first ([`CoupledSolver::correct_end_points`]). Measured: on `tho8` (bench
+/// poses ≤ 0.07) the correction saves the third Newton step of a cold solve; on `large16`
+/// (≥ 0.13) the tension's own nonlinearity needs the three steps anyway, and the correction
+/// would only add a cable evaluation.
+const END_POINT_CORRECTION_SAG: f64 = 0.12;
+
 /// Settings of the coupled solve.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CoupledSettings {
@@ -356,6 +363,9 @@ impl CoupledSolver {
         if !self.evaluate_all() {
             return self.fail(p, outcome, CoupledStatus::CableFailure, solution, cables);
         }
+        if straight_ok {
+            self.correct_end_points();
+        }
         // Plain fixed-point steps taken, steps since the active set last changed, and how
         // many stable steps Newton waits for after a failure.
         let (mut plain, mut stable, mut wait) = (0, 0, 0);
@@ -594,11 +604,53 @@ impl CoupledSolver {
             }
             self.states.fill(VarState::Basic);
         }
+        // qpa: the straight optimum's multipliers (the free cables' conditions then start
+        // off by the sag's turn of the columns only, not by `c_kᵀλ`).
         self.lambda = [0.0; NMAX];
+        if let (true, Some(lambda)) = (straight_ok, tension.multipliers()) {
+            self.lambda[..lambda.len()].copy_from_slice(lambda);
+        }
         for k in 0..m {
             let lane = &mut self.lanes[k];
             let tau = self.start[k].max(1e-9 * p.tension_max_n[k].max(1.0));
             lane.state = p.solvers[k].cold_start_state(lane.end.0, lane.end.1, tau);
+        }
+    }
+
+    /// One Newton correction of every cable's end point at its start tension (`s += a`), for
+    /// cables of small sag (`w L0/τ ≤` [`END_POINT_CORRECTION_SAG`] for all): the start
+    /// state (parabolic or inextensible) misses its end point by up to ~1e-4 of the chord,
+    /// which costs the coupled Newton a third step where the tension's own nonlinearity
+    /// would let two suffice. Kept only if every cable evaluates and the largest end-point
+    /// residual falls; else the start is restored.
+    fn correct_end_points(&mut self) {
+        // (`max` skips a NaN ratio; the end-point test below still guards such a cable.)
+        let sag = self.lanes.iter().fold(0.0_f64, |a, l| a.max(l.sag_ratio()));
+        if sag > END_POINT_CORRECTION_SAG {
+            return;
+        }
+        let before = self
+            .lanes
+            .iter()
+            .fold(0.0_f64, |a, l| a.max(l.end_residual));
+        self.saved.clear();
+        self.saved.extend(self.lanes.iter().map(|l| l.state));
+        for (lane, from) in self.lanes.iter_mut().zip(&self.saved) {
+            lane.set_step(0.0);
+            lane.advance(from, 1.0);
+        }
+        if self.evaluate_all()
+            && self
+                .lanes
+                .iter()
+                .fold(0.0_f64, |a, l| a.max(l.end_residual))
+                < before
+        {
+            return;
+        }
+        for (lane, s) in self.lanes.iter_mut().zip(&self.saved) {
+            lane.state = *s;
+            lane.evaluate();
         }
     }
 

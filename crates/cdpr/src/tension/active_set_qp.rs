@@ -226,6 +226,12 @@ impl ActiveSetQp {
         &self.tau
     }
 
+    /// The multipliers of the last EQP solve: at a feasible return, those of the optimum's
+    /// working set (its optimality test used them).
+    pub(crate) fn multipliers(&self) -> &Vect {
+        &self.eqp.lambda
+    }
+
     /// The working set of the last solve ([`VarState::Basic`] = free).
     pub fn states(&self) -> &[VarState] {
         &self.state

@@ -233,6 +233,14 @@ impl TensionSolver {
         &self.reference
     }
 
+    /// qpa: the multipliers `λ` of the equilibrium at the last solve's optimum (`n` entries;
+    /// `τ_F = τ_ref,F + A_Fᵀλ` on the free cables; meaningful after a feasible solve). `None`
+    /// for the other methods.
+    pub fn multipliers(&self) -> Option<&[f64]> {
+        let lambda = self.qp.multipliers();
+        (self.settings.method == TensionMethod::Qpa).then(|| &lambda[..self.n.min(lambda.len())])
+    }
+
     /// Where each cable ended in the last solve: dsa: basic or nonbasic at a bound; qpa: free
     /// or in the working set at a bound; icf: free or clamped; cf: all free. After a
     /// non-feasible solve, the state the method stopped in.

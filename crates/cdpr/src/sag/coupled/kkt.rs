@@ -251,6 +251,12 @@ impl Lane {
         self.a.iter().chain(self.b.iter()).all(|x| x.is_finite())
     }
 
+    /// `w L0/τ` at the last evaluation: the cable's weight over its tension, how strongly a
+    /// change of tension reshapes it.
+    pub fn sag_ratio(&self) -> f64 {
+        self.w * self.state.length_m / self.tau
+    }
+
     /// Whether the cable model is massless (its pull does not turn with the tension).
     pub fn is_massless(&self) -> bool {
         self.w == 0.0

@@ -18,17 +18,19 @@
 //! smooth equations in the cables' unknowns `(H_i, V_i, L0_i)`: end points, equilibrium,
 //! bounds, and for qpa/cf/icf `τ_F = τ_ref,F + A_cat,Fᵀ λ`. Newton's method solves them with
 //! the analytic catenary Jacobians (`kkt.rs`), starting from the straight-cable
-//! solution's active set and the cables' physical initial guesses at its tensions: from a
-//! 1 % change of direction 3–5 steps reach 1e-12 N. At convergence the active set is
-//! checked with the method's own optimality test (qpa: bound multipliers; dsa: reduced
-//! costs; cf: the bounds; icf: its clamping, by running it); if it fails, the method on
-//! `A_cat` at the new point gives the next active set and Newton continues. When the frozen
-//! problem has no solution within the bounds at the current point (a start from straight
-//! tensions at `τ_min` whose sag is large, or a pose whose straight problem is infeasible:
-//! the solve then starts from mid-range tensions), a feasibility phase first finds tensions
-//! that balance the platform with the true catenaries — the method's problem on the
-//! linearised equilibrium `Σ_i ∂f_i/∂τ_i (τ_i − τ_i⁰) = −E(τ⁰)`, repeated — after which the
-//! frozen problem is feasible by construction. The solve stops when the equilibrium residual
+//! solution's active set (and, for qpa, its multipliers) and the cables' physical initial
+//! guesses at its tensions, whose end points are corrected once where the sag is small
+//! (`w L0/τ ≤ 0.12`): from a 1 % change of direction 2–5 steps reach 1e-12 N. At
+//! convergence the active set is checked with the method's own optimality test (qpa: bound
+//! multipliers; dsa: reduced costs; cf: the bounds; icf: its clamping, by running it); if it
+//! fails, the method on `A_cat` at the new point gives the next active set and Newton
+//! continues. When the frozen problem has no solution within the bounds at the current
+//! point (a start from straight tensions at `τ_min` whose sag is large, or a pose whose
+//! straight problem is infeasible: the solve then starts from mid-range tensions), a
+//! feasibility phase first finds tensions that balance the platform with the true
+//! catenaries — the method's problem on the linearised equilibrium
+//! `Σ_i ∂f_i/∂τ_i (τ_i − τ_i⁰) = −E(τ⁰)`, repeated — after which the frozen problem is
+//! feasible by construction. The solve stops when the equilibrium residual
 //! is below [`CoupledSettings::tolerance_n`], the active-set conditions below
 //! [`CoupledSettings::fixed_point_tolerance_n`] and each cable's end point within its
 //! solver's tolerance.

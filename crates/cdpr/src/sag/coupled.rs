@@ -18,17 +18,19 @@
 //! smooth equations in the cables' unknowns `(H_i, V_i, L0_i)`: end points, equilibrium,
 //! bounds, and for qpa/cf/icf `τ_F = τ_ref,F + A_cat,Fᵀ λ`. Newton's method solves them with
 //! the analytic catenary Jacobians (`kkt.rs`), starting from the straight-cable
-//! solution's active set and the cables' physical initial guesses at its tensions: from a
-//! 1 % change of direction 3–5 steps reach 1e-12 N. At convergence the active set is
-//! checked with the method's own optimality test (qpa: bound multipliers; dsa: reduced
-//! costs; cf: the bounds; icf: its clamping, by running it); if it fails, the method on
-//! `A_cat` at the new point gives the next active set and Newton continues. When the frozen
-//! problem has no solution within the bounds at the current point (a start from straight
-//! tensions at `τ_min` whose sag is large, or a pose whose straight problem is infeasible:
-//! the solve then starts from mid-range tensions), a feasibility phase first finds tensions
-//! that balance the platform with the true catenaries — the method's problem on the
-//! linearised equilibrium `Σ_i ∂f_i/∂τ_i (τ_i − τ_i⁰) = −E(τ⁰)`, repeated — after which the
-//! frozen problem is feasible by construction. The solve stops when the equilibrium residual
+//! solution's active set (and, for qpa, its multipliers) and the cables' physical initial
+//! guesses at its tensions, whose end points are corrected once where the sag is small
+//! (`w L0/τ ≤ 0.12`): from a 1 % change of direction 2–5 steps reach 1e-12 N. At
+//! convergence the active set is checked with the method's own optimality test (qpa: bound
+//! multipliers; dsa: reduced costs; cf: the bounds; icf: its clamping, by running it); if it
+//! fails, the method on `A_cat` at the new point gives the next active set and Newton
+//! continues. When the frozen problem has no solution within the bounds at the current
+//! point (a start from straight tensions at `τ_min` whose sag is large, or a pose whose
+//! straight problem is infeasible: the solve then starts from mid-range tensions), a
+//! feasibility phase first finds tensions that balance the platform with the true
+//! catenaries — the method's problem on the linearised equilibrium
+//! `Σ_i ∂f_i/∂τ_i (τ_i − τ_i⁰) = −E(τ⁰)`, repeated — after which the frozen problem is
+//! feasible by construction. The solve stops when the equilibrium residual
 //! is below [`CoupledSettings::tolerance_n`], the active-set conditions below
 //! [`CoupledSettings::fixed_point_tolerance_n`] and each cable's end point within its
 //! solver's tolerance.
@@ -49,6 +51,13 @@ use crate::tension::{
 };
 use crate::{Robot, StraightIk};
 use kkt::{equilibrium, optimal, Kind, Lane, Residuals, System, Vect, NMAX};
+
+/// The largest `w L0/τ` of a cold start's cables for which the start's end points are
+/// corrected first ([`CoupledSolver::correct_end_points`]). Measured: on `tho8` (bench
+/// poses ≤ 0.07) the correction saves the third Newton step of a cold solve; on `large16`
+/// (≥ 0.13) the tension's own nonlinearity needs the three steps anyway, and the correction
+/// would only add a cable evaluation.
+const END_POINT_CORRECTION_SAG: f64 = 0.12;
 
 /// Settings of the coupled solve.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -356,6 +365,9 @@ impl CoupledSolver {
         if !self.evaluate_all() {
             return self.fail(p, outcome, CoupledStatus::CableFailure, solution, cables);
         }
+        if straight_ok {
+            self.correct_end_points();
+        }
         // Plain fixed-point steps taken, steps since the active set last changed, and how
         // many stable steps Newton waits for after a failure.
         let (mut plain, mut stable, mut wait) = (0, 0, 0);
@@ -472,6 +484,7 @@ impl CoupledSolver {
         let m = p.robot.cable_count();
         let n = p.robot.dof();
         let rows = p.robot.motion().rows();
+        let rows = (rows != [0, 1, 2, 3, 4, 5]).then_some(rows);
         let (lo, hi) = (p.tension_min_n, p.tension_max_n);
         self.iterations = 0;
         for k in 0..m {
@@ -496,7 +509,10 @@ impl CoupledSolver {
         wrench[..n].copy_from_slice(&p.wrench[..n]);
         let b_max = p.wrench.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
         let r_max = self.reference.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
-        let bound_max = lo.iter().chain(hi).fold(0.0_f64, |a, x| a.max(x.abs()));
+        let mut bound_max = 0.0_f64;
+        for (l, h) in lo.iter().zip(hi) {
+            bound_max = bound_max.max(l.abs()).max(h.abs());
+        }
         let scale = 1.0 + bound_max.max(b_max);
         let tol_p = 1e-10
             * if kind == Kind::MinNorm {
@@ -590,11 +606,53 @@ impl CoupledSolver {
             }
             self.states.fill(VarState::Basic);
         }
+        // qpa: the straight optimum's multipliers (the free cables' conditions then start
+        // off by the sag's turn of the columns only, not by `c_kᵀλ`).
         self.lambda = [0.0; NMAX];
+        if let (true, Some(lambda)) = (straight_ok, tension.multipliers()) {
+            self.lambda[..lambda.len()].copy_from_slice(lambda);
+        }
         for k in 0..m {
             let lane = &mut self.lanes[k];
             let tau = self.start[k].max(1e-9 * p.tension_max_n[k].max(1.0));
             lane.state = p.solvers[k].cold_start_state(lane.end.0, lane.end.1, tau);
+        }
+    }
+
+    /// One Newton correction of every cable's end point at its start tension (`s += a`), for
+    /// cables of small sag (`w L0/τ ≤` [`END_POINT_CORRECTION_SAG`] for all): the start
+    /// state (parabolic or inextensible) misses its end point by up to ~1e-4 of the chord,
+    /// which costs the coupled Newton a third step where the tension's own nonlinearity
+    /// would let two suffice. Kept only if every cable evaluates and the largest end-point
+    /// residual falls; else the start is restored.
+    fn correct_end_points(&mut self) {
+        // (`max` skips a NaN ratio; the end-point test below still guards such a cable.)
+        let sag = self.lanes.iter().fold(0.0_f64, |a, l| a.max(l.sag_ratio()));
+        if sag > END_POINT_CORRECTION_SAG {
+            return;
+        }
+        let before = self
+            .lanes
+            .iter()
+            .fold(0.0_f64, |a, l| a.max(l.end_residual));
+        self.saved.clear();
+        self.saved.extend(self.lanes.iter().map(|l| l.state));
+        for (lane, from) in self.lanes.iter_mut().zip(&self.saved) {
+            lane.set_step(0.0);
+            lane.advance(from, 1.0);
+        }
+        if self.evaluate_all()
+            && self
+                .lanes
+                .iter()
+                .fold(0.0_f64, |a, l| a.max(l.end_residual))
+                < before
+        {
+            return;
+        }
+        for (lane, s) in self.lanes.iter_mut().zip(&self.saved) {
+            lane.state = *s;
+            lane.evaluate();
         }
     }
 
@@ -617,7 +675,10 @@ impl CoupledSolver {
         optimal(&sys, &self.lanes, &self.lambda, tol_p, 1e-11)
     }
 
-    /// Newton on the current active set from the evaluated lanes.
+    /// Newton on the current active set from the evaluated and linearised lanes. On
+    /// [`Run::Converged`] the lanes are evaluated at the solution but not linearised there
+    /// (nothing reads the linearisation of a converged point; a caller that steps on from it
+    /// evaluates again).
     fn newton(&mut self, kind: Kind, lo: &[f64], hi: &[f64], w: &Vect, n: usize, f: f64) -> Run {
         let cable_tol = 1e-13;
         let sys = System {
@@ -658,19 +719,28 @@ impl CoupledSolver {
             let merit = res.merit(f);
             self.saved.clear();
             self.saved.extend(self.lanes.iter().map(|l| l.state));
+            // The Newton direction, fixed for the line search (a trial's linearisation, where
+            // one is made, is the next step's).
+            for (lane, &d) in self.lanes.iter_mut().zip(&self.delta_tau) {
+                lane.set_step(d);
+            }
             let mut alpha = 1.0;
             let mut accepted = None;
             for _ in 0..12 {
                 for (k, lane) in self.lanes.iter_mut().enumerate() {
-                    lane.advance(&self.saved[k], alpha, self.delta_tau[k]);
+                    lane.advance(&self.saved[k], alpha);
                 }
-                if self.lanes.iter_mut().all(|l| l.evaluate()) {
+                // The trial's linearisation only where Newton steps on from it: a converged
+                // point needs none.
+                if self.lanes.iter_mut().all(|l| l.evaluate_point()) {
                     let mut lambda = self.lambda;
                     for i in 0..NMAX {
                         lambda[i] += alpha * dl[i];
                     }
                     let r = sys.residuals(&mut self.lanes, &lambda);
-                    if r.merit(f) < merit || converged(&r, &self.settings, cable_tol) {
+                    if converged(&r, &self.settings, cable_tol)
+                        || (r.merit(f) < merit && self.lanes.iter_mut().all(|l| l.linearise()))
+                    {
                         accepted = Some((r, lambda));
                         break;
                     }
@@ -805,8 +875,8 @@ impl CoupledSolver {
             let mut accepted = false;
             for _ in 0..12 {
                 for (k, lane) in self.lanes.iter_mut().enumerate() {
-                    let d = self.next.tensions_n[k] - lane_tau(&self.saved[k]);
-                    lane.advance(&self.saved[k], alpha, d);
+                    lane.set_step(self.next.tensions_n[k] - lane_tau(&self.saved[k]));
+                    lane.advance(&self.saved[k], alpha);
                 }
                 if self.lanes.iter_mut().all(|l| l.evaluate()) {
                     let e = equilibrium(&self.lanes, w);
@@ -842,7 +912,8 @@ impl CoupledSolver {
         cables: &mut [CableSolution],
     ) -> CoupledOutcome {
         for (k, lane) in self.lanes.iter().enumerate() {
-            let sol = p.solvers[k].solution_from(
+            let sol = &mut cables[k];
+            *sol = p.solvers[k].solution_from(
                 lane.state,
                 &lane.it,
                 lane.end,
@@ -852,7 +923,6 @@ impl CoupledSolver {
             if !(sol.status.is_converged() && lane.state.h_n >= 0.0) {
                 return self.fail(p, outcome, CoupledStatus::CableFailure, solution, cables);
             }
-            cables[k] = sol;
             self.forces[k] = p.planes[k].force_on_platform(sol.h_n, sol.v_n);
         }
         outcome.status = CoupledStatus::Converged;

@@ -205,7 +205,7 @@ fn round_trips(models: &[CableModel]) -> (Counts, Counts) {
 fn sagging_fk_from_the_default_start_finds_the_pose_on_random_robots() {
     let (all, taut) = round_trips(&[CableModel::Catenary, CableModel::ElasticCatenary]);
     assert!(all.poses >= 500 && taut.poses >= 350, "{all:?} {taut:?}");
-    // Measured (seed 16): of 511 poses, 476 exact and 30 `ambiguous` with the pose as one of
+    // Measured (seed 16): of 511 poses, 477 exact and 29 `ambiguous` with the pose as one of
     // the two equilibria (99.0 % returned; all 404 taut ones), none ambiguous with neither or
     // converged elsewhere, 5 other statuses (all with cables sagging very heavily, w·chord/τ ≥
     // 1.1). The ambiguous ones are lengths with two or more stable rest poses (both reported

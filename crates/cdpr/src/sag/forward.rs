@@ -876,17 +876,7 @@ impl SagFkSolver {
                 rests.push(out);
             }
         }
-        let alternative = rests.get(1).map(|r| r.pose);
-        let mut out = match rests.len() {
-            0 => first_miss.unwrap_or_else(|| failed(straight.pose, robot)),
-            _ => rests.swap_remove(0),
-        };
-        if alternative.is_some() {
-            out.status = FkStatus::Ambiguous;
-            out.alternative = alternative;
-        }
-        out.iterations = iterations;
-        out
+        from_rests(rests, first_miss, straight, robot, iterations)
     }
 
     /// Appends the starts `p` pushed along its softest direction, both ways
@@ -1214,6 +1204,30 @@ fn eliminated(
         cables,
         alternative: None,
     }
+}
+
+/// A search's answer from the distinct stable rest poses it found, in order: the first, and
+/// [`FkStatus::Ambiguous`] with the second as the alternative where there are two or more;
+/// with none, its first miss (an unconverged or unstable outcome), else a failure at the
+/// straight pose. `iterations` are the search's.
+fn from_rests(
+    mut rests: Vec<SagFkSolution>,
+    first_miss: Option<SagFkSolution>,
+    straight: &FkSolution,
+    robot: &Robot,
+    iterations: usize,
+) -> SagFkSolution {
+    let alternative = rests.get(1).map(|r| r.pose);
+    let mut out = match rests.len() {
+        0 => first_miss.unwrap_or_else(|| failed(straight.pose, robot)),
+        _ => rests.swap_remove(0),
+    };
+    if alternative.is_some() {
+        out.status = FkStatus::Ambiguous;
+        out.alternative = alternative;
+    }
+    out.iterations = iterations;
+    out
 }
 
 fn failed(start: Pose, robot: &Robot) -> SagFkSolution {

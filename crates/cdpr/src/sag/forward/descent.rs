@@ -43,7 +43,24 @@ struct Evaluator<'a> {
     pulley_warm: Vec<Option<PulleySolution>>,
 }
 
-impl Evaluator<'_> {
+impl<'a> Evaluator<'a> {
+    /// An evaluator of the cables of unstrained `lengths` under `load`, with no warm starts.
+    fn new(
+        robot: &'a Robot,
+        solvers: &'a [CableSolver],
+        lengths: &'a [f64],
+        load: &'a Load,
+    ) -> Self {
+        Evaluator {
+            robot,
+            solvers,
+            lengths,
+            load,
+            warm: vec![None; robot.cable_count()],
+            pulley_warm: vec![None; robot.cable_count()],
+        }
+    }
+
     fn state(&mut self, q: &[f64; 6]) -> Option<State> {
         let robot = self.robot;
         let pose = Pose::from_slice(q).ok()?;
@@ -161,14 +178,7 @@ pub(super) fn descend(
     iterations: &mut usize,
 ) -> Option<RestPose> {
     let rows = robot.motion().rows();
-    let mut ev = Evaluator {
-        robot,
-        solvers,
-        lengths,
-        load,
-        warm: vec![None; robot.cable_count()],
-        pulley_warm: vec![None; robot.cable_count()],
-    };
+    let mut ev = Evaluator::new(robot, solvers, lengths, load);
     let work = |s0: &State, s1: &State, dq: &[f64]| -> f64 {
         // ΔV ≈ −½ (Q₀ + Q₁)·δq
         -0.5 * (0..dq.len())
@@ -256,14 +266,7 @@ pub fn is_stable_equilibrium(
     pose: &Pose,
 ) -> Option<bool> {
     let solvers = crate::cable::cable_solvers(robot, model);
-    let mut ev = Evaluator {
-        robot,
-        solvers: &solvers,
-        lengths: lengths_m,
-        load,
-        warm: vec![None; robot.cable_count()],
-        pulley_warm: vec![None; robot.cable_count()],
-    };
+    let mut ev = Evaluator::new(robot, &solvers, lengths_m, load);
     let state = ev.state(&pose.to_array())?;
     let sym = (&state.stiffness + state.stiffness.transpose()) * 0.5;
     let eig = sym.symmetric_eigenvalues();
@@ -281,14 +284,7 @@ fn softest_mode(
     load: &Load,
     q: &[f64; 6],
 ) -> Option<([f64; 6], f64, f64)> {
-    let mut ev = Evaluator {
-        robot,
-        solvers,
-        lengths,
-        load,
-        warm: vec![None; robot.cable_count()],
-        pulley_warm: vec![None; robot.cable_count()],
-    };
+    let mut ev = Evaluator::new(robot, solvers, lengths, load);
     let state = ev.state(q)?;
     let sym = (&state.stiffness + state.stiffness.transpose()) * 0.5;
     let eig = sym.symmetric_eigen();
@@ -349,13 +345,6 @@ pub(super) fn length_forces(
     load: &Load,
     q: &[f64; 6],
 ) -> Option<Vec<(f64, f64)>> {
-    let mut ev = Evaluator {
-        robot,
-        solvers,
-        lengths,
-        load,
-        warm: vec![None; robot.cable_count()],
-        pulley_warm: vec![None; robot.cable_count()],
-    };
+    let mut ev = Evaluator::new(robot, solvers, lengths, load);
     ev.state(q).map(|s| s.hv)
 }

@@ -23,7 +23,7 @@
 
 use super::descent::{descend, instability};
 use super::{
-    eliminated, failed, mirror_tilt, pose_gap, push_start, rest_tolerance, sag_ratio,
+    eliminated, from_rests, mirror_tilt, pose_gap, push_start, rest_tolerance, sag_ratio,
     SagFkSettings, SagFkSolution, SagFkSolver, MIRROR_SAG_RATIO, MIRROR_TILT_RAD,
 };
 use crate::cable::CableModel;
@@ -96,22 +96,12 @@ impl SagFkSolver {
             }
         }
         let Search {
-            mut rests,
+            rests,
             first_miss,
             iterations,
             ..
         } = search;
-        let alternative = rests.get(1).map(|r| r.pose);
-        let mut out = match rests.len() {
-            0 => first_miss.unwrap_or_else(|| failed(straight.pose, robot)),
-            _ => rests.swap_remove(0),
-        };
-        if alternative.is_some() {
-            out.status = FkStatus::Ambiguous;
-            out.alternative = alternative;
-        }
-        out.iterations = iterations;
-        out
+        from_rests(rests, first_miss, straight, robot, iterations)
     }
 }
 

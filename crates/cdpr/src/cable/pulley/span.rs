@@ -906,4 +906,60 @@ mod tests {
         let nan = Matrix4::from_element(f64::NAN);
         assert!(newton_step(&nan, &Vector4::from_element(1.0)).is_none());
     }
+
+    /// The general-axis Jacobian against central differences, given tension and given length
+    /// (tho8 with pulleys, tilted swivel axes).
+    #[test]
+    fn general_jacobian_matches_differences() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../examples/robots/tho8-pulleys.toml"
+        );
+        let robot = crate::model::load_robot(path).unwrap();
+        let solvers =
+            crate::cable::cable_solvers(&robot, crate::cable::CableModel::ElasticCatenary);
+        let up = crate::cable::CablePlane::up(robot.gravity_m_s2()).unwrap();
+        let mut worst: f64 = 0.0;
+        for (i, c) in robot.cables().iter().enumerate() {
+            let cable = PulleyCable::of(c, &solvers[i], up).unwrap();
+            let point = Vector3::new(0.8, -0.3, 1.1) + c.attachment_m;
+            let sol = super::super::solve_tension(&cable, &point, 180.0, None);
+            assert!(sol.status.is_converged());
+            let g =
+                crate::kinematics::pulley::pulley_geometry(cable.pulley, &cable.entry_m, &point)
+                    .unwrap();
+            let (w, cc) = cable.solver.model.effective(&cable.solver.params);
+            for given in [Given::Tension(180.0), Given::Length(sol.length_m)] {
+                let mut sys = SpanSystem::new(&cable, &point, &g, given, w, cc);
+                if sys.vertical {
+                    continue;
+                }
+                if let Given::Length(_) = given {
+                    sys.force_scale = sol.unknowns[1].hypot(sol.unknowns[2]);
+                }
+                // Off the solution a little, where Newton starts.
+                let mut x = sol.unknowns;
+                x[1] *= 1.01;
+                x[2] *= 0.99;
+                x[3] *= 1.001;
+                let y = sys.scale(&x);
+                let (_, jac) = sys.full(&y).unwrap();
+                for j in 0..4 {
+                    let h = 1e-6 * (1.0 + y[j].abs());
+                    let (mut yp, mut ym) = (y, y);
+                    yp[j] += h;
+                    ym[j] -= h;
+                    let fd = (sys.full(&yp).unwrap().0 - sys.full(&ym).unwrap().0) / (2.0 * h);
+                    for r in 0..4 {
+                        let err = (fd[r] - jac[(r, j)]).abs() / (1.0 + fd[r].abs());
+                        if err > 1e-5 {
+                            println!("cable {i} {given:?} d f{r}/d y{j}: analytic {:.6e} differences {:.6e}", jac[(r, j)], fd[r]);
+                        }
+                        worst = worst.max(err);
+                    }
+                }
+            }
+        }
+        assert!(worst < 1e-5, "{worst}");
+    }
 }

@@ -388,10 +388,9 @@ impl SagFkSolver {
             return Ok(found);
         }
         // (The stability check takes the true unstrained lengths.)
-        let true_lengths: Vec<f64> = (lengths_m.iter().zip(robot.cables()))
-            .map(|(l, c)| l + c.length_offset_m)
-            .collect();
-        Ok(self.with_spread_starts(robot, lengths_m, &true_lengths, load, settings, found))
+        let offset = with_offsets(robot, lengths_m);
+        let true_lengths = offset.as_deref().unwrap_or(lengths_m);
+        Ok(self.with_spread_starts(robot, lengths_m, true_lengths, load, settings, found))
     }
 
     /// The default start's search (the type docs), or the solve from `guess`.
@@ -403,16 +402,8 @@ impl SagFkSolver {
         guess: Option<&Pose>,
         settings: &SagFkSettings,
     ) -> Result<SagFkSolution, PoseError> {
-        let true_lengths: Vec<f64>;
-        let offset = robot.cables().iter().any(|c| c.length_offset_m != 0.0);
-        let lengths_m = if offset && lengths_m.len() == robot.cable_count() {
-            true_lengths = (lengths_m.iter().zip(robot.cables()))
-                .map(|(l, c)| l + c.length_offset_m)
-                .collect();
-            &true_lengths[..]
-        } else {
-            lengths_m
-        };
+        let offset = with_offsets(robot, lengths_m);
+        let lengths_m = offset.as_deref().unwrap_or(lengths_m);
         let model = self.model;
         // The joint Newton has no pulley physics: cables over guide pulleys (SPEC §7.3) take
         // the eliminating method, whose per-cable solve goes over the pulley.
@@ -1204,6 +1195,18 @@ fn eliminated(
         cables,
         alternative: None,
     }
+}
+
+/// The true unstrained lengths of the winch commands `lengths_m` (each plus its cable's
+/// `length_offset_m`); `None` where they are the commands (no offsets) or the count is not
+/// the robot's (the solve reports that).
+fn with_offsets(robot: &Robot, lengths_m: &[f64]) -> Option<Vec<f64>> {
+    let offset = robot.cables().iter().any(|c| c.length_offset_m != 0.0);
+    (offset && lengths_m.len() == robot.cable_count()).then(|| {
+        (lengths_m.iter().zip(robot.cables()))
+            .map(|(l, c)| l + c.length_offset_m)
+            .collect()
+    })
 }
 
 /// A search's answer from the distinct stable rest poses it found, in order: the first, and

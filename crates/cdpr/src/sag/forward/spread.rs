@@ -40,9 +40,9 @@ fn van_der_corput(mut k: usize, base: usize) -> f64 {
     x
 }
 
-/// Spread start `k` (from 1): Halton point `k` mapped to the padded anchor box and the tilt
-/// range; components outside the motion pattern 0.
-fn spread_start(robot: &Robot, k: usize) -> Option<Pose> {
+/// The first `n` spread starts: Halton points 1..=n mapped to the padded anchor box and the
+/// tilt range; components outside the motion pattern 0.
+fn spread_starts(robot: &Robot, n: usize) -> Vec<Pose> {
     const BASES: [usize; 6] = [2, 3, 5, 7, 11, 13];
     let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
     for c in robot.cables() {
@@ -52,20 +52,23 @@ fn spread_start(robot: &Robot, k: usize) -> Option<Pose> {
         }
     }
     let rows = robot.motion().rows();
-    let mut q = [0.0; 6];
-    for (d, v) in q.iter_mut().enumerate() {
-        if !rows.contains(&d) {
-            continue;
+    let start = |k: usize| {
+        let mut q = [0.0; 6];
+        for (d, v) in q.iter_mut().enumerate() {
+            if !rows.contains(&d) {
+                continue;
+            }
+            let u = van_der_corput(k, BASES[d]);
+            *v = if d < 3 {
+                let pad = if hi[d] - lo[d] < 1.0 { 0.5 } else { 0.0 };
+                lo[d] - pad + u * (hi[d] - lo[d] + 2.0 * pad)
+            } else {
+                SPREAD_TILT_RAD * (2.0 * u - 1.0)
+            };
         }
-        let u = van_der_corput(k, BASES[d]);
-        *v = if d < 3 {
-            let pad = if hi[d] - lo[d] < 1.0 { 0.5 } else { 0.0 };
-            lo[d] - pad + u * (hi[d] - lo[d] + 2.0 * pad)
-        } else {
-            SPREAD_TILT_RAD * (2.0 * u - 1.0)
-        };
-    }
-    Pose::from_slice(&q).ok()
+        Pose::from_slice(&q).ok()
+    };
+    (1..=n).filter_map(start).collect()
 }
 
 impl SagFkSolver {
@@ -95,10 +98,7 @@ impl SagFkSolver {
         }
         let mut first: Option<SagFkSolution> = None;
         let mut iterations = found.iterations;
-        for k in 1..=settings.spread_starts {
-            let Some(start) = spread_start(robot, k) else {
-                continue;
-            };
+        for start in spread_starts(robot, settings.spread_starts) {
             let Ok(sol) = self.solve(robot, lengths_m, load, Some(&start), &own) else {
                 continue;
             };
@@ -164,7 +164,7 @@ mod tests {
     #[test]
     fn spread_starts_cover_the_anchor_box_and_the_tilts() {
         let robot = crate::model::builtin("tho8").unwrap();
-        let starts: Vec<Pose> = (1..=64).filter_map(|k| spread_start(&robot, k)).collect();
+        let starts = spread_starts(&robot, 64);
         assert_eq!(starts.len(), 64);
         let (mut lo, mut hi) = ([f64::INFINITY; 6], [f64::NEG_INFINITY; 6]);
         for s in &starts {

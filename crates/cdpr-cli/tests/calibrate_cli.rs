@@ -1,8 +1,7 @@
 //! `cdpr calibrate` end to end (SPEC §7.6), and `length_offset_m` through `show`, `ik`
 //! and `fk`.
 
-use std::io::Write;
-use std::process::{Command, Output};
+use std::process::Output;
 
 use cdpr::calibration::synthetic::{
     lissajous_poses, measurements, perturbed_robot, Noise, Perturbation,
@@ -10,38 +9,12 @@ use cdpr::calibration::synthetic::{
 use cdpr::model::builtin;
 use cdpr::Robot;
 
-fn cdpr(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cdpr"))
-        .args(args)
-        .output()
-        .expect("run cdpr")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn dir() -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("cdpr-calibrate-test-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn temp_file(name: &str, text: &str) -> std::path::PathBuf {
-    let p = dir().join(name);
-    std::fs::File::create(&p)
-        .unwrap()
-        .write_all(text.as_bytes())
-        .unwrap();
-    p
-}
-
 /// A measurements CSV of tho8 as built (anchors ±5 mm, offsets ±20 mm, EA ±10 %): `n`
 /// rows, every third with a 20 kg payload.
+#[path = "support/cli.rs"]
+mod cli;
+use cli::{cdpr, stderr, stdout, temp, temp_file};
+
 fn measurements_csv(n: usize) -> String {
     let nominal = builtin("tho8").unwrap();
     let truth = Robot::from_spec(
@@ -69,9 +42,9 @@ fn measurements_csv(n: usize) -> String {
 
 #[test]
 fn calibrate_writes_a_model_and_a_report() {
-    let csv = temp_file("meas.csv", &measurements_csv(40));
-    let out = dir().join("calibrated.toml");
-    let report = dir().join("report.json");
+    let csv = temp_file("meas.csv", measurements_csv(40));
+    let out = temp("calibrated.toml");
+    let report = temp("report.json");
     let o = cdpr(&[
         "calibrate",
         "tho8",
@@ -111,7 +84,7 @@ fn calibrate_writes_a_model_and_a_report() {
     let shown = cdpr(&["show", out.to_str().unwrap()]);
     assert!(shown.status.success(), "{}", stderr(&shown));
     assert!(stdout(&shown).contains("length_offset_m = "));
-    let again = temp_file("again.toml", &stdout(&shown));
+    let again = temp_file("again.toml", stdout(&shown));
     assert_eq!(
         stdout(&cdpr(&["show", again.to_str().unwrap()])),
         stdout(&shown)
@@ -189,7 +162,7 @@ fn ik_and_fk_honour_the_length_offsets() {
 
 fn calibrate_file(name: &str, text: &str, extra: &[&str]) -> Output {
     let csv = temp_file(name, text);
-    let out = dir().join(format!("{name}.toml"));
+    let out = temp(&format!("{name}.toml"));
     let mut args = vec![
         "calibrate",
         "tho8",

@@ -1,25 +1,8 @@
 //! End-to-end tests of the `cdpr` binary: outputs, exit codes, per-row errors.
 
-use std::process::{Command, Output};
-
-fn cdpr(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cdpr"))
-        .args(args)
-        .output()
-        .expect("run cdpr")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn temp_file(name: &str, text: &str) -> std::path::PathBuf {
-    cdpr_testkit::temp_file("cli-test", name, text)
-}
+#[path = "support/cli.rs"]
+mod cli;
+use cli::{cdpr, stderr, stdout, temp_file};
 
 #[test]
 fn robots_lists_builtins() {
@@ -35,7 +18,7 @@ fn show_round_trips_through_a_file() {
     for n in ["tho8", "large16", "planar4", "camera4"] {
         let o = cdpr(&["show", n]);
         assert!(o.status.success());
-        let p = temp_file(&format!("{n}.toml"), &stdout(&o));
+        let p = temp_file(&format!("{n}.toml"), stdout(&o));
         let again = cdpr(&["show", p.to_str().unwrap()]);
         assert_eq!(stdout(&o), stdout(&again));
     }

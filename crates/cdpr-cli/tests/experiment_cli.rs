@@ -1,14 +1,9 @@
 //! `cdpr experiment`: every scenario writes its CSV (one row per node), PNG and SVG pictures
 //! and a report section.
 
-use std::process::Command;
-
-fn cdpr(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_cdpr"))
-        .args(args)
-        .output()
-        .expect("run cdpr")
-}
+#[path = "support/cli.rs"]
+mod cli;
+use cli::cdpr;
 
 #[test]
 fn all_scenarios_write_data_pictures_and_report() {

@@ -7,6 +7,10 @@ use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 /// Runs `cdpr args` (stdin from `input`) and fails if it takes longer than `budget_s`.
+#[path = "support/cli.rs"]
+mod cli;
+use cli::{json_lines, stderr};
+
 fn run_within(args: &[&str], input: &str, budget_s: u64) -> Output {
     let mut child = Command::new(env!("CARGO_BIN_EXE_cdpr"))
         .args(args)
@@ -53,21 +57,10 @@ fn cdpr(args: &[&str]) -> Output {
     run_within(args, "", 120)
 }
 
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn jsonl(o: &Output) -> Vec<serde_json::Value> {
-    String::from_utf8_lossy(&o.stdout)
-        .lines()
-        .map(|l| serde_json::from_str(l).expect("one JSON object a line"))
-        .collect()
-}
-
 /// `cdpr ik tho8 --poses FILE` on `csv`: the rows and their statuses.
 fn ik_rows(name: &str, csv: &[u8]) -> (Vec<serde_json::Value>, Vec<String>) {
     let p = temp_file(name, csv);
-    let rows = jsonl(&cdpr(&["ik", "tho8", "--poses", &p]));
+    let rows = json_lines(&cdpr(&["ik", "tho8", "--poses", &p]));
     let statuses = rows
         .iter()
         .map(|r| r["status"].as_str().unwrap().to_string())
@@ -214,7 +207,7 @@ fn f4_ok_rows_keep_tension_min_with_a_large_tension_max() {
         let o = cdpr(&args);
         assert!(o.status.success(), "{}", stderr(&o));
         let (mut ok, mut worst) = (0, 0.0f64);
-        for row in jsonl(&o) {
+        for row in json_lines(&o) {
             if row["status"] != "ok" {
                 continue;
             }
@@ -309,7 +302,7 @@ fn lesser_a_huge_bad_field_is_echoed_cut() {
     text.extend(std::iter::repeat_n(b'9', 500_000));
     text.extend(b",0,0,0\n0,0,1,0,0,0\n");
     let p = temp_file("huge.csv", &text);
-    let rows = jsonl(&cdpr(&["ik", "tho8", "--poses", &p]));
+    let rows = json_lines(&cdpr(&["ik", "tho8", "--poses", &p]));
     assert_eq!(rows.len(), 2);
     let msg = rows[0]["message"].as_str().unwrap();
     assert!(msg.len() < 200 && msg.contains('…'), "{} bytes", msg.len());

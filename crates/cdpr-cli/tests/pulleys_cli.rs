@@ -2,33 +2,9 @@
 //! output (`wrap_m` only when the robot has pulleys; CSV keeps its columns), bad pulleys exit
 //! 2 naming the cable, `fk` inverting `ik`, and the other pipelines running on a pulley robot.
 
-use std::process::{Command, Output};
-
-fn cdpr(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cdpr"))
-        .args(args)
-        .output()
-        .expect("run cdpr")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn example(name: &str) -> String {
-    format!(
-        "{}/../../examples/robots/{name}",
-        env!("CARGO_MANIFEST_DIR")
-    )
-}
-
-fn temp_file(name: &str, text: &str) -> std::path::PathBuf {
-    cdpr_testkit::temp_file("pulleys-test", name, text)
-}
+#[path = "support/cli.rs"]
+mod cli;
+use cli::{cdpr, example, stderr, stdout, temp_file};
 
 #[test]
 fn show_round_trips_pulleys() {
@@ -36,7 +12,7 @@ fn show_round_trips_pulleys() {
         let o = cdpr(&["show", &example(name)]);
         assert!(o.status.success(), "{}", stderr(&o));
         assert!(stdout(&o).contains("radius_m"), "{}", stdout(&o));
-        let p = temp_file(name, &stdout(&o));
+        let p = temp_file(name, stdout(&o));
         let again = cdpr(&["show", p.to_str().unwrap()]);
         assert_eq!(stdout(&o), stdout(&again));
     }

@@ -3,36 +3,17 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
-fn cdpr(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cdpr"))
-        .args(args)
-        .output()
-        .expect("run cdpr")
-}
-
-fn stdout(o: &Output) -> String {
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    String::from_utf8(o.stdout.clone()).unwrap()
-}
-
-fn jsonl(o: &Output) -> Vec<serde_json::Value> {
-    stdout(o)
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect()
-}
-
-fn temp_file(name: &str, text: &str) -> PathBuf {
-    cdpr_testkit::temp_file("robots-cli", name, text)
-}
-
 /// tho8 with `tension_min_n = 0`, written by `cdpr show` and edited.
+#[path = "support/cli.rs"]
+mod cli;
+use cli::{cdpr, json_lines, ok_stdout, repo, temp_file};
+
 fn tho8_zero_min() -> PathBuf {
-    let toml = stdout(&cdpr(&["show", "tho8"]));
+    let toml = ok_stdout(&cdpr(&["show", "tho8"]));
     assert!(toml.contains("tension_min_n = 50.0"));
     temp_file(
         "tho8-zero.toml",
-        &toml.replace("tension_min_n = 50.0", "tension_min_n = 0.0"),
+        toml.replace("tension_min_n = 50.0", "tension_min_n = 0.0"),
     )
 }
 
@@ -56,7 +37,7 @@ fn zero_minimum_tension_every_method_and_model() {
     let mut zero_rows = 0;
     for tension in ["dsa", "qpa", "cf", "icf"] {
         for cable in ["straight", "elastic", "catenary", "elastic-catenary"] {
-            let rows = jsonl(&cdpr(&[
+            let rows = json_lines(&cdpr(&[
                 "ik",
                 robot,
                 "--poses",
@@ -96,12 +77,6 @@ fn zero_minimum_tension_every_method_and_model() {
     assert!(zero_rows > 0, "no row with a cable at 0 N");
 }
 
-fn repo(path: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(path)
-}
-
 fn example(name: &str) -> String {
     repo(&format!("examples/robots/{name}.toml"))
         .to_str()
@@ -126,7 +101,7 @@ fn import(name: &str, stem: &str, extra: &[&str]) -> Output {
 #[test]
 fn example_robots_are_what_the_importer_writes() {
     for (name, stem) in [("cogiro", "CoGiRo"), ("ipanema1", "IPAnema_1")] {
-        let text = stdout(&import(name, stem, &[]));
+        let text = ok_stdout(&import(name, stem, &[]));
         let committed = std::fs::read_to_string(example(name)).unwrap();
         assert_eq!(
             text, committed,
@@ -134,7 +109,7 @@ fn example_robots_are_what_the_importer_writes() {
         );
         assert!(text.starts_with("# imported from CASPR: caspr/"));
         // And it is a robot every command accepts.
-        assert!(stdout(&cdpr(&["show", &example(name)])).contains(&format!("name = \"{name}\"")));
+        assert!(ok_stdout(&cdpr(&["show", &example(name)])).contains(&format!("name = \"{name}\"")));
     }
 }
 
@@ -195,7 +170,7 @@ fn pipeline_cases() -> Vec<(String, Vec<[f64; 6]>)> {
     // tests run in parallel).
     static RAISED: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
     let raised = RAISED.get_or_init(|| {
-        let text = stdout(&import("ipanema1", "IPAnema_1", &["--tension-min-n", "10"]));
+        let text = ok_stdout(&import("ipanema1", "IPAnema_1", &["--tension-min-n", "10"]));
         temp_file("ipanema1-10.toml", &text)
     });
     vec![
@@ -238,7 +213,7 @@ fn imported_robots_run_ik_with_every_method_and_model() {
                     &["decoupled"]
                 };
                 for coupling in couplings {
-                    let rows = jsonl(&cdpr(&[
+                    let rows = json_lines(&cdpr(&[
                         "ik",
                         robot,
                         "--poses",
@@ -298,7 +273,7 @@ fn fk_pose(robot: &str, lengths: &[f64], cable: &str, guess: &[f64; 6]) -> (Stri
         "--format",
         "json",
     ]);
-    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&ok_stdout(&o)).unwrap();
     let pose = v["pose"]
         .as_array()
         .unwrap()
@@ -321,7 +296,7 @@ fn ik_lengths(robot: &str, pose: &[f64; 6], cable: &str, coupling: &str) -> Vec<
         "--format",
         "json",
     ]);
-    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&ok_stdout(&o)).unwrap();
     assert_eq!(v["status"], "ok", "{v}");
     v["cables"]
         .as_array()
@@ -369,7 +344,7 @@ fn fk_from_the_default_start_on_imported_robots() {
             let lengths = ik_lengths(robot, pose, "straight", "decoupled");
             let l: Vec<String> = lengths.iter().map(|v| format!("{v:?}")).collect();
             let o = cdpr(&["fk", robot, "--lengths", &l.join(","), "--format", "json"]);
-            let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+            let v: serde_json::Value = serde_json::from_str(&ok_stdout(&o)).unwrap();
             assert_eq!(v["status"], "converged", "{robot} {pose:?}: {v}");
         }
     }
@@ -413,7 +388,7 @@ fn imported_robots_workspace_and_simulate() {
     for (robot, center, radius) in [(cogiro, "0,0,2", "1"), (ipanema10, "0,0,1", "0.3")] {
         let mut max_error = Vec::new();
         for comp in ["coupled", "elastic-trda", "none"] {
-            let rows = jsonl(&cdpr(&[
+            let rows = json_lines(&cdpr(&[
                 "simulate",
                 robot,
                 "--path",

@@ -1,13 +1,10 @@
 //! `cdpr sag`, `cdpr ik --cable … --coupling …` and `cdpr fk --cable …` end to end.
 
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn cdpr(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cdpr"))
-        .args(args)
-        .output()
-        .expect("run cdpr")
-}
+#[path = "support/cli.rs"]
+mod cli;
+use cli::{cdpr, json, json_lines, temp_file};
 
 /// The numbers of a `sag` row after its inputs.
 const KEYS: [&str; 10] = [
@@ -22,15 +19,6 @@ const KEYS: [&str; 10] = [
     "tension_n",
     "tension_anchor_n",
 ];
-
-fn json(o: &Output) -> serde_json::Value {
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    serde_json::from_slice(&o.stdout).unwrap()
-}
-
-fn temp_file(name: &str, text: &str) -> std::path::PathBuf {
-    cdpr_testkit::temp_file("sag-cli", name, text)
-}
 
 #[test]
 fn sag_one_cable_has_every_key() {
@@ -273,15 +261,6 @@ fn sag_file(path: &std::path::Path, extra: &[&str]) -> Output {
     ];
     args.extend_from_slice(extra);
     cdpr(&args)
-}
-
-/// The JSON lines of an output.
-fn json_lines(o: &Output) -> Vec<serde_json::Value> {
-    String::from_utf8(o.stdout.clone())
-        .unwrap()
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect()
 }
 
 fn sag_json(extra: &[&str]) -> serde_json::Value {

@@ -4,14 +4,10 @@
 //! and rows that are errors; bad shards and mismatched files are usage errors.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn cdpr(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cdpr"))
-        .args(args)
-        .output()
-        .expect("run cdpr")
-}
+#[path = "support/cli.rs"]
+mod cli;
+use cli::{cdpr, temp};
 
 fn ok(args: &[&str]) -> Vec<u8> {
     let o = cdpr(args);
@@ -27,12 +23,6 @@ fn usage_error(args: &[&str]) -> String {
     let o = cdpr(args);
     assert_eq!(o.status.code(), Some(2), "{args:?}");
     String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cdpr-shard-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
 }
 
 fn s(p: &Path) -> &str {

@@ -1,14 +1,9 @@
 //! `cdpr simulate` end to end: one row per node, the coupled model matching the quasi-static
 //! plant, the summary against the uncompensated baseline, determinism and usage errors.
 
-use std::process::{Command, Output};
-
-fn cdpr(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cdpr"))
-        .args(args)
-        .output()
-        .expect("run cdpr")
-}
+#[path = "support/cli.rs"]
+mod cli;
+use cli::cdpr;
 
 const CIRCLE: [&str; 9] = [
     "--path",

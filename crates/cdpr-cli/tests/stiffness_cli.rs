@@ -2,32 +2,11 @@
 //! (item 3): JSON keys and shapes, table and CSV, a file of poses with a bad row, the
 //! compliance under `--wrench`, and the usage errors (exit code 2).
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
-
 use serde_json::Value;
 
-fn cdpr(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cdpr"))
-        .args(args)
-        .output()
-        .expect("run cdpr")
-}
-
-fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cdpr-stiffness-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
-}
-
-fn json(out: &Output) -> Value {
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
+#[path = "support/cli.rs"]
+mod cli;
+use cli::{cdpr, json, temp};
 
 fn numbers(v: &Value) -> Vec<f64> {
     v.as_array()

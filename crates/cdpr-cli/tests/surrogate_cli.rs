@@ -1,28 +1,14 @@
 //! End-to-end tests of `cdpr dataset`, `train`, `predict`, `eval` and `ik --cable icspa:…`:
 //! outputs, per-row statuses, exit code 2 for bad input.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn cdpr(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cdpr"))
-        .args(args)
-        .output()
-        .expect("run cdpr")
-}
+#[path = "support/cli.rs"]
+mod cli;
+use cli::{cdpr, temp_arg};
 
 fn text(b: &[u8]) -> String {
     String::from_utf8_lossy(b).into_owned()
-}
-
-fn dir() -> PathBuf {
-    let d = std::env::temp_dir().join(format!("cdpr-surrogate-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn path(name: &str) -> String {
-    dir().join(name).to_str().unwrap().to_string()
 }
 
 fn ok(o: &Output) {
@@ -41,8 +27,8 @@ fn usage_error(o: &Output, needle: &str) {
 /// A small data set and model; `tag` keeps the files of tests running in parallel apart.
 fn icspa_model(tag: &str) -> (String, String) {
     let (data, model) = (
-        path(&format!("icspa-{tag}.csv")),
-        path(&format!("icspa-{tag}.json")),
+        temp_arg(&format!("icspa-{tag}.csv")),
+        temp_arg(&format!("icspa-{tag}.json")),
     );
     let o = cdpr(&[
         "dataset",
@@ -84,7 +70,7 @@ fn icspa_dataset_train_predict_eval() {
         .unwrap()
         .starts_with("chord_m,vertical_m,horizontal_m,tension_n,diameter_m,sag_correction_m"));
     // Same seed, same file.
-    let again = path("icspa-again.csv");
+    let again = temp_arg("icspa-again.csv");
     ok(&cdpr(&[
         "dataset",
         "icspa",
@@ -97,7 +83,7 @@ fn icspa_dataset_train_predict_eval() {
     ]));
     assert_eq!(csv, std::fs::read_to_string(&again).unwrap());
 
-    let input = path("predict-in.csv");
+    let input = temp_arg("predict-in.csv");
     std::fs::write(
         &input,
         "chord_m,vertical_m,tension_n,diameter_m\n5,-3,200,0.005\n30,-3,200,0.005\n5,oops,200,0.005\n",
@@ -201,7 +187,7 @@ fn ik_with_an_icspa_file() {
 
 #[test]
 fn cspa_dataset_train_predict() {
-    let (data, model) = (path("cspa.csv"), path("cspa.json"));
+    let (data, model) = (temp_arg("cspa.csv"), temp_arg("cspa.json"));
     let o = cdpr(&[
         "dataset",
         "cspa",
@@ -236,7 +222,7 @@ fn cspa_dataset_train_predict() {
     ]);
     ok(&o);
     assert!(text(&o.stderr).contains("8 cables"));
-    let input = path("poses.csv");
+    let input = temp_arg("poses.csv");
     std::fs::write(&input, "x,y,z,rx,ry,rz\n0,0,1,0,0,0\n0,0,1.5,0,0,0\n").unwrap();
     let o = cdpr(&["predict", "--model", &model, "--input", &input]);
     ok(&o);
@@ -267,7 +253,7 @@ fn cspa_dataset_train_predict() {
 
 #[test]
 fn bad_inputs_exit_with_code_2() {
-    let bad = path("bad.csv");
+    let bad = temp_arg("bad.csv");
     std::fs::write(&bad, "chord_m,tension_n\n1,2\n").unwrap();
     usage_error(
         &cdpr(&[
@@ -277,7 +263,7 @@ fn bad_inputs_exit_with_code_2() {
             "--kind",
             "icspa",
             "--out",
-            &path("x.json"),
+            &temp_arg("x.json"),
         ]),
         "no column `vertical_m`",
     );
@@ -292,7 +278,7 @@ fn bad_inputs_exit_with_code_2() {
             "--mf-count",
             "3,3,3",
             "--out",
-            &path("y.json"),
+            &temp_arg("y.json"),
         ]),
         "--mf-count",
     );
@@ -304,11 +290,11 @@ fn bad_inputs_exit_with_code_2() {
             "--kind",
             "cspa",
             "--out",
-            &path("y.json"),
+            &temp_arg("y.json"),
         ]),
         "metadata",
     );
-    let junk = path("junk.json");
+    let junk = temp_arg("junk.json");
     std::fs::write(&junk, "{\"format\": \"x\"}").unwrap();
     usage_error(
         &cdpr(&["predict", "--model", &junk, "--input", &data]),
@@ -326,7 +312,7 @@ fn bad_inputs_exit_with_code_2() {
             "--box",
             "1:0,0:1,0:1,0:1,0:1,0:1",
             "--out",
-            &path("z.csv"),
+            &temp_arg("z.csv"),
         ]),
         "lo > hi",
     );
@@ -337,7 +323,7 @@ fn bad_inputs_exit_with_code_2() {
             "--samples",
             "0",
             "--out",
-            &path("z.csv"),
+            &temp_arg("z.csv"),
         ]),
         "--samples",
     );

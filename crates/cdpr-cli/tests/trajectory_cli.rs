@@ -1,22 +1,15 @@
 //! `cdpr trajectory` end to end: node counts, tidy CSV, jsonl, polyline files, flags that
 //! start with a minus sign, and usage errors (exit code 2).
 
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn cdpr(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cdpr"))
-        .args(args)
-        .output()
-        .expect("run cdpr")
-}
+#[path = "support/cli.rs"]
+mod cli;
+use cli::{cdpr, temp_file};
 
 fn ok(o: &Output) -> String {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     String::from_utf8(o.stdout.clone()).unwrap()
-}
-
-fn temp_file(name: &str, text: &str) -> std::path::PathBuf {
-    cdpr_testkit::temp_file("traj-cli", name, text)
 }
 
 #[test]

@@ -3,9 +3,6 @@
 //! formula), the file's times, poses and tensions; `--path` and `--trajectory` of the same
 //! trajectory give the same data; bad input exits with code 2.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
-
 use base64::Engine;
 use nalgebra::Vector3;
 use serde_json::Value;
@@ -15,24 +12,11 @@ use cdpr::cable::{CableModel, CablePlane};
 use cdpr::pipeline::{Pipeline, PipelineSettings};
 use cdpr::{Pose, Robot, StraightIk};
 
-fn cdpr(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cdpr"))
-        .args(args)
-        .output()
-        .expect("run cdpr")
-}
-
-fn dir() -> PathBuf {
-    let d = std::env::temp_dir().join(format!("cdpr-view-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn path(name: &str) -> String {
-    dir().join(name).to_string_lossy().into_owned()
-}
-
 /// Runs `cdpr view …` and returns the scene JSON of the page it wrote.
+#[path = "support/cli.rs"]
+mod cli;
+use cli::{cdpr, temp, temp_arg};
+
 fn view(args: &[&str], out: &str) -> Value {
     let mut all = vec!["view"];
     all.extend_from_slice(args);
@@ -121,7 +105,7 @@ fn check_curves(scene: &Value, robot: &Robot, model: CableModel) -> f64 {
 fn pose_page_holds_the_library_catenary_of_the_ik() {
     let robot = cdpr::model::load_robot("tho8").unwrap();
     let pose = [0.3, 0.2, 1.2, 0.0, 0.0, 0.05];
-    let out = path("pose.html");
+    let out = temp_arg("pose.html");
     let scene = view(
         &["tho8", "--pose", "0.3,0.2,1.2,0,0,0.05", "--tension", "qpa"],
         &out,
@@ -173,7 +157,7 @@ fn random_robot_file_pages_hold_the_library_catenary() {
         let Some(pose) = cdpr_testkit::feasible_poses(&robot, &mut rng, 1, 2000).pop() else {
             continue;
         };
-        let file = path(&format!("random{k}.toml"));
+        let file = temp_arg(&format!("random{k}.toml"));
         std::fs::write(&file, robot.to_toml()).unwrap();
         let p = pose.to_array().map(|x| x.to_string()).join(",");
         let scene = view(
@@ -186,7 +170,7 @@ fn random_robot_file_pages_hold_the_library_catenary() {
                 "--cable",
                 "elastic-catenary",
             ],
-            &path(&format!("random{k}.html")),
+            &temp_arg(&format!("random{k}.html")),
         );
         check_curves(&scene, &robot, CableModel::ElasticCatenary);
         checked += 1;
@@ -200,15 +184,15 @@ fn trajectory_file_and_path_give_the_same_scene() {
     let circle = [
         "--path", "circle", "--center", "0,0,1", "--radius", "1", "--nodes", "40",
     ];
-    let jsonl = path("circle.jsonl");
+    let jsonl = temp_arg("circle.jsonl");
     let mut args = vec!["trajectory", "tho8"];
     args.extend_from_slice(&circle);
     args.extend_from_slice(&["--cable", "catenary", "--format", "jsonl", "--out", &jsonl]);
     assert!(cdpr(&args).status.success());
-    let from_file = view(&["tho8", "--trajectory", &jsonl], &path("file.html"));
+    let from_file = view(&["tho8", "--trajectory", &jsonl], &temp_arg("file.html"));
     let mut args = vec!["tho8"];
     args.extend_from_slice(&circle);
-    let from_path = view(&args, &path("path.html"));
+    let from_path = view(&args, &temp_arg("path.html"));
     assert_eq!(from_file["nodes"], 40);
     for key in [
         "time_s",
@@ -250,19 +234,19 @@ fn trajectory_file_and_path_give_the_same_scene() {
 
 #[test]
 fn ik_jsonl_rows_are_nodes_too() {
-    let poses = path("poses.csv");
+    let poses = temp_arg("poses.csv");
     std::fs::write(
         &poses,
         "x,y,z,rx,ry,rz\n0,0,1,0,0,0\n0.5,0,1.2,0,0,0.1\n9,9,9,0,0,0\n0,0,nan,0,0,0\n",
     )
     .unwrap();
-    let jsonl = path("ik.jsonl");
+    let jsonl = temp_arg("ik.jsonl");
     let o = cdpr(&[
         "ik", "tho8", "--poses", &poses, "--cable", "catenary", "--format", "jsonl",
     ]);
     assert!(o.status.success());
     std::fs::write(&jsonl, &o.stdout).unwrap();
-    let scene = view(&["tho8", "--trajectory", &jsonl], &path("ik.html"));
+    let scene = view(&["tho8", "--trajectory", &jsonl], &temp_arg("ik.html"));
     assert_eq!(scene["nodes"], 4);
     assert!(scene["arrays"]["time_s"].is_null());
     assert_eq!(scene["labels"]["tension_method"], "qpa");
@@ -290,9 +274,9 @@ fn fails_with_2(args: &[&str], says: &str) {
 
 #[test]
 fn bad_input_exits_with_2() {
-    let out = path("bad.html");
+    let out = temp_arg("bad.html");
     let bad = |name: &str, text: &str| {
-        let p = path(name);
+        let p = temp_arg(name);
         std::fs::write(&p, text).unwrap();
         p
     };
@@ -306,7 +290,7 @@ fn bad_input_exits_with_2() {
         (vec!["tho8".into(), "--pose=0,0,1,0,0,0".into(), "--cable".into(), "icspa:models/icspa.json".into()], "surrogate"),
         (vec!["tho8".into(), "--pose=0,0,1,0,0,0".into(), "--curve-points".into(), "2".into()], "curve points"),
         (vec!["tho8".into(), "--path".into(), "circle".into(), "--center".into(), "0,0,1".into()], "--radius"),
-        (vec!["tho8".into(), "--trajectory".into(), path("missing.jsonl")], "missing.jsonl"),
+        (vec!["tho8".into(), "--trajectory".into(), temp_arg("missing.jsonl")], "missing.jsonl"),
         (vec!["tho8".into(), "--trajectory".into(), bad("empty.jsonl", "\n")], "no rows"),
         (vec!["tho8".into(), "--trajectory".into(), bad("garbage.jsonl", &format!("{{\"pose\":[0,0,1,0,0,0],\"tension_n\":{t8}}}\nnot json\n"))], "line 2"),
         (vec!["tho8".into(), "--trajectory".into(), bad("short.jsonl", "{\"pose\":[0,0,1],\"tension_n\":[1]}\n")], "`pose` has 3"),
@@ -365,7 +349,7 @@ fn help_lists_the_sources_and_the_output() {
 
 #[test]
 fn experiment_report_embeds_the_large16_circle_view() {
-    let out = dir().join("experiment");
+    let out = temp("experiment");
     let o = cdpr(&[
         "experiment",
         "large16-circle",
@@ -408,7 +392,7 @@ fn pulley_robot_page_has_the_iks_wraps_and_lengths() {
         "/../../examples/robots/tho8-pulleys.toml"
     );
     let pose = "0.3,0.2,1.2,0,0,0.05";
-    let scene = view(&[robot, "--pose", pose], &path("pulleys.html"));
+    let scene = view(&[robot, "--pose", pose], &temp_arg("pulleys.html"));
     let o = cdpr(&[
         "ik", robot, "--pose", pose, "--cable", "catenary", "--format", "json",
     ]);

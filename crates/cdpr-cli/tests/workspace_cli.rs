@@ -2,28 +2,10 @@
 //! of negative values, orientation grids, summary, pictures, method agreement, bad flags.
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
-fn cdpr(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cdpr"))
-        .args(args)
-        .output()
-        .expect("run cdpr")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cdpr-ws-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
-}
+#[path = "support/cli.rs"]
+mod cli;
+use cli::{cdpr, stderr, stdout, temp};
 
 fn rows(path: &PathBuf) -> Vec<Vec<String>> {
     std::fs::read_to_string(path)

@@ -2,20 +2,10 @@
 //! the CSV gains a `feasible_straight` column and the summary counts the changed points.
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
-fn cdpr(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cdpr"))
-        .args(args)
-        .output()
-        .expect("run cdpr")
-}
-
-fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cdpr-ws-sag-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
-}
+#[path = "support/cli.rs"]
+mod cli;
+use cli::{cdpr, temp};
 
 fn rows(path: &PathBuf) -> Vec<Vec<String>> {
     std::fs::read_to_string(path)

@@ -333,12 +333,18 @@ pub fn anchor_box(robot: &Robot) -> ([f64; 3], [f64; 3]) {
     (lo, hi)
 }
 
-/// Writes `bytes` to `name` in this test process's own temporary folder
-/// (`<temp>/cdpr-<tag>-<pid>/`, created if needed) and returns the path.
-pub fn temp_file(tag: &str, name: &str, bytes: impl AsRef<[u8]>) -> std::path::PathBuf {
+/// The path of `name` in this test process's own temporary folder (`<temp>/cdpr-<tag>-<pid>/`,
+/// created if needed); nothing is written.
+pub fn temp_path(tag: &str, name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("cdpr-{tag}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("create the test's temporary folder");
-    let path = dir.join(name);
+    dir.join(name)
+}
+
+/// Writes `bytes` to `name` in this test process's own temporary folder (`temp_path`) and
+/// returns the path.
+pub fn temp_file(tag: &str, name: &str, bytes: impl AsRef<[u8]>) -> std::path::PathBuf {
+    let path = temp_path(tag, name);
     std::fs::write(&path, bytes).expect("write a temporary test file");
     path
 }

@@ -182,6 +182,17 @@ fn bad_inputs_exit_2_with_message() {
             "rubber",
         ),
         (
+            vec![
+                "fk",
+                "tho8",
+                "--lengths",
+                "4,4,4,4,4,4,4,4",
+                "--spread-starts",
+                "100000",
+            ],
+            "--spread-starts: at most 10000",
+        ),
+        (
             vec!["ik", "tho8", "--poses", "/nonexistent/poses.csv"],
             "/nonexistent/poses.csv",
         ),

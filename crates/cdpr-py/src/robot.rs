@@ -214,8 +214,8 @@ impl Robot {
     /// motion pattern) has status `"error"` and a message instead of raising.
     /// `spread_starts` (no guess, elastic and sagging cables): this many more
     /// starts over the anchors' box and tilts up to ±0.6 rad, for rest poses the default
-    /// search does not look for (`cdpr fk --spread-starts`); one more makes the status
-    /// `"ambiguous"`.
+    /// search does not look for (`cdpr fk --spread-starts`; at most 10,000); one more makes
+    /// the status `"ambiguous"`.
     #[pyo3(signature = (lengths, cable = "straight", guess = None, payload_kg = 0.0, wrench = None, spread_starts = 0))]
     #[allow(clippy::too_many_arguments)] // the Python keyword arguments
     fn fk(
@@ -232,7 +232,7 @@ impl Robot {
         let wrench = optional_flat(wrench, opt::WRENCH)?;
         let load = request::load(payload_kg, wrench.as_deref().map(Arg::Numbers)).map_err(req)?;
         let settings = cdpr::sag::SagFkSettings {
-            spread_starts,
+            spread_starts: request::spread_starts(spread_starts).map_err(req)?,
             ..Default::default()
         };
         crate::fk::run(

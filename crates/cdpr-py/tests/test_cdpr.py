@@ -412,6 +412,8 @@ def test_fk_spread_starts_agree_with_the_cli(tho8):
     np.testing.assert_allclose(fk.pose, tho8.fk(lengths, cable="catenary").pose, atol=1e-12)
     with pytest.raises(OverflowError):
         tho8.fk(lengths, cable="catenary", spread_starts=-1)
+    with pytest.raises(cdpr.Error, match="spread_starts=: at most 10000"):
+        tho8.fk(lengths, cable="catenary", spread_starts=10001)
 
 
 def test_fk_bad_input(tho8):

@@ -40,7 +40,7 @@ pub struct FkArgs {
     /// ±0.6 rad (deterministic), for rest poses the default search does not look for (a
     /// flipped platform, a second rest pose far from every estimate): one more makes the status
     /// `ambiguous`. Elastic and sagging cables; each start costs about one solve from a
-    /// guess.
+    /// guess (at most 10,000).
     #[arg(long, default_value_t = 0, value_name = "N")]
     pub spread_starts: usize,
     /// Output format.
@@ -84,7 +84,7 @@ pub fn run(a: &FkArgs) -> Result<(), CliError> {
     let lengths = request::lengths(Arg::Text(&a.lengths), &robot)?;
     let guess = request::guess(a.guess.as_deref().map(Arg::Text), &robot)?;
     let settings = SagFkSettings {
-        spread_starts: a.spread_starts,
+        spread_starts: request::spread_starts(a.spread_starts)?,
         ..SagFkSettings::default()
     };
     let sol = sagging_fk(&robot, model, &lengths, &load, guess.as_ref(), &settings)

@@ -110,7 +110,8 @@ class Robot:
         lengths, SPEC §7.2), or ``(N, 6)`` one per row. ``spread_starts`` (no guess, elastic
         and sagging cables): this many more starts over the anchors' box and
         tilts up to ±0.6 rad, for rest poses the default search does not look for
-        (``cdpr fk --spread-starts``); one more makes the status ``"ambiguous"``.
+        (``cdpr fk --spread-starts``; at most 10,000); one more makes the status
+        ``"ambiguous"``.
         """
     def cspa_dataset(
         self,

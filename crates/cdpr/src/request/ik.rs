@@ -236,6 +236,22 @@ pub fn guess(v: Option<Arg<'_>>, robot: &Robot) -> Result<Option<Pose>, RequestE
     Ok(Some(p))
 }
 
+/// The most spread starts one forward solve takes (each costs about one solve from a guess:
+/// 10,000 are seconds; more is a mistyped number).
+pub const MAX_SPREAD_STARTS: usize = 10_000;
+
+/// `spread_starts`: extra starts of forward kinematics (`SagFkSettings::spread_starts`), at
+/// most [`MAX_SPREAD_STARTS`].
+pub fn spread_starts(n: usize) -> Result<usize, RequestError> {
+    if n > MAX_SPREAD_STARTS {
+        return Err(RequestError::new(
+            opt::SPREAD_STARTS,
+            format!("at most {MAX_SPREAD_STARTS} (each is about one more solve), got {n}"),
+        ));
+    }
+    Ok(n)
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::Frontend;
@@ -349,5 +365,16 @@ mod tests {
         let planar = builtin("planar4").unwrap();
         let e = guess(Some(Arg::Text("0,0.5,1,0,0,0")), &planar).unwrap_err();
         assert_eq!(e.option(), opt::GUESS);
+    }
+
+    #[test]
+    fn spread_starts_are_bounded() {
+        assert_eq!(spread_starts(0).unwrap(), 0);
+        assert_eq!(spread_starts(MAX_SPREAD_STARTS).unwrap(), MAX_SPREAD_STARTS);
+        let e = spread_starts(MAX_SPREAD_STARTS + 1).unwrap_err();
+        assert_eq!(
+            e.message(Frontend::Cli),
+            "--spread-starts: at most 10000 (each is about one more solve), got 10001"
+        );
     }
 }

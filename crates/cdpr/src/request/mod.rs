@@ -31,8 +31,8 @@ mod workspace;
 
 pub use dataset::{pose_box, pose_range, samples};
 pub use ik::{
-    cable_model, coupling, guess, lengths, load, surrogate, tension_method, tension_reference,
-    IkOptions,
+    cable_model, coupling, guess, lengths, load, spread_starts, surrogate, tension_method,
+    tension_reference, IkOptions, MAX_SPREAD_STARTS,
 };
 pub use numbers::{array, check_finite, parse_array, parse_list, positive};
 pub use sag::{material, robot_cable, sag_model, stiffness_for, SagCable, SagCableOptions};
@@ -125,6 +125,8 @@ pub mod opt {
     pub const LENGTHS: Opt = Opt::new("lengths");
     /// `--guess` / `guess=` (forward kinematics).
     pub const GUESS: Opt = Opt::new("guess");
+    /// `--spread-starts` / `spread_starts=` (forward kinematics).
+    pub const SPREAD_STARTS: Opt = Opt::new("spread_starts");
     /// `--model` / `model=` (one cable).
     pub const MODEL: Opt = Opt::new("model");
     /// `--material` / `material=`.

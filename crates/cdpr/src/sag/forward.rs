@@ -20,6 +20,7 @@
 
 mod continuation;
 mod descent;
+mod elastic;
 mod joint;
 mod over_pulleys;
 mod spread;
@@ -711,14 +712,7 @@ impl SagFkSolver {
             // Of three or more rest poses, those whose cables stay within the robot's tension
             // bounds (the wrench-feasible workspace the lengths were commanded in) first.
             if stable.len() > 2 {
-                let (tmin, tmax) = (robot.tension_min_n(), robot.tension_max_n());
-                let outside = |cables: &[CableSolution]| {
-                    !(cables.iter().enumerate()).all(|(i, c)| {
-                        c.tension_n >= tmin[i] * (1.0 - 1e-6)
-                            && c.tension_n.max(c.tension_anchor_n) <= tmax[i] * (1.0 + 1e-6)
-                    })
-                };
-                stable.sort_by_key(|(_, cables)| outside(cables));
+                stable.sort_by_key(|(_, cables)| !within_bounds(robot, cables));
             }
             let alternative = stable.get(1).map(|(c, _)| c.pose);
             let pick = match (stable.len(), unstable) {
@@ -773,101 +767,6 @@ impl SagFkSolver {
             iterations: out.iterations + iterations,
             ..out
         })
-    }
-
-    /// The massless elastic model from the default start: the eliminating method from each
-    /// start of the heavy models' search (the straight pose, its alternative, the roots of
-    /// the closed-form estimate; the same skipping rules), and where it does not end at a
-    /// stable equilibrium, the energy descent from the start, polished by it. (Stretched
-    /// lengths fit no straight pose: with soft cables the straight least-squares fit can be
-    /// a rotated pose far from any equilibrium.) Two distinct stable equilibria are
-    /// [`FkStatus::Ambiguous`].
-    fn elastic_search(
-        &mut self,
-        robot: &Robot,
-        lengths_m: &[f64],
-        load: &Load,
-        straight: &FkSolution,
-        roots: &[Option<Pose>; 2],
-        settings: &SagFkSettings,
-    ) -> SagFkSolution {
-        let mut starts: Vec<Pose> = Vec::with_capacity(4);
-        let candidates = [Some(straight.pose), straight.alternative];
-        for p in candidates.iter().chain(roots.iter()).flatten() {
-            push_start(&mut starts, *p);
-        }
-        let model = self.model;
-        let stable_at = |out: &SagFkSolution| {
-            out.status == FkStatus::Converged
-                && is_stable_equilibrium(robot, model, lengths_m, load, &out.pose) == Some(true)
-        };
-        let (mut rests, mut first_miss): (Vec<SagFkSolution>, Option<SagFkSolution>) =
-            (Vec::new(), None);
-        let mut iterations = 0;
-        let first_starts = starts.len();
-        let mut k = 0;
-        while k < starts.len() {
-            let start = starts[k];
-            k += 1;
-            if rests.iter().any(|r| pose_gap(&r.pose, &start) <= 1e-2)
-                || self.ik.compute(robot, &start).is_err()
-                || (k > 1 && self.pulls_up(robot) != Some(true))
-            {
-                continue;
-            }
-            let solvers = &self.solvers;
-            let mut out = eliminated(
-                robot,
-                solvers,
-                lengths_m,
-                load,
-                Some(&start),
-                straight,
-                settings,
-            );
-            iterations += out.iterations;
-            let mut rests_here = stable_at(&out);
-            if !rests_here {
-                let tol = rest_tolerance(robot, &start, load);
-                let q = start.to_array();
-                let rest = descent::descend(
-                    robot,
-                    solvers,
-                    lengths_m,
-                    load,
-                    &q,
-                    None,
-                    tol,
-                    settings,
-                    &mut iterations,
-                );
-                if let Some(p) = rest.and_then(|(q, _)| Pose::from_slice(&q).ok()) {
-                    let polished = eliminated(
-                        robot,
-                        solvers,
-                        lengths_m,
-                        load,
-                        Some(&p),
-                        straight,
-                        settings,
-                    );
-                    iterations += polished.iterations;
-                    if stable_at(&polished) {
-                        (out, rests_here) = (polished, true);
-                    }
-                }
-            }
-            if !rests_here {
-                first_miss.get_or_insert(out);
-            } else if rests.iter().all(|r| pose_gap(&r.pose, &out.pose) > 1e-6) {
-                // As with sagging cables, a tilted rest pose's mirror tilt is one more start.
-                if k <= first_starts {
-                    push_start(&mut starts, mirror_tilt(&out.pose));
-                }
-                rests.push(out);
-            }
-        }
-        from_rests(rests, first_miss, straight, robot, iterations)
     }
 
     /// Appends the starts `p` pushed along its softest direction, both ways
@@ -1195,6 +1094,16 @@ fn eliminated(
         cables,
         alternative: None,
     }
+}
+
+/// Whether every cable's tension stays within the robot's bounds (to 1e-6 relative): a rest
+/// pose in the wrench-feasible workspace the lengths were commanded in.
+fn within_bounds(robot: &Robot, cables: &[CableSolution]) -> bool {
+    let (tmin, tmax) = (robot.tension_min_n(), robot.tension_max_n());
+    (cables.iter().enumerate()).all(|(i, c)| {
+        c.tension_n >= tmin[i] * (1.0 - 1e-6)
+            && c.tension_n.max(c.tension_anchor_n) <= tmax[i] * (1.0 + 1e-6)
+    })
 }
 
 /// The true unstrained lengths of the winch commands `lengths_m` (each plus its cable's

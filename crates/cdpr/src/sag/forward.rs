@@ -135,11 +135,13 @@ fn pose_gap(a: &Pose, b: &Pose) -> f64 {
 }
 
 /// How far a rest pose of heavily sagging cables is pushed along its softest direction
-/// (largest component, m or rad), both ways, to look for another rest pose nearby.
-const SOFT_PUSHES: [f64; 4] = [0.03, -0.03, 0.1, -0.1];
+/// (largest component, m or rad), both ways, to look for another rest pose nearby. (The
+/// random robots' lengths of heavily sagging cables have two rest poses 0.3 rad apart along
+/// it, the second's basin reached by no other start: seed 17, issue #15.)
+const SOFT_PUSHES: [f64; 6] = [0.03, -0.03, 0.1, -0.1, 0.3, -0.3];
 
 /// The most starts the search appends around the rest poses it finds (each rest pose of
-/// heavily sagging cables, or strongly tilted, adds up to nine).
+/// heavily sagging cables, or strongly tilted, adds up to eleven).
 const MAX_SPAWNED: usize = 27;
 
 /// A trial pose this close (m, or rad of rotation-matrix entries) to a rest pose already
@@ -289,8 +291,8 @@ pub fn sagging_fk(
 /// sag heavily (`w·chord/τ > 0.25`) or that is tilted by more than 0.5 rad, and each
 /// unstable equilibrium Newton ends at from a first start, more starts (at most 27 in all):
 /// the opposite tilt (angles negated), the roll or the pitch alone negated, the level pose
-/// and half the tilt at its position, and (rest poses) pushes of ±0.03 and ±0.1 along its
-/// softest stiffness direction. Where cables sag heavily, also the equilibrium of the
+/// and half the tilt at its position, and (rest poses) pushes of ±0.03, ±0.1 and ±0.3 along
+/// its softest stiffness direction. Where cables sag heavily, also the equilibrium of the
 /// coupled IK at each first start (the library's tension method, no upper bound; the start
 /// first moved to where the IK's lengths fit the commanded ones better) carried along the
 /// change of lengths to the commanded ones (`continuation.rs`). Two distinct stable

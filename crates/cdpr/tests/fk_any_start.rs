@@ -205,7 +205,7 @@ fn round_trips(models: &[CableModel]) -> (Counts, Counts) {
 fn sagging_fk_from_the_default_start_finds_the_pose_on_random_robots() {
     let (all, taut) = round_trips(&[CableModel::Catenary, CableModel::ElasticCatenary]);
     assert!(all.poses >= 500 && taut.poses >= 350, "{all:?} {taut:?}");
-    // Measured (seed 16): of 511 poses, 477 exact and 29 `ambiguous` with the pose as one of
+    // Measured (seed 16): of 511 poses, 472 exact and 34 `ambiguous` with the pose as one of
     // the two equilibria (99.0 % returned; all 404 taut ones), none ambiguous with neither or
     // converged elsewhere, 5 other statuses (all with cables sagging very heavily, w·chord/τ ≥
     // 1.1). The ambiguous ones are lengths with two or more stable rest poses (both reported
@@ -213,9 +213,9 @@ fn sagging_fk_from_the_default_start_finds_the_pose_on_random_robots() {
     // ≥ 99.9 % exact. Of three or more, those within the tension bounds are reported first.
     // Before the starts around heavily sagging rest poses (level, half, roll-, pitch-negated
     // tilts, pushes along the softest direction) and the continuation from the coupled IK at
-    // the first starts: 483 exact, 22 ambiguous, 6 other. Held-out seeds (local runs, not
-    // committed) 17 and 18: 550/43/1 neither/1 elsewhere/3 other of 598 (before 557/28/3/2/8)
-    // and 573/87/0/0/2 of 662 (before 587/64/1/4/6).
+    // the first starts: 483 exact, 22 ambiguous, 6 other; before the ±0.3 pushes, 477 / 29.
+    // Held-out seeds (local runs, not committed) 17 and 18: 549/47/1 neither/0 elsewhere/3
+    // other of 600 (before the ±0.3 pushes 552/43/1/1/3) and 572/91/0/0/2 of 665 (575/88/0/0/2).
     let returned = |c: &Counts| (c.exact + c.ambiguous) as f64;
     assert!(returned(&all) >= 0.99 * all.poses as f64, "{all:?}");
     assert_eq!(returned(&taut), taut.poses as f64, "{taut:?}");
@@ -226,13 +226,16 @@ fn sagging_fk_from_the_default_start_finds_the_pose_on_random_robots() {
 fn elastic_fk_from_the_default_start_finds_the_pose_on_random_robots() {
     let (all, taut) = round_trips(&[CableModel::Elastic]);
     assert!(all.poses >= 250, "{all:?} {taut:?}");
-    // Measured (seed 16): of 280 poses, 240 exact and 37 `ambiguous` with the pose as one of
-    // the two stable equilibria (99 % returned; soft massless cables can also hold the
-    // platform tilted with some cables slack), 2 converged elsewhere (1.1 and 1.3 m away, the
-    // IK pose found by no start), 1 other status. (Before the search: the eliminating method
-    // from the straight fit alone, 235 exact, 15 elsewhere, 30 other.) A regression guard.
+    // Measured (seed 16): of 280 poses, 208 exact and 71 `ambiguous` with the pose as one of
+    // the two stable equilibria (99.6 % returned; soft massless cables can also hold the
+    // platform tilted with some cables slack: 66 of the 71 other poses have a cable below
+    // `tension_min_n`, and the IK pose is the first answer in 69), none converged elsewhere,
+    // 1 other status. Held-out seeds (local runs) 17 and 18: 301/58/0/0/0 of 359 and
+    // 256/86/0/0/0 of 342. Before the descent both ways off an unstable equilibrium (and an
+    // unstable one reported `converged`): 240/37/0/2 elsewhere (1.1 and 1.3 m away)/1 at
+    // seed 16, 331/23/1/4/0 at 17, 295/47/0/0/0 at 18. (Before the search: the eliminating
+    // method from the straight fit alone, 235 exact, 15 elsewhere, 30 other.)
     let returned = (all.exact + all.ambiguous) as f64;
     assert!(returned >= 0.98 * all.poses as f64, "{all:?}");
-    assert!(all.elsewhere * 100 <= all.poses, "{all:?}");
-    assert_eq!(all.neither, 0, "{all:?}");
+    assert_eq!(all.elsewhere + all.neither, 0, "{all:?}");
 }

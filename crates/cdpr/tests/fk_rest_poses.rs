@@ -213,20 +213,23 @@ fn default_start_reports_every_second_rest_pose_the_multi_start_finds() {
     assert!(tally.cases >= 150, "{tally:?}");
     tally.check_honest();
     wide_tally.check_honest();
-    // Measured (seed 16, every third robot): 189 cases. The more starts, the more rest poses:
+    // Measured (seed 16, every third robot): 191 cases. The more starts, the more rest poses:
     // with this test's 24 random starts and the FK's 16 spread starts, 24 cases (13 %) have a
-    // second stable rest pose; the default start reports 7 of them `ambiguous` (with the IK
-    // pose), 1 other status and 16 `converged` at the IK pose — 14 of those with the other
-    // rest pose at tilts 0.7–3 rad from it (a flipped platform), 2 within 0.5 of it (m or
-    // rad); with the 16 spread starts 13 are `ambiguous` and 11 `converged`. (With 48
-    // spread starts: 34 cases with a second rest pose, 29 of them reported `ambiguous`.) Of
-    // the 165 cases with one rest pose known, 164 are returned exactly, 1 has another status
-    // (heavy sag). Guards at these counts.
+    // second stable rest pose; the default start reports 9 of them `ambiguous` (with the IK
+    // pose), 1 other status and 14 `converged` at the IK pose — 12 of those with the other
+    // rest pose at 0.5–2 (m or rad) from it (a flipped or shifted platform), 2 within 0.5 of
+    // it (0.27 and 0.38, both on taut cables, w·chord/τ 0.02 and 0.001, where the search adds
+    // no starts); with the 16 spread starts 14 are `ambiguous` and 10 `converged`. (Before the
+    // ±0.3 pushes along the softest direction: 23 cases with a second rest pose, 7 / 13
+    // `ambiguous`. With 48 spread starts: 34 cases with a second rest pose, 29 of them reported
+    // `ambiguous`.) Of the 167 cases with one rest pose known, 166 are returned exactly, 1 has
+    // another status (heavy sag). Guards at these counts.
     let unique = tally.cases - tally.several;
     assert!(
         tally.unique_exact as f64 >= 0.99 * unique as f64,
         "{tally:?}"
     );
     assert!(tally.several_converged_near <= 2, "{tally:?}");
-    assert!(wide_tally.several_ambiguous >= 13, "{wide_tally:?}");
+    assert!(tally.several_ambiguous >= 9, "{tally:?}");
+    assert!(wide_tally.several_ambiguous >= 14, "{wide_tally:?}");
 }

@@ -303,7 +303,8 @@ pub fn sagging_fk(
 /// released there comes to rest (`descent.rs`; both ways off an unstable equilibrium), then
 /// Newton again. A guess is first tried with each cable's forces for its length there (a
 /// guess that is a rest pose stays). A heavy model whose joint Newton does not converge, and the
-/// massless elastic model (whose cables may be slack), use the eliminating method: each
+/// massless elastic model (whose cables may be slack; its search without a guess:
+/// `elastic.rs`), use the eliminating method: each
 /// cable's given-length solve at every trial pose, damped Newton on the equilibrium alone
 /// (robust, ~10× slower). Massless straight cables are the geometric forward kinematics;
 /// when it is ambiguous, the pose whose load the cables can hold (qpa) is kept. A robot with

@@ -1,7 +1,9 @@
 //! The massless elastic model's forward problem from the default start (robots without guide
 //! pulleys; those take `over_pulleys.rs`): soft massless cables can hold the platform at
 //! several rest poses, some tilted far with cables slack, so the search runs from several
-//! starts and says [`FkStatus::Ambiguous`] when it finds two.
+//! starts and says [`FkStatus::Ambiguous`] when it finds two. (Stretched lengths fit no
+//! straight pose: with soft cables the straight least-squares fit can be a rotated pose far
+//! from any equilibrium.)
 //!
 //! **Starts.** The heavy models' first starts — the straight fit of the lengths, its
 //! alternative, the roots of its closed-form estimate (a start within 1 cm of an earlier one

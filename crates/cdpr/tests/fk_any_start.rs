@@ -205,19 +205,21 @@ fn round_trips(models: &[CableModel]) -> (Counts, Counts) {
 fn sagging_fk_from_the_default_start_finds_the_pose_on_random_robots() {
     let (all, taut) = round_trips(&[CableModel::Catenary, CableModel::ElasticCatenary]);
     assert!(all.poses >= 500 && taut.poses >= 350, "{all:?} {taut:?}");
-    // Measured (seed 16): of 511 poses, 477 exact and 29 `ambiguous` with the pose as one of
-    // the two equilibria (99.0 % returned; all 404 taut ones), none ambiguous with neither or
-    // converged elsewhere, 5 other statuses (all with cables sagging very heavily, w·chord/τ ≥
-    // 1.1). The ambiguous ones are lengths with two or more stable rest poses (both reported
-    // ones checked above), which no forward solve can tell apart; hence short of issue #15's
-    // ≥ 99.9 % exact. Of three or more, those within the tension bounds are reported first.
-    // Before the starts around heavily sagging rest poses (level, half, roll-, pitch-negated
-    // tilts, pushes along the softest direction) and the continuation from the coupled IK at
-    // the first starts: 483 exact, 22 ambiguous, 6 other. Held-out seeds (local runs, not
-    // committed) 17 and 18: 550/43/1 neither/1 elsewhere/3 other of 598 (before 557/28/3/2/8)
-    // and 573/87/0/0/2 of 662 (before 587/64/1/4/6).
+    // Measured (seed 16): of 511 poses, 478 exact and 31 `ambiguous` with the pose as one of
+    // the two equilibria (99.6 % returned; all 404 taut ones), none ambiguous with neither or
+    // converged elsewhere, 2 other statuses (`singular`, cables sagging very heavily,
+    // w·chord/τ 1.24 and 1.31, the search reaching no rest pose). The ambiguous
+    // ones are lengths with two or more stable rest poses (both reported ones checked above),
+    // which no forward solve can tell apart; hence short of issue #15's ≥ 99.9 % exact. Of
+    // three or more, those within the tension bounds are reported first. Before the
+    // continuation from points on the way to the anchors' box middle (where the search finds
+    // nothing): 477 exact, 29 ambiguous, 5 other; held-out seeds (local runs, not committed)
+    // 17 and 18 then 552/43/1 neither/1 elsewhere/3 other of 600 and 575/88/0/0/2 of 665,
+    // now 553/43/1/1/2 and 575/88/0/0/2. Before the starts around heavily sagging rest poses
+    // (level, half, roll-, pitch-negated tilts, pushes along the softest direction) and the
+    // continuation from the coupled IK at the first starts: 483 exact, 22 ambiguous, 6 other.
     let returned = |c: &Counts| (c.exact + c.ambiguous) as f64;
-    assert!(returned(&all) >= 0.99 * all.poses as f64, "{all:?}");
+    assert!(returned(&all) + 2.0 >= all.poses as f64, "{all:?}");
     assert_eq!(returned(&taut), taut.poses as f64, "{taut:?}");
     assert_eq!(all.elsewhere + all.neither, 0, "{all:?}");
 }

@@ -690,21 +690,35 @@ impl SagFkSolver {
                     break;
                 }
                 continued = true;
-                for first in 0..first_starts {
-                    let start = starts[first];
+                let mut rests = Vec::new();
+                for start in &starts[..first_starts] {
                     let rest =
-                        self.continued(robot, lengths_m, load, &start, settings, &mut iterations);
-                    if let Some(c) = rest {
-                        if stable
-                            .iter()
-                            .all(|(f, _)| pose_gap(&f.pose, &c.0.pose) > 1e-6)
-                        {
-                            if starts.len() < first_starts + MAX_SPAWNED {
-                                push_tilts(&mut starts, &c.0.pose);
-                                self.push_soft(robot, lengths_m, load, &mut starts, &c.0.pose);
-                            }
-                            stable.push(c);
+                        self.continued(robot, lengths_m, load, start, settings, &mut iterations);
+                    rests.extend(rest);
+                }
+                // Nothing found at all: the continuation from points nearer the workspace.
+                if stable.is_empty() && rests.is_empty() {
+                    let firsts = &starts[..first_starts];
+                    let rest = self.continued_inward(
+                        robot,
+                        lengths_m,
+                        load,
+                        firsts,
+                        settings,
+                        &mut iterations,
+                    );
+                    rests.extend(rest);
+                }
+                for c in rests {
+                    if stable
+                        .iter()
+                        .all(|(f, _)| pose_gap(&f.pose, &c.0.pose) > 1e-6)
+                    {
+                        if starts.len() < first_starts + MAX_SPAWNED {
+                            push_tilts(&mut starts, &c.0.pose);
+                            self.push_soft(robot, lengths_m, load, &mut starts, &c.0.pose);
                         }
+                        stable.push(c);
                     }
                 }
             }

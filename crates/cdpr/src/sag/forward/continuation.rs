@@ -60,7 +60,7 @@ const DAMPED: Pace = Pace {
 const INWARD_FRACTIONS: [f64; 4] = [0.25, 0.5, 0.75, 1.0];
 
 /// The centre of the anchors' bounding box (at least 1 m tall, extended downwards), level.
-fn box_centre(robot: &Robot) -> Pose {
+fn box_centre(robot: &Robot) -> Option<Pose> {
     let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
     for c in robot.cables() {
         for d in 0..3 {
@@ -76,7 +76,7 @@ fn box_centre(robot: &Robot) -> Pose {
             q[d] = 0.5 * (lo[d] + hi[d]);
         }
     }
-    Pose::from_slice(&q).expect("finite anchors")
+    Pose::from_slice(&q).ok()
 }
 
 impl SagFkSolver {
@@ -110,7 +110,7 @@ impl SagFkSolver {
         settings: &super::SagFkSettings,
         iterations: &mut usize,
     ) -> Option<(joint::Converged, Vec<CableSolution>)> {
-        let centre = box_centre(robot).to_array();
+        let centre = box_centre(robot)?.to_array();
         for (k, start) in starts.iter().enumerate() {
             let a = start.to_array();
             for f in INWARD_FRACTIONS {

@@ -65,6 +65,12 @@ fn straight_fk_from_the_default_start_finds_the_pose_on_random_robots() {
     assert!(exact as f64 >= 0.999 * total as f64, "{exact} of {total}");
 }
 
+/// The population's seed: 16, or `CDPR_FK_SEED` for the held-out runs quoted below
+/// (`CDPR_FK_SEED=17 cargo test --release -p cdpr --test fk_any_start -- --nocapture`).
+fn seed() -> u64 {
+    std::env::var("CDPR_FK_SEED").map_or(16, |s| s.parse().expect("CDPR_FK_SEED: a number"))
+}
+
 /// Round-trip counts of one population: poses, exact (`converged` within 1e-9), `ambiguous`
 /// with the pose as one of its two equilibria, `ambiguous` with neither (lengths with three
 /// or more rest poses), `converged` elsewhere.
@@ -116,7 +122,7 @@ fn round_trips(models: &[CableModel]) -> (Counts, Counts) {
         coupling: Coupling::Coupled,
         ..PipelineSettings::default()
     };
-    for (robot, poses) in fk_population(16, 240, 8) {
+    for (robot, poses) in fk_population(seed(), 240, 8) {
         // A sagging cable cannot hang at 0 N (SPEC §7.1).
         if robot.tension_min_n().iter().any(|&t| t < 1.0) {
             continue;
@@ -205,19 +211,21 @@ fn round_trips(models: &[CableModel]) -> (Counts, Counts) {
 fn sagging_fk_from_the_default_start_finds_the_pose_on_random_robots() {
     let (all, taut) = round_trips(&[CableModel::Catenary, CableModel::ElasticCatenary]);
     assert!(all.poses >= 500 && taut.poses >= 350, "{all:?} {taut:?}");
-    // Measured (seed 16): of 511 poses, 472 exact and 34 `ambiguous` with the pose as one of
-    // the two equilibria (99.0 % returned; all 404 taut ones), none ambiguous with neither or
-    // converged elsewhere, 5 other statuses (all with cables sagging very heavily, w·chord/τ ≥
-    // 1.1). The ambiguous ones are lengths with two or more stable rest poses (both reported
-    // ones checked above), which no forward solve can tell apart; hence short of issue #15's
-    // ≥ 99.9 % exact. Of three or more, those within the tension bounds are reported first.
-    // Before the starts around heavily sagging rest poses (level, half, roll-, pitch-negated
-    // tilts, pushes along the softest direction) and the continuation from the coupled IK at
-    // the first starts: 483 exact, 22 ambiguous, 6 other; before the ±0.3 pushes, 477 / 29.
-    // Held-out seeds (local runs, not committed) 17 and 18: 549/47/1 neither/0 elsewhere/3
-    // other of 600 (before the ±0.3 pushes 552/43/1/1/3) and 572/91/0/0/2 of 665 (575/88/0/0/2).
+    // Measured (seed 16): of 511 poses, 473 exact and 36 `ambiguous` with the pose as one of
+    // the two equilibria (99.6 % returned; all 404 taut ones), none ambiguous with neither or
+    // converged elsewhere, 2 other statuses (`singular`, cables sagging very heavily,
+    // w·chord/τ 1.24 and 1.31, the search reaching no rest pose). The ambiguous ones are
+    // lengths with two or more stable rest poses (both reported ones checked above), which no
+    // forward solve can tell apart; hence short of issue #15's ≥ 99.9 % exact. Of three or
+    // more, those within the tension bounds are reported first. Held-out seeds (`seed()`), exact
+    // / ambiguous / neither / elsewhere / other: 17, 550/47/1/0/2 of 600 (the neither case has
+    // three stable rest poses, all found; a solution reports one alternative); 18, 572/91/0/0/2
+    // of 665. History (seed 16 | 17 | 18): before the starts around heavily sagging rest poses
+    // and the continuation from the coupled IK at the first starts, 483/22/0/0/6; before the
+    // ±0.3 softest-direction pushes and the continuation from points on the way to the
+    // anchors' box middle (session 6), 477/29/0/0/5 | 552/43/1/1/3 | 575/88/0/0/2.
     let returned = |c: &Counts| (c.exact + c.ambiguous) as f64;
-    assert!(returned(&all) >= 0.99 * all.poses as f64, "{all:?}");
+    assert!(returned(&all) + 2.0 >= all.poses as f64, "{all:?}");
     assert_eq!(returned(&taut), taut.poses as f64, "{taut:?}");
     assert_eq!(all.elsewhere + all.neither, 0, "{all:?}");
 }
@@ -230,7 +238,7 @@ fn elastic_fk_from_the_default_start_finds_the_pose_on_random_robots() {
     // the two stable equilibria (99.6 % returned; soft massless cables can also hold the
     // platform tilted with some cables slack: 66 of the 71 other poses have a cable below
     // `tension_min_n`, and the IK pose is the first answer in 69), none converged elsewhere,
-    // 1 other status. Held-out seeds (local runs) 17 and 18: 301/58/0/0/0 of 359 and
+    // 1 other status. Held-out seeds (`seed()`) 17 and 18: 301/58/0/0/0 of 359 and
     // 256/86/0/0/0 of 342. Before the descent both ways off an unstable equilibrium (and an
     // unstable one reported `converged`): 240/37/0/2 elsewhere (1.1 and 1.3 m away)/1 at
     // seed 16, 331/23/1/4/0 at 17, 295/47/0/0/0 at 18. (Before the search: the eliminating

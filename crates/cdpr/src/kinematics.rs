@@ -135,6 +135,7 @@ impl StraightIk {
         let rot = pose.rotation();
         self.rotation = rot;
         let rows = robot.motion().rows();
+        let all_rows = rows == [0, 1, 2, 3, 4, 5];
         for (i, cable) in robot.cables().iter().enumerate() {
             let rb = rot * cable.attachment_m;
             let point = pose.position_m + rb;
@@ -161,8 +162,12 @@ impl StraightIk {
             // Column i of the column-major `A` (n = the pattern's rows).
             let n = rows.len();
             let column = &mut self.structure.as_mut_slice()[i * n..(i + 1) * n];
-            for (a, &k) in column.iter_mut().zip(rows) {
-                *a = col[k];
+            if all_rows {
+                column.copy_from_slice(&col);
+            } else {
+                for (a, &k) in column.iter_mut().zip(rows) {
+                    *a = col[k];
+                }
             }
             self.rb[i] = rb;
             self.platform_point_m[i] = point;

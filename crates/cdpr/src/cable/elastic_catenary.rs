@@ -120,6 +120,16 @@ pub(crate) struct Integrals {
 // Jacobian never read `t_int`; the curve points read neither `p`, `q` nor `t_int`).
 #[inline(always)]
 pub(crate) fn integrals(h: f64, v: f64, l0: f64, w: f64) -> Integrals {
+    let mut it = integrals_without_tension(h, v, l0, w);
+    it.t_int = tension_integral(&it, h, v, l0, w);
+    it
+}
+
+/// [`integrals`] but for `∫T ds` (`t_int` is NaN): what an iteration reads, for a caller
+/// that keeps the integrals and needs `∫T ds` (the strained arc) only at the answer
+/// ([`tension_integral`]).
+#[inline(always)]
+pub(crate) fn integrals_without_tension(h: f64, v: f64, l0: f64, w: f64) -> Integrals {
     let wl = w * l0;
     let va = v - wl;
     let h2 = h * h;
@@ -133,11 +143,10 @@ pub(crate) fn integrals(h: f64, v: f64, l0: f64, w: f64) -> Integrals {
     } else {
         l0 * s / (t * ta * tsum)
     };
-    let (phi, p, t_int);
+    let (phi, p);
     if wl == 0.0 {
         phi = l0 / t;
         p = if h == 0.0 { 0.0 } else { h2 * l0 / (t * t * t) };
-        t_int = l0 * t;
     } else if v * va >= 0.0 {
         let den = v * ta + va * t;
         let g = if den != 0.0 {
@@ -153,13 +162,6 @@ pub(crate) fn integrals(h: f64, v: f64, l0: f64, w: f64) -> Integrals {
         } else {
             h2 * l0 * g / (t * ta)
         };
-        let den2 = v * t + va * ta;
-        let first = if den2 != 0.0 {
-            l0 * s * (h2 + v * v + va * va) / (2.0 * den2)
-        } else {
-            0.0
-        };
-        t_int = first + if h == 0.0 { 0.0 } else { 0.5 * h2 * phi };
     } else {
         let ah = h.abs();
         phi = if ah == 0.0 {
@@ -168,7 +170,6 @@ pub(crate) fn integrals(h: f64, v: f64, l0: f64, w: f64) -> Integrals {
             (asinh(v / ah) - asinh(va / ah)) / w
         };
         p = (v / t - va / ta) / w;
-        t_int = (v * t - va * ta) / (2.0 * w) + if h == 0.0 { 0.0 } else { 0.5 * h2 * phi };
     }
     Integrals {
         t,
@@ -178,7 +179,30 @@ pub(crate) fn integrals(h: f64, v: f64, l0: f64, w: f64) -> Integrals {
         p,
         q,
         z,
-        t_int,
+        t_int: f64::NAN,
+    }
+}
+
+/// `∫T ds` from the other integrals at `(H, V, L0)` and weight `w` (those of
+/// [`integrals_without_tension`] at the same arguments; [`integrals`] is the two).
+#[inline(always)]
+pub(crate) fn tension_integral(it: &Integrals, h: f64, v: f64, l0: f64, w: f64) -> f64 {
+    let wl = w * l0;
+    let (t, ta, va) = (it.t, it.ta, it.va);
+    let h2 = h * h;
+    if wl == 0.0 {
+        l0 * t
+    } else if v * va >= 0.0 {
+        let s = v + va;
+        let den2 = v * t + va * ta;
+        let first = if den2 != 0.0 {
+            l0 * s * (h2 + v * v + va * va) / (2.0 * den2)
+        } else {
+            0.0
+        };
+        first + if h == 0.0 { 0.0 } else { 0.5 * h2 * it.phi }
+    } else {
+        (v * t - va * ta) / (2.0 * w) + if h == 0.0 { 0.0 } else { 0.5 * h2 * it.phi }
     }
 }
 
@@ -259,7 +283,20 @@ pub fn point_at(h: f64, v: f64, l0: f64, w: f64, c: f64, s: f64) -> Vector2<f64>
 /// `T_z(s*) = H e_z/e_x`; the distance there is `|p_x e_z − p_z e_x| / |e|` with
 /// `p = point_at(s*)`. Zero for a vertical chord (`e_x = 0`) or a weightless cable.
 pub fn max_deflection(h: f64, v: f64, l0: f64, w: f64, c: f64, e: &Vector2<f64>) -> f64 {
-    let chord = e.norm();
+    max_deflection_from_chord(h, v, l0, w, c, e, e.norm())
+}
+
+/// [`max_deflection`] given the chord `|e|`, m.
+#[inline]
+pub(crate) fn max_deflection_from_chord(
+    h: f64,
+    v: f64,
+    l0: f64,
+    w: f64,
+    c: f64,
+    e: &Vector2<f64>,
+    chord: f64,
+) -> f64 {
     if w == 0.0 || e.x <= 0.0 || chord == 0.0 || l0 <= 0.0 {
         return 0.0;
     }

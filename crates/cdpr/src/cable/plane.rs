@@ -76,8 +76,14 @@ impl CablePlane {
         if chord == 0.0 {
             return None;
         }
-        let z_m = d.dot(&z_hat);
-        let dh = d - z_hat * z_m;
+        // Gravity along −z (every built-in robot): the same numbers without the products
+        // by the zero components of `ẑ`.
+        let (z_m, dh) = if z_hat == Vector3::z() {
+            (d.z, Vector3::new(d.x, d.y, 0.0))
+        } else {
+            let z_m = d.dot(&z_hat);
+            (z_m, d - z_hat * z_m)
+        };
         let hn = dh.norm();
         let (x_hat, x_m) = if hn > VERTICAL_TOL * chord {
             (dh / hn, hn)

@@ -184,7 +184,7 @@ pub(super) fn heavy_solution(
 
 /// [`heavy_solution`] from the integrals at `st`.
 #[allow(clippy::too_many_arguments)]
-#[inline]
+#[inline(always)]
 pub(crate) fn heavy_solution_from(
     solver: &CableSolver,
     status: CableStatus,
@@ -211,7 +211,7 @@ pub(crate) fn heavy_solution_from(
         arc_length_m: arc,
         sag_correction_m: (arc - chord).max(0.0),
         elongation_m: arc - l0,
-        max_deflection_m: ec::max_deflection(h, v, l0, w, c, &Vector2::new(x, z)),
+        max_deflection_m: ec::max_deflection_from_chord(h, v, l0, w, c, &Vector2::new(x, z), chord),
         tension_n: end_tension(it.t, h, v),
         tension_anchor_n: end_tension(it.ta, h, v - w * l0),
         residual,

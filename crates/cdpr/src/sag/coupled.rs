@@ -915,7 +915,7 @@ impl CoupledSolver {
             let sol = &mut cables[k];
             *sol = p.solvers[k].solution_from(
                 lane.state,
-                &lane.it,
+                &lane.report_integrals(),
                 lane.end,
                 lane.end_residual,
                 self.iterations,

@@ -35,7 +35,8 @@
 use nalgebra::Vector3;
 
 use crate::cable::elastic_catenary::{
-    end_point_from, end_point_jacobian_from, integrals, Integrals,
+    end_point_from, end_point_jacobian_from, integrals, integrals_without_tension,
+    tension_integral, Integrals,
 };
 use crate::cable::{CablePlane, CableSolver, CableState};
 use crate::tension::VarState;
@@ -76,8 +77,8 @@ pub(super) struct Lane {
     /// `∂(wrench)/∂H` and `∂(wrench)/∂V`, pattern rows.
     gh: Vect,
     gv: Vect,
-    /// Integrals at `state` (for the report).
-    pub it: Integrals,
+    /// Integrals at `state` but for `∫T ds` ([`Lane::report_integrals`] adds it).
+    it: Integrals,
     /// Platform-end and anchor-end tensions, N.
     pub tau: f64,
     pub tau_a: f64,
@@ -190,7 +191,7 @@ impl Lane {
         if !(h.is_finite() && v.is_finite() && l > 0.0 && l.is_finite()) {
             return false;
         }
-        self.it = integrals(h, v, l, self.w);
+        self.it = integrals_without_tension(h, v, l, self.w);
         let e = end_point_from(&self.it, h, v, l, self.c);
         let tau = self.it.t;
         if !(tau > 0.0 && tau.is_finite()) {
@@ -249,6 +250,18 @@ impl Lane {
             self.ga[i] = self.gh[i] * self.a.x + self.gv[i] * self.a.y;
         }
         self.a.iter().chain(self.b.iter()).all(|x| x.is_finite())
+    }
+
+    /// The integrals at the last evaluation with `∫T ds` (the strained arc of the report).
+    pub fn report_integrals(&self) -> Integrals {
+        let CableState {
+            h_n: h,
+            v_n: v,
+            length_m: l,
+        } = self.state;
+        let mut it = self.it;
+        it.t_int = tension_integral(&it, h, v, l, self.w);
+        it
     }
 
     /// `w L0/τ` at the last evaluation: the cable's weight over its tension, how strongly a

@@ -130,11 +130,18 @@ pub(crate) fn integrals(h: f64, v: f64, l0: f64, w: f64) -> Integrals {
 /// ([`tension_integral`]).
 #[inline(always)]
 pub(crate) fn integrals_without_tension(h: f64, v: f64, l0: f64, w: f64) -> Integrals {
+    let va = v - w * l0;
+    let ta = (h * h + va * va).sqrt();
+    integrals_from_anchor(h, v, l0, w, va, ta)
+}
+
+/// [`integrals_without_tension`] given the anchor end's `V_a = V − w L0` and `T_a` (a
+/// sub-cable from the anchor shares them with its cable).
+#[inline(always)]
+fn integrals_from_anchor(h: f64, v: f64, l0: f64, w: f64, va: f64, ta: f64) -> Integrals {
     let wl = w * l0;
-    let va = v - wl;
     let h2 = h * h;
     let t = (h2 + v * v).sqrt();
-    let ta = (h2 + va * va).sqrt();
     let s = v + va;
     let tsum = t + ta;
     let z = if tsum > 0.0 { l0 * s / tsum } else { 0.0 };
@@ -283,26 +290,29 @@ pub fn point_at(h: f64, v: f64, l0: f64, w: f64, c: f64, s: f64) -> Vector2<f64>
 /// `T_z(s*) = H e_z/e_x`; the distance there is `|p_x e_z − p_z e_x| / |e|` with
 /// `p = point_at(s*)`. Zero for a vertical chord (`e_x = 0`) or a weightless cable.
 pub fn max_deflection(h: f64, v: f64, l0: f64, w: f64, c: f64, e: &Vector2<f64>) -> f64 {
-    max_deflection_from_chord(h, v, l0, w, c, e, e.norm())
+    let va = v - w * l0;
+    let ta = (h * h + va * va).sqrt();
+    max_deflection_at(h, l0, w, c, e, e.norm(), (va, ta))
 }
 
-/// [`max_deflection`] given the chord `|e|`, m.
-#[inline]
-pub(crate) fn max_deflection_from_chord(
+/// [`max_deflection`] given the chord `|e|` and the cable's anchor end `(V_a, T_a)`, which
+/// the sub-cable from the anchor to the farthest point shares.
+#[inline(always)]
+pub(crate) fn max_deflection_at(
     h: f64,
-    v: f64,
     l0: f64,
     w: f64,
     c: f64,
     e: &Vector2<f64>,
     chord: f64,
+    (va, ta): (f64, f64),
 ) -> f64 {
     if w == 0.0 || e.x <= 0.0 || chord == 0.0 || l0 <= 0.0 {
         return 0.0;
     }
-    let va = v - w * l0;
     let s = ((h * e.y / e.x - va) / w).clamp(0.0, l0);
-    let p = point_at(h, v, l0, w, c, s);
+    let vs = va + w * s;
+    let p = end_point_from(&integrals_from_anchor(h, vs, s, w, va, ta), h, vs, s, c);
     ((p.x * e.y - p.y * e.x) / chord).abs()
 }
 

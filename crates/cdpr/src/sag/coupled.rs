@@ -507,12 +507,9 @@ impl CoupledSolver {
         };
         let mut wrench = [0.0; NMAX];
         wrench[..n].copy_from_slice(&p.wrench[..n]);
-        let b_max = p.wrench.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
-        let r_max = self.reference.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
-        let mut bound_max = 0.0_f64;
-        for (l, h) in lo.iter().zip(hi) {
-            bound_max = bound_max.max(l.abs()).max(h.abs());
-        }
+        let b_max = abs_max(p.wrench);
+        let r_max = abs_max(&self.reference);
+        let bound_max = abs_max(lo).max(abs_max(hi));
         let scale = 1.0 + bound_max.max(b_max);
         let tol_p = 1e-10
             * if kind == Kind::MinNorm {
@@ -1005,6 +1002,13 @@ impl CoupledSolver {
         outcome.tension_status = TensionStatus::Feasible;
         outcome
     }
+}
+
+/// The largest `|x|` (0 for none; NaN entries skipped, as `f64::max` does) by plain
+/// comparisons: cheaper than `f64::max`'s NaN handling, the same numbers.
+fn abs_max(xs: &[f64]) -> f64 {
+    xs.iter()
+        .fold(0.0, |a, x| if x.abs() > a { x.abs() } else { a })
 }
 
 fn lane_tau(s: &CableState) -> f64 {

@@ -577,3 +577,11 @@ impl CableSolver {
         out
     }
 }
+
+/// Whether every entry is finite, by `Σ 0·x == 0` (a finite `x` gives ±0, an infinite or
+/// NaN one NaN): one multiply and add per entry and a single branch, where
+/// `iter().all(is_finite)` branches per entry.
+#[inline(always)]
+pub(crate) fn all_finite<const N: usize>(xs: [f64; N]) -> bool {
+    xs.iter().fold(0.0, |s, x| s + 0.0 * x) == 0.0
+}

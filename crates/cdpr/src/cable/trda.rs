@@ -253,16 +253,14 @@ fn valid_end(x: f64, z: f64) -> bool {
 #[inline]
 pub(crate) fn finalize(solver: &CableSolver, mut sol: CableSolution) -> CableSolution {
     let tol = solver.settings.dogleg.ftol.max(1e-12);
-    let finite = [
+    let finite = super::all_finite([
         sol.h_n,
         sol.v_n,
         sol.length_m,
         sol.arc_length_m,
         sol.tension_n,
         sol.tension_anchor_n,
-    ]
-    .iter()
-    .all(|x| x.is_finite());
+    ]);
     if sol.status == CableStatus::Converged && !(finite && sol.residual <= tol) {
         sol.status = CableStatus::InvalidInput;
     }

@@ -201,11 +201,13 @@ impl WarmStart {
     /// Lagrange weights of the stored poses for the lanes' end points
     /// ([`super::extrapolate::weights`]).
     fn weights(&self, lanes: &[Lane]) -> [f64; 3] {
+        let [p1, p2, p3] = &self.poses;
+        let stored = [&p1.ends[..], &p2.ends[..], &p3.ends[..]];
         super::extrapolate::weights(self.count, lanes.len(), |k, j| {
             let e = if j == 0 {
                 lanes[k].end
             } else {
-                self.poses[j - 1].ends[k]
+                stored[j - 1][k]
             };
             [e.0, e.1]
         })

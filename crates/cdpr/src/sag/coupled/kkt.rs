@@ -38,7 +38,7 @@ use crate::cable::elastic_catenary::{
     end_point_from, end_point_jacobian_from, integrals, integrals_without_tension,
     tension_integral, Integrals,
 };
-use crate::cable::{CablePlane, CableSolver, CableState};
+use crate::cable::{all_finite, CablePlane, CableSolver, CableState};
 use crate::tension::VarState;
 
 /// Largest number of rows (degrees of freedom).
@@ -188,7 +188,7 @@ impl Lane {
             v_n: v,
             length_m: l,
         } = self.state;
-        if !(h.is_finite() && v.is_finite() && l > 0.0 && l.is_finite()) {
+        if !(l > 0.0 && all_finite([h, v, l])) {
             return false;
         }
         self.it = integrals_without_tension(h, v, l, self.w);
@@ -209,7 +209,7 @@ impl Lane {
         for i in 0..NMAX {
             self.col[i] = self.gh[i] * u.0 + self.gv[i] * u.1;
         }
-        self.end_residual.is_finite() && self.tau_a.is_finite()
+        all_finite([self.end_residual, self.tau_a])
     }
 
     /// The linearisation at the last [`Lane::evaluate_point`]: the end-point correction `a`
@@ -249,7 +249,7 @@ impl Lane {
             self.gt[i] = self.gh[i] * self.b.x + self.gv[i] * self.b.y;
             self.ga[i] = self.gh[i] * self.a.x + self.gv[i] * self.a.y;
         }
-        self.a.iter().chain(self.b.iter()).all(|x| x.is_finite())
+        all_finite([self.a.x, self.a.y, self.a.z, self.b.x, self.b.y, self.b.z])
     }
 
     /// The integrals at the last evaluation with `∫T ds` (the strained arc of the report).

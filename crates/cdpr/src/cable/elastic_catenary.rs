@@ -310,7 +310,15 @@ pub(crate) fn max_deflection_at(
     if w == 0.0 || e.x <= 0.0 || chord == 0.0 || l0 <= 0.0 {
         return 0.0;
     }
-    let s = ((h * e.y / e.x - va) / w).clamp(0.0, l0);
+    // `clamp(0, L0)` without its check of the bounds (`L0 > 0` here); NaN passes.
+    let s = (h * e.y / e.x - va) / w;
+    let s = if s < 0.0 {
+        0.0
+    } else if s > l0 {
+        l0
+    } else {
+        s
+    };
     let vs = va + w * s;
     let p = end_point_from(&integrals_from_anchor(h, vs, s, w, va, ta), h, vs, s, c);
     ((p.x * e.y - p.y * e.x) / chord).abs()

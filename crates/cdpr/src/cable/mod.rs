@@ -585,3 +585,20 @@ impl CableSolver {
 pub(crate) fn all_finite<const N: usize>(xs: [f64; N]) -> bool {
     xs.iter().fold(0.0, |s, x| s + 0.0 * x) == 0.0
 }
+
+/// [`all_finite`] of a slice.
+#[inline(always)]
+pub(crate) fn all_finite_slice(xs: &[f64]) -> bool {
+    xs.iter().fold(0.0, |s, x| s + 0.0 * x) == 0.0
+}
+
+/// `acc.max(x)` for an accumulator that is not NaN (a running maximum from a number): a
+/// NaN `x` leaves it, as `f64::max` does, without `f64::max`'s handling of a NaN `acc`.
+#[inline(always)]
+pub(crate) fn max_into(acc: f64, x: f64) -> f64 {
+    if x > acc {
+        x
+    } else {
+        acc
+    }
+}

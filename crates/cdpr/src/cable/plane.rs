@@ -67,7 +67,9 @@ impl CablePlane {
         point_m: &Vector3<f64>,
         z_hat: &Vector3<f64>,
     ) -> Option<CablePlane> {
-        if !(anchor_m.iter().chain(point_m.iter())).all(|x| x.is_finite()) {
+        if !super::all_finite([
+            anchor_m.x, anchor_m.y, anchor_m.z, point_m.x, point_m.y, point_m.z,
+        ]) {
             return None;
         }
         let z_hat = *z_hat;

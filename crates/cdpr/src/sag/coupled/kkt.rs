@@ -38,7 +38,7 @@ use crate::cable::elastic_catenary::{
     end_point_from, end_point_jacobian_from, integrals, integrals_without_tension,
     tension_integral, Integrals,
 };
-use crate::cable::{all_finite, CablePlane, CableSolver, CableState};
+use crate::cable::{all_finite, all_finite_slice, max_into, CablePlane, CableSolver, CableState};
 use crate::tension::VarState;
 
 /// Largest number of rows (degrees of freedom).
@@ -194,7 +194,7 @@ impl Lane {
         self.it = integrals_without_tension(h, v, l, self.w);
         let e = end_point_from(&self.it, h, v, l, self.c);
         let tau = self.it.t;
-        if !(tau > 0.0 && tau.is_finite()) {
+        if !(tau > 0.0 && tau < f64::INFINITY) {
             return false;
         }
         let (rx, rz) = (e.x - self.end.0, e.y - self.end.1);
@@ -392,7 +392,7 @@ impl System<'_> {
         let mut end_point = 0.0_f64;
         let mut condition = 0.0_f64;
         for (k, lane) in lanes.iter_mut().enumerate() {
-            end_point = end_point.max(lane.end_residual);
+            end_point = max_into(end_point, lane.end_residual);
             let r = match self.states[k] {
                 VarState::Lower => lane.bound_residual(VarState::Lower, self.lo[k]),
                 VarState::Upper => lane.bound_residual(VarState::Upper, self.hi[k]),
@@ -404,7 +404,7 @@ impl System<'_> {
                     }
                 },
             };
-            condition = condition.max(r.abs());
+            condition = max_into(condition, r.abs());
         }
         Residuals {
             equilibrium_n: dot(&e, &e).sqrt(),
@@ -499,7 +499,7 @@ impl System<'_> {
                 }
             }
         }
-        delta_tau.iter().all(|d| d.is_finite()) && delta_lambda.iter().all(|d| d.is_finite())
+        all_finite_slice(delta_tau) && all_finite(*delta_lambda)
     }
 }
 

@@ -69,6 +69,9 @@ impl Pose {
     /// Checks that the components the robot's motion pattern does not have are zero.
     pub fn check_for(&self, robot: &Robot) -> Result<(), PoseError> {
         let rows = robot.motion().rows();
+        if rows.len() == 6 {
+            return Ok(());
+        }
         for (k, &x) in self.to_array().iter().enumerate() {
             if !rows.contains(&k) && x != 0.0 {
                 return Err(PoseError::NotInMotionPattern {
@@ -108,6 +111,8 @@ pub struct StraightIk {
     pub structure: DMatrix<f64>,
     /// The rotation of the last pose.
     pub rotation: Rotation3<f64>,
+    /// Per cable: the chord at or below which it has zero length, `1e-12 (1 + |a_i|)`, m.
+    zero_length_m: Vec<f64>,
 }
 
 impl StraightIk {
@@ -125,6 +130,9 @@ impl StraightIk {
             pulley_geometry: vec![None; m],
             structure: DMatrix::zeros(robot.dof(), m),
             rotation: Rotation3::identity(),
+            zero_length_m: (robot.cables().iter())
+                .map(|c| 1e-12 * (1.0 + c.anchor_m.norm()))
+                .collect(),
         }
     }
 
@@ -153,7 +161,7 @@ impl StraightIk {
                     (g.direction * g.span_m, g.span_m)
                 }
             };
-            if len <= 1e-12 * (1.0 + cable.anchor_m.norm()) {
+            if len <= self.zero_length_m[i] {
                 return Err(PoseError::ZeroLengthCable { cable: i });
             }
             let u = l / len;

@@ -105,3 +105,31 @@ fn force_jacobian_in_base_matches_finite_differences() {
         assert!((df_dl - fd).norm() < 1e-5 * df_dl.norm());
     }
 }
+
+#[test]
+fn vertical_up_gives_the_general_formula_bit_for_bit() {
+    // Gravity along −z takes a shortcut (no products by ẑ's zero components): the same
+    // numbers as the general projection `z = d·ẑ`, `d_h = d − z ẑ`.
+    let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+    let mut next = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64 * 8.0 - 4.0
+    };
+    for _ in 0..2000 {
+        let a = Vector3::new(next(), next(), next());
+        let m = Vector3::new(next(), next(), next());
+        let p = CablePlane::with_up(&a, &m, &Vector3::z()).unwrap();
+        let d = m - a;
+        let z = Vector3::z();
+        let z_m = d.dot(&z);
+        let dh = d - z * z_m;
+        let hn = dh.norm();
+        assert_eq!(p.z_m.to_bits(), z_m.to_bits());
+        assert_eq!(p.x_m.to_bits(), hn.to_bits());
+        for (x, y) in p.x_hat.iter().zip((dh / hn).iter()) {
+            assert_eq!(x.to_bits(), y.to_bits());
+        }
+    }
+}

@@ -361,4 +361,54 @@ mod tests {
             assert!(d < 4e-16, "y = {y}: {d:e}");
         }
     }
+
+    /// Cables of both kinds of sag (the lowest point inside the span, `V V_a < 0`, and not),
+    /// inextensible and elastic: `(H, V, L0, w, c)`.
+    const CABLES: [(f64, f64, f64, f64, f64); 6] = [
+        (200.0, 30.0, 2.5, 1.2, 0.0),
+        (200.0, 30.0, 2.5, 1.2, 2e-6),
+        (40.0, 5.0, 3.0, 4.0, 0.0),
+        (40.0, 5.0, 3.0, 4.0, 1e-5),
+        (80.0, 200.0, 2.0, 2.0, 1e-6),
+        (1e-3, 50.0, 1.5, 3.0, 0.0),
+    ];
+
+    #[test]
+    fn tension_integral_completes_the_integrals() {
+        for (h, v, l0, w, _) in CABLES.into_iter().chain([(3.0, 4.0, 2.0, 0.0, 0.0)]) {
+            let full = integrals(h, v, l0, w);
+            let part = integrals_without_tension(h, v, l0, w);
+            assert!(part.t_int.is_nan());
+            let t_int = tension_integral(&part, h, v, l0, w);
+            assert_eq!(t_int.to_bits(), full.t_int.to_bits(), "{h} {v} {l0} {w}");
+            assert_eq!(Integrals { t_int, ..part }, full);
+        }
+    }
+
+    #[test]
+    fn max_deflection_agrees_with_the_point_of_the_curve() {
+        for (h, v, l0, w, c) in CABLES {
+            let e = end_point(h, v, l0, w, c);
+            let d = max_deflection(h, v, l0, w, c, &e);
+            // The sub-cable evaluated afresh (its own anchor end `V − w s`, as `point_at`).
+            let va = v - w * l0;
+            let s = ((h * e.y / e.x - va) / w).clamp(0.0, l0);
+            let p = point_at(h, v, l0, w, c, s);
+            let fresh = ((p.x * e.y - p.y * e.x) / e.norm()).abs();
+            assert!(
+                (d - fresh).abs() <= 1e-15 * (1.0 + e.norm()),
+                "{d:e} vs {fresh:e}"
+            );
+            // And no point of the curve is farther from the chord.
+            let mut curve = vec![Vector2::zeros(); 2001];
+            sample_curve(h, v, l0, w, c, &mut curve);
+            let far = curve.iter().fold(0.0_f64, |a, q| {
+                a.max(((q.x * e.y - q.y * e.x) / e.norm()).abs())
+            });
+            assert!(
+                far <= d * (1.0 + 1e-12) && far >= d * (1.0 - 1e-5),
+                "{far:e} vs {d:e}"
+            );
+        }
+    }
 }

@@ -602,3 +602,43 @@ pub(crate) fn max_into(acc: f64, x: f64) -> f64 {
         acc
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{all_finite, all_finite_slice, max_into};
+
+    #[test]
+    fn all_finite_is_every_entry_finite() {
+        let values = [
+            0.0,
+            -0.0,
+            1.0,
+            -3.5e300,
+            1e-310,
+            f64::MAX,
+            f64::INFINITY,
+            f64::NAN,
+        ];
+        for &a in &values {
+            for &b in &values {
+                for &c in &values {
+                    let each = a.is_finite() && b.is_finite() && c.is_finite();
+                    assert_eq!(all_finite([a, b, c]), each, "{a} {b} {c}");
+                    assert_eq!(all_finite_slice(&[a, b, c]), each);
+                }
+            }
+        }
+        assert!(all_finite([f64::MAX, f64::MAX]) && all_finite_slice(&[]));
+        assert!(!all_finite([f64::NEG_INFINITY]));
+    }
+
+    #[test]
+    fn max_into_is_f64_max_from_a_number() {
+        let values = [0.0, -0.0, 2.0, -1.0, 1e300, f64::INFINITY, f64::NAN];
+        for acc in [0.0, 1.0, -5.0, 1e300] {
+            for &x in &values {
+                assert_eq!(max_into(acc, x), acc.max(x), "{acc} {x}");
+            }
+        }
+    }
+}

@@ -120,11 +120,28 @@ pub(crate) struct Integrals {
 // Jacobian never read `t_int`; the curve points read neither `p`, `q` nor `t_int`).
 #[inline(always)]
 pub(crate) fn integrals(h: f64, v: f64, l0: f64, w: f64) -> Integrals {
+    let mut it = integrals_without_tension(h, v, l0, w);
+    it.t_int = tension_integral(&it, h, v, l0, w);
+    it
+}
+
+/// [`integrals`] but for `∫T ds` (`t_int` is NaN): what an iteration reads, for a caller
+/// that keeps the integrals and needs `∫T ds` (the strained arc) only at the answer
+/// ([`tension_integral`]).
+#[inline(always)]
+pub(crate) fn integrals_without_tension(h: f64, v: f64, l0: f64, w: f64) -> Integrals {
+    let va = v - w * l0;
+    let ta = (h * h + va * va).sqrt();
+    integrals_from_anchor(h, v, l0, w, va, ta)
+}
+
+/// [`integrals_without_tension`] given the anchor end's `V_a = V − w L0` and `T_a` (a
+/// sub-cable from the anchor shares them with its cable).
+#[inline(always)]
+fn integrals_from_anchor(h: f64, v: f64, l0: f64, w: f64, va: f64, ta: f64) -> Integrals {
     let wl = w * l0;
-    let va = v - wl;
     let h2 = h * h;
     let t = (h2 + v * v).sqrt();
-    let ta = (h2 + va * va).sqrt();
     let s = v + va;
     let tsum = t + ta;
     let z = if tsum > 0.0 { l0 * s / tsum } else { 0.0 };
@@ -133,11 +150,10 @@ pub(crate) fn integrals(h: f64, v: f64, l0: f64, w: f64) -> Integrals {
     } else {
         l0 * s / (t * ta * tsum)
     };
-    let (phi, p, t_int);
+    let (phi, p);
     if wl == 0.0 {
         phi = l0 / t;
         p = if h == 0.0 { 0.0 } else { h2 * l0 / (t * t * t) };
-        t_int = l0 * t;
     } else if v * va >= 0.0 {
         let den = v * ta + va * t;
         let g = if den != 0.0 {
@@ -153,13 +169,6 @@ pub(crate) fn integrals(h: f64, v: f64, l0: f64, w: f64) -> Integrals {
         } else {
             h2 * l0 * g / (t * ta)
         };
-        let den2 = v * t + va * ta;
-        let first = if den2 != 0.0 {
-            l0 * s * (h2 + v * v + va * va) / (2.0 * den2)
-        } else {
-            0.0
-        };
-        t_int = first + if h == 0.0 { 0.0 } else { 0.5 * h2 * phi };
     } else {
         let ah = h.abs();
         phi = if ah == 0.0 {
@@ -168,7 +177,6 @@ pub(crate) fn integrals(h: f64, v: f64, l0: f64, w: f64) -> Integrals {
             (asinh(v / ah) - asinh(va / ah)) / w
         };
         p = (v / t - va / ta) / w;
-        t_int = (v * t - va * ta) / (2.0 * w) + if h == 0.0 { 0.0 } else { 0.5 * h2 * phi };
     }
     Integrals {
         t,
@@ -178,7 +186,30 @@ pub(crate) fn integrals(h: f64, v: f64, l0: f64, w: f64) -> Integrals {
         p,
         q,
         z,
-        t_int,
+        t_int: f64::NAN,
+    }
+}
+
+/// `∫T ds` from the other integrals at `(H, V, L0)` and weight `w` (those of
+/// [`integrals_without_tension`] at the same arguments; [`integrals`] is the two).
+#[inline(always)]
+pub(crate) fn tension_integral(it: &Integrals, h: f64, v: f64, l0: f64, w: f64) -> f64 {
+    let wl = w * l0;
+    let (t, ta, va) = (it.t, it.ta, it.va);
+    let h2 = h * h;
+    if wl == 0.0 {
+        l0 * t
+    } else if v * va >= 0.0 {
+        let s = v + va;
+        let den2 = v * t + va * ta;
+        let first = if den2 != 0.0 {
+            l0 * s * (h2 + v * v + va * va) / (2.0 * den2)
+        } else {
+            0.0
+        };
+        first + if h == 0.0 { 0.0 } else { 0.5 * h2 * it.phi }
+    } else {
+        (v * t - va * ta) / (2.0 * w) + if h == 0.0 { 0.0 } else { 0.5 * h2 * it.phi }
     }
 }
 
@@ -259,13 +290,37 @@ pub fn point_at(h: f64, v: f64, l0: f64, w: f64, c: f64, s: f64) -> Vector2<f64>
 /// `T_z(s*) = H e_z/e_x`; the distance there is `|p_x e_z − p_z e_x| / |e|` with
 /// `p = point_at(s*)`. Zero for a vertical chord (`e_x = 0`) or a weightless cable.
 pub fn max_deflection(h: f64, v: f64, l0: f64, w: f64, c: f64, e: &Vector2<f64>) -> f64 {
-    let chord = e.norm();
+    let va = v - w * l0;
+    let ta = (h * h + va * va).sqrt();
+    max_deflection_at(h, l0, w, c, e, e.norm(), (va, ta))
+}
+
+/// [`max_deflection`] given the chord `|e|` and the cable's anchor end `(V_a, T_a)`, which
+/// the sub-cable from the anchor to the farthest point shares.
+#[inline(always)]
+pub(crate) fn max_deflection_at(
+    h: f64,
+    l0: f64,
+    w: f64,
+    c: f64,
+    e: &Vector2<f64>,
+    chord: f64,
+    (va, ta): (f64, f64),
+) -> f64 {
     if w == 0.0 || e.x <= 0.0 || chord == 0.0 || l0 <= 0.0 {
         return 0.0;
     }
-    let va = v - w * l0;
-    let s = ((h * e.y / e.x - va) / w).clamp(0.0, l0);
-    let p = point_at(h, v, l0, w, c, s);
+    // `clamp(0, L0)` without its check of the bounds (`L0 > 0` here); NaN passes.
+    let s = (h * e.y / e.x - va) / w;
+    let s = if s < 0.0 {
+        0.0
+    } else if s > l0 {
+        l0
+    } else {
+        s
+    };
+    let vs = va + w * s;
+    let p = end_point_from(&integrals_from_anchor(h, vs, s, w, va, ta), h, vs, s, c);
     ((p.x * e.y - p.y * e.x) / chord).abs()
 }
 
@@ -304,6 +359,56 @@ mod tests {
         for y in [1e-8, 1e-3, 0.01, 0.1, 0.2, 0.25] {
             let d = (asinhc(y) - f64::asinh(y) / y).abs();
             assert!(d < 4e-16, "y = {y}: {d:e}");
+        }
+    }
+
+    /// Cables of both kinds of sag (the lowest point inside the span, `V V_a < 0`, and not),
+    /// inextensible and elastic: `(H, V, L0, w, c)`.
+    const CABLES: [(f64, f64, f64, f64, f64); 6] = [
+        (200.0, 30.0, 2.5, 1.2, 0.0),
+        (200.0, 30.0, 2.5, 1.2, 2e-6),
+        (40.0, 5.0, 3.0, 4.0, 0.0),
+        (40.0, 5.0, 3.0, 4.0, 1e-5),
+        (80.0, 200.0, 2.0, 2.0, 1e-6),
+        (1e-3, 50.0, 1.5, 3.0, 0.0),
+    ];
+
+    #[test]
+    fn tension_integral_completes_the_integrals() {
+        for (h, v, l0, w, _) in CABLES.into_iter().chain([(3.0, 4.0, 2.0, 0.0, 0.0)]) {
+            let full = integrals(h, v, l0, w);
+            let part = integrals_without_tension(h, v, l0, w);
+            assert!(part.t_int.is_nan());
+            let t_int = tension_integral(&part, h, v, l0, w);
+            assert_eq!(t_int.to_bits(), full.t_int.to_bits(), "{h} {v} {l0} {w}");
+            assert_eq!(Integrals { t_int, ..part }, full);
+        }
+    }
+
+    #[test]
+    fn max_deflection_agrees_with_the_point_of_the_curve() {
+        for (h, v, l0, w, c) in CABLES {
+            let e = end_point(h, v, l0, w, c);
+            let d = max_deflection(h, v, l0, w, c, &e);
+            // The sub-cable evaluated afresh (its own anchor end `V − w s`, as `point_at`).
+            let va = v - w * l0;
+            let s = ((h * e.y / e.x - va) / w).clamp(0.0, l0);
+            let p = point_at(h, v, l0, w, c, s);
+            let fresh = ((p.x * e.y - p.y * e.x) / e.norm()).abs();
+            assert!(
+                (d - fresh).abs() <= 1e-15 * (1.0 + e.norm()),
+                "{d:e} vs {fresh:e}"
+            );
+            // And no point of the curve is farther from the chord.
+            let mut curve = vec![Vector2::zeros(); 2001];
+            sample_curve(h, v, l0, w, c, &mut curve);
+            let far = curve.iter().fold(0.0_f64, |a, q| {
+                a.max(((q.x * e.y - q.y * e.x) / e.norm()).abs())
+            });
+            assert!(
+                far <= d * (1.0 + 1e-12) && far >= d * (1.0 - 1e-5),
+                "{far:e} vs {d:e}"
+            );
         }
     }
 }

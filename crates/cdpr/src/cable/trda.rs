@@ -184,7 +184,7 @@ pub(super) fn heavy_solution(
 
 /// [`heavy_solution`] from the integrals at `st`.
 #[allow(clippy::too_many_arguments)]
-#[inline]
+#[inline(always)]
 pub(crate) fn heavy_solution_from(
     solver: &CableSolver,
     status: CableStatus,
@@ -211,7 +211,15 @@ pub(crate) fn heavy_solution_from(
         arc_length_m: arc,
         sag_correction_m: (arc - chord).max(0.0),
         elongation_m: arc - l0,
-        max_deflection_m: ec::max_deflection(h, v, l0, w, c, &Vector2::new(x, z)),
+        max_deflection_m: ec::max_deflection_at(
+            h,
+            l0,
+            w,
+            c,
+            &Vector2::new(x, z),
+            chord,
+            (it.va, it.ta),
+        ),
         tension_n: end_tension(it.t, h, v),
         tension_anchor_n: end_tension(it.ta, h, v - w * l0),
         residual,
@@ -245,16 +253,14 @@ fn valid_end(x: f64, z: f64) -> bool {
 #[inline]
 pub(crate) fn finalize(solver: &CableSolver, mut sol: CableSolution) -> CableSolution {
     let tol = solver.settings.dogleg.ftol.max(1e-12);
-    let finite = [
+    let finite = super::all_finite([
         sol.h_n,
         sol.v_n,
         sol.length_m,
         sol.arc_length_m,
         sol.tension_n,
         sol.tension_anchor_n,
-    ]
-    .iter()
-    .all(|x| x.is_finite());
+    ]);
     if sol.status == CableStatus::Converged && !(finite && sol.residual <= tol) {
         sol.status = CableStatus::InvalidInput;
     }

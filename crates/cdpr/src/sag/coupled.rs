@@ -201,11 +201,13 @@ impl WarmStart {
     /// Lagrange weights of the stored poses for the lanes' end points
     /// ([`super::extrapolate::weights`]).
     fn weights(&self, lanes: &[Lane]) -> [f64; 3] {
+        let [p1, p2, p3] = &self.poses;
+        let stored = [&p1.ends[..], &p2.ends[..], &p3.ends[..]];
         super::extrapolate::weights(self.count, lanes.len(), |k, j| {
             let e = if j == 0 {
                 lanes[k].end
             } else {
-                self.poses[j - 1].ends[k]
+                stored[j - 1][k]
             };
             [e.0, e.1]
         })
@@ -507,12 +509,9 @@ impl CoupledSolver {
         };
         let mut wrench = [0.0; NMAX];
         wrench[..n].copy_from_slice(&p.wrench[..n]);
-        let b_max = p.wrench.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
-        let r_max = self.reference.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
-        let mut bound_max = 0.0_f64;
-        for (l, h) in lo.iter().zip(hi) {
-            bound_max = bound_max.max(l.abs()).max(h.abs());
-        }
+        let b_max = abs_max(p.wrench);
+        let r_max = abs_max(&self.reference);
+        let bound_max = abs_max(lo).max(abs_max(hi));
         let scale = 1.0 + bound_max.max(b_max);
         let tol_p = 1e-10
             * if kind == Kind::MinNorm {
@@ -915,7 +914,7 @@ impl CoupledSolver {
             let sol = &mut cables[k];
             *sol = p.solvers[k].solution_from(
                 lane.state,
-                &lane.it,
+                &lane.report_integrals(),
                 lane.end,
                 lane.end_residual,
                 self.iterations,
@@ -1005,6 +1004,13 @@ impl CoupledSolver {
         outcome.tension_status = TensionStatus::Feasible;
         outcome
     }
+}
+
+/// The largest `|x|` (0 for none; NaN entries skipped, as `f64::max` does) by plain
+/// comparisons: cheaper than `f64::max`'s NaN handling, the same numbers.
+fn abs_max(xs: &[f64]) -> f64 {
+    xs.iter()
+        .fold(0.0, |a, x| if x.abs() > a { x.abs() } else { a })
 }
 
 fn lane_tau(s: &CableState) -> f64 {

@@ -35,9 +35,10 @@
 use nalgebra::Vector3;
 
 use crate::cable::elastic_catenary::{
-    end_point_from, end_point_jacobian_from, integrals, Integrals,
+    end_point_from, end_point_jacobian_from, integrals, integrals_without_tension,
+    tension_integral, Integrals,
 };
-use crate::cable::{CablePlane, CableSolver, CableState};
+use crate::cable::{all_finite, all_finite_slice, max_into, CablePlane, CableSolver, CableState};
 use crate::tension::VarState;
 
 /// Largest number of rows (degrees of freedom).
@@ -76,8 +77,8 @@ pub(super) struct Lane {
     /// `∂(wrench)/∂H` and `∂(wrench)/∂V`, pattern rows.
     gh: Vect,
     gv: Vect,
-    /// Integrals at `state` (for the report).
-    pub it: Integrals,
+    /// Integrals at `state` but for `∫T ds` ([`Lane::report_integrals`] adds it).
+    it: Integrals,
     /// Platform-end and anchor-end tensions, N.
     pub tau: f64,
     pub tau_a: f64,
@@ -187,13 +188,13 @@ impl Lane {
             v_n: v,
             length_m: l,
         } = self.state;
-        if !(h.is_finite() && v.is_finite() && l > 0.0 && l.is_finite()) {
+        if !(l > 0.0 && all_finite([h, v, l])) {
             return false;
         }
-        self.it = integrals(h, v, l, self.w);
+        self.it = integrals_without_tension(h, v, l, self.w);
         let e = end_point_from(&self.it, h, v, l, self.c);
         let tau = self.it.t;
-        if !(tau > 0.0 && tau.is_finite()) {
+        if !(tau > 0.0 && tau < f64::INFINITY) {
             return false;
         }
         let (rx, rz) = (e.x - self.end.0, e.y - self.end.1);
@@ -208,7 +209,7 @@ impl Lane {
         for i in 0..NMAX {
             self.col[i] = self.gh[i] * u.0 + self.gv[i] * u.1;
         }
-        self.end_residual.is_finite() && self.tau_a.is_finite()
+        all_finite([self.end_residual, self.tau_a])
     }
 
     /// The linearisation at the last [`Lane::evaluate_point`]: the end-point correction `a`
@@ -248,7 +249,19 @@ impl Lane {
             self.gt[i] = self.gh[i] * self.b.x + self.gv[i] * self.b.y;
             self.ga[i] = self.gh[i] * self.a.x + self.gv[i] * self.a.y;
         }
-        self.a.iter().chain(self.b.iter()).all(|x| x.is_finite())
+        all_finite([self.a.x, self.a.y, self.a.z, self.b.x, self.b.y, self.b.z])
+    }
+
+    /// The integrals at the last evaluation with `∫T ds` (the strained arc of the report).
+    pub fn report_integrals(&self) -> Integrals {
+        let CableState {
+            h_n: h,
+            v_n: v,
+            length_m: l,
+        } = self.state;
+        let mut it = self.it;
+        it.t_int = tension_integral(&it, h, v, l, self.w);
+        it
     }
 
     /// `w L0/τ` at the last evaluation: the cable's weight over its tension, how strongly a
@@ -379,7 +392,7 @@ impl System<'_> {
         let mut end_point = 0.0_f64;
         let mut condition = 0.0_f64;
         for (k, lane) in lanes.iter_mut().enumerate() {
-            end_point = end_point.max(lane.end_residual);
+            end_point = max_into(end_point, lane.end_residual);
             let r = match self.states[k] {
                 VarState::Lower => lane.bound_residual(VarState::Lower, self.lo[k]),
                 VarState::Upper => lane.bound_residual(VarState::Upper, self.hi[k]),
@@ -391,7 +404,7 @@ impl System<'_> {
                     }
                 },
             };
-            condition = condition.max(r.abs());
+            condition = max_into(condition, r.abs());
         }
         Residuals {
             equilibrium_n: dot(&e, &e).sqrt(),
@@ -486,7 +499,7 @@ impl System<'_> {
                 }
             }
         }
-        delta_tau.iter().all(|d| d.is_finite()) && delta_lambda.iter().all(|d| d.is_finite())
+        all_finite_slice(delta_tau) && all_finite(*delta_lambda)
     }
 }
 

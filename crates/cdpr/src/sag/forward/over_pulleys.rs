@@ -17,9 +17,22 @@
 //! **Per start.** The eliminating method; where it ends at an unstable equilibrium, the
 //! energy descent (`descent.rs`) both ways along its most negative stiffness, and where it
 //! ends at none (or both ways fail), the descent from the start; each rest pose polished by
-//! the eliminating method again. A pose is a rest pose when the method converged there and
+//! the eliminating method again. Inextensible catenaries, where the eliminating method ends
+//! at no equilibrium from a start (or cannot evaluate there at all): first the stiffening
+//! cables (below). A pose is a rest pose when the method converged there and
 //! its stiffness is positive definite ([`super::is_stable_equilibrium`]); a converged
 //! equilibrium that is not stable is reported [`FkStatus::Unstable`], never `converged`.
+//!
+//! **Stiffening cables.** An inextensible catenary has no solution for its length where its
+//! straight path over the pulley is longer, and a nearly taut one (`w·L/τ ~ 1e-4`) is only
+//! `L (w·L/τ)²/24 ~ 1e-9 L` shorter than that path at its rest pose: the poses where every
+//! cable can be evaluated are a sliver that the straight fit of the lengths misses by
+//! millimetres, and the method stalls against its edge or cannot start. Elastic catenaries
+//! reach everywhere: the method runs from the start with the cables made elastic of axial
+//! stiffness `EA = 10^k ‖w‖`, `k` from [`STIFFENING_STARTS`] up to 16 in steps of 2, each
+//! stage from the last one's pose (the stretch `τ L/EA` shrinks by 100 per stage, to below
+//! the sliver's width), and the inextensible method polishes the last pose. Each ladder's
+//! rest pose is kept (two distinct ones make the answer ambiguous).
 
 use super::descent::{descend, instability};
 use super::{
@@ -105,6 +118,11 @@ impl SagFkSolver {
     }
 }
 
+/// The first exponents `k` of the stiffening cables' ladders (module docs): from `EA = 10⁵ ‖w‖`
+/// (stretch ~1e-5) and `10⁸ ‖w‖`. (Random pulley robots, seed 17: ladders from 10² or
+/// 10³ end at other rest poses; from 10⁷ or stiffer alone they find fewer.)
+const STIFFENING_STARTS: [i32; 2] = [5, 8];
+
 /// The state of one search (module docs).
 struct Search<'a> {
     robot: &'a Robot,
@@ -133,6 +151,37 @@ impl Search<'_> {
         );
         self.iterations += out.iterations;
         out
+    }
+
+    /// Inextensible catenaries (module docs): the eliminating method from `from` with the
+    /// cables made elastic catenaries of axial stiffness `EA = 10^k ‖w‖` (`k` = `k0`, `k0` + 2,
+    /// … ≤ 16),
+    /// each stage from the last one's pose; the last pose, or `None` where a stage cannot
+    /// evaluate.
+    fn stiffened(
+        &mut self,
+        solvers: &[crate::cable::CableSolver],
+        from: &Pose,
+        k0: i32,
+    ) -> Option<Pose> {
+        let w = crate::statics::external_wrench(self.robot, &from.rotation(), self.load)
+            .norm()
+            .max(1.0);
+        let mut pose = *from;
+        let mut stiff = solvers.to_vec();
+        for k in (k0..=16).step_by(2) {
+            let ea = w * 10f64.powi(k);
+            for (s, base) in stiff.iter_mut().zip(solvers) {
+                s.model = CableModel::ElasticCatenary;
+                s.params = crate::cable::CableParams::new(base.params.weight_per_m_n, Some(ea));
+            }
+            let out = self.eliminate(&stiff, &pose);
+            if !out.residual.is_finite() {
+                return None;
+            }
+            pose = out.pose;
+        }
+        Some(pose)
     }
 
     /// Whether the method's outcome `out` is an equilibrium and a stable one: `Some(None)`
@@ -212,7 +261,30 @@ impl Search<'_> {
         let mut out = self.eliminate(solvers, start);
         let tol = rest_tolerance(self.robot, start, self.load);
         let mut found = false;
-        match self.stability(solvers, &mut out) {
+        let mut verdict = self.stability(solvers, &mut out);
+        let inextensible = solvers.iter().all(|s| s.model == CableModel::Catenary);
+        if verdict.is_none() && inextensible {
+            // No equilibrium from here (or no evaluation at all): the stiffening cables' poses,
+            // polished by the eliminating method.
+            for k0 in STIFFENING_STARTS {
+                let Some(p) = self.stiffened(solvers, start, k0) else {
+                    continue;
+                };
+                let mut polished = self.eliminate(solvers, &p);
+                match self.stability(solvers, &mut polished) {
+                    Some(None) => {
+                        self.keep(polished, &mut new);
+                        found = true;
+                    }
+                    Some(v) if verdict.is_none() => (out, verdict) = (polished, Some(v)),
+                    _ => {}
+                }
+            }
+            if found {
+                return new;
+            }
+        }
+        match verdict {
             Some(None) => {
                 self.keep(out, &mut new);
                 return new;

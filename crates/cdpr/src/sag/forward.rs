@@ -305,7 +305,8 @@ pub fn sagging_fk(
 /// (robust, ~10× slower). Massless straight cables are the geometric forward kinematics;
 /// when it is ambiguous, the pose whose load the cables can hold (qpa) is kept. A robot with
 /// guide pulleys runs this search with the eliminating method, with or without a guess
-/// (`over_pulleys.rs`).
+/// (`over_pulleys.rs`; inextensible catenaries, where it finds nothing from a start, first
+/// through stiffening elastic cables).
 ///
 /// **Warm start** ([`SagFkSolver::with_warm_start`]): given a guess, the previous converged
 /// solution's cable forces are the start and the straight kinematics is skipped; when the

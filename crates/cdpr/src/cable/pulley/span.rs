@@ -747,7 +747,12 @@ impl GeneralNewton {
     fn try_trial(&mut self, sys: &SpanSystem) -> Option<()> {
         let ft = sys.residual(&self.trial, &mut self.at[1 - self.cur])?;
         let rt = norm_inf(&ft);
-        if rt >= self.res {
+        let bound = if self.iterations == 0 {
+            FIRST_STEP_GROWTH * self.res
+        } else {
+            self.res
+        };
+        if !(rt < bound) {
             return None;
         }
         (self.y, self.f, self.res, self.cur) = (self.trial, ft, rt, 1 - self.cur);
@@ -755,6 +760,13 @@ impl GeneralNewton {
         Some(())
     }
 }
+
+/// How much the first Newton step may raise the residual and still be taken (later steps
+/// must lower it). From a warm start (the solution at the last trial pose of a forward
+/// solve, residual ~1e-4) the full step often overshoots on the closure while landing in
+/// Newton's quadratic basin; refusing it sent most such solves to the dogleg (5,889 of 6,918
+/// fallbacks on `tho8-pulleys`). A step that does not converge still ends in the dogleg.
+const FIRST_STEP_GROWTH: f64 = 1e3;
 
 /// `max |v_i|`.
 fn norm_inf(v: &Vector4<f64>) -> f64 {

@@ -743,7 +743,8 @@ impl GeneralNewton {
         Some(false)
     }
 
-    /// The trial point evaluated and taken if it lowers the residual, else `None`.
+    /// The trial point evaluated and taken if it lowers the residual (the first step: if it
+    /// raises it less than [`FIRST_STEP_GROWTH`]-fold), else `None`.
     fn try_trial(&mut self, sys: &SpanSystem) -> Option<()> {
         let ft = sys.residual(&self.trial, &mut self.at[1 - self.cur])?;
         let rt = norm_inf(&ft);
@@ -752,7 +753,7 @@ impl GeneralNewton {
         } else {
             self.res
         };
-        if !(rt < bound) {
+        if rt >= bound {
             return None;
         }
         (self.y, self.f, self.res, self.cur) = (self.trial, ft, rt, 1 - self.cur);

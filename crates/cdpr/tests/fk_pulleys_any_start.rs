@@ -171,12 +171,12 @@ fn elastic_fk_over_pulleys_from_the_default_start() {
 fn catenary_fk_over_pulleys_from_the_default_start() {
     let n = round_trips(CableModel::Catenary);
     assert!(n.poses >= 140, "{n:?}");
-    // 143 exact, 3 ambiguous, 9 other (5 `unstable`, 2 `singular`, 2 `max_iterations`).
+    // 143 exact, 3 ambiguous, 9 other (5 `unstable`, 1 `singular`, 3 `max_iterations`).
     // Before the stiffening cables (`over_pulleys.rs`): 91 exact, 64 other (25
     // `max_iterations`, 37 `singular`, 2 `unstable`) — nearly taut inextensible catenaries
     // (w·L/τ of 1e-5 to 1e-2), whose lengths fit only a sliver of poses where every cable
     // can be evaluated, which the eliminating method from the straight fit missed (it stalled
-    // against its edge or could not start). Held-out seeds 18 / 19: 158 / 3 / 3 / 29 of 193
+    // against its edge or could not start). Held-out seeds 18 / 19: 156 / 4 / 2 / 31 of 193
     // and 133 / 2 / 1 / 18 of 154 (before: 95 / 0 / 2 / 96 and 94 / 0 / 0 / 60).
     assert!(returned(&n) >= 0.93, "{n:?}");
     assert_eq!(n.elsewhere, 0, "{n:?}");

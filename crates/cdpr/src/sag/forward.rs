@@ -23,6 +23,7 @@ mod descent;
 mod elastic;
 mod joint;
 mod over_pulleys;
+mod rest_search;
 mod spread;
 mod warm;
 

@@ -29,18 +29,18 @@
 //! cable can be evaluated are a sliver that the straight fit of the lengths misses by
 //! millimetres, and the method stalls against its edge or cannot start. Elastic catenaries
 //! reach everywhere: the method runs from the start with the cables made elastic of axial
-//! stiffness `EA = 10^k ‖w‖`, `k` from [`STIFFENING_STARTS`] up to 16 in steps of 2, each
+//! stiffness `EA = 10^k ‖w‖`, `k` from [`super::rest_search::STIFFENING_STARTS`] up to 16 in steps of 2, each
 //! stage from the last one's pose (the stretch `τ L/EA` shrinks by 100 per stage, to below
 //! the sliver's width), and the inextensible method polishes the last pose. Each ladder's
 //! rest pose is kept (two distinct ones make the answer ambiguous).
 
-use super::descent::{descend, instability};
+use super::rest_search::{Search, StartDescent};
 use super::{
-    eliminated, from_rests, mirror_tilt, pose_gap, push_start, rest_tolerance, sag_ratio,
-    SagFkSettings, SagFkSolution, SagFkSolver, MIRROR_SAG_RATIO, MIRROR_TILT_RAD,
+    from_rests, mirror_tilt, pose_gap, push_start, sag_ratio, SagFkSettings, SagFkSolution,
+    SagFkSolver, MIRROR_SAG_RATIO, MIRROR_TILT_RAD,
 };
 use crate::cable::CableModel;
-use crate::kinematics::{FkSolution, FkStatus};
+use crate::kinematics::FkSolution;
 use crate::statics::Load;
 use crate::{Pose, Robot};
 
@@ -72,16 +72,7 @@ impl SagFkSolver {
             push_start(&mut starts, p);
         }
         let first_starts = starts.len();
-        let mut search = Search {
-            robot,
-            lengths_m,
-            load,
-            straight,
-            settings,
-            rests: Vec::new(),
-            first_miss: None,
-            iterations: 0,
-        };
+        let mut search = Search::new(robot, lengths_m, load, straight, settings);
         let mut k = 0;
         while k < starts.len() {
             let start = starts[k];
@@ -95,7 +86,7 @@ impl SagFkSolver {
             {
                 continue;
             }
-            let found = search.run_start(&self.solvers, &start);
+            let found = search.run_start(&self.solvers, &start, StartDescent::Fallback);
             if guess.is_some() && !search.rests.is_empty() {
                 break;
             }
@@ -115,202 +106,5 @@ impl SagFkSolver {
             ..
         } = search;
         from_rests(rests, first_miss, straight, robot, iterations)
-    }
-}
-
-/// The first exponents `k` of the stiffening cables' ladders (module docs): from `EA = 10⁵ ‖w‖`
-/// (stretch ~1e-5) and `10⁸ ‖w‖`. (Random pulley robots, seed 17: ladders from 10² or
-/// 10³ end at other rest poses; from 10⁷ or stiffer alone they find fewer.)
-const STIFFENING_STARTS: [i32; 2] = [5, 8];
-
-/// The state of one search (module docs).
-struct Search<'a> {
-    robot: &'a Robot,
-    lengths_m: &'a [f64],
-    load: &'a Load,
-    straight: &'a FkSolution,
-    settings: &'a SagFkSettings,
-    /// The distinct stable rest poses found, in order.
-    rests: Vec<SagFkSolution>,
-    /// The first start's outcome that is no rest pose (an unconverged or unstable one).
-    first_miss: Option<SagFkSolution>,
-    iterations: usize,
-}
-
-impl Search<'_> {
-    /// The eliminating method from `from`.
-    fn eliminate(&mut self, solvers: &[crate::cable::CableSolver], from: &Pose) -> SagFkSolution {
-        let out = eliminated(
-            self.robot,
-            solvers,
-            self.lengths_m,
-            self.load,
-            Some(from),
-            self.straight,
-            self.settings,
-        );
-        self.iterations += out.iterations;
-        out
-    }
-
-    /// Inextensible catenaries (module docs): the eliminating method from `from` with the
-    /// cables made elastic catenaries of axial stiffness `EA = 10^k ‖w‖` (`k` = `k0`, `k0` + 2,
-    /// … ≤ 16),
-    /// each stage from the last one's pose; the last pose, or `None` where a stage cannot
-    /// evaluate.
-    fn stiffened(
-        &mut self,
-        solvers: &[crate::cable::CableSolver],
-        from: &Pose,
-        k0: i32,
-    ) -> Option<Pose> {
-        let w = crate::statics::external_wrench(self.robot, &from.rotation(), self.load)
-            .norm()
-            .max(1.0);
-        let mut pose = *from;
-        let mut stiff = solvers.to_vec();
-        for k in (k0..=16).step_by(2) {
-            let ea = w * 10f64.powi(k);
-            for (s, base) in stiff.iter_mut().zip(solvers) {
-                s.model = CableModel::ElasticCatenary;
-                s.params = crate::cable::CableParams::new(base.params.weight_per_m_n, Some(ea));
-            }
-            let out = self.eliminate(&stiff, &pose);
-            if !out.residual.is_finite() {
-                return None;
-            }
-            pose = out.pose;
-        }
-        Some(pose)
-    }
-
-    /// Whether the method's outcome `out` is an equilibrium and a stable one: `Some(None)`
-    /// yes, `Some(Some(d))` unstable along `d`, `None` no equilibrium (or no cable solution
-    /// there). An outcome that stopped without converging (no decrease of the residual, or
-    /// the iteration cap) at a stable pose that its stiffness pins down to the method's own
-    /// stall tolerance — residual over the smallest stiffness ≤ `1e3 · step_tolerance` —
-    /// is converged: the residual is the floor of the per-cable solves (a taut inextensible
-    /// catenary over a pulley turns its `1e-13` length round-off into millinewtons).
-    fn stability(
-        &self,
-        solvers: &[crate::cable::CableSolver],
-        out: &mut SagFkSolution,
-    ) -> Option<Option<[f64; 6]>> {
-        let stalled = matches!(out.status, FkStatus::Singular | FkStatus::MaxIterations)
-            && out.residual.is_finite();
-        if out.status != FkStatus::Converged && !stalled {
-            return None;
-        }
-        let (dir, smallest) =
-            instability(self.robot, solvers, self.lengths_m, self.load, &out.pose)?;
-        if out.status == FkStatus::Converged {
-            return Some(dir);
-        }
-        let pinned =
-            smallest > 0.0 && out.residual / smallest <= 1e3 * self.settings.step_tolerance;
-        (dir.is_none() && pinned).then(|| {
-            out.status = FkStatus::Converged;
-            None
-        })
-    }
-
-    /// Keeps `out` as a rest pose unless one within 1e-6 is known; the new rest poses.
-    fn keep(&mut self, out: SagFkSolution, new: &mut Vec<SagFkSolution>) {
-        if self
-            .rests
-            .iter()
-            .all(|r| pose_gap(&r.pose, &out.pose) > 1e-6)
-        {
-            new.push(out.clone());
-            self.rests.push(out);
-        }
-    }
-
-    /// The descent from `from` (first along `direction`), polished: a rest pose or `None`.
-    fn rest_from(
-        &mut self,
-        solvers: &[crate::cable::CableSolver],
-        from: &Pose,
-        direction: Option<[f64; 6]>,
-        tolerance_n: f64,
-    ) -> Option<SagFkSolution> {
-        let (robot, lengths, load) = (self.robot, self.lengths_m, self.load);
-        let q = from.to_array();
-        let (rest, _) = descend(
-            robot,
-            solvers,
-            lengths,
-            load,
-            &q,
-            direction,
-            tolerance_n,
-            self.settings,
-            &mut self.iterations,
-        )?;
-        let mut polished = self.eliminate(solvers, &Pose::from_slice(&rest).ok()?);
-        matches!(self.stability(solvers, &mut polished), Some(None)).then_some(polished)
-    }
-
-    /// One start (module docs): the rest poses it finds that were not known.
-    fn run_start(
-        &mut self,
-        solvers: &[crate::cable::CableSolver],
-        start: &Pose,
-    ) -> Vec<SagFkSolution> {
-        let mut new = Vec::new();
-        let mut out = self.eliminate(solvers, start);
-        let tol = rest_tolerance(self.robot, start, self.load);
-        let mut found = false;
-        let mut verdict = self.stability(solvers, &mut out);
-        let inextensible = solvers.iter().all(|s| s.model == CableModel::Catenary);
-        if verdict.is_none() && inextensible {
-            // No equilibrium from here (or no evaluation at all): the stiffening cables' poses,
-            // polished by the eliminating method.
-            for k0 in STIFFENING_STARTS {
-                let Some(p) = self.stiffened(solvers, start, k0) else {
-                    continue;
-                };
-                let mut polished = self.eliminate(solvers, &p);
-                match self.stability(solvers, &mut polished) {
-                    Some(None) => {
-                        self.keep(polished, &mut new);
-                        found = true;
-                    }
-                    Some(v) if verdict.is_none() => (out, verdict) = (polished, Some(v)),
-                    _ => {}
-                }
-            }
-            if found {
-                return new;
-            }
-        }
-        match verdict {
-            Some(None) => {
-                self.keep(out, &mut new);
-                return new;
-            }
-            Some(Some(dir)) => {
-                // An unstable equilibrium: the energy falls both ways off it.
-                out.status = FkStatus::Unstable;
-                for sign in [1.0, -1.0] {
-                    let d = dir.map(|x| sign * x);
-                    if let Some(rest) = self.rest_from(solvers, &out.pose, Some(d), tol) {
-                        self.keep(rest, &mut new);
-                        found = true;
-                    }
-                }
-            }
-            None => {}
-        }
-        if !found {
-            if let Some(rest) = self.rest_from(solvers, start, None, tol) {
-                self.keep(rest, &mut new);
-                found = true;
-            }
-        }
-        if !found && self.first_miss.is_none() {
-            self.first_miss = Some(out);
-        }
-        new
     }
 }

@@ -185,7 +185,7 @@ pub fn pose_distance(a: &Pose, b: &Pose) -> f64 {
 /// between 15 % and 75 % of its height), orientation angles up to ±0.15 rad; components
 /// outside the robot's motion pattern are 0.
 pub fn random_pose(robot: &Robot, rng: &mut Rng) -> Pose {
-    let (lo, hi) = anchor_box(robot);
+    let (lo, hi) = robot.anchor_box();
     let mut q = [0.0; 6];
     for k in 0..2 {
         let c = 0.5 * (lo[k] + hi[k]);
@@ -318,19 +318,6 @@ pub fn with_random_pulleys(spec: &RobotSpec, rng: &mut Rng, axes: PulleyAxes) ->
         c.pulley = Some(cdpr::model::PulleySpec { radius_m, axis });
     }
     out
-}
-
-/// The bounding box of the anchors, `(lo, hi)`.
-pub fn anchor_box(robot: &Robot) -> ([f64; 3], [f64; 3]) {
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for c in robot.cables() {
-        for k in 0..3 {
-            lo[k] = lo[k].min(c.anchor_m[k]);
-            hi[k] = hi[k].max(c.anchor_m[k]);
-        }
-    }
-    (lo, hi)
 }
 
 /// The path of `name` in this test process's own temporary folder (`<temp>/cdpr-<tag>-<pid>/`,

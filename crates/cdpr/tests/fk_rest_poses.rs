@@ -27,7 +27,7 @@ use cdpr::sag::{is_stable_equilibrium, sagging_fk, Coupling, SagFkSettings, SagF
 use cdpr::statics::Load;
 use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
 use cdpr::{Pose, Robot};
-use cdpr_testkit::{anchor_box, fk_population, pose_distance, Rng};
+use cdpr_testkit::{fk_population, pose_distance, Rng};
 
 /// Random starts per case.
 const STARTS: usize = 24;
@@ -38,7 +38,7 @@ const SPREAD: usize = 16;
 /// A start anywhere in the anchors' box (tilts up to ±0.6 rad; components outside the motion
 /// pattern 0).
 fn spread_start(robot: &Robot, rng: &mut Rng) -> Pose {
-    let (lo, hi) = anchor_box(robot);
+    let (lo, hi) = robot.anchor_box();
     let mut q = [0.0; 6];
     for k in 0..3 {
         let pad = if hi[k] - lo[k] < 1.0 { 0.5 } else { 0.0 };

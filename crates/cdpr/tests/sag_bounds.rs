@@ -10,7 +10,7 @@ use cdpr::pipeline::{IkReport, IkStatus, Pipeline, PipelineSettings};
 use cdpr::sag::Coupling;
 use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
 use cdpr::Robot;
-use cdpr_testkit::{anchor_box, Rng};
+use cdpr_testkit::Rng;
 
 fn settings(method: TensionMethod, cable: CableModel, coupling: Coupling) -> PipelineSettings {
     PipelineSettings {
@@ -26,7 +26,7 @@ fn settings(method: TensionMethod, cable: CableModel, coupling: Coupling) -> Pip
 
 /// Random poses over the whole anchor box (many infeasible, many with a cable at a bound).
 fn wide_poses(robot: &Robot, rng: &mut Rng, n: usize) -> Vec<[f64; 6]> {
-    let (lo, hi) = anchor_box(robot);
+    let (lo, hi) = robot.anchor_box();
     let rows = robot.motion().rows();
     (0..n)
         .map(|_| {

@@ -12,13 +12,13 @@ use cdpr::workspace::{
     evaluate_grid, CableChoice, GridAxis, SaggingCables, WorkspaceGrid, WorkspaceSettings,
 };
 use cdpr::Robot;
-use cdpr_testkit::{anchor_box, random_robot, Rng, RobotShape};
+use cdpr_testkit::{random_robot, Rng, RobotShape};
 
 /// A grid over the inner 80 % of the anchor box at the default orientation (an axis the
 /// anchors do not span: fixed, except below anchors all at one height, where the grid runs
 /// from 10 % to 75 % of the box's width below them).
 fn anchor_grid(robot: &Robot, n: usize) -> WorkspaceGrid {
-    let (lo, hi) = anchor_box(robot);
+    let (lo, hi) = robot.anchor_box();
     let width = (hi[0] - lo[0]).max(hi[1] - lo[1]);
     let axis = |k: usize| {
         let span = hi[k] - lo[k];

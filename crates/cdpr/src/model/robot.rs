@@ -118,6 +118,19 @@ impl Robot {
         &self.cables
     }
 
+    /// The bounding box of the anchors (the entry points `A` of cables over pulleys) in B,
+    /// `(lo, hi)`, m.
+    pub fn anchor_box(&self) -> ([f64; 3], [f64; 3]) {
+        let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        for c in &self.cables {
+            for d in 0..3 {
+                lo[d] = lo[d].min(c.anchor_m[d]);
+                hi[d] = hi[d].max(c.anchor_m[d]);
+            }
+        }
+        (lo, hi)
+    }
+
     /// Winch and joint-controller parameters (`[winch]`, defaults where absent).
     pub fn winch(&self) -> &Winch {
         &self.winch

@@ -61,13 +61,7 @@ const INWARD_FRACTIONS: [f64; 4] = [0.25, 0.5, 0.75, 1.0];
 
 /// The centre of the anchors' bounding box (at least 1 m tall, extended downwards), level.
 fn box_centre(robot: &Robot) -> Option<Pose> {
-    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-    for c in robot.cables() {
-        for d in 0..3 {
-            lo[d] = lo[d].min(c.anchor_m[d]);
-            hi[d] = hi[d].max(c.anchor_m[d]);
-        }
-    }
+    let (mut lo, hi) = robot.anchor_box();
     lo[2] = lo[2].min(hi[2] - 1.0);
     let rows = robot.motion().rows();
     let mut q = [0.0; 6];

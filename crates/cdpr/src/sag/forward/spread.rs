@@ -44,13 +44,7 @@ fn van_der_corput(mut k: usize, base: usize) -> f64 {
 /// tilt range; components outside the motion pattern 0.
 fn spread_starts(robot: &Robot, n: usize) -> Vec<Pose> {
     const BASES: [usize; 6] = [2, 3, 5, 7, 11, 13];
-    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-    for c in robot.cables() {
-        for d in 0..3 {
-            lo[d] = lo[d].min(c.anchor_m[d]);
-            hi[d] = hi[d].max(c.anchor_m[d]);
-        }
-    }
+    let (lo, hi) = robot.anchor_box();
     let rows = robot.motion().rows();
     let start = |k: usize| {
         let mut q = [0.0; 6];

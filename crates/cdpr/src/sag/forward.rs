@@ -883,6 +883,20 @@ impl SagFkSolver {
         Some((robot.cables().iter().zip(points)).any(|(c, p)| (c.anchor_m - p).dot(&up) > 0.0))
     }
 
+    /// The tension distribution of `self.wrench` on the straight structure matrix of
+    /// `self.ik` within `lo ..= hi`, cold, into `self.solution`: whether it is feasible.
+    fn straight_tensions(&mut self, lo: &[f64], hi: &[f64]) -> bool {
+        let problem = TensionProblem {
+            structure: &self.ik.structure,
+            wrench: &self.wrench,
+            tension_min_n: lo,
+            tension_max_n: hi,
+        };
+        self.tension.reset_warm_start();
+        self.tension.solve(&problem, &mut self.solution);
+        self.solution.status == crate::tension::TensionStatus::Feasible
+    }
+
     /// Cable forces to start Newton from at the pose of `self.ik` (computed by the caller):
     /// the load's tension distribution on the straight structure matrix (qpa, as low as
     /// possible above a floor of a tenth of the load per cable — `stiff`: the whole load per
@@ -905,28 +919,9 @@ impl SagFkSolver {
             .zip(&tmax)
             .map(|(l, h)| l.max(floor).min(*h))
             .collect();
-        let problem = TensionProblem {
-            structure: &self.ik.structure,
-            wrench: &self.wrench,
-            tension_min_n: &lo,
-            tension_max_n: &tmax,
-        };
-        self.tension.reset_warm_start();
-        self.tension.solve(&problem, &mut self.solution);
-        let feasible = self.solution.status == crate::tension::TensionStatus::Feasible;
-        let holds = feasible || {
-            let (zero, unbounded) = (vec![0.0; m], vec![MAX_TENSION_N; m]);
-            let problem = TensionProblem {
-                structure: &self.ik.structure,
-                wrench: &self.wrench,
-                tension_min_n: &zero,
-                tension_max_n: &unbounded,
-            };
-            let mut any = TensionSolution::new(m);
-            self.tension.reset_warm_start();
-            self.tension.solve(&problem, &mut any);
-            any.status == crate::tension::TensionStatus::Feasible
-        };
+        let feasible = self.straight_tensions(&lo, &tmax);
+        // (Overwrites the solution, which is read below only where it was feasible.)
+        let holds = feasible || self.straight_tensions(&vec![0.0; m], &vec![MAX_TENSION_N; m]);
         let up = CablePlane::up(robot.gravity_m_s2())?;
         let mut out = Vec::with_capacity(m);
         for (i, c) in robot.cables().iter().enumerate() {
@@ -954,16 +949,7 @@ impl SagFkSolver {
                 }
                 let w6 = external_wrench(robot, &s.ik.rotation, load);
                 reduce_wrench(robot, &w6, &mut s.wrench);
-                let (lo, hi) = (robot.tension_min_n(), robot.tension_max_n());
-                let problem = TensionProblem {
-                    structure: &s.ik.structure,
-                    wrench: &s.wrench,
-                    tension_min_n: &lo,
-                    tension_max_n: &hi,
-                };
-                s.tension.reset_warm_start();
-                s.tension.solve(&problem, &mut s.solution);
-                s.solution.status == crate::tension::TensionStatus::Feasible
+                s.straight_tensions(&robot.tension_min_n(), &robot.tension_max_n())
             };
             match (holds(self, &fk.pose), holds(self, &other)) {
                 (true, false) => status = FkStatus::Converged,

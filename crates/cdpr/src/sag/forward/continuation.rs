@@ -22,7 +22,6 @@ use crate::cable::{CablePlane, CableSolution};
 use crate::kinematics::{forward_kinematics, FkSettings};
 use crate::sag::{CoupledProblem, CoupledSettings, CoupledSolver, CoupledStatus};
 use crate::statics::{external_wrench, reduce_wrench, Load};
-use crate::tension::TensionProblem;
 use crate::{Pose, Robot};
 
 /// The first step in `t`.
@@ -237,14 +236,8 @@ impl SagFkSolver {
         let floor = 1e-3 * w6.norm() / m as f64;
         let lo: Vec<f64> = robot.tension_min_n().iter().map(|t| t.max(floor)).collect();
         let hi = vec![super::MAX_TENSION_N; m];
-        let problem = TensionProblem {
-            structure: &self.ik.structure,
-            wrench: &self.wrench,
-            tension_min_n: &lo,
-            tension_max_n: &hi,
-        };
-        self.tension.reset_warm_start();
-        self.tension.solve(&problem, &mut self.solution);
+        // The start of the coupled solve (whose own status decides).
+        self.straight_tensions(&lo, &hi);
         let solvers = &self.solvers;
         let (coupled, cables) = self.coupled.get_or_insert_with(|| {
             let placeholder = solvers.iter().map(|s| s.forward(1.0, 0.0, 1.0)).collect();

@@ -583,7 +583,7 @@ impl CableSolver {
 /// `iter().all(is_finite)` branches per entry.
 #[inline(always)]
 pub(crate) fn all_finite<const N: usize>(xs: [f64; N]) -> bool {
-    xs.iter().fold(0.0, |s, x| s + 0.0 * x) == 0.0
+    all_finite_slice(&xs)
 }
 
 /// [`all_finite`] of a slice.

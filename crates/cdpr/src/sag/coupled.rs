@@ -38,6 +38,7 @@
 use nalgebra::{DMatrix, Vector3, Vector6};
 
 use super::equilibrium_residual;
+use super::extrapolate::HISTORY;
 mod anderson;
 mod fixed_point;
 mod kkt;
@@ -166,16 +167,19 @@ struct Converged {
     active: Vec<VarState>,
     lambda: Vect,
     ends: Vec<(f64, f64)>,
+    /// The distance of `ends` from the next older pose's (when it was stored).
+    step: f64,
 }
 
-/// What a warm start keeps: the last converged poses, newest first (up to 3, all on one
-/// active set). Along a trajectory the solution moves smoothly with the cables' end points,
-/// so it is extrapolated from them to the next pose's end points (a quadratic through the
-/// last three: from a start that close, one or two Newton steps converge).
+/// What a warm start keeps: the last converged poses, newest first (up to
+/// [`HISTORY`], all on one active set). Along a trajectory the
+/// solution moves smoothly with the cables' end points, so it is extrapolated from them to
+/// the next pose's end points (a cubic through the last four: from a start that close, one
+/// Newton step converges).
 #[derive(Debug, Clone, Default)]
 struct WarmStart {
     /// Newest first; the first `count` are on one active set (their buffers are reused).
-    poses: [Converged; 3],
+    poses: [Converged; HISTORY],
     count: usize,
 }
 
@@ -183,7 +187,14 @@ impl WarmStart {
     /// Records a converged pose; the history keeps only poses on its active set.
     fn push(&mut self, lanes: &[Lane], active: &[VarState], lambda: &Vect) {
         self.poses.rotate_right(1);
+        let step = if self.count > 0 && self.poses[1].ends.len() == lanes.len() {
+            let ends = lanes.iter().zip(&self.poses[1].ends);
+            super::extrapolate::distance(ends.map(|(l, e)| ([l.end.0, l.end.1], [e.0, e.1])))
+        } else {
+            f64::NAN
+        };
         let entry = &mut self.poses[0];
+        entry.step = step;
         entry.states.clear();
         entry.states.extend(lanes.iter().map(|l| l.state));
         entry.active.clear();
@@ -191,7 +202,7 @@ impl WarmStart {
         entry.lambda = *lambda;
         entry.ends.clear();
         entry.ends.extend(lanes.iter().map(|l| l.end));
-        let older = self.count.min(2);
+        let older = self.count.min(HISTORY - 1);
         self.count = 1
             + (1..=older)
                 .take_while(|&j| self.poses[j].active == self.poses[0].active)
@@ -200,17 +211,21 @@ impl WarmStart {
 
     /// Lagrange weights of the stored poses for the lanes' end points
     /// ([`super::extrapolate::weights`]).
-    fn weights(&self, lanes: &[Lane]) -> [f64; 3] {
-        let [p1, p2, p3] = &self.poses;
-        let stored = [&p1.ends[..], &p2.ends[..], &p3.ends[..]];
-        super::extrapolate::weights(self.count, lanes.len(), |k, j| {
-            let e = if j == 0 {
-                lanes[k].end
-            } else {
-                stored[j - 1][k]
-            };
-            [e.0, e.1]
-        })
+    fn weights(&self, lanes: &[Lane]) -> [f64; HISTORY] {
+        if self.count < 2 {
+            return [1.0, 0.0, 0.0, 0.0];
+        }
+        let [p1, p2, ..] = &self.poses;
+        let coordinates = lanes.iter().zip(&p1.ends).zip(&p2.ends);
+        let (t, d1) = super::extrapolate::along(
+            coordinates.map(|((l, p), q)| ([l.end.0, l.end.1], [p.0, p.1], [q.0, q.1])),
+        );
+        // `d₁` and, before it, the steps the older poses stored.
+        let mut steps = [d1; HISTORY - 1];
+        for (s, older) in steps.iter_mut().zip(&self.poses).skip(1) {
+            *s = older.step;
+        }
+        super::extrapolate::weights(t, &steps[..self.count - 1])
     }
 
     /// The start for `lanes`: the stored poses' cables and multipliers by

@@ -523,9 +523,7 @@ pub(super) fn solve_dense(a: &mut [[f64; NMAX]; NMAX], b: &mut Vect, n: usize) -
     let mut scale = 0.0_f64;
     for row in &a[..n] {
         for v in &row[..n] {
-            if v.abs() > scale {
-                scale = v.abs();
-            }
+            scale = max_into(scale, v.abs());
         }
     }
     if n < NMAX {
@@ -539,14 +537,16 @@ pub(super) fn solve_dense(a: &mut [[f64; NMAX]; NMAX], b: &mut Vect, n: usize) -
         b[n..].fill(0.0);
     }
     let tol = 1e-13 * scale;
-    // One call per column (`NMAX` of them), so that every loop's bounds are constants.
+    // One call per column (`NMAX` of them), so that every loop's bounds are constants; each
+    // leaves its pivot's reciprocal for the back substitution.
     const _: () = assert!(NMAX == 6);
-    let eliminated = eliminate::<0>(a, b, tol)
-        && eliminate::<1>(a, b, tol)
-        && eliminate::<2>(a, b, tol)
-        && eliminate::<3>(a, b, tol)
-        && eliminate::<4>(a, b, tol)
-        && eliminate::<5>(a, b, tol);
+    let mut inv = [0.0; NMAX];
+    let eliminated = eliminate::<0>(a, b, tol, &mut inv)
+        && eliminate::<1>(a, b, tol, &mut inv)
+        && eliminate::<2>(a, b, tol, &mut inv)
+        && eliminate::<3>(a, b, tol, &mut inv)
+        && eliminate::<4>(a, b, tol, &mut inv)
+        && eliminate::<5>(a, b, tol, &mut inv);
     if !eliminated {
         return false;
     }
@@ -557,16 +557,22 @@ pub(super) fn solve_dense(a: &mut [[f64; NMAX]; NMAX], b: &mut Vect, n: usize) -
                 s -= a[col][c] * b[c];
             }
         }
-        b[col] = s / a[col][col];
+        b[col] = s * inv[col];
     }
     true
 }
 
 /// Column `COL` of [`solve_dense`]'s elimination: the pivot (the largest entry at or below
-/// the diagonal; `false` if not above `tol`, or NaN) swapped up, then subtracted from the
-/// rows below it, right of column `COL` (the entries left of it are no longer read).
+/// the diagonal; `false` if not above `tol`, or NaN) swapped up, its reciprocal left in
+/// `inv[COL]`, then subtracted from the rows below it, right of column `COL` (the entries
+/// left of it are no longer read).
 #[inline(always)]
-fn eliminate<const COL: usize>(a: &mut [[f64; NMAX]; NMAX], b: &mut Vect, tol: f64) -> bool {
+fn eliminate<const COL: usize>(
+    a: &mut [[f64; NMAX]; NMAX],
+    b: &mut Vect,
+    tol: f64,
+    inv: &mut Vect,
+) -> bool {
     let mut p = COL;
     let mut best = a[COL][COL].abs();
     for r in COL + 1..NMAX {
@@ -584,10 +590,10 @@ fn eliminate<const COL: usize>(a: &mut [[f64; NMAX]; NMAX], b: &mut Vect, tol: f
         b.swap(COL, p);
     }
     let pivot = a[COL];
-    let inv = 1.0 / pivot[COL];
+    inv[COL] = 1.0 / pivot[COL];
     let bc = b[COL];
     for r in COL + 1..NMAX {
-        let f = a[r][COL] * inv;
+        let f = a[r][COL] * inv[COL];
         for c in COL + 1..NMAX {
             a[r][c] -= f * pivot[c];
         }

@@ -8,6 +8,8 @@
 //! trajectory (one Newton step fewer). Where the lengths turn back or jump, or the guess is
 //! another pose, the start is the guess with the last solution's forces.
 
+use crate::sag::extrapolate;
+
 /// One converged solution.
 #[derive(Debug, Clone, Default)]
 struct Entry {
@@ -68,11 +70,9 @@ impl History {
             return true;
         }
         // Coordinates: the new lengths (j = 0), the last solution's, the one before's.
-        let w = super::super::extrapolate::weights(2, lengths.len(), |k, j| match j {
-            0 => [lengths[k]],
-            1 => [last.lengths[k]],
-            _ => [prev.lengths[k]],
-        });
+        let coordinates = lengths.iter().zip(&last.lengths).zip(&prev.lengths);
+        let (t, d1) = extrapolate::along(coordinates.map(|((&x, &p), &q)| ([x], [p], [q])));
+        let w = extrapolate::weights(t, &[d1]);
         for (x, (x1, x0)) in q.iter_mut().zip(last.pose.iter().zip(&prev.pose)) {
             *x = w[0] * x1 + w[1] * x0;
         }

@@ -16,7 +16,7 @@ use cdpr::tension::{
     TensionSolver, TensionStatus,
 };
 use cdpr::{Pose, Robot, StraightIk};
-use cdpr_testkit::{feasible_poses, random_pose, random_robot, Rng, RobotShape};
+use cdpr_testkit::{feasible_poses, fk_population, random_pose, random_robot, Rng, RobotShape};
 use nalgebra::{DMatrix, Vector3};
 
 fn settings(tension: &TensionSettings, cable: CableModel) -> IkSettings {
@@ -454,4 +454,39 @@ fn reachable_poses_are_never_infeasible_on_the_workspace_grids() {
         "ok rows {}, infeasible qpa rows checked {}",
         counts.0, counts.1
     );
+}
+
+/// Random-robot poses (`fk_population`, seeds 17 and 18) whose coupled IK came back
+/// `infeasible` while the feasibility phase's line search halved along the linearisation
+/// of the trial it had just rejected instead of along its own step: each is `ok` now, with
+/// the invariants of every ok row (equilibrium, bounds, `T(τ*) = τ*` by the plain fixed-point
+/// map).
+#[test]
+fn the_feasibility_phase_backtracks_along_its_own_step() {
+    let min = |method| TensionSettings {
+        method,
+        reference: TensionReference::Min,
+    };
+    for (seed, robot_index, pose_index, t, model) in [
+        (
+            17,
+            64,
+            3,
+            min(TensionMethod::Qpa),
+            CableModel::ElasticCatenary,
+        ),
+        (18, 52, 2, min(TensionMethod::Dsa), CableModel::Catenary),
+        (
+            18,
+            52,
+            2,
+            min(TensionMethod::Dsa),
+            CableModel::ElasticCatenary,
+        ),
+    ] {
+        let (robot, poses) = fk_population(seed, 240, 8).swap_remove(robot_index);
+        let pose = &poses[pose_index];
+        let r = IkSolver::new(&robot, settings(&t, model)).solve(&robot, &pose.to_array());
+        check_ok_row(&robot, &t, model, pose, &r);
+    }
 }

@@ -885,21 +885,25 @@ impl CoupledSolver {
             self.saved.clear();
             self.saved.extend(self.lanes.iter().map(|l| l.state));
             let merit = eq / f + end;
+            // The direction at this point's linearisation, fixed for the line search (a
+            // trial is linearised only once accepted: the next step's).
+            for (k, lane) in self.lanes.iter_mut().enumerate() {
+                lane.set_step(self.next.tensions_n[k] - lane_tau(&self.saved[k]));
+            }
             let mut alpha = 1.0;
             let mut accepted = false;
             for _ in 0..12 {
                 for (k, lane) in self.lanes.iter_mut().enumerate() {
-                    lane.set_step(self.next.tensions_n[k] - lane_tau(&self.saved[k]));
                     lane.advance(&self.saved[k], alpha);
                 }
-                if self.lanes.iter_mut().all(|l| l.evaluate()) {
+                if self.lanes.iter_mut().all(|l| l.evaluate_point()) {
                     let e = equilibrium(&self.lanes, w);
                     let eq = (0..n).map(|i| e[i] * e[i]).sum::<f64>().sqrt();
                     let end = self
                         .lanes
                         .iter()
                         .fold(0.0_f64, |a, l| a.max(l.end_residual));
-                    if eq / f + end < merit {
+                    if eq / f + end < merit && self.lanes.iter_mut().all(|l| l.linearise()) {
                         accepted = true;
                         break;
                     }

@@ -8,12 +8,10 @@ use std::process::Command;
 
 use cdpr::cable::CableModel;
 use cdpr::kinematics::FkStatus;
-use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
-use cdpr::sag::{is_stable_equilibrium, sagging_fk, Coupling, SagFkSettings, SagFkSolution};
+use cdpr::sag::{is_stable_equilibrium, sagging_fk, SagFkSettings, SagFkSolution};
 use cdpr::statics::Load;
-use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
 use cdpr::Robot;
-use cdpr_testkit::fk_population;
+use cdpr_testkit::{fk_population, sagging_cables_can_hang, RoundTripIk};
 
 fn temp_file(name: &str, text: &str) -> String {
     cdpr_testkit::temp_file("fk-ambiguous", name, text)
@@ -49,26 +47,15 @@ fn array(v: &serde_json::Value) -> Vec<f64> {
 
 /// The first robot and coupled-IK catenary lengths of the population where `pick` holds.
 fn first_case(pick: impl Fn(&Robot, &[f64]) -> bool) -> Option<(Robot, Vec<f64>)> {
-    let settings = PipelineSettings {
-        tension: TensionSettings {
-            method: TensionMethod::Qpa,
-            reference: TensionReference::Min,
-        },
-        coupling: Coupling::Coupled,
-        cable: CableModel::Catenary,
-        ..PipelineSettings::default()
-    };
     for (robot, poses) in fk_population(16, 240, 8) {
-        if robot.tension_min_n().iter().any(|&t| t < 1.0) {
+        if !sagging_cables_can_hang(&robot) {
             continue;
         }
-        let mut ik = Pipeline::new(&robot, settings.clone());
+        let mut ik = RoundTripIk::new(&robot, CableModel::Catenary);
         for pose in &poses {
-            let r = ik.solve(&robot, &pose.to_array());
-            if r.status != IkStatus::Ok {
+            let Some((_, lengths)) = ik.solve(&robot, pose) else {
                 continue;
-            }
-            let lengths: Vec<f64> = r.cables.iter().map(|c| c.length_m).collect();
+            };
             if pick(&robot, &lengths) {
                 return Some((robot, lengths));
             }

@@ -19,10 +19,14 @@
 
 pub mod alloc;
 
+use cdpr::cable::CableModel;
 use cdpr::kinematics::Pose;
+use cdpr::pipeline::{IkReport, IkStatus, Pipeline, PipelineSettings};
+use cdpr::sag::Coupling;
 use cdpr::statics::{external_wrench, reduce_wrench, Load};
 use cdpr::tension::{
-    TensionMethod, TensionProblem, TensionSettings, TensionSolution, TensionSolver,
+    TensionMethod, TensionProblem, TensionReference, TensionSettings, TensionSolution,
+    TensionSolver,
 };
 use cdpr::{Robot, RobotSpec, StraightIk};
 
@@ -170,6 +174,43 @@ pub fn fk_population(seed: u64, robots: usize, per: usize) -> Vec<(Robot, Vec<Po
         })
         .filter(|(_, p)| !p.is_empty())
         .collect()
+}
+
+/// Whether a robot's tension floor lets sagging cables hang: every `tension_min_n ≥ 1 N`
+/// (a sagging cable cannot hang at 0 N, SPEC §7.1; the sagging FK round trips skip the rest).
+pub fn sagging_cables_can_hang(robot: &Robot) -> bool {
+    robot.tension_min_n().iter().all(|&t| t >= 1.0)
+}
+
+/// The exact inverse kinematics the forward-kinematics round trips start from: the coupled
+/// IK (straight cables: the plain one) with `qpa` at the lowest tensions, for one robot and
+/// cable model.
+pub struct RoundTripIk(Pipeline);
+
+impl RoundTripIk {
+    /// The IK of `robot` with cables of `model`.
+    pub fn new(robot: &Robot, model: CableModel) -> RoundTripIk {
+        let settings = PipelineSettings {
+            tension: TensionSettings {
+                method: TensionMethod::Qpa,
+                reference: TensionReference::Min,
+            },
+            cable: model,
+            coupling: Coupling::Coupled,
+            ..PipelineSettings::default()
+        };
+        RoundTripIk(Pipeline::new(robot, settings))
+    }
+
+    /// The report at `pose` and its unstrained lengths `L0`, m; `None` unless it is `ok`.
+    pub fn solve(&mut self, robot: &Robot, pose: &Pose) -> Option<(IkReport, Vec<f64>)> {
+        let r = self.0.solve(robot, &pose.to_array());
+        if r.status != IkStatus::Ok {
+            return None;
+        }
+        let lengths = r.cables.iter().map(|c| c.length_m).collect();
+        Some((r, lengths))
+    }
 }
 
 /// The distance between two poses: the largest position difference, m, and the largest

@@ -10,12 +10,10 @@
 use cdpr::cable::CableModel;
 use cdpr::kinematics::FkStatus;
 use cdpr::model::{builtin_names, load_robot};
-use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
-use cdpr::sag::{is_stable_equilibrium, sagging_fk, Coupling, SagFkSettings};
+use cdpr::sag::{is_stable_equilibrium, sagging_fk, SagFkSettings};
 use cdpr::statics::Load;
-use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
 use cdpr::Robot;
-use cdpr_testkit::{feasible_poses, pose_distance, Rng};
+use cdpr_testkit::{feasible_poses, pose_distance, sagging_cables_can_hang, Rng, RoundTripIk};
 
 fn robots() -> Vec<(String, Robot)> {
     let mut out: Vec<(String, Robot)> = (builtin_names().into_iter())
@@ -45,27 +43,16 @@ fn fk_from_the_default_start_finds_the_pose_on_real_robots() {
         let poses = feasible_poses(&robot, &mut rng, 60, 6000);
         for model in models {
             // A sagging cable cannot hang at 0 N (SPEC §7.1).
-            if model.is_heavy() && robot.tension_min_n().iter().any(|&t| t < 1.0) {
+            if model.is_heavy() && !sagging_cables_can_hang(&robot) {
                 continue;
             }
-            let settings = PipelineSettings {
-                tension: TensionSettings {
-                    method: TensionMethod::Qpa,
-                    reference: TensionReference::Min,
-                },
-                cable: model,
-                coupling: Coupling::Coupled,
-                ..PipelineSettings::default()
-            };
-            let mut ik = Pipeline::new(&robot, settings);
+            let mut ik = RoundTripIk::new(&robot, model);
             let (mut n, mut ok, mut statuses) = (0, 0, std::collections::BTreeMap::new());
             let mut second = 0;
             for pose in &poses {
-                let r = ik.solve(&robot, &pose.to_array());
-                if r.status != IkStatus::Ok {
+                let Some((_, lengths)) = ik.solve(&robot, pose) else {
                     continue;
-                }
-                let lengths: Vec<f64> = r.cables.iter().map(|c| c.length_m).collect();
+                };
                 let load = Load::default();
                 if model != CableModel::Straight
                     && is_stable_equilibrium(&robot, model, &lengths, &load, pose) != Some(true)

@@ -22,6 +22,7 @@ mod continuation;
 mod descent;
 mod elastic;
 mod joint;
+mod lowest;
 mod over_pulleys;
 mod rest_search;
 mod spread;
@@ -517,6 +518,7 @@ impl SagFkSolver {
             // Rounds: the starts, then (heavily sagging cables) the continuation's, then the
             // starts its rest poses added.
             let mut continued = false;
+            let mut lowered = false;
             loop {
                 while k < starts.len() {
                     let start = starts[k];
@@ -692,6 +694,21 @@ impl SagFkSolver {
                 let sagging = stable.is_empty()
                     || (stable.iter())
                         .any(|(_, cables)| sag_ratio(robot, cables) > MIRROR_SAG_RATIO);
+                if stable.is_empty() && continued && !lowered && guess.is_none() {
+                    lowered = true;
+                    let lows = self.lowest_starts(
+                        robot,
+                        lengths_m,
+                        load,
+                        &straight,
+                        settings,
+                        &mut iterations,
+                    );
+                    if !lows.is_empty() {
+                        starts.extend(lows);
+                        continue;
+                    }
+                }
                 if continued || guess.is_some() || !sagging {
                     break;
                 }

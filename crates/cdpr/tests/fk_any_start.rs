@@ -211,23 +211,82 @@ fn round_trips(models: &[CableModel]) -> (Counts, Counts) {
 fn sagging_fk_from_the_default_start_finds_the_pose_on_random_robots() {
     let (all, taut) = round_trips(&[CableModel::Catenary, CableModel::ElasticCatenary]);
     assert!(all.poses >= 500 && taut.poses >= 350, "{all:?} {taut:?}");
-    // Measured (seed 16): of 511 poses, 473 exact and 36 `ambiguous` with the pose as one of
-    // the two equilibria (99.6 % returned; all 404 taut ones), none ambiguous with neither or
-    // converged elsewhere, 2 other statuses (`singular`, cables sagging very heavily,
-    // w·chord/τ 1.24 and 1.31, the search reaching no rest pose). The ambiguous ones are
-    // lengths with two or more stable rest poses (both reported ones checked above), which no
-    // forward solve can tell apart; hence short of issue #15's ≥ 99.9 % exact. Of three or
-    // more, those within the tension bounds are reported first. Held-out seeds (`seed()`), exact
-    // / ambiguous / neither / elsewhere / other: 17, 550/47/1/0/2 of 600 (the neither case has
-    // three stable rest poses, all found; a solution reports one alternative); 18, 572/91/0/0/2
-    // of 665. History (seed 16 | 17 | 18): before the starts around heavily sagging rest poses
-    // and the continuation from the coupled IK at the first starts, 483/22/0/0/6; before the
-    // ±0.3 softest-direction pushes and the continuation from points on the way to the
-    // anchors' box middle (session 6), 477/29/0/0/5 | 552/43/1/1/3 | 575/88/0/0/2.
+    // Measured (seed 16): of 511 poses, 475 exact and 36 `ambiguous` with the pose as one of
+    // the two equilibria (all returned), none ambiguous with neither, converged elsewhere or
+    // with another status. The ambiguous ones are lengths with two or more stable rest poses
+    // (both reported ones checked above), which no forward solve can tell apart; hence short
+    // of issue #15's ≥ 99.9 % exact. Of three or more, those within the tension bounds are
+    // reported first. Held-out seeds (`seed()`), exact / ambiguous / neither / elsewhere /
+    // other: 17, 551/48/1/0/0 of 600 (the neither case, robot 43 pose 3, has three stable rest
+    // poses within 26 cm, all within the tension bounds and all found; a solution reports one
+    // alternative); 18, 574/91/0/0/0 of 665. History (seed 16 | 17 | 18): before the starts
+    // around heavily sagging rest poses and the continuation from the coupled IK at the first
+    // starts, 483/22/0/0/6; before the ±0.3 softest-direction pushes and the continuation from
+    // points on the way to the anchors' box middle (session 6), 477/29/0/0/5 | 552/43/1/1/3 |
+    // 575/88/0/0/2; before the starts from the level rest position on springs (session 7,
+    // `heavy_sag_cases_no_start_reached_return_the_pose`), 473/36/0/0/2 | 550/47/1/0/2 |
+    // 572/91/0/0/2.
     let returned = |c: &Counts| (c.exact + c.ambiguous) as f64;
-    assert!(returned(&all) + 2.0 >= all.poses as f64, "{all:?}");
+    assert_eq!(returned(&all), all.poses as f64, "{all:?}");
     assert_eq!(returned(&taut), taut.poses as f64, "{taut:?}");
     assert_eq!(all.elsewhere + all.neither, 0, "{all:?}");
+}
+
+/// The heavy-sag lengths (catenary, one or two cables at `w·chord/τ` 0.67–1.33, the others
+/// taut and nearly level) where no start of the search, nor the continuation from the coupled
+/// IK, reached a rest pose (the straight fits lie 0.3–3 m out): the starts from the level
+/// rest position on weightless springs return the pose. Seed, robot and pose indices of
+/// `fk_population(seed, 240, 8)`.
+#[test]
+fn heavy_sag_cases_no_start_reached_return_the_pose() {
+    let cases: [(u64, usize, usize); 6] = [
+        (16, 89, 5),
+        (16, 100, 3),
+        (17, 47, 0),
+        (17, 70, 6),
+        (18, 102, 4),
+        (18, 137, 0),
+    ];
+    let settings = PipelineSettings {
+        tension: TensionSettings {
+            method: TensionMethod::Qpa,
+            reference: TensionReference::Min,
+        },
+        coupling: Coupling::Coupled,
+        cable: CableModel::Catenary,
+        ..PipelineSettings::default()
+    };
+    for seed in [16, 17, 18] {
+        let population = fk_population(seed, 240, 8);
+        for &(_, r, p) in cases.iter().filter(|c| c.0 == seed) {
+            let (robot, poses) = &population[r];
+            let pose = &poses[p];
+            let report = Pipeline::new(robot, settings.clone()).solve(robot, &pose.to_array());
+            assert_eq!(report.status, IkStatus::Ok);
+            let lengths: Vec<f64> = report.cables.iter().map(|c| c.length_m).collect();
+            let load = Load::default();
+            let model = CableModel::Catenary;
+            assert_eq!(
+                is_stable_equilibrium(robot, model, &lengths, &load, pose),
+                Some(true)
+            );
+            let fk = sagging_fk(
+                robot,
+                model,
+                &lengths,
+                &load,
+                None,
+                &SagFkSettings::default(),
+            );
+            let mut counts = Counts::default();
+            counts.add(&fk.unwrap(), pose);
+            assert_eq!(
+                counts.exact + counts.ambiguous,
+                1,
+                "{seed} {r} {p}: {counts:?}"
+            );
+        }
+    }
 }
 
 #[test]

@@ -297,7 +297,10 @@ pub fn sagging_fk(
 /// its softest stiffness direction. Where cables sag heavily, also the equilibrium of the
 /// coupled IK at each first start (the library's tension method, no upper bound; the start
 /// first moved to where the IK's lengths fit the commanded ones better) carried along the
-/// change of lengths to the commanded ones (`continuation.rs`). Two distinct stable
+/// change of lengths to the commanded ones (`continuation.rs`); where no rest pose is found at
+/// all, also from the level platform's lowest position the lengths allow (its rest position on
+/// weightless springs: a convex problem) and the springs' rest pose from there (`lowest.rs`).
+/// Two distinct stable
 /// equilibria are [`FkStatus::Ambiguous`] ([`SagFkSolution::alternative`] holds the
 /// second); of three or more, those whose cables stay within the robot's tension bounds
 /// come first. A start whose Newton ends at an
@@ -694,6 +697,8 @@ impl SagFkSolver {
                 let sagging = stable.is_empty()
                     || (stable.iter())
                         .any(|(_, cables)| sag_ratio(robot, cables) > MIRROR_SAG_RATIO);
+                // Still no rest pose (after the continuation): the starts from the level rest
+                // position on springs (`lowest.rs`), once.
                 if stable.is_empty() && continued && !lowered && guess.is_none() {
                     lowered = true;
                     let lows = self.lowest_starts(

@@ -8,18 +8,26 @@
 //! long, and comes to rest as low as its cables let it: the taut cables' lengths are their
 //! chords to `(w·L/τ)²/24`, so the rest pose is near the lowest pose those lengths allow.
 //!
-//! **Level.** Each cable made a weightless spring of its axial stiffness `EA` (an
-//! inextensible cable without one: [`STIFFENING_STARTS`]' first stiffness, `10⁵ ‖w‖`), the
-//! level platform's position `r` minimising its height plus the springs' energy over the
-//! weight, `up·r + Σ k_i/2 max(0, |c_i − r| − L_i)²` (`c_i = A_i − b_i`, `k_i = EA_i/(L_i ‖w‖)`):
-//! a convex problem with one minimum whatever the anchors' layout, by Newton with a
-//! backtracking line search, the stiffnesses raised by 10 per stage from `1/L̄` (each stage
-//! from the last one's point; the first from the anchors' mean): the rest position of a
-//! level platform with its moments ignored.
+//! **Level.** Each cable made a weightless spring of its axial stiffness `EA` (the robot's:
+//! the material's own stretch, also for the inextensible model; springs of `10⁵ ‖w‖`,
+//! [`STIFFENING_STARTS`]' first stiffness and the stiffness of a cable without `EA`, are stiff
+//! enough on the random robots' tensions that Newton and the descent on them stall at the
+//! iteration cap for two of the six lengths this start exists for), the level platform's
+//! position `r` minimising its height plus the springs' energy over the load's weight,
+//! `up·r + Σ k_i/2 max(0, |c_i − r| − L_i)²` (`c_i = A_i − b_i`, `k_i = EA_i/(L_i ‖w‖)`): a
+//! convex, piecewise quadratic problem with one minimum whatever the anchors' layout — the
+//! rest position of the level platform with its moments ignored. Newton with a backtracking
+//! line search (a step of one mean length down where no spring is stretched), the
+//! stiffnesses scaled down at first so that the stiffest is `1/L̄` and raised by 10 per stage
+//! to their values (each stage from the last one's point, the first from the mean of the
+//! `c_i`): a well-scaled first stage, each later one starting near its minimum.
 //!
-//! **Tilt.** From there, the energy descent (`descent.rs`) of the platform on those springs
-//! over the whole motion pattern. Its rest pose and the level pose are the starts (Newton on
-//! the sagging cables from each).
+//! **Tilt.** From there, one start of the massless elastic search on the springs
+//! (`rest_search.rs`: the eliminating method; off an unstable equilibrium the energy descent
+//! both ways; the descent from the level pose). The starts of the sagging search are its rest
+//! poses, else the unstable equilibrium it ended at (slack springs lack the restoring forces
+//! of the sagging cables, which can make it stable: seed 18 robot 102 pose 4), then the level
+//! pose.
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
@@ -30,13 +38,13 @@ use crate::kinematics::{FkSolution, FkStatus};
 use crate::statics::{external_wrench, Load};
 use crate::{Pose, Robot};
 
-/// Newton steps per stage of the level problem (piecewise quadratic: a few once the set of
-/// stretched springs settles).
+/// Newton steps per stage of the level problem, at most (piecewise quadratic: Newton ends in
+/// a few once the set of stretched springs settles; the bound only stops a stage that cycles).
 const STEPS: usize = 50;
 
 impl SagFkSolver {
-    /// The starts of the module docs (the descent's rest pose first); none where the motion
-    /// pattern cannot move the platform vertically.
+    /// The starts of the module docs (the springs' rest poses or equilibrium first, then the
+    /// level pose); none where the motion pattern cannot move the platform vertically.
     pub(super) fn lowest_starts(
         &self,
         robot: &Robot,
@@ -122,11 +130,13 @@ fn level_rest(robot: &Robot, springs: &[CableSolver], lengths_m: &[f64], w: f64)
                     h += factor * k * (uu + (d - l) / d * (Matrix3::identity() - uu));
                 }
             }
+            // (On the pattern's position components alone.)
             let g = g.component_mul(&free);
+            let h = h.component_mul(&(free * free.transpose())) + fixed;
             // No spring stretched (or too few to pin `r`): a step of a mean length down.
-            let step = match (h + fixed).try_inverse() {
-                Some(inv) if (h + fixed).determinant().abs() > 0.0 => -(inv * g),
-                _ => -g * scale,
+            let step = match h.try_inverse() {
+                Some(inv) => -(inv * g),
+                None => -g * scale,
             };
             let (e0, mut t) = (energy(&r, factor), 1.0);
             while energy(&(r + t * step), factor) > e0 && t > 1e-12 {

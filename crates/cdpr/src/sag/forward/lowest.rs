@@ -10,9 +10,9 @@
 //!
 //! **Level.** Each cable made a weightless spring of its axial stiffness `EA` (the robot's:
 //! the material's own stretch, also for the inextensible model; springs of `10⁵ ‖w‖`,
-//! [`STIFFENING_STARTS`]' first stiffness and the stiffness of a cable without `EA`, are stiff
-//! enough on the random robots' tensions that Newton and the descent on them stall at the
-//! iteration cap for two of the six lengths this start exists for), the level platform's
+//! [`STIFFENING_STARTS`]' first stiffness and the stiffness of a cable without `EA`, are so
+//! stiff on the random robots' tensions that the search on them stalls and gives no start
+//! for two of the six lengths this start exists for: `fk_any_start`), the level platform's
 //! position `r` minimising its height plus the springs' energy over the load's weight,
 //! `up·r + Σ k_i/2 max(0, |c_i − r| − L_i)²` (`c_i = A_i − b_i`, `k_i = EA_i/(L_i ‖w‖)`): a
 //! convex, piecewise quadratic problem with one minimum whatever the anchors' layout — the

@@ -1,7 +1,8 @@
 //! `cdpr fk` on lengths with two stable rest poses (SPEC §7.2, issue #15.2): the first random
 //! robot pose (the population of `crates/cdpr/tests/fk_any_start.rs`) whose sagging forward
 //! problem the library reports `ambiguous` is `ambiguous` on the command line too, with the
-//! library's other pose as `alternative_pose` (JSON) and an `also fits:` line (table); and
+//! library's other poses as `alternative_poses` (the first also as `alternative_pose`, JSON)
+//! and one `also fits:` line each (table); and
 //! `--spread-starts` reports a second rest pose that the default search does not find.
 
 use std::process::Command;
@@ -85,9 +86,18 @@ fn ambiguous_sagging_lengths_print_both_poses() {
     assert_eq!(array(&json["pose"]), lib.pose.to_array().to_vec());
     let other = lib.alternative.unwrap().to_array().to_vec();
     assert_eq!(array(&json["alternative_pose"]), other);
+    // Every other rest pose, the first one `alternative_pose`.
+    let all = json["alternative_poses"]
+        .as_array()
+        .expect("alternative_poses");
+    assert_eq!(all.len(), lib.alternatives.len());
+    for (printed, p) in all.iter().zip(&lib.alternatives) {
+        assert_eq!(array(printed), p.to_array().to_vec());
+    }
     let table = fk(&file, &text, "table", &[]);
     assert!(table.contains("status ambiguous"), "{table}");
-    assert!(table.contains("also fits: pose ("), "{table}");
+    let also = table.matches("also fits: pose (").count();
+    assert_eq!(also, lib.alternatives.len(), "{table}");
 }
 
 /// `--spread-starts N`: lengths whose default search ends `converged` but which have a

@@ -12,7 +12,7 @@ use cdpr::sag::{is_stable_equilibrium, sagging_fk, Coupling, SagFkSettings, SagF
 use cdpr::statics::Load;
 use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
 use cdpr::{Pose, StraightIk};
-use cdpr_testkit::{fk_population, pose_distance};
+use cdpr_testkit::{fk_population, pose_distance, RoundTripIk};
 
 #[test]
 fn straight_fk_from_the_default_start_finds_the_pose_on_random_robots() {
@@ -91,10 +91,8 @@ impl Counts {
             FkStatus::Converged if err <= 1e-9 => self.exact += 1,
             FkStatus::Converged => self.elsewhere += 1,
             FkStatus::Ambiguous => {
-                let other = fk
-                    .alternative
-                    .as_ref()
-                    .map_or(f64::INFINITY, |a| pose_distance(a, pose));
+                let other = (fk.alternatives.iter())
+                    .fold(f64::INFINITY, |d, a| d.min(pose_distance(a, pose)));
                 if err.min(other) <= 1e-9 {
                     self.ambiguous += 1;
                 } else {
@@ -169,24 +167,31 @@ fn round_trips(models: &[CableModel]) -> (Counts, Counts) {
                 let err = pose_distance(&fk.pose, pose);
                 let converged = fk.status == FkStatus::Converged;
                 if fk.status == FkStatus::Ambiguous {
-                    // Both poses are stable equilibria of the lengths: Newton started at the
-                    // other stays there.
-                    let other = fk.alternative.expect("ambiguous carries the other pose");
-                    assert!(pose_distance(&other, &fk.pose) > 1e-6);
-                    assert_eq!(
-                        is_stable_equilibrium(&robot, model, &lengths, &load, &other),
-                        Some(true)
-                    );
-                    let again = SagFkSettings::default();
-                    let at = sagging_fk(&robot, model, &lengths, &load, Some(&other), &again);
-                    let at = at.unwrap();
-                    // (`singular` where the lengths pin it down less than `indeterminate_m`.)
-                    assert!(
-                        matches!(at.status, FkStatus::Converged | FkStatus::Singular),
-                        "{:?}",
-                        at.status
-                    );
-                    assert!(pose_distance(&at.pose, &other) <= 1e-9, "{:?}", at.pose);
+                    // Every pose listed is a stable equilibrium of the lengths, distinct from
+                    // the others: Newton started at it stays there.
+                    assert_eq!(fk.alternative, fk.alternatives.first().copied());
+                    assert!(!fk.alternatives.is_empty(), "ambiguous carries the others");
+                    for (k, other) in fk.alternatives.iter().enumerate() {
+                        assert!(pose_distance(other, &fk.pose) > 1e-6);
+                        for before in &fk.alternatives[..k] {
+                            assert!(pose_distance(other, before) > 1e-6);
+                        }
+                        assert_eq!(
+                            is_stable_equilibrium(&robot, model, &lengths, &load, other),
+                            Some(true)
+                        );
+                        let again = SagFkSettings::default();
+                        let at = sagging_fk(&robot, model, &lengths, &load, Some(other), &again);
+                        let at = at.unwrap();
+                        // (`singular` where the lengths pin it down less than
+                        // `indeterminate_m`.)
+                        assert!(
+                            matches!(at.status, FkStatus::Converged | FkStatus::Singular),
+                            "{:?}",
+                            at.status
+                        );
+                        assert!(pose_distance(&at.pose, other) <= 1e-9, "{:?}", at.pose);
+                    }
                 }
                 all.add(&fk, pose);
                 if slack <= 0.2 {
@@ -305,4 +310,35 @@ fn elastic_fk_from_the_default_start_finds_the_pose_on_random_robots() {
     let returned = (all.exact + all.ambiguous) as f64;
     assert!(returned >= 0.98 * all.poses as f64, "{all:?}");
     assert_eq!(all.elsewhere + all.neither, 0, "{all:?}");
+}
+
+/// Lengths with three stable rest poses within 26 cm of each other, all within the tension
+/// bounds (seed 17, robot 43, pose 3 of `fk_population`; coupled-IK lengths of both sagging
+/// models): the answer lists every one, and the IK's pose is among them (a solution with
+/// one alternative left it out).
+#[test]
+fn three_rest_poses_are_all_listed() {
+    let (robot, poses) = fk_population(17, 240, 8).swap_remove(43);
+    let pose = &poses[3];
+    let mut most = 0;
+    for model in [CableModel::Catenary, CableModel::ElasticCatenary] {
+        let Some((_, lengths)) = RoundTripIk::new(&robot, model).solve(&robot, pose) else {
+            continue;
+        };
+        let load = Load::default();
+        if is_stable_equilibrium(&robot, model, &lengths, &load, pose) != Some(true) {
+            continue;
+        }
+        let s = SagFkSettings::default();
+        let fk = sagging_fk(&robot, model, &lengths, &load, None, &s).unwrap();
+        let mut counts = Counts::default();
+        counts.add(&fk, pose);
+        assert_eq!(counts.exact + counts.ambiguous, 1, "{model}: {counts:?}");
+        for other in &fk.alternatives {
+            let stable = is_stable_equilibrium(&robot, model, &lengths, &load, other);
+            assert_eq!(stable, Some(true), "{model}");
+        }
+        most = most.max(1 + fk.alternatives.len());
+    }
+    assert!(most >= 3, "{most} rest poses listed");
 }

@@ -22,8 +22,8 @@ pub struct FkArgs {
     /// Initial pose x,y,z,rx,ry,rz (default: a search that does not depend on the anchors'
     /// layout — both roots of a closed-form estimate from the lengths, restarts, and for
     /// elastic and sagging cables descents to where the platform comes to rest and
-    /// mirror-tilt starts; two distinct poses that fit are `status ambiguous`, the other
-    /// printed as `alternative_pose`; SPEC §7.2).
+    /// mirror-tilt starts; two or more distinct poses that fit are `status ambiguous`, the
+    /// others printed as `alternative_poses`, the first also as `alternative_pose`; SPEC §7.2).
     #[arg(long, allow_hyphen_values = true, value_name = "x,y,z,rx,ry,rz")]
     pub guess: Option<String>,
     /// Cable model: straight (geometric) | elastic | catenary | elastic-catenary (the platform
@@ -56,9 +56,14 @@ pub struct FkReport {
     residual: f64,
     iterations: usize,
     cable_model: String,
-    /// Status `ambiguous`: the other pose that fits the lengths.
+    /// Status `ambiguous`: the other pose that fits the lengths (the first of
+    /// `alternative_poses`).
     #[serde(skip_serializing_if = "Option::is_none")]
     alternative_pose: Option<[f64; 6]>,
+    /// Status `ambiguous`: every other pose found that fits the lengths (heavily sagging
+    /// cables can have three or more rest poses).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    alternative_poses: Vec<[f64; 6]>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     cables: Vec<FkCable>,
 }
@@ -96,6 +101,7 @@ pub fn run(a: &FkArgs) -> Result<(), CliError> {
         iterations: sol.iterations,
         cable_model: a.cable.clone(),
         alternative_pose: sol.alternative.map(|p| p.to_array()),
+        alternative_poses: sol.alternatives.iter().map(|p| p.to_array()).collect(),
         cables: sol
             .cables
             .iter()
@@ -143,7 +149,7 @@ impl Report for FkReport {
             self.iterations,
             self.cable_model
         );
-        if let Some(other) = &self.alternative_pose {
+        for other in &self.alternative_poses {
             t.push_str(&format!("also fits: pose ({})\n", pose_text(other)));
         }
         t

@@ -227,6 +227,7 @@ fn straight_fk(
         iterations: sol.iterations,
         cables: Vec::new(),
         alternative: None,
+        alternatives: Vec::new(),
     })
 }
 

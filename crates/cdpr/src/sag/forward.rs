@@ -124,8 +124,12 @@ pub struct SagFkSolution {
     pub cables: Vec<CableSolution>,
     /// [`FkStatus::Ambiguous`]: another pose that fits the lengths (for sagging cables,
     /// another stable equilibrium; for straight cables, the geometric solution's other
-    /// root whose load the cables can hold as well).
+    /// root whose load the cables can hold as well): the first of `alternatives`.
     pub alternative: Option<Pose>,
+    /// [`FkStatus::Ambiguous`]: every other pose found that fits the lengths, `alternative`
+    /// first (heavily sagging cables can have three or more stable rest poses; empty
+    /// otherwise).
+    pub alternatives: Vec<Pose>,
 }
 
 /// How far apart two poses are: the largest position difference, m, or rotation-matrix
@@ -755,7 +759,7 @@ impl SagFkSolver {
             if stable.len() > 2 {
                 stable.sort_by_key(|(_, cables)| !within_bounds(robot, cables));
             }
-            let alternative = stable.get(1).map(|(c, _)| c.pose);
+            let alternatives: Vec<Pose> = stable.iter().skip(1).map(|(c, _)| c.pose).collect();
             let pick = match (stable.len(), unstable) {
                 (0, Some(u)) => Some((u, FkStatus::Unstable)),
                 (0, None) => None,
@@ -775,13 +779,15 @@ impl SagFkSolver {
                     let forces = cables.iter().map(|c| (c.h_n, c.v_n));
                     self.history.record(lengths_m, c.pose.to_array(), forces);
                 }
+                let ambiguous = status == FkStatus::Ambiguous;
                 return Ok(SagFkSolution {
                     pose: c.pose,
                     status,
                     residual: c.residual_n,
                     iterations,
                     cables,
-                    alternative: alternative.filter(|_| status == FkStatus::Ambiguous),
+                    alternative: alternatives.first().copied().filter(|_| ambiguous),
+                    alternatives: if ambiguous { alternatives } else { Vec::new() },
                 });
             }
         }
@@ -894,6 +900,7 @@ impl SagFkSolver {
             iterations: c.iterations,
             cables,
             alternative: None,
+            alternatives: Vec::new(),
         }
     }
 
@@ -986,6 +993,9 @@ impl SagFkSolver {
             iterations: fk.iterations,
             cables: Vec::new(),
             alternative: fk.alternative.filter(|_| status == FkStatus::Ambiguous),
+            alternatives: (fk.alternative.into_iter())
+                .filter(|_| status == FkStatus::Ambiguous)
+                .collect(),
         }
     }
 }
@@ -1120,6 +1130,7 @@ fn eliminated(
         iterations,
         cables,
         alternative: None,
+        alternatives: Vec::new(),
     }
 }
 
@@ -1146,7 +1157,7 @@ fn with_offsets(robot: &Robot, lengths_m: &[f64]) -> Option<Vec<f64>> {
 }
 
 /// A search's answer from the distinct stable rest poses it found, in order: the first, and
-/// [`FkStatus::Ambiguous`] with the second as the alternative where there are two or more;
+/// [`FkStatus::Ambiguous`] with the others as the alternatives where there are two or more;
 /// with none, its first miss (an unconverged or unstable outcome), else a failure at the
 /// straight pose. `iterations` are the search's.
 fn from_rests(
@@ -1156,14 +1167,15 @@ fn from_rests(
     robot: &Robot,
     iterations: usize,
 ) -> SagFkSolution {
-    let alternative = rests.get(1).map(|r| r.pose);
+    let alternatives: Vec<Pose> = rests.iter().skip(1).map(|r| r.pose).collect();
     let mut out = match rests.len() {
         0 => first_miss.unwrap_or_else(|| failed(straight.pose, robot)),
         _ => rests.swap_remove(0),
     };
-    if alternative.is_some() {
+    if let Some(&first) = alternatives.first() {
         out.status = FkStatus::Ambiguous;
-        out.alternative = alternative;
+        out.alternative = Some(first);
+        out.alternatives = alternatives;
     }
     out.iterations = iterations;
     out
@@ -1177,6 +1189,7 @@ fn failed(start: Pose, robot: &Robot) -> SagFkSolution {
         iterations: 0,
         cables: Vec::with_capacity(robot.cable_count()),
         alternative: None,
+        alternatives: Vec::new(),
     }
 }
 

@@ -13,8 +13,8 @@
 //! stable equilibrium they find (`is_stable_equilibrium`) joins the default search's:
 //!
 //! - the default search's answer stays the answer (it is the pose the lengths' own estimate
-//!   leads to); a second rest pose makes it [`FkStatus::Ambiguous`], with the nearest other
-//!   rest pose as the alternative when it had none;
+//!   leads to); a second rest pose makes it [`FkStatus::Ambiguous`]: the rest poses it did
+//!   not list join its alternatives, nearest first, after its own;
 //! - where the default search found no rest pose, the first spread start's rest pose is the
 //!   answer — `converged`, or `ambiguous` with the nearest other.
 
@@ -88,7 +88,8 @@ impl SagFkSolver {
         // spread start's solution that rests.
         let mut rests: Vec<Pose> = Vec::new();
         if rests_found {
-            rests.extend([Some(found.pose), found.alternative].into_iter().flatten());
+            rests.push(found.pose);
+            rests.extend(&found.alternatives);
         }
         let mut first: Option<SagFkSolution> = None;
         let mut iterations = found.iterations;
@@ -100,7 +101,7 @@ impl SagFkSolver {
             if !matches!(sol.status, FkStatus::Converged | FkStatus::Ambiguous) {
                 continue;
             }
-            for p in [Some(sol.pose), sol.alternative].into_iter().flatten() {
+            for p in std::iter::once(sol.pose).chain(sol.alternatives.iter().copied()) {
                 let new = rests.iter().all(|r| pose_gap(r, &p) > SAME_POSE);
                 if new
                     && is_stable_equilibrium(robot, model, true_lengths_m, load, &p) == Some(true)
@@ -124,14 +125,17 @@ impl SagFkSolver {
             }
         };
         out.iterations = iterations;
-        let nearest_other = rests
-            .iter()
+        // The rest poses the answer does not list yet, nearest first, after its own.
+        let mut others: Vec<Pose> = (rests.iter())
             .filter(|r| pose_gap(r, &out.pose) > SAME_POSE)
-            .min_by(|a, b| pose_gap(a, &out.pose).total_cmp(&pose_gap(b, &out.pose)))
-            .copied();
-        if let Some(other) = nearest_other {
+            .filter(|r| out.alternatives.iter().all(|a| pose_gap(r, a) > SAME_POSE))
+            .copied()
+            .collect();
+        others.sort_by(|a, b| pose_gap(a, &out.pose).total_cmp(&pose_gap(b, &out.pose)));
+        if !others.is_empty() {
             out.status = FkStatus::Ambiguous;
-            out.alternative = out.alternative.or(Some(other));
+            out.alternatives.extend(others);
+            out.alternative = out.alternatives.first().copied();
         }
         // The spread solves are no trajectory: a warm start predicts from this answer only.
         self.history.clear();

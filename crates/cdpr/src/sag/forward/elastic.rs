@@ -18,6 +18,10 @@
 //! it: the IK pose can lie on the side the descent from the start does not take); each
 //! end polished by the eliminating method and kept if it is a stable rest pose. A converged
 //! equilibrium that is not stable is [`FkStatus::Unstable`], never `converged`.
+//!
+//! **No rest pose from any start.** The starts from the level rest position on the cables
+//! (`lowest.rs`: the lowest position the lengths let a level platform reach, one minimum
+//! whatever the straight fit) and the rest pose the search finds from there.
 
 use super::rest_search::{Search, StartDescent};
 use super::{
@@ -61,6 +65,19 @@ impl SagFkSolver {
                 // As with sagging cables, a rest pose's mirror tilt is one more start.
                 if k <= first_starts {
                     push_start(&mut starts, mirror_tilt(&rest.pose));
+                }
+            }
+        }
+        // No rest pose from any start: the level rest position on the cables (weightless
+        // springs already) and their rest pose from there (`lowest.rs`), as for sagging
+        // cables.
+        if search.rests.is_empty() {
+            let mut spent = 0;
+            let lows = self.lowest_starts(robot, lengths_m, load, straight, settings, &mut spent);
+            search.iterations += spent;
+            for start in lows {
+                if self.ik.compute(robot, &start).is_ok() {
+                    search.run_start(&self.solvers, &start, StartDescent::First);
                 }
             }
         }

@@ -45,6 +45,12 @@ fn cases(seed: u64, robots: usize, per: usize) -> Vec<(Robot, Vec<Pose>)> {
     out
 }
 
+/// The population's seed: 17, or `CDPR_FK_SEED` for the held-out runs quoted below
+/// (`CDPR_FK_SEED=18 cargo test --release -p cdpr --test fk_pulleys_any_start -- --nocapture`).
+fn seed() -> u64 {
+    std::env::var("CDPR_FK_SEED").map_or(17, |s| s.parse().expect("CDPR_FK_SEED: a number"))
+}
+
 /// Round-trip counts of one model (module docs).
 #[derive(Debug, Default)]
 struct Counts {
@@ -74,7 +80,7 @@ fn round_trips(model: CableModel) -> Counts {
         ..PipelineSettings::default()
     };
     let load = Load::default();
-    for (robot, poses) in cases(17, 120, 6) {
+    for (robot, poses) in cases(seed(), 120, 6) {
         // A sagging cable cannot hang at 0 N (SPEC §7.1).
         if model.is_heavy() && robot.tension_min_n().iter().any(|&t| t < 1.0) {
             continue;
@@ -140,7 +146,14 @@ fn round_trips(model: CableModel) -> Counts {
                         n.other += 1;
                     }
                 }
-                _ => n.other += 1,
+                _ => {
+                    n.other += 1;
+                    println!(
+                        "{model}: {} {err:.3e} m from {:?}",
+                        fk.status.name(),
+                        pose.to_array()
+                    );
+                }
             }
         }
     }
@@ -161,9 +174,10 @@ fn returned(n: &Counts) -> f64 {
 fn elastic_fk_over_pulleys_from_the_default_start() {
     let n = round_trips(CableModel::Elastic);
     assert!(n.poses >= 200, "{n:?}");
-    // 147 exact, 79 ambiguous, 2 other: soft massless cables can hold the platform at a
+    // 147 exact, 80 ambiguous, 1 other: soft massless cables can hold the platform at a
     // second stable pose (tilted, some cables slack), found by the mirror-tilt starts.
-    assert!(returned(&n) >= 0.98, "{n:?}");
+    // Held-out seeds 18 / 19: 181 / 60 / 1 / 0 and 203 / 76 / 0 / 1.
+    assert!(returned(&n) >= 0.99, "{n:?}");
     assert_eq!(n.elsewhere, 0, "{n:?}");
 }
 
@@ -171,14 +185,17 @@ fn elastic_fk_over_pulleys_from_the_default_start() {
 fn catenary_fk_over_pulleys_from_the_default_start() {
     let n = round_trips(CableModel::Catenary);
     assert!(n.poses >= 140, "{n:?}");
-    // 143 exact, 3 ambiguous, 9 other (5 `unstable`, 1 `singular`, 3 `max_iterations`).
-    // Before the stiffening cables (`over_pulleys.rs`): 91 exact, 64 other (25
-    // `max_iterations`, 37 `singular`, 2 `unstable`) — nearly taut inextensible catenaries
-    // (w·L/τ of 1e-5 to 1e-2), whose lengths fit only a sliver of poses where every cable
-    // can be evaluated, which the eliminating method from the straight fit missed (it stalled
-    // against its edge or could not start). Held-out seeds 18 / 19: 156 / 4 / 2 / 31 of 193
-    // and 133 / 2 / 1 / 18 of 154 (before: 95 / 0 / 2 / 96 and 94 / 0 / 0 / 60).
-    assert!(returned(&n) >= 0.93, "{n:?}");
+    // 129 exact, 24 ambiguous, 2 other. The second rest poses are stable equilibria (checked
+    // above), most with some cable below its `tension_min_n`, found by the starts around
+    // rest poses of heavily sagging cables and by the rest search of the stiffening cables'
+    // first stage (`rest_search.rs`). Before that search (the stiffening ladders alone): 143
+    // / 3 / 0 / 9; held-out seeds 18 / 19: 156 / 4 / 2 / 31 and 133 / 2 / 1 / 18, now 163 /
+    // 20 / 1 / 9 and 135 / 14 / 0 / 5 (seed 18's one converged elsewhere: two rest poses
+    // 5.5 cm apart at a sag w·c/τ of 0.1, below the heavy-sag starts' 0.25). Before the
+    // stiffening cables (`over_pulleys.rs`): 91 exact, 64 other — nearly taut inextensible
+    // catenaries (w·L/τ of 1e-5 to 1e-2), whose lengths fit only a sliver of poses where
+    // every cable can be evaluated.
+    assert!(returned(&n) >= 0.98, "{n:?}");
     assert_eq!(n.elsewhere, 0, "{n:?}");
 }
 
@@ -186,8 +203,10 @@ fn catenary_fk_over_pulleys_from_the_default_start() {
 fn elastic_catenary_fk_over_pulleys_from_the_default_start() {
     let n = round_trips(CableModel::ElasticCatenary);
     assert!(n.poses >= 90, "{n:?}");
-    // 70 exact, 32 ambiguous, none other.
-    assert!(returned(&n) >= 0.98, "{n:?}");
+    // 66 exact, 36 ambiguous, none other (before the starts around rest poses of heavily
+    // sagging cables: 70 / 32 / 0 / 0). Held-out seeds 18 / 19: 91 / 42 / 0 / 2 and
+    // 80 / 34 / 0 / 1 (before: 96 / 35 / 1 / 3 and 83 / 31 / 0 / 1).
+    assert!(returned(&n) >= 0.99, "{n:?}");
     assert_eq!(n.elsewhere, 0, "{n:?}");
 }
 

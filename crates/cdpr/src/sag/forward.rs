@@ -213,7 +213,29 @@ struct Evaluator<'a> {
     cables: Vec<CableSolution>,
 }
 
-impl Evaluator<'_> {
+impl<'a> Evaluator<'a> {
+    /// An evaluator of `solvers` for the unstrained `lengths` under `load`, no warm starts.
+    fn new(
+        robot: &'a Robot,
+        load: &'a Load,
+        lengths: &'a [f64],
+        solvers: &[CableSolver],
+    ) -> Evaluator<'a> {
+        let m = robot.cable_count();
+        Evaluator {
+            robot,
+            load,
+            lengths,
+            solvers: solvers.to_vec(),
+            ik: StraightIk::new(robot),
+            warm: vec![None; m],
+            pulley_warm: vec![None; m],
+            pulleys: vec![None; m],
+            residual: DVector::zeros(robot.motion().rows().len()),
+            cables: Vec::with_capacity(m),
+        }
+    }
+
     /// `R(q)` and the cables into `self.residual` and `self.cables` (buffers reused), or
     /// `false` if some cable has no solution at this pose (then they are not meaningful; the
     /// solutions of cables over pulleys are left in `self.pulleys`).
@@ -979,19 +1001,7 @@ fn eliminated(
     straight: &FkSolution,
     settings: &SagFkSettings,
 ) -> SagFkSolution {
-    let rows = robot.motion().rows();
-    let mut ev = Evaluator {
-        robot,
-        load,
-        lengths: lengths_m,
-        solvers: solvers.to_vec(),
-        ik: StraightIk::new(robot),
-        warm: vec![None; robot.cable_count()],
-        pulley_warm: vec![None; robot.cable_count()],
-        pulleys: vec![None; robot.cable_count()],
-        residual: DVector::zeros(rows.len()),
-        cables: Vec::with_capacity(robot.cable_count()),
-    };
+    let mut ev = Evaluator::new(robot, load, lengths_m, solvers);
     // Start: the given pose, else the straight-cable pose of the lengths. A heavy cable spans
     // less than its length, so when some cable cannot reach at the start (an inextensible
     // cable exactly as long as its chord is taut), retry from the straight pose of slightly
@@ -1020,6 +1030,30 @@ fn eliminated(
     if !first {
         return failed(start, robot);
     }
+    eliminated_newton(&mut ev, start, settings)
+}
+
+/// The eliminating method from `start` alone: a failure where some cable has no solution
+/// there (no retry from another pose).
+fn eliminated_at(
+    robot: &Robot,
+    solvers: &[CableSolver],
+    lengths_m: &[f64],
+    load: &Load,
+    start: &Pose,
+    settings: &SagFkSettings,
+) -> SagFkSolution {
+    let mut ev = Evaluator::new(robot, load, lengths_m, solvers);
+    if !ev.eval(&start.to_array()) {
+        return failed(*start, robot);
+    }
+    eliminated_newton(&mut ev, *start, settings)
+}
+
+/// The eliminating method's damped Newton from `start`, where `ev` has just been evaluated.
+fn eliminated_newton(ev: &mut Evaluator, start: Pose, settings: &SagFkSettings) -> SagFkSolution {
+    let (robot, load) = (ev.robot, ev.load);
+    let rows = robot.motion().rows();
     // The accepted state; the evaluator's buffers hold the trials.
     let mut r = ev.residual.clone();
     let mut cables = ev.cables.clone();
@@ -1044,8 +1078,8 @@ fn eliminated(
                 .map(|c| c.status.is_converged().then(|| c.state())),
         );
         ev.pulley_warm.clone_from(&pulleys);
-        let jac = analytic_jacobian(&ev, &q, rows, &cables, &pulleys)
-            .or_else(|| jacobian(&mut ev, &q, rows));
+        let jac =
+            analytic_jacobian(ev, &q, rows, &cables, &pulleys).or_else(|| jacobian(ev, &q, rows));
         let Some(jac) = jac else {
             status = FkStatus::Singular;
             break;

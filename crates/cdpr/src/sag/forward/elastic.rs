@@ -57,7 +57,7 @@ impl SagFkSolver {
             {
                 continue;
             }
-            for rest in search.run_start(&self.solvers, &start, StartDescent::First) {
+            for rest in search.run_start(&self.solvers, &start, StartDescent::First, false) {
                 // As with sagging cables, a rest pose's mirror tilt is one more start.
                 if k <= first_starts {
                     push_start(&mut starts, mirror_tilt(&rest.pose));

@@ -36,8 +36,8 @@
 
 use super::rest_search::{Search, StartDescent};
 use super::{
-    from_rests, mirror_tilt, pose_gap, push_start, sag_ratio, SagFkSettings, SagFkSolution,
-    SagFkSolver, MIRROR_SAG_RATIO, MIRROR_TILT_RAD,
+    from_rests, mirror_tilt, pose_gap, push_start, push_tilts, sag_ratio, within_bounds,
+    SagFkSettings, SagFkSolution, SagFkSolver, MAX_SPAWNED, MIRROR_SAG_RATIO, MIRROR_TILT_RAD,
 };
 use crate::cable::CableModel;
 use crate::kinematics::FkSolution;
@@ -86,25 +86,42 @@ impl SagFkSolver {
             {
                 continue;
             }
-            let found = search.run_start(&self.solvers, &start, StartDescent::Fallback);
-            if guess.is_some() && !search.rests.is_empty() {
-                break;
+            // The stiffening cables from the straight fit (or the guess), from the starts
+            // spawned around a rest pose, and from any start while none is known: a later
+            // first start (the straight fit's alternative, a closed-form root) where some
+            // cable cannot reach is no nearer a rest pose than the straight fit.
+            let stiffen = k == 1 || k > first_starts || search.rests.is_empty();
+            let found = search.run_start(&self.solvers, &start, StartDescent::Fallback, stiffen);
+            if guess.is_some() {
+                if !search.rests.is_empty() {
+                    break;
+                }
+                continue;
             }
             for rest in found {
                 let heavy_sag = sag_ratio(robot, &rest.cables) > MIRROR_SAG_RATIO;
                 let tilted = rest.pose.rotation().angle() > MIRROR_TILT_RAD;
-                let elastic = self.model == CableModel::Elastic;
-                if guess.is_none() && k <= first_starts && (elastic || heavy_sag || tilted) {
-                    push_start(&mut starts, mirror_tilt(&rest.pose));
+                if self.model == CableModel::Elastic {
+                    if k <= first_starts {
+                        push_start(&mut starts, mirror_tilt(&rest.pose));
+                    }
+                } else if (heavy_sag || tilted) && starts.len() < first_starts + MAX_SPAWNED {
+                    push_tilts(&mut starts, &rest.pose);
+                    self.push_soft(robot, lengths_m, load, &mut starts, &rest.pose);
                 }
             }
         }
         let Search {
-            rests,
+            mut rests,
             first_miss,
             iterations,
             ..
         } = search;
+        // Of three or more rest poses, those whose cables stay within the robot's tension
+        // bounds first (as without pulleys).
+        if rests.len() > 2 {
+            rests.sort_by_key(|r| !within_bounds(robot, &r.cables));
+        }
         from_rests(rests, first_miss, straight, robot, iterations)
     }
 }

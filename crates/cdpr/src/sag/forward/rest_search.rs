@@ -7,7 +7,7 @@
 //! go through the stiffening cables (`over_pulleys.rs` docs).
 
 use super::descent::{descend, instability};
-use super::{eliminated, pose_gap, rest_tolerance, SagFkSettings, SagFkSolution};
+use super::{eliminated, eliminated_at, pose_gap, rest_tolerance, SagFkSettings, SagFkSolution};
 use crate::cable::CableModel;
 use crate::kinematics::{FkSolution, FkStatus};
 use crate::statics::Load;
@@ -28,6 +28,24 @@ pub(super) enum StartDescent {
 /// (stretch ~1e-5) and `10⁸ ‖w‖`. (Random pulley robots, seed 17: ladders from 10² or
 /// 10³ end at other rest poses; from 10⁷ or stiffer alone they find fewer.)
 pub(super) const STIFFENING_STARTS: [i32; 2] = [5, 8];
+
+/// `solvers` (inextensible catenaries) made elastic catenaries of axial stiffness
+/// `EA = 10^k w` (the stiffening cables, `over_pulleys.rs` docs).
+fn stiffening(
+    solvers: &[crate::cable::CableSolver],
+    w: f64,
+    k: i32,
+) -> Vec<crate::cable::CableSolver> {
+    let ea = w * 10f64.powi(k);
+    (solvers.iter())
+        .map(|base| {
+            let mut s = *base;
+            s.model = CableModel::ElasticCatenary;
+            s.params = crate::cable::CableParams::new(base.params.weight_per_m_n, Some(ea));
+            s
+        })
+        .collect()
+}
 
 /// The state of one search (module docs).
 pub(super) struct Search<'a> {
@@ -63,50 +81,50 @@ impl<'a> Search<'a> {
             iterations: 0,
         }
     }
-    /// The eliminating method from `from`.
+    /// The eliminating method from `from`; where some cable cannot reach there, from the
+    /// straight fit (of shorter lengths) instead only if `from` is the straight fit (the
+    /// search's first start: a later start would repeat its work).
     fn eliminate(&mut self, solvers: &[crate::cable::CableSolver], from: &Pose) -> SagFkSolution {
-        let out = eliminated(
-            self.robot,
-            solvers,
-            self.lengths_m,
-            self.load,
-            Some(from),
-            self.straight,
-            self.settings,
-        );
+        let (robot, lengths, load, settings) =
+            (self.robot, self.lengths_m, self.load, self.settings);
+        let out = if *from == self.straight.pose {
+            eliminated(
+                robot,
+                solvers,
+                lengths,
+                load,
+                Some(from),
+                self.straight,
+                settings,
+            )
+        } else {
+            eliminated_at(robot, solvers, lengths, load, from, settings)
+        };
         self.iterations += out.iterations;
         out
     }
 
-    /// Inextensible catenaries (module docs): the eliminating method from `from` with the
-    /// cables made elastic catenaries of axial stiffness `EA = 10^k ‖w‖` (`k` = `k0`, `k0` + 2,
-    /// … ≤ 16),
-    /// each stage from the last one's pose; the last pose, or `None` where a stage cannot
-    /// evaluate.
+    /// Inextensible catenaries: the stable rest pose the stiffening cables (`over_pulleys.rs`
+    /// docs) carry `from` to — the eliminating method with the cables elastic catenaries of
+    /// axial stiffness `EA = 10^k w` (`k` = `k0`, `k0` + 2, … ≤ 16), each stage from the last
+    /// one's pose, then with the inextensible cables —, or `None`.
     fn stiffened(
         &mut self,
         solvers: &[crate::cable::CableSolver],
         from: &Pose,
+        w: f64,
         k0: i32,
-    ) -> Option<Pose> {
-        let w = crate::statics::external_wrench(self.robot, &from.rotation(), self.load)
-            .norm()
-            .max(1.0);
+    ) -> Option<SagFkSolution> {
         let mut pose = *from;
-        let mut stiff = solvers.to_vec();
         for k in (k0..=16).step_by(2) {
-            let ea = w * 10f64.powi(k);
-            for (s, base) in stiff.iter_mut().zip(solvers) {
-                s.model = CableModel::ElasticCatenary;
-                s.params = crate::cable::CableParams::new(base.params.weight_per_m_n, Some(ea));
-            }
-            let out = self.eliminate(&stiff, &pose);
+            let out = self.eliminate(&stiffening(solvers, w, k), &pose);
             if !out.residual.is_finite() {
                 return None;
             }
             pose = out.pose;
         }
-        Some(pose)
+        let mut polished = self.eliminate(solvers, &pose);
+        matches!(self.stability(solvers, &mut polished), Some(None)).then_some(polished)
     }
 
     /// Whether the method's outcome `out` is an equilibrium and a stable one: `Some(None)`
@@ -178,34 +196,40 @@ impl<'a> Search<'a> {
         matches!(self.stability(solvers, &mut polished), Some(None)).then_some(polished)
     }
 
-    /// One start (module docs): the rest poses it finds that were not known.
+    /// One start (module docs): the rest poses it finds that were not known. `stiffen`:
+    /// whether inextensible catenaries that find no equilibrium from it go through the
+    /// stiffening cables.
     pub(super) fn run_start(
         &mut self,
         solvers: &[crate::cable::CableSolver],
         start: &Pose,
         descent: StartDescent,
+        stiffen: bool,
     ) -> Vec<SagFkSolution> {
         let mut new = Vec::new();
         let mut out = self.eliminate(solvers, start);
         let tol = rest_tolerance(self.robot, start, self.load);
         let mut found = false;
-        let mut verdict = self.stability(solvers, &mut out);
+        let verdict = self.stability(solvers, &mut out);
         let inextensible = solvers.iter().all(|s| s.model == CableModel::Catenary);
-        if verdict.is_none() && inextensible {
-            // No equilibrium from here (or no evaluation at all): the stiffening cables' poses,
-            // polished by the eliminating method.
+        if verdict.is_none() && inextensible && stiffen {
+            // No equilibrium from here (or no evaluation at all): the rest poses of each
+            // ladder's first stage (this search with its stiff cables, their descents
+            // included), each carried up the rest of its ladder.
+            let w = crate::statics::external_wrench(self.robot, &start.rotation(), self.load)
+                .norm()
+                .max(1.0);
             for k0 in STIFFENING_STARTS {
-                let Some(p) = self.stiffened(solvers, start, k0) else {
-                    continue;
-                };
-                let mut polished = self.eliminate(solvers, &p);
-                match self.stability(solvers, &mut polished) {
-                    Some(None) => {
-                        self.keep(polished, &mut new);
+                let stiff = stiffening(solvers, w, k0);
+                let (robot, lengths, load) = (self.robot, self.lengths_m, self.load);
+                let mut first = Search::new(robot, lengths, load, self.straight, self.settings);
+                let rests = first.run_start(&stiff, start, StartDescent::Fallback, false);
+                self.iterations += first.iterations;
+                for rest in rests {
+                    if let Some(rest) = self.stiffened(solvers, &rest.pose, w, k0 + 2) {
+                        self.keep(rest, &mut new);
                         found = true;
                     }
-                    Some(v) if verdict.is_none() => (out, verdict) = (polished, Some(v)),
-                    _ => {}
                 }
             }
             if found {

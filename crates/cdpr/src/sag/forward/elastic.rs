@@ -19,7 +19,7 @@
 //! end polished by the eliminating method and kept if it is a stable rest pose. A converged
 //! equilibrium that is not stable is [`FkStatus::Unstable`], never `converged`.
 
-use super::rest_search::{Search, StartDescent};
+use super::rest_search::{Search, StartDescent, Stiffen};
 use super::{
     from_rests, mirror_tilt, pose_gap, push_start, within_bounds, SagFkSettings, SagFkSolution,
     SagFkSolver,
@@ -57,7 +57,13 @@ impl SagFkSolver {
             {
                 continue;
             }
-            for rest in search.run_start(&self.solvers, &start, StartDescent::First, false) {
+            for rest in search.run_start(
+                &self.solvers,
+                &start,
+                StartDescent::First,
+                k == 1,
+                Stiffen::No,
+            ) {
                 // As with sagging cables, a rest pose's mirror tilt is one more start.
                 if k <= first_starts {
                     push_start(&mut starts, mirror_tilt(&rest.pose));

@@ -6,21 +6,27 @@
 //!
 //! **Starts.** Without a guess: the straight fit of the lengths, its alternative, the roots
 //! of its closed-form estimate (a start within 1 cm of an earlier one skipped, and those
-//! where no cable pulls against gravity), and the mirror tilt (angles negated) of each rest
-//! pose they find — always for the massless elastic model, for the sagging ones where the
-//! cables sag heavily or the pose is tilted far (as the heavy models' search without
-//! pulleys). Every start is run: two distinct stable rest poses are
-//! [`FkStatus::Ambiguous`], the second in [`SagFkSolution::alternative`]. With a guess: the
-//! guess, then the straight fit from it; the first start that finds a rest pose ends the
-//! search (the guess picks the basin: a trajectory's plant).
+//! where no cable pulls against gravity). The massless elastic model adds the mirror tilt
+//! (angles negated) of each rest pose they find; the sagging ones, around each rest pose
+//! whose cables sag heavily or that is tilted far, the starts of the heavy models' search
+//! without pulleys (at most 27 in all: the mirror tilt, the roll or the pitch alone negated,
+//! the level pose and half the tilt, pushes along the softest stiffness direction). Every
+//! start is run: two distinct stable rest poses are [`FkStatus::Ambiguous`], the second in
+//! [`SagFkSolution::alternative`] (of three or more, those whose cables stay within the
+//! tension bounds first). With a guess: the guess, then the straight fit from it; the first
+//! start that finds a rest pose ends the search (the guess picks the basin: a trajectory's
+//! plant).
 //!
 //! **Per start.** The eliminating method; where it ends at an unstable equilibrium, the
 //! energy descent (`descent.rs`) both ways along its most negative stiffness, and where it
 //! ends at none (or both ways fail), the descent from the start; each rest pose polished by
-//! the eliminating method again. Inextensible catenaries, where the eliminating method ends
-//! at no equilibrium from a start (or cannot evaluate there at all): first the stiffening
-//! cables (below). A pose is a rest pose when the method converged there and
-//! its stiffness is positive definite ([`super::is_stable_equilibrium`]); a converged
+//! the eliminating method again. A start other than the straight fit where some cable cannot
+//! reach gives no equilibrium (the method's retry from the straight fit of shorter lengths
+//! would repeat the first start's). Inextensible catenaries, where the eliminating method
+//! ends at no equilibrium from a start (or cannot evaluate there at all): first the
+//! stiffening cables (below) — from the straight fit, the starts around rest poses, and any
+//! start while no rest pose is known. A pose is a rest pose when the method converged there
+//! and its stiffness is positive definite ([`super::is_stable_equilibrium`]); a converged
 //! equilibrium that is not stable is reported [`FkStatus::Unstable`], never `converged`.
 //!
 //! **Stiffening cables.** An inextensible catenary has no solution for its length where its
@@ -28,13 +34,18 @@
 //! `L (w·L/τ)²/24 ~ 1e-9 L` shorter than that path at its rest pose: the poses where every
 //! cable can be evaluated are a sliver that the straight fit of the lengths misses by
 //! millimetres, and the method stalls against its edge or cannot start. Elastic catenaries
-//! reach everywhere: the method runs from the start with the cables made elastic of axial
-//! stiffness `EA = 10^k ‖w‖`, `k` from [`super::rest_search::STIFFENING_STARTS`] up to 16 in steps of 2, each
-//! stage from the last one's pose (the stretch `τ L/EA` shrinks by 100 per stage, to below
-//! the sliver's width), and the inextensible method polishes the last pose. Each ladder's
-//! rest pose is kept (two distinct ones make the answer ambiguous).
+//! reach everywhere: the cables are made elastic of axial stiffness `EA = 10^k ‖w‖`, `k`
+//! from [`super::rest_search::STIFFENING_STARTS`] up to 16 in steps of 2. At the first stage
+//! the whole per-start search above runs with the stiff cables (the method, the descents
+//! off an unstable equilibrium or from the start); each rest pose it finds goes up the
+//! ladder, each stage from the last one's pose (the stretch `τ L/EA` shrinks by 100 per
+//! stage, to below the sliver's width), and the inextensible method polishes the last pose.
+//! Each stable rest pose is kept (two distinct ones make the answer ambiguous). (The ladder
+//! alone, the method at every stage from the start, stalled at the first stage on heavily
+//! sagging lengths — residuals of 1e2–1e4 N after 60 iterations — where the descent reaches
+//! the rest pose.)
 
-use super::rest_search::{Search, StartDescent};
+use super::rest_search::{Search, StartDescent, Stiffen};
 use super::{
     from_rests, mirror_tilt, pose_gap, push_start, push_tilts, sag_ratio, within_bounds,
     SagFkSettings, SagFkSolution, SagFkSolver, MAX_SPAWNED, MIRROR_SAG_RATIO, MIRROR_TILT_RAD,
@@ -90,8 +101,21 @@ impl SagFkSolver {
             // spawned around a rest pose, and from any start while none is known: a later
             // first start (the straight fit's alternative, a closed-form root) where some
             // cable cannot reach is no nearer a rest pose than the straight fit.
-            let stiffen = k == 1 || k > first_starts || search.rests.is_empty();
-            let found = search.run_start(&self.solvers, &start, StartDescent::Fallback, stiffen);
+            // From a guess each ladder alone (the descents could leave the guess's basin).
+            let stiffen = if guess.is_some() {
+                Stiffen::Ladder
+            } else if k == 1 || k > first_starts || search.rests.is_empty() {
+                Stiffen::Search
+            } else {
+                Stiffen::No
+            };
+            let found = search.run_start(
+                &self.solvers,
+                &start,
+                StartDescent::Fallback,
+                k == 1,
+                stiffen,
+            );
             if guess.is_some() {
                 if !search.rests.is_empty() {
                     break;

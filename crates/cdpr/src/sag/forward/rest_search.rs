@@ -4,7 +4,8 @@
 //! energy descent both ways along its most negative stiffness, and from the start itself
 //! ([`StartDescent`]); each end polished by the method and kept if it is a new stable rest
 //! pose. Inextensible catenaries, where the method finds no equilibrium from a start, first
-//! go through the stiffening cables (`over_pulleys.rs` docs).
+//! go through the stiffening cables (`over_pulleys.rs` docs): this search from the start with
+//! the stiff cables of each ladder's first stage, its rest poses carried up the ladder.
 
 use super::descent::{descend, instability};
 use super::{eliminated, eliminated_at, pose_gap, rest_tolerance, SagFkSettings, SagFkSolution};
@@ -22,6 +23,20 @@ pub(super) enum StartDescent {
     /// Only where the method's own equilibrium and the descents off it give no rest pose
     /// (over pulleys).
     Fallback,
+}
+
+/// How a start where inextensible catenaries find no equilibrium goes through the stiffening
+/// cables (`over_pulleys.rs` docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Stiffen {
+    /// Not at all.
+    No,
+    /// Each ladder from the start (the method at every stage: from a guess, whose basin it
+    /// keeps).
+    Ladder,
+    /// The search with the stiff cables of each ladder's first stage (its descents
+    /// included), each rest pose it finds carried up the rest of the ladder.
+    Search,
 }
 
 /// The first exponents `k` of the stiffening cables' ladders (module docs): from `EA = 10⁵ ‖w‖`
@@ -82,12 +97,17 @@ impl<'a> Search<'a> {
         }
     }
     /// The eliminating method from `from`; where some cable cannot reach there, from the
-    /// straight fit (of shorter lengths) instead only if `from` is the straight fit (the
-    /// search's first start: a later start would repeat its work).
-    fn eliminate(&mut self, solvers: &[crate::cable::CableSolver], from: &Pose) -> SagFkSolution {
+    /// straight fit (of shorter lengths) instead only if `retry` (the search's first start:
+    /// a later start would repeat its work).
+    fn eliminate_from(
+        &mut self,
+        solvers: &[crate::cable::CableSolver],
+        from: &Pose,
+        retry: bool,
+    ) -> SagFkSolution {
         let (robot, lengths, load, settings) =
             (self.robot, self.lengths_m, self.load, self.settings);
-        let out = if *from == self.straight.pose {
+        let out = if retry {
             eliminated(
                 robot,
                 solvers,
@@ -102,6 +122,11 @@ impl<'a> Search<'a> {
         };
         self.iterations += out.iterations;
         out
+    }
+
+    /// The eliminating method from `from` alone (a polish, a stage of the stiffening cables).
+    fn eliminate(&mut self, solvers: &[crate::cable::CableSolver], from: &Pose) -> SagFkSolution {
+        self.eliminate_from(solvers, from, false)
     }
 
     /// Inextensible catenaries: the stable rest pose the stiffening cables (`over_pulleys.rs`
@@ -196,23 +221,25 @@ impl<'a> Search<'a> {
         matches!(self.stability(solvers, &mut polished), Some(None)).then_some(polished)
     }
 
-    /// One start (module docs): the rest poses it finds that were not known. `stiffen`:
-    /// whether inextensible catenaries that find no equilibrium from it go through the
-    /// stiffening cables.
+    /// One start (module docs): the rest poses it finds that were not known. `first`: the
+    /// search's first start (where some cable cannot reach, the method retries from the
+    /// straight fit); `stiffen`: how inextensible catenaries that find no equilibrium from it
+    /// go through the stiffening cables.
     pub(super) fn run_start(
         &mut self,
         solvers: &[crate::cable::CableSolver],
         start: &Pose,
         descent: StartDescent,
-        stiffen: bool,
+        first: bool,
+        stiffen: Stiffen,
     ) -> Vec<SagFkSolution> {
         let mut new = Vec::new();
-        let mut out = self.eliminate(solvers, start);
+        let mut out = self.eliminate_from(solvers, start, first);
         let tol = rest_tolerance(self.robot, start, self.load);
         let mut found = false;
         let verdict = self.stability(solvers, &mut out);
         let inextensible = solvers.iter().all(|s| s.model == CableModel::Catenary);
-        if verdict.is_none() && inextensible && stiffen {
+        if verdict.is_none() && inextensible && stiffen != Stiffen::No {
             // No equilibrium from here (or no evaluation at all): the rest poses of each
             // ladder's first stage (this search with its stiff cables, their descents
             // included), each carried up the rest of its ladder.
@@ -220,10 +247,18 @@ impl<'a> Search<'a> {
                 .norm()
                 .max(1.0);
             for k0 in STIFFENING_STARTS {
+                if stiffen == Stiffen::Ladder {
+                    if let Some(rest) = self.stiffened(solvers, start, w, k0) {
+                        self.keep(rest, &mut new);
+                        found = true;
+                    }
+                    continue;
+                }
                 let stiff = stiffening(solvers, w, k0);
                 let (robot, lengths, load) = (self.robot, self.lengths_m, self.load);
                 let mut first = Search::new(robot, lengths, load, self.straight, self.settings);
-                let rests = first.run_start(&stiff, start, StartDescent::Fallback, false);
+                let rests =
+                    first.run_start(&stiff, start, StartDescent::Fallback, false, Stiffen::No);
                 self.iterations += first.iterations;
                 for rest in rests {
                     if let Some(rest) = self.stiffened(solvers, &rest.pose, w, k0 + 2) {

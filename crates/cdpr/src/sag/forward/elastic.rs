@@ -23,7 +23,7 @@
 //! (`lowest.rs`: the lowest position the lengths let a level platform reach, one minimum
 //! whatever the straight fit) and the rest pose the search finds from there.
 
-use super::rest_search::{Search, StartDescent};
+use super::rest_search::{Search, StartDescent, Stiffen};
 use super::{
     from_rests, mirror_tilt, pose_gap, push_start, within_bounds, SagFkSettings, SagFkSolution,
     SagFkSolver,
@@ -61,7 +61,13 @@ impl SagFkSolver {
             {
                 continue;
             }
-            for rest in search.run_start(&self.solvers, &start, StartDescent::First) {
+            for rest in search.run_start(
+                &self.solvers,
+                &start,
+                StartDescent::First,
+                k == 1,
+                Stiffen::No,
+            ) {
                 // As with sagging cables, a rest pose's mirror tilt is one more start.
                 if k <= first_starts {
                     push_start(&mut starts, mirror_tilt(&rest.pose));
@@ -77,7 +83,13 @@ impl SagFkSolver {
             search.iterations += spent;
             for start in lows {
                 if self.ik.compute(robot, &start).is_ok() {
-                    search.run_start(&self.solvers, &start, StartDescent::First);
+                    search.run_start(
+                        &self.solvers,
+                        &start,
+                        StartDescent::First,
+                        false,
+                        Stiffen::No,
+                    );
                 }
             }
         }

@@ -31,7 +31,7 @@
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
-use super::rest_search::{Search, StartDescent, STIFFENING_STARTS};
+use super::rest_search::{Search, StartDescent, Stiffen, STIFFENING_STARTS};
 use super::{SagFkSettings, SagFkSolver};
 use crate::cable::{CableModel, CableParams, CablePlane, CableSolver};
 use crate::kinematics::{FkSolution, FkStatus};
@@ -72,7 +72,8 @@ impl SagFkSolver {
             return Vec::new();
         };
         let mut search = Search::new(robot, lengths_m, load, straight, settings);
-        let rests = search.run_start(&springs, &level, StartDescent::First);
+        // (Springs, not inextensible catenaries: no stiffening; not the search's first start.)
+        let rests = search.run_start(&springs, &level, StartDescent::First, false, Stiffen::No);
         *iterations += search.iterations;
         // The springs' rest poses, else the unstable equilibrium the method ended at (the
         // sagging cables' restoring forces, which slack springs lack, can make it stable).

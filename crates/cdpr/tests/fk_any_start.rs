@@ -7,12 +7,10 @@
 
 use cdpr::cable::CableModel;
 use cdpr::kinematics::{forward_kinematics, FkSettings, FkStatus};
-use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
-use cdpr::sag::{is_stable_equilibrium, sagging_fk, Coupling, SagFkSettings, SagFkSolution};
+use cdpr::sag::{is_stable_equilibrium, sagging_fk, SagFkSettings, SagFkSolution};
 use cdpr::statics::Load;
-use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
 use cdpr::{Pose, StraightIk};
-use cdpr_testkit::{fk_population, pose_distance, RoundTripIk};
+use cdpr_testkit::{fk_population, pose_distance, sagging_cables_can_hang, RoundTripIk};
 
 #[test]
 fn straight_fk_from_the_default_start_finds_the_pose_on_random_robots() {
@@ -112,33 +110,16 @@ fn round_trips(models: &[CableModel]) -> (Counts, Counts) {
     let (mut all, mut taut) = (Counts::default(), Counts::default());
     let mut unstable = 0;
     let mut statuses = std::collections::BTreeMap::new();
-    let settings = PipelineSettings {
-        tension: TensionSettings {
-            method: TensionMethod::Qpa,
-            reference: TensionReference::Min,
-        },
-        coupling: Coupling::Coupled,
-        ..PipelineSettings::default()
-    };
     for (robot, poses) in fk_population(seed(), 240, 8) {
-        // A sagging cable cannot hang at 0 N (SPEC §7.1).
-        if robot.tension_min_n().iter().any(|&t| t < 1.0) {
+        if !sagging_cables_can_hang(&robot) {
             continue;
         }
         for &model in models {
-            let mut ik = Pipeline::new(
-                &robot,
-                PipelineSettings {
-                    cable: model,
-                    ..settings.clone()
-                },
-            );
+            let mut ik = RoundTripIk::new(&robot, model);
             for pose in &poses {
-                let r = ik.solve(&robot, &pose.to_array());
-                if r.status != IkStatus::Ok {
+                let Some((r, lengths)) = ik.solve(&robot, pose) else {
                     continue;
-                }
-                let lengths: Vec<f64> = r.cables.iter().map(|c| c.length_m).collect();
+                };
                 let slack = r
                     .cables
                     .iter()
@@ -252,25 +233,14 @@ fn heavy_sag_cases_no_start_reached_return_the_pose() {
         (18, 102, 4),
         (18, 137, 0),
     ];
-    let settings = PipelineSettings {
-        tension: TensionSettings {
-            method: TensionMethod::Qpa,
-            reference: TensionReference::Min,
-        },
-        coupling: Coupling::Coupled,
-        cable: CableModel::Catenary,
-        ..PipelineSettings::default()
-    };
     for seed in [16, 17, 18] {
         let population = fk_population(seed, 240, 8);
         for &(_, r, p) in cases.iter().filter(|c| c.0 == seed) {
             let (robot, poses) = &population[r];
             let pose = &poses[p];
-            let report = Pipeline::new(robot, settings.clone()).solve(robot, &pose.to_array());
-            assert_eq!(report.status, IkStatus::Ok);
-            let lengths: Vec<f64> = report.cables.iter().map(|c| c.length_m).collect();
-            let load = Load::default();
             let model = CableModel::Catenary;
+            let (_, lengths) = RoundTripIk::new(robot, model).solve(robot, pose).unwrap();
+            let load = Load::default();
             assert_eq!(
                 is_stable_equilibrium(robot, model, &lengths, &load, pose),
                 Some(true)

@@ -22,12 +22,10 @@
 
 use cdpr::cable::CableModel;
 use cdpr::kinematics::FkStatus;
-use cdpr::pipeline::{IkStatus, Pipeline, PipelineSettings};
-use cdpr::sag::{is_stable_equilibrium, sagging_fk, Coupling, SagFkSettings, SagFkSolution};
+use cdpr::sag::{is_stable_equilibrium, sagging_fk, SagFkSettings, SagFkSolution};
 use cdpr::statics::Load;
-use cdpr::tension::{TensionMethod, TensionReference, TensionSettings};
 use cdpr::{Pose, Robot};
-use cdpr_testkit::{fk_population, pose_distance, Rng};
+use cdpr_testkit::{fk_population, pose_distance, sagging_cables_can_hang, Rng, RoundTripIk};
 
 /// Random starts per case.
 const STARTS: usize = 24;
@@ -152,34 +150,20 @@ fn rest_poses_of(
 
 #[test]
 fn default_start_reports_every_second_rest_pose_the_multi_start_finds() {
-    let settings = PipelineSettings {
-        tension: TensionSettings {
-            method: TensionMethod::Qpa,
-            reference: TensionReference::Min,
-        },
-        coupling: Coupling::Coupled,
-        ..PipelineSettings::default()
-    };
     let mut rng = Rng::new(1601);
     let (mut tally, mut wide_tally) = (Tally::default(), Tally::default());
     let load = Load::default();
     // Every third robot of fk_any_start's population (both shapes, 6–10 cables).
     for (robot, poses) in fk_population(16, 240, 8).into_iter().step_by(3) {
-        if robot.tension_min_n().iter().any(|&t| t < 1.0) {
+        if !sagging_cables_can_hang(&robot) {
             continue;
         }
         for model in [CableModel::Catenary, CableModel::ElasticCatenary] {
-            let cable_settings = PipelineSettings {
-                cable: model,
-                ..settings.clone()
-            };
-            let mut ik = Pipeline::new(&robot, cable_settings);
+            let mut ik = RoundTripIk::new(&robot, model);
             for pose in &poses {
-                let r = ik.solve(&robot, &pose.to_array());
-                if r.status != IkStatus::Ok {
+                let Some((_, lengths)) = ik.solve(&robot, pose) else {
                     continue;
-                }
-                let lengths: Vec<f64> = r.cables.iter().map(|c| c.length_m).collect();
+                };
                 if is_stable_equilibrium(&robot, model, &lengths, &load, pose) != Some(true) {
                     continue;
                 }

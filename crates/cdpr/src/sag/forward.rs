@@ -327,9 +327,9 @@ pub fn sagging_fk(
 /// all, also from the level platform's lowest position the lengths allow (its rest position on
 /// weightless springs: a convex problem) and the springs' rest pose from there (`lowest.rs`).
 /// Two distinct stable
-/// equilibria are [`FkStatus::Ambiguous`] ([`SagFkSolution::alternative`] holds the
-/// second); of three or more, those whose cables stay within the robot's tension bounds
-/// come first. A start whose Newton ends at an
+/// equilibria are [`FkStatus::Ambiguous`] ([`SagFkSolution::alternatives`] holds the
+/// others, [`SagFkSolution::alternative`] the second); of three or more, those whose cables
+/// stay within the robot's tension bounds come first. A start whose Newton ends at an
 /// unstable equilibrium, or at none, is followed by the energy descent to where the platform
 /// released there comes to rest (`descent.rs`; both ways off an unstable equilibrium), then
 /// Newton again. A guess is first tried with each cable's forces for its length there (a

@@ -11,8 +11,8 @@
 //! whose cables sag heavily or that is tilted far, the starts of the heavy models' search
 //! without pulleys (at most 27 in all: the mirror tilt, the roll or the pitch alone negated,
 //! the level pose and half the tilt, pushes along the softest stiffness direction). Every
-//! start is run: two distinct stable rest poses are [`FkStatus::Ambiguous`], the second in
-//! [`SagFkSolution::alternative`] (of three or more, those whose cables stay within the
+//! start is run: two distinct stable rest poses are [`FkStatus::Ambiguous`], the others in
+//! [`SagFkSolution::alternatives`] (of three or more, those whose cables stay within the
 //! tension bounds first). With a guess: the guess, then the straight fit from it; the first
 //! start that finds a rest pose ends the search (the guess picks the basin: a trajectory's
 //! plant).

@@ -171,11 +171,10 @@ struct Converged {
     step: f64,
 }
 
-/// What a warm start keeps: the last converged poses, newest first (up to
-/// [`HISTORY`], all on one active set). Along a trajectory the
-/// solution moves smoothly with the cables' end points, so it is extrapolated from them to
-/// the next pose's end points (a cubic through the last four: from a start that close, one
-/// Newton step converges).
+/// What a warm start keeps: the last converged poses, newest first (up to [`HISTORY`], all
+/// on one active set). Along a trajectory the solution moves smoothly with the cables' end
+/// points, so it is extrapolated from them to the next pose's end points (a cubic through
+/// the last four: from a start that close, one Newton step converges).
 #[derive(Debug, Clone, Default)]
 struct WarmStart {
     /// Newest first; the first `count` are on one active set (their buffers are reused).

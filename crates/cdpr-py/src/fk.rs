@@ -3,13 +3,14 @@
 
 use numpy::{PyArray1, PyUntypedArrayMethods};
 use pyo3::prelude::*;
+use pyo3::types::PyList;
 use rayon::prelude::*;
 
 use cdpr::cable::{CableModel, CableSolution};
 use cdpr::request::{self, opt, Arg, RequestError};
 use cdpr::sag::{sagging_fk, SagFkSettings, SagFkSolution};
 use cdpr::statics::Load;
-use cdpr::Robot;
+use cdpr::{Pose, Robot};
 
 use crate::args::{bad, req};
 use crate::arrays::{matrix, shape_text, status, statuses, FloatsLike};
@@ -32,6 +33,11 @@ pub struct FkSolution {
     /// for a table, NaN in rows that are not ambiguous).
     #[pyo3(get)]
     alternative_pose: Py<PyAny>,
+    /// With `ambiguous`: every other pose found that fits the lengths, `alternative_pose`
+    /// first (`(k, 6)`, `k = 0` otherwise: heavily sagging cables can have three or more
+    /// rest poses); for a table, a list of `N` such arrays.
+    #[pyo3(get)]
+    alternative_poses: Py<PyAny>,
     /// None, or per row why its status is `error` (None where it was solved).
     #[pyo3(get)]
     message: Option<Vec<Option<String>>>,
@@ -145,6 +151,7 @@ pub fn run(
                     Some(a) => PyArray1::from_slice(py, &a.to_array()).into_any().unbind(),
                     None => py.None(),
                 },
+                alternative_poses: poses_matrix(py, &sol.alternatives),
                 message: None,
                 residual: sol.residual.into_pyobject(py)?.into_any().unbind(),
                 iterations: sol.iterations.into_pyobject(py)?.into_any().unbind(),
@@ -215,6 +222,7 @@ fn batch(
     let k = if model == CableModel::Straight { 0 } else { m };
     let mut pose = Vec::with_capacity(6 * n);
     let mut alternative = Vec::with_capacity(6 * n);
+    let mut alternatives = Vec::with_capacity(n);
     let mut stat = Vec::with_capacity(n);
     let mut message = Vec::with_capacity(n);
     let mut residual = Vec::with_capacity(n);
@@ -225,6 +233,7 @@ fn batch(
             Ok(sol) => {
                 pose.extend(sol.pose.to_array());
                 alternative.extend(sol.alternative.map_or([f64::NAN; 6], |a| a.to_array()));
+                alternatives.push(poses_matrix(py, &sol.alternatives));
                 stat.push(status(sol.status.name()));
                 message.push(None);
                 residual.push(sol.residual);
@@ -238,6 +247,7 @@ fn batch(
             Err(e) => {
                 pose.extend([f64::NAN; 6]);
                 alternative.extend([f64::NAN; 6]);
+                alternatives.push(poses_matrix(py, &[]));
                 stat.push(status("error"));
                 message.push(Some(e.message(cdpr::request::Frontend::Python)));
                 residual.push(f64::NAN);
@@ -254,6 +264,8 @@ fn batch(
         pose: matrix(py, pose, n, 6).into_any().unbind(),
         status: statuses(py, stat).into_any().unbind(),
         alternative_pose: matrix(py, alternative, n, 6).into_any().unbind(),
+        alternative_poses: PyList::new(py, alternatives)
+            .map_or_else(|_| py.None(), |l| l.into_any().unbind()),
         message: Some(message),
         residual: PyArray1::from_vec(py, residual).into_any().unbind(),
         iterations: PyArray1::from_vec(py, iterations).into_any().unbind(),
@@ -265,4 +277,10 @@ fn batch(
         sag_correction_m,
         rows: Some(n),
     }
+}
+
+/// Poses as a `(k, 6)` array.
+fn poses_matrix(py: Python<'_>, poses: &[Pose]) -> Py<PyAny> {
+    let flat = poses.iter().flat_map(|p| p.to_array()).collect();
+    matrix(py, flat, poses.len(), 6).into_any().unbind()
 }

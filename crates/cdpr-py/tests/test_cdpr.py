@@ -380,8 +380,9 @@ def test_fk_equals_cli(tho8):
 
 def test_fk_ambiguous_carries_the_other_pose(tho8):
     """Lengths with two stable rest poses (tests/data/ambiguous_fk.toml): `ambiguous`, the
-    other pose in `alternative_pose`, where Newton from it stays; a batch row carries the
-    same, rows that are not ambiguous NaN."""
+    other pose in `alternative_pose` (and every other in `alternative_poses`, as the CLI
+    prints them), where Newton from it stays; a batch row carries the same, rows that are
+    not ambiguous NaN (and no poses)."""
     path = Path(__file__).parent / "data" / "ambiguous_fk.toml"
     line = next(l for l in path.read_text().splitlines() if l.startswith("# lengths_m = "))
     lengths = np.array(json.loads(line.split("=", 1)[1]))
@@ -390,13 +391,24 @@ def test_fk_ambiguous_carries_the_other_pose(tho8):
     assert fk.status == "ambiguous"
     other = fk.alternative_pose
     assert other.shape == (6,) and np.abs(other - fk.pose).max() > 1e-3
+    # Every other rest pose, the first `alternative_pose` (as the CLI's `alternative_poses`).
+    assert fk.alternative_poses.ndim == 2 and fk.alternative_poses.shape[1] == 6
+    np.testing.assert_array_equal(fk.alternative_poses[0], other)
+    cli = json.loads(run_cli("fk", str(path), "--lengths", ",".join(repr(float(x)) for x in lengths),
+                             "--cable", "catenary", "--format", "json").stdout)
+    np.testing.assert_array_equal(fk.alternative_poses, np.array(cli["alternative_poses"]))
     again = robot.fk(lengths, cable="catenary", guess=other)
     assert again.status == "converged" and again.alternative_pose is None
+    assert again.alternative_poses.shape == (0, 6)
     np.testing.assert_allclose(again.pose, other, atol=1e-9)
     rows = robot.fk(np.stack([lengths, lengths]), cable="catenary")
     np.testing.assert_array_equal(rows.alternative_pose, np.stack([other, other]))
+    assert len(rows.alternative_poses) == 2
+    for per_row in rows.alternative_poses:
+        np.testing.assert_array_equal(per_row, fk.alternative_poses)
     plain = tho8.fk(np.stack([tho8.ik([0.1, 0.0, 1.0, 0, 0, 0]).length_m[0]] * 2))
     assert plain.alternative_pose.shape == (2, 6) and np.isnan(plain.alternative_pose).all()
+    assert [a.shape for a in plain.alternative_poses] == [(0, 6), (0, 6)]
 
 
 def test_fk_spread_starts_agree_with_the_cli(tho8):

@@ -136,6 +136,9 @@ def test_fk_on_the_cluster_equals_one_process(client, tho8):
     one = tho8.fk(lengths, cable="elastic-catenary")
     many = cdpr.dask.fk(client, tho8, lengths, cable="elastic-catenary", shards=3)
     assert_same(many, one, ["pose", "status", "message", "residual", "iterations", "tension_n"])
+    assert len(many.alternative_poses) == len(lengths)
+    for a, b in zip(many.alternative_poses, one.alternative_poses):
+        np.testing.assert_array_equal(a, b)
 
 
 @needs_cli

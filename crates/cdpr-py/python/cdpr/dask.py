@@ -103,6 +103,7 @@ _FK_ARRAYS = ["pose", "status", "alternative_pose", "residual", "iterations", "H
 def _fk_plain(sol: Any) -> dict:
     d = {k: getattr(sol, k) for k in _FK_ARRAYS}
     d["message"] = list(sol.message)
+    d["alternative_poses"] = list(sol.alternative_poses)
     d["cable_model"] = sol.cable_model
     return d
 
@@ -163,7 +164,7 @@ def fk(client: Any, robot: Robot, lengths: Any, *, guess: Any = None,
     per_row = g is not None and g.ndim == 2
     args = [(robot, lengths[a:b], g[a:b] if per_row else g, options) for a, b in ranges]
     parts = _run(client, _fk_task, args)
-    return _join(parts, _FK_ARRAYS, names=["cable_model"])
+    return _join(parts, _FK_ARRAYS, lists=("message", "alternative_poses"), names=["cable_model"])
 
 
 _POSE_COLUMNS = ["x", "y", "z", "rx", "ry", "rz"]

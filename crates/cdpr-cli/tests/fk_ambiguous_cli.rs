@@ -84,7 +84,7 @@ fn ambiguous_sagging_lengths_print_both_poses() {
     let json: serde_json::Value = serde_json::from_str(&fk(&file, &text, "json", &[])).unwrap();
     assert_eq!(json["status"], "ambiguous", "{json}");
     assert_eq!(array(&json["pose"]), lib.pose.to_array().to_vec());
-    let other = lib.alternative.unwrap().to_array().to_vec();
+    let other = lib.alternative().unwrap().to_array().to_vec();
     assert_eq!(array(&json["alternative_pose"]), other);
     // Every other rest pose, the first one `alternative_pose`.
     let all = json["alternative_poses"]
@@ -118,7 +118,7 @@ fn spread_starts_report_a_rest_pose_the_default_search_misses() {
     assert_eq!(json["status"], "ambiguous", "{json}");
     // The default search's pose stays the answer; the other is a stable rest pose.
     assert_eq!(json["pose"], plain["pose"]);
-    let other = lib.alternative.unwrap();
+    let other = lib.alternative().unwrap();
     assert_eq!(array(&json["alternative_pose"]), other.to_array().to_vec());
     let load = Load::default();
     let stable = is_stable_equilibrium(&robot, CableModel::Catenary, &lengths, &load, &other);

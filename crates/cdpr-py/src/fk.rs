@@ -147,7 +147,7 @@ pub fn run(
                     .into_any()
                     .unbind(),
                 status: sol.status.name().into_pyobject(py)?.into_any().unbind(),
-                alternative_pose: match sol.alternative {
+                alternative_pose: match sol.alternative() {
                     Some(a) => PyArray1::from_slice(py, &a.to_array()).into_any().unbind(),
                     None => py.None(),
                 },
@@ -232,7 +232,7 @@ fn batch(
         match r {
             Ok(sol) => {
                 pose.extend(sol.pose.to_array());
-                alternative.extend(sol.alternative.map_or([f64::NAN; 6], |a| a.to_array()));
+                alternative.extend(sol.alternative().map_or([f64::NAN; 6], |a| a.to_array()));
                 alternatives.push(poses_matrix(py, &sol.alternatives));
                 stat.push(status(sol.status.name()));
                 message.push(None);

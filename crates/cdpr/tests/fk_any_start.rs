@@ -150,7 +150,7 @@ fn round_trips(models: &[CableModel]) -> (Counts, Counts) {
                 if fk.status == FkStatus::Ambiguous {
                     // Every pose listed is a stable equilibrium of the lengths, distinct from
                     // the others: Newton started at it stays there.
-                    assert_eq!(fk.alternative, fk.alternatives.first().copied());
+                    assert_eq!(fk.alternative(), fk.alternatives.first().copied());
                     assert!(!fk.alternatives.is_empty(), "ambiguous carries the others");
                     for (k, other) in fk.alternatives.iter().enumerate() {
                         assert!(pose_distance(other, &fk.pose) > 1e-6);

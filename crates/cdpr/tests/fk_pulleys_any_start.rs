@@ -251,7 +251,7 @@ fn spread_starts_over_pulleys_keep_the_answer() {
             if matches!(fk.status, FkStatus::Converged | FkStatus::Ambiguous) {
                 assert_eq!(more.pose, fk.pose);
             }
-            if let Some(other) = more.alternative.filter(|_| fk.alternative.is_none()) {
+            if let Some(other) = more.alternative().filter(|_| fk.alternative().is_none()) {
                 assert_eq!(more.status, FkStatus::Ambiguous);
                 let stable = is_stable_equilibrium(&robot, model, &lengths, &load, &other);
                 assert_eq!(stable, Some(true), "{:?}", other.to_array());

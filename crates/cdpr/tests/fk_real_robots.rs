@@ -83,7 +83,7 @@ fn fk_from_the_default_start_finds_the_pose_on_real_robots() {
                     };
                     let more = sagging_fk(&robot, model, &lengths, &load, None, &wide).unwrap();
                     assert_eq!(more.pose, fk.pose, "{name} {model}");
-                    if let Some(other) = more.alternative.filter(|_| fk.alternative.is_none()) {
+                    if let Some(other) = more.alternative().filter(|_| fk.alternative().is_none()) {
                         assert_eq!(more.status, FkStatus::Ambiguous);
                         let stable = is_stable_equilibrium(&robot, model, &lengths, &load, &other);
                         assert_eq!(stable, Some(true), "{name} {model}");

@@ -85,7 +85,7 @@ impl Tally {
     fn add(&mut self, fk: &SagFkSolution, pose: &Pose, found: &[Pose]) {
         let at_pose = pose_distance(&fk.pose, pose) <= 1e-9;
         let alt_at_pose = fk
-            .alternative
+            .alternative()
             .is_some_and(|a| pose_distance(&a, pose) <= 1e-9);
         self.cases += 1;
         let several = found.len() > 1;
@@ -142,7 +142,7 @@ fn rest_poses_of(
         if matches!(fk.status, FkStatus::Converged | FkStatus::Ambiguous) {
             add(fk.pose, found);
         }
-        if let Some(a) = fk.alternative {
+        if let Some(a) = fk.alternative() {
             add(a, found);
         }
     }
@@ -180,7 +180,7 @@ fn default_start_reports_every_second_rest_pose_the_multi_start_finds() {
                 // fk_any_start.rs, and by the spread search): they count as known.
                 for f in [&fk, &fk_wide] {
                     if f.status == FkStatus::Ambiguous {
-                        for p in [Some(f.pose), f.alternative].into_iter().flatten() {
+                        for p in [Some(f.pose), f.alternative()].into_iter().flatten() {
                             if found.iter().all(|k| pose_distance(k, &p) > 1e-6) {
                                 found.push(p);
                             }

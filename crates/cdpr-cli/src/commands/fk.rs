@@ -100,7 +100,7 @@ pub fn run(a: &FkArgs) -> Result<(), CliError> {
         residual: sol.residual,
         iterations: sol.iterations,
         cable_model: a.cable.clone(),
-        alternative_pose: sol.alternative.map(|p| p.to_array()),
+        alternative_pose: sol.alternative().map(|p| p.to_array()),
         alternative_poses: sol.alternatives.iter().map(|p| p.to_array()).collect(),
         cables: sol
             .cables

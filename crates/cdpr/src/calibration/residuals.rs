@@ -226,7 +226,6 @@ fn straight_fk(
         residual: sol.residual_m,
         iterations: sol.iterations,
         cables: Vec::new(),
-        alternative: None,
         alternatives: Vec::new(),
     })
 }

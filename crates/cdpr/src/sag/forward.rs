@@ -58,6 +58,12 @@ const MIRROR_SAG_RATIO: f64 = 0.25;
 /// fit a level pose as well).
 const MIRROR_TILT_RAD: f64 = 0.5;
 
+/// Whether a rest pose hangs on heavily sagging cables (`w·chord/τ >` [`MIRROR_SAG_RATIO`]) or
+/// is tilted far (> [`MIRROR_TILT_RAD`]): the rest poses the search looks around for more.
+fn heavy_or_tilted(robot: &Robot, pose: &Pose, cables: &[CableSolution]) -> bool {
+    sag_ratio(robot, cables) > MIRROR_SAG_RATIO || pose.rotation().angle() > MIRROR_TILT_RAD
+}
+
 /// The largest `w·chord/τ` of the cables (weight of the chord's length over the tension).
 fn sag_ratio(robot: &Robot, cables: &[CableSolution]) -> f64 {
     let g = robot.gravity_m_s2();
@@ -122,14 +128,19 @@ pub struct SagFkSolution {
     pub iterations: usize,
     /// Each cable at the final pose (H, V, tensions, sag quantities).
     pub cables: Vec<CableSolution>,
-    /// [`FkStatus::Ambiguous`]: another pose that fits the lengths (for sagging cables,
-    /// another stable equilibrium; for straight cables, the geometric solution's other
-    /// root whose load the cables can hold as well): the first of `alternatives`.
-    pub alternative: Option<Pose>,
-    /// [`FkStatus::Ambiguous`]: every other pose found that fits the lengths, `alternative`
-    /// first (heavily sagging cables can have three or more stable rest poses; empty
-    /// otherwise).
+    /// [`FkStatus::Ambiguous`]: every other pose found that fits the lengths (for sagging
+    /// cables, other stable equilibria — heavily sagging cables can have three or more; for
+    /// straight cables, the geometric solution's other root whose load the cables can hold
+    /// as well); empty otherwise.
     pub alternatives: Vec<Pose>,
+}
+
+impl SagFkSolution {
+    /// [`FkStatus::Ambiguous`]: another pose that fits the lengths, the first of
+    /// [`SagFkSolution::alternatives`].
+    pub fn alternative(&self) -> Option<Pose> {
+        self.alternatives.first().copied()
+    }
 }
 
 /// How far apart two poses are: the largest position difference, m, or rotation-matrix
@@ -328,7 +339,7 @@ pub fn sagging_fk(
 /// weightless springs: a convex problem) and the springs' rest pose from there (`lowest.rs`).
 /// Two distinct stable
 /// equilibria are [`FkStatus::Ambiguous`] ([`SagFkSolution::alternatives`] holds the
-/// others, [`SagFkSolution::alternative`] the second); of three or more, those whose cables
+/// others); of three or more, those whose cables
 /// stay within the robot's tension bounds come first. A start whose Newton ends at an
 /// unstable equilibrium, or at none, is followed by the energy descent to where the platform
 /// released there comes to rest (`descent.rs`; both ways off an unstable equilibrium), then
@@ -651,23 +662,19 @@ impl SagFkSolver {
                             continue;
                         }
                         rests = true;
-                        if stable
-                            .iter()
-                            .all(|(f, _)| pose_gap(&f.pose, &c.pose) > 1e-6)
-                        {
-                            // The opposite tilt is one more start (heavy sag or a strong tilt, no
-                            // guess).
-                            let heavy_sag = sag_ratio(robot, &cables) > MIRROR_SAG_RATIO;
-                            let tilted = c.pose.rotation().angle() > MIRROR_TILT_RAD;
-                            if guess.is_none()
-                                && starts.len() < first_starts + MAX_SPAWNED
-                                && (heavy_sag || tilted)
-                            {
-                                push_tilts(&mut starts, &c.pose);
-                                self.push_soft(robot, lengths_m, load, &mut starts, &c.pose);
-                            }
-                            stable.push((c, cables));
-                        }
+                        let spawn = guess.is_none() && heavy_or_tilted(robot, &c.pose, &cables);
+                        let cap = first_starts + MAX_SPAWNED;
+                        let (lengths, rest) = (lengths_m, (c, cables));
+                        self.keep_rest(
+                            robot,
+                            lengths,
+                            load,
+                            &mut stable,
+                            &mut starts,
+                            cap,
+                            rest,
+                            spawn,
+                        );
                         break;
                     }
                     if rests {
@@ -699,21 +706,18 @@ impl SagFkSolver {
                             &mut iterations,
                         );
                         if let Some(c) = rest {
-                            if stable
-                                .iter()
-                                .all(|(f, _)| pose_gap(&f.pose, &c.0.pose) > 1e-6)
-                            {
-                                let heavy_sag = sag_ratio(robot, &c.1) > MIRROR_SAG_RATIO;
-                                let tilted = c.0.pose.rotation().angle() > MIRROR_TILT_RAD;
-                                if guess.is_none()
-                                    && starts.len() < first_starts + MAX_SPAWNED
-                                    && (heavy_sag || tilted)
-                                {
-                                    push_tilts(&mut starts, &c.0.pose);
-                                    self.push_soft(robot, lengths_m, load, &mut starts, &c.0.pose);
-                                }
-                                stable.push(c);
-                            }
+                            let spawn = guess.is_none() && heavy_or_tilted(robot, &c.0.pose, &c.1);
+                            let cap = first_starts + MAX_SPAWNED;
+                            self.keep_rest(
+                                robot,
+                                lengths_m,
+                                load,
+                                &mut stable,
+                                &mut starts,
+                                cap,
+                                c,
+                                spawn,
+                            );
                         }
                     }
                 }
@@ -763,17 +767,20 @@ impl SagFkSolver {
                     );
                     rests.extend(rest);
                 }
+                // (Every rest pose the continuation finds spawns starts: it runs only for
+                // heavily sagging cables.)
+                let cap = first_starts + MAX_SPAWNED;
                 for c in rests {
-                    if stable
-                        .iter()
-                        .all(|(f, _)| pose_gap(&f.pose, &c.0.pose) > 1e-6)
-                    {
-                        if starts.len() < first_starts + MAX_SPAWNED {
-                            push_tilts(&mut starts, &c.0.pose);
-                            self.push_soft(robot, lengths_m, load, &mut starts, &c.0.pose);
-                        }
-                        stable.push(c);
-                    }
+                    self.keep_rest(
+                        robot,
+                        lengths_m,
+                        load,
+                        &mut stable,
+                        &mut starts,
+                        cap,
+                        c,
+                        true,
+                    );
                 }
             }
             // Of three or more rest poses, those whose cables stay within the robot's tension
@@ -808,7 +815,6 @@ impl SagFkSolver {
                     residual: c.residual_n,
                     iterations,
                     cables,
-                    alternative: alternatives.first().copied().filter(|_| ambiguous),
                     alternatives: if ambiguous { alternatives } else { Vec::new() },
                 });
             }
@@ -836,6 +842,32 @@ impl SagFkSolver {
             iterations: out.iterations + iterations,
             ..out
         })
+    }
+
+    /// Keeps the rest pose `rest` in `stable` unless it is one already there; a new one with
+    /// `spawn` adds its tilts and softest-direction pushes ([`push_tilts`],
+    /// [`SagFkSolver::push_soft`]) to `starts` while they are fewer than `cap`.
+    #[allow(clippy::too_many_arguments)]
+    fn keep_rest(
+        &self,
+        robot: &Robot,
+        lengths_m: &[f64],
+        load: &Load,
+        stable: &mut Vec<(joint::Converged, Vec<CableSolution>)>,
+        starts: &mut Vec<Pose>,
+        cap: usize,
+        rest: (joint::Converged, Vec<CableSolution>),
+        spawn: bool,
+    ) {
+        let pose = rest.0.pose;
+        if !stable.iter().all(|(f, _)| pose_gap(&f.pose, &pose) > 1e-6) {
+            return;
+        }
+        if spawn && starts.len() < cap {
+            push_tilts(starts, &pose);
+            self.push_soft(robot, lengths_m, load, starts, &pose);
+        }
+        stable.push(rest);
     }
 
     /// Appends the starts `p` pushed along its softest direction, both ways
@@ -921,7 +953,6 @@ impl SagFkSolver {
             residual: c.residual_n,
             iterations: c.iterations,
             cables,
-            alternative: None,
             alternatives: Vec::new(),
         }
     }
@@ -1014,7 +1045,6 @@ impl SagFkSolver {
             residual: fk.residual_m,
             iterations: fk.iterations,
             cables: Vec::new(),
-            alternative: fk.alternative.filter(|_| status == FkStatus::Ambiguous),
             alternatives: (fk.alternative.into_iter())
                 .filter(|_| status == FkStatus::Ambiguous)
                 .collect(),
@@ -1163,7 +1193,6 @@ fn eliminated_newton(ev: &mut Evaluator, start: Pose, settings: &SagFkSettings) 
         residual: r.norm(),
         iterations,
         cables,
-        alternative: None,
         alternatives: Vec::new(),
     }
 }
@@ -1206,9 +1235,8 @@ fn from_rests(
         0 => first_miss.unwrap_or_else(|| failed(straight.pose, robot)),
         _ => rests.swap_remove(0),
     };
-    if let Some(&first) = alternatives.first() {
+    if !alternatives.is_empty() {
         out.status = FkStatus::Ambiguous;
-        out.alternative = Some(first);
         out.alternatives = alternatives;
     }
     out.iterations = iterations;
@@ -1222,7 +1250,6 @@ fn failed(start: Pose, robot: &Robot) -> SagFkSolution {
         residual: f64::NAN,
         iterations: 0,
         cables: Vec::with_capacity(robot.cable_count()),
-        alternative: None,
         alternatives: Vec::new(),
     }
 }

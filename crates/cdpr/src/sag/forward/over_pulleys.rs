@@ -47,8 +47,8 @@
 
 use super::rest_search::{Search, StartDescent, Stiffen};
 use super::{
-    from_rests, mirror_tilt, pose_gap, push_start, push_tilts, sag_ratio, within_bounds,
-    SagFkSettings, SagFkSolution, SagFkSolver, MAX_SPAWNED, MIRROR_SAG_RATIO, MIRROR_TILT_RAD,
+    from_rests, heavy_or_tilted, mirror_tilt, pose_gap, push_start, push_tilts, within_bounds,
+    SagFkSettings, SagFkSolution, SagFkSolver, MAX_SPAWNED,
 };
 use crate::cable::CableModel;
 use crate::kinematics::FkSolution;
@@ -123,13 +123,13 @@ impl SagFkSolver {
                 continue;
             }
             for rest in found {
-                let heavy_sag = sag_ratio(robot, &rest.cables) > MIRROR_SAG_RATIO;
-                let tilted = rest.pose.rotation().angle() > MIRROR_TILT_RAD;
                 if self.model == CableModel::Elastic {
                     if k <= first_starts {
                         push_start(&mut starts, mirror_tilt(&rest.pose));
                     }
-                } else if (heavy_sag || tilted) && starts.len() < first_starts + MAX_SPAWNED {
+                } else if heavy_or_tilted(robot, &rest.pose, &rest.cables)
+                    && starts.len() < first_starts + MAX_SPAWNED
+                {
                     push_tilts(&mut starts, &rest.pose);
                     self.push_soft(robot, lengths_m, load, &mut starts, &rest.pose);
                 }

@@ -135,7 +135,6 @@ impl SagFkSolver {
         if !others.is_empty() {
             out.status = FkStatus::Ambiguous;
             out.alternatives.extend(others);
-            out.alternative = out.alternatives.first().copied();
         }
         // The spread solves are no trajectory: a warm start predicts from this answer only.
         self.history.clear();
